@@ -1,0 +1,10 @@
+# Layers, lowest first; each folder links only to the ones above it in this list.
+add_subdirectory(util)
+add_subdirectory(io)
+add_subdirectory(geometry)
+add_subdirectory(illumination)
+add_subdirectory(simulation)
+add_subdirectory(decoding)
+add_subdirectory(recovery)
+add_subdirectory(evaluation)
+add_subdirectory(cli)

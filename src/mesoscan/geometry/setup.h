@@ -1,0 +1,75 @@
+// The measured scene: camera, screens and the sample's base plane, in
+// millimetres and the camera frame. Read from and written to setup.json.
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "mesoscan/geometry/camera.h"
+
+namespace mesoscan {
+
+// Screen frame: origin at the outer top-left corner of pixel (0, 0) as a
+// person facing the screen sees it; x along columns, y along rows, z = x × y
+// into the screen, so light leaves toward -z. Screen coordinates (sx, sy) are
+// continuous, in pixels: pixel (c, r) spans [c, c+1) x [r, r+1).
+struct Screen {
+  std::string name;
+  int width_px = 0;
+  int height_px = 0;
+  Eigen::Vector2d pixel_pitch_mm{0.25, 0.25};
+  Eigen::Isometry3d camera_from_screen = Eigen::Isometry3d::Identity();
+
+  Eigen::Vector3d PointInCamera(double sx, double sy) const {
+    return camera_from_screen *
+           Eigen::Vector3d(sx * pixel_pitch_mm.x(), sy * pixel_pitch_mm.y(), 0);
+  }
+  // Direction in which the screen emits (its -z), in the camera frame.
+  Eigen::Vector3d EmitDirection() const {
+    return -camera_from_screen.linear().col(2);
+  }
+};
+
+// The base plane of the relief; `normal` is unit and faces the camera.
+struct SamplePlane {
+  Eigen::Vector3d point{0, 0, 250};
+  Eigen::Vector3d normal{0, 0, -1};
+};
+
+// Where a ray hits a screen, in that screen's continuous pixel coordinates.
+struct ScreenHit {
+  int screen = -1;
+  double sx = 0, sy = 0;
+};
+
+struct Setup {
+  Camera camera;
+  std::vector<Screen> screens;
+  SamplePlane sample;
+
+  // Throws InputError("<where>: ...") for zero or negative sizes, NaN, a
+  // camera_from_screen that is not a rigid transform, a sample plane that
+  // faces away from the camera.
+  void Check(const std::string& where = "setup") const;
+
+  // Distance t >= 0 along `ray` (from the camera centre) to the base plane,
+  // or nullopt when the ray misses it.
+  std::optional<double> RayToSample(const Eigen::Vector3d& ray) const;
+  // First screen that the ray from `origin` along `dir` hits inside its area.
+  std::optional<ScreenHit> TraceToScreens(const Eigen::Vector3d& origin,
+                                          const Eigen::Vector3d& dir) const;
+  // Rotation that takes camera-frame vectors to the sample frame (x along the
+  // camera's x projected on the plane, z = plane normal toward the camera,
+  // y = z × x, i.e. "up"): the frame of normal-map PNGs.
+  Eigen::Matrix3d SampleFromCamera() const;
+};
+
+// setup.json (see README "File formats"). Throws InputError naming `path`.
+Setup ReadSetup(const std::filesystem::path& path);
+void WriteSetup(const std::filesystem::path& path, const Setup& setup);
+
+}  // namespace mesoscan

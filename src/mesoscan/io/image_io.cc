@@ -1,0 +1,114 @@
+#include "mesoscan/io/image_io.h"
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "mesoscan/util/error.h"
+#include "mesoscan/util/file.h"
+
+namespace mesoscan {
+namespace fs = std::filesystem;
+namespace {
+
+cv::Mat ReadUnchanged(const fs::path& path) {
+  const std::string where = path.string();
+  Require(fs::exists(path), where, "no such file");
+  cv::Mat image;
+  try {
+    image = cv::imread(path.string(), cv::IMREAD_UNCHANGED);
+  } catch (const cv::Exception&) {
+  }
+  Require(!image.empty(), where, "cannot decode image (unreadable or truncated)");
+  Require(image.depth() == CV_8U || image.depth() == CV_16U, where,
+          "unsupported bit depth; use 8- or 16-bit images");
+  Require(image.channels() == 1 || image.channels() == 3 ||
+              image.channels() == 4,
+          where, "unsupported channel count " + std::to_string(image.channels()));
+  return image;
+}
+
+void WriteMat(const fs::path& path, const cv::Mat& image) {
+  WriteAtomically(path, [&](const fs::path& temp) {
+    bool ok = false;
+    try {
+      ok = cv::imwrite(temp.string(), image);
+    } catch (const cv::Exception&) {
+    }
+    Require(ok, path.string(), "cannot write image");
+  });
+}
+
+}  // namespace
+
+Plane<uint16_t> ReadIntensity(const fs::path& path) {
+  const cv::Mat image = ReadUnchanged(path);
+  Plane<uint16_t> out(image.cols, image.rows);
+  const int ch = image.channels();
+  const bool eight = image.depth() == CV_8U;
+  for (int y = 0; y < image.rows; ++y) {
+    uint16_t* dst = out.Row(y);
+    if (eight) {
+      const uint8_t* src = image.ptr<uint8_t>(y);
+      for (int x = 0; x < image.cols; ++x, src += ch) {
+        const int v = ch == 1 ? src[0] * 3 : src[0] + src[1] + src[2];
+        dst[x] = static_cast<uint16_t>((v * 257 + 1) / 3);
+      }
+    } else {
+      const uint16_t* src = image.ptr<uint16_t>(y);
+      for (int x = 0; x < image.cols; ++x, src += ch) {
+        const int v = ch == 1 ? src[0] * 3 : src[0] + src[1] + src[2];
+        dst[x] = static_cast<uint16_t>((v + 1) / 3);
+      }
+    }
+  }
+  return out;
+}
+
+void ReadImageSize(const fs::path& path, int* width, int* height) {
+  const cv::Mat image = ReadUnchanged(path);
+  *width = image.cols;
+  *height = image.rows;
+}
+
+void ReadRgb16(const fs::path& path, int* width, int* height,
+               std::vector<uint16_t>* rgb) {
+  cv::Mat image = ReadUnchanged(path);
+  cv::Mat converted;
+  if (image.channels() == 1) cv::cvtColor(image, converted, cv::COLOR_GRAY2RGB);
+  else if (image.channels() == 4) cv::cvtColor(image, converted, cv::COLOR_BGRA2RGB);
+  else cv::cvtColor(image, converted, cv::COLOR_BGR2RGB);
+  if (converted.depth() == CV_8U) converted.convertTo(converted, CV_16U, 257.0);
+  *width = converted.cols;
+  *height = converted.rows;
+  rgb->assign(converted.ptr<uint16_t>(0),
+              converted.ptr<uint16_t>(0) + converted.total() * 3);
+}
+
+void WriteGray16(const fs::path& path, const Plane<uint16_t>& image) {
+  cv::Mat m(image.height(), image.width(), CV_16UC1,
+            const_cast<uint16_t*>(image.data()));
+  WriteMat(path, m);
+}
+
+void WriteGray8(const fs::path& path, const Plane<uint8_t>& image) {
+  cv::Mat m(image.height(), image.width(), CV_8UC1,
+            const_cast<uint8_t*>(image.data()));
+  WriteMat(path, m);
+}
+
+void WriteRgb16(const fs::path& path, int width, int height,
+                const uint16_t* rgb) {
+  cv::Mat m(height, width, CV_16UC3, const_cast<uint16_t*>(rgb)), bgr;
+  cv::cvtColor(m, bgr, cv::COLOR_RGB2BGR);
+  WriteMat(path, bgr);
+}
+
+void WriteRgb8(const fs::path& path, int width, int height,
+               const uint8_t* rgb) {
+  cv::Mat m(height, width, CV_8UC3, const_cast<uint8_t*>(rgb)), bgr;
+  cv::cvtColor(m, bgr, cv::COLOR_RGB2BGR);
+  WriteMat(path, bgr);
+}
+
+}  // namespace mesoscan

@@ -1,0 +1,74 @@
+// Owning single-channel planes and the non-owning views that kernels take.
+#pragma once
+
+#include <cstddef>
+#include <vector>
+
+#include "mesoscan/util/check.h"
+
+namespace mesoscan {
+
+// Non-owning, row-major view of width x height elements (stride in elements).
+template <typename T>
+struct PlaneView {
+  T* data = nullptr;
+  int width = 0;
+  int height = 0;
+  std::ptrdiff_t stride = 0;
+
+  T* Row(int y) const { return data + y * stride; }
+  T& operator()(int x, int y) const { return data[y * stride + x]; }
+  bool empty() const { return data == nullptr || width == 0 || height == 0; }
+};
+
+// Owning, contiguous plane. Copies are explicit (Clone) to keep large images
+// from being duplicated by accident.
+template <typename T>
+class Plane {
+ public:
+  Plane() = default;
+  Plane(int width, int height, T fill = T())
+      : width_(width), height_(height),
+        data_(static_cast<std::size_t>(width) * height, fill) {
+    MESO_CHECK(width >= 0 && height >= 0);
+  }
+  Plane(Plane&&) noexcept = default;
+  Plane& operator=(Plane&&) noexcept = default;
+  Plane(const Plane&) = delete;
+  Plane& operator=(const Plane&) = delete;
+
+  Plane Clone() const {
+    Plane copy(width_, height_);
+    copy.data_ = data_;
+    return copy;
+  }
+
+  int width() const { return width_; }
+  int height() const { return height_; }
+  std::size_t size() const { return data_.size(); }
+  bool empty() const { return data_.empty(); }
+  T* data() { return data_.data(); }
+  const T* data() const { return data_.data(); }
+  T& operator()(int x, int y) {
+    return data_[static_cast<std::size_t>(y) * width_ + x];
+  }
+  const T& operator()(int x, int y) const {
+    return data_[static_cast<std::size_t>(y) * width_ + x];
+  }
+  T* Row(int y) { return data_.data() + static_cast<std::size_t>(y) * width_; }
+  const T* Row(int y) const {
+    return data_.data() + static_cast<std::size_t>(y) * width_;
+  }
+
+  PlaneView<T> View() { return {data_.data(), width_, height_, width_}; }
+  PlaneView<const T> View() const {
+    return {data_.data(), width_, height_, width_};
+  }
+
+ private:
+  int width_ = 0;
+  int height_ = 0;
+  std::vector<T> data_;
+};
+
+}  // namespace mesoscan
