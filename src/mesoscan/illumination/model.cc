@@ -1,0 +1,224 @@
+#include "mesoscan/illumination/model.h"
+
+#include <Eigen/LU>
+#include <algorithm>
+#include <bit>
+#include <cmath>
+
+#include "mesoscan/illumination/demultiplex.h"
+#include "mesoscan/util/check.h"
+#include "mesoscan/util/error.h"
+
+namespace mesoscan {
+namespace {
+
+int CeilLog2(int n) {
+  int bits = 0;
+  while ((1L << bits) < n) ++bits;
+  return bits;
+}
+
+bool IsPrime(int p) {
+  if (p < 2) return false;
+  for (int d = 2; static_cast<long>(d) * d <= p; ++d)
+    if (p % d == 0) return false;
+  return true;
+}
+
+// S-matrix (Harwit & Sloane): 0/1, every row has (n+1)/2 ones.
+Eigen::MatrixXf HadamardS(int n) {
+  Eigen::MatrixXf s(n, n);
+  if (((n + 1) & n) == 0) {  // 2^k - 1: Sylvester, drop the first row/column
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j)
+        s(i, j) = std::popcount(static_cast<unsigned>((i + 1) & (j + 1))) & 1;
+  } else {  // Paley: cyclic shifts of the quadratic non-residues and 0
+    std::vector<bool> residue(n, false);
+    for (long x = 1; x < n; ++x) residue[(x * x) % n] = true;
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j) s(i, j) = residue[(j - i + n) % n] ? 0.f : 1.f;
+  }
+  return s;
+}
+
+}  // namespace
+
+std::string ModelTypeName(ModelType type) {
+  switch (type) {
+    case ModelType::kSingle: return "SINGLE";
+    case ModelType::kCoded: return "CODEDILLUMINATION";
+    case ModelType::kCodedComplements: return "CODEDILLUMINATION_COMPLEMENTS";
+    case ModelType::kGray: return "CODEDILLUMINATION_GRAY";
+    case ModelType::kGrayComplements: return "CODEDILLUMINATION_GRAY_COMPLEMENTS";
+    case ModelType::kHadamard: return "HADAMARD";
+  }
+  MESO_CHECK(false);
+  return "";
+}
+
+ModelType ParseModelType(const std::string& name) {
+  for (ModelType t : {ModelType::kSingle, ModelType::kCoded,
+                      ModelType::kCodedComplements, ModelType::kGray,
+                      ModelType::kGrayComplements, ModelType::kHadamard})
+    if (ModelTypeName(t) == name) return t;
+  throw InputError("model type '" + name +
+                   "': unknown; use SINGLE, CODEDILLUMINATION, "
+                   "CODEDILLUMINATION_COMPLEMENTS, CODEDILLUMINATION_GRAY, "
+                   "CODEDILLUMINATION_GRAY_COMPLEMENTS or HADAMARD");
+}
+
+bool Model::IsCoded() const {
+  return type == ModelType::kCoded || type == ModelType::kCodedComplements ||
+         type == ModelType::kGray || type == ModelType::kGrayComplements;
+}
+
+int CodedBitCount(ModelType type, int h, int v) {
+  if (type == ModelType::kGray || type == ModelType::kGrayComplements)
+    return 1 + CeilLog2(h) + CeilLog2(v);
+  return 1 + CeilLog2(h * v);
+}
+
+uint64_t CodeOfLight(ModelType type, int h, int v, int light) {
+  const int m = CodedBitCount(type, h, v);
+  if (type == ModelType::kGray || type == ModelType::kGrayComplements) {
+    const int row_bits = CeilLog2(v);
+    const uint64_t col = GrayEncode(light % h), row = GrayEncode(light / h);
+    return (uint64_t{1} << (m - 1)) | (col << row_bits) | row;
+  }
+  return (uint64_t{1} << m) - static_cast<uint64_t>(light + 1);
+}
+
+int LightOfCode(ModelType type, int h, int v, uint64_t code) {
+  const int m = CodedBitCount(type, h, v);
+  if (code >= (uint64_t{1} << m) || !(code >> (m - 1))) return -1;
+  if (type == ModelType::kGray || type == ModelType::kGrayComplements) {
+    const int row_bits = CeilLog2(v);
+    const uint64_t lower = code & ((uint64_t{1} << (m - 1)) - 1);
+    const uint64_t col = GrayDecode(lower >> row_bits);
+    const uint64_t row = GrayDecode(lower & ((uint64_t{1} << row_bits) - 1));
+    if (col >= static_cast<uint64_t>(h) || row >= static_cast<uint64_t>(v)) return -1;
+    return static_cast<int>(row * h + col);
+  }
+  // Eq. 4.30: light number (1-based) = 2^m - code.
+  const uint64_t number = (uint64_t{1} << m) - code;
+  if (number < 1 || number > static_cast<uint64_t>(h) * v) return -1;
+  return static_cast<int>(number - 1);
+}
+
+void Model::Check(const std::string& where) const {
+  Require(horizontal_lights > 0 && vertical_lights > 0, where,
+          "horizontallights and verticallights must be positive");
+  Require(multiplex.cols() == num_lights(), where,
+          "multiplex matrix has " + std::to_string(multiplex.cols()) +
+              " columns, expected one per light (" +
+              std::to_string(num_lights()) + ")");
+  Require(multiplex.rows() > 0, where, "multiplex matrix is empty");
+  Require(multiplex.allFinite(), where, "multiplex matrix has NaN or infinity");
+  Require(multiplex.minCoeff() >= 0 && multiplex.maxCoeff() <= 1, where,
+          "multiplex weights must lie in [0, 1]");
+  if (demultiplex.size() > 0) {
+    Require(demultiplex.rows() == num_lights() &&
+                demultiplex.cols() == num_patterns(),
+            where, "demultiplex matrix must be lights x patterns (" +
+                       std::to_string(num_lights()) + "x" +
+                       std::to_string(num_patterns()) + ")");
+    Require(demultiplex.allFinite(), where,
+            "demultiplex matrix has NaN or infinity");
+  }
+  if (IsCoded()) {
+    const int m = CodedBitCount(type, horizontal_lights, vertical_lights);
+    Require(num_patterns() == (HasComplements() ? 2 * m : m), where,
+            "a " + ModelTypeName(type) + " model of " +
+                std::to_string(num_lights()) + " lights needs " +
+                std::to_string(HasComplements() ? 2 * m : m) + " patterns");
+    Require((multiplex.array() == 0 || multiplex.array() == 1).all(), where,
+            "coded models need 0/1 weights");
+    if (HasComplements())
+      Require((multiplex.topRows(m) + multiplex.bottomRows(m)).isOnes(), where,
+              "the second half of the rows must complement the first");
+    CodeBook book(*this);  // throws on duplicate codes
+  }
+}
+
+Model CreateModel(ModelType type, int h, int v, const std::string& name) {
+  Require(h > 0 && v > 0, "model", "light counts must be positive");
+  Model model;
+  model.type = type;
+  model.horizontal_lights = h;
+  model.vertical_lights = v;
+  const int n = h * v;
+  model.name = name.empty() ? ModelTypeName(type) + "_" + std::to_string(h) +
+                                  "x" + std::to_string(v)
+                            : name;
+  switch (type) {
+    case ModelType::kSingle:
+      model.multiplex = Eigen::MatrixXf::Identity(n, n);
+      model.demultiplex = Eigen::MatrixXf::Identity(n, n);
+      break;
+    case ModelType::kHadamard: {
+      Require(((n + 1) & n) == 0 || (IsPrime(n) && n % 4 == 3), "model",
+              "Hadamard needs an S-matrix order (2^k - 1, or a prime = 3 mod "
+              "4) of lights; " + std::to_string(n) + " is not one");
+      model.multiplex = HadamardS(n);
+      // S^-1 = 2/(n+1) (2 S^T - J) for an S-matrix.
+      model.demultiplex =
+          (2.0f / (n + 1)) *
+          (2.0f * model.multiplex.transpose() - Eigen::MatrixXf::Ones(n, n));
+      break;
+    }
+    default: {
+      Require(n >= 2, "model", "coded models need at least 2 lights");
+      const int m = CodedBitCount(type, h, v);
+      Require(m <= 62, "model", "too many lights");
+      Eigen::MatrixXf s(m, n);
+      for (int l = 0; l < n; ++l) {
+        const uint64_t code = CodeOfLight(type, h, v, l);
+        for (int j = 0; j < m; ++j) s(j, l) = (code >> (m - 1 - j)) & 1;
+      }
+      if (model.HasComplements()) {
+        model.multiplex.resize(2 * m, n);
+        model.multiplex << s, Eigen::MatrixXf::Ones(m, n) - s;
+      } else {
+        model.multiplex = s;
+      }
+      model.demultiplex = DemultiplexClosedForm(model.multiplex.cast<double>()).cast<float>();
+    }
+  }
+  model.Check();
+  return model;
+}
+
+CodeBook::CodeBook(const Model& model) {
+  MESO_CHECK(model.IsCoded());
+  bits_ = model.num_code_bits();
+  const int n = model.num_lights();
+  std::vector<uint64_t> codes(n);
+  for (int l = 0; l < n; ++l) {
+    uint64_t code = 0;
+    for (int j = 0; j < bits_; ++j)
+      code = (code << 1) | (model.multiplex(j, l) > 0.5f ? 1u : 0u);
+    codes[l] = code;
+  }
+  if (bits_ <= 24) {
+    table_.assign(std::size_t{1} << bits_, -1);
+    for (int l = 0; l < n; ++l) {
+      Require(table_[codes[l]] < 0, "model", "two lights share a code word");
+      table_[codes[l]] = l;
+    }
+  } else {
+    for (int l = 0; l < n; ++l) sorted_.push_back({codes[l], l});
+    std::sort(sorted_.begin(), sorted_.end());
+    for (std::size_t i = 1; i < sorted_.size(); ++i)
+      Require(sorted_[i].first != sorted_[i - 1].first, "model",
+              "two lights share a code word");
+  }
+}
+
+int CodeBook::Lookup(uint64_t code) const {
+  if (!table_.empty()) return code < table_.size() ? table_[code] : -1;
+  auto it = std::lower_bound(sorted_.begin(), sorted_.end(),
+                             std::pair<uint64_t, int32_t>{code, -1});
+  return it != sorted_.end() && it->first == code ? it->second : -1;
+}
+
+}  // namespace mesoscan

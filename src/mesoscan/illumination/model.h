@@ -1,0 +1,94 @@
+// Multiplexed illumination models (thesis 4.2-4.3, 5.3): which lights each
+// pattern turns on (the multiplex matrix S, patterns x lights) and how to
+// demultiplex (T, lights x patterns).
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace mesoscan {
+
+enum class ModelType {
+  kSingle,                     // one light per pattern, W = I (original technique)
+  kCoded,                      // binary light index + always-on MSB (eq. 4.27)
+  kCodedComplements,           // kCoded followed by the complement of each row
+  kGray,                       // reflected Gray code per axis + always-on MSB
+  kGrayComplements,            // kGray followed by the complement of each row
+  kHadamard,                   // Schechner et al. 2003 S-matrix, W^-1 decoding
+};
+
+// XML names: SINGLE, CODEDILLUMINATION, CODEDILLUMINATION_COMPLEMENTS,
+// CODEDILLUMINATION_GRAY, CODEDILLUMINATION_GRAY_COMPLEMENTS, HADAMARD.
+std::string ModelTypeName(ModelType type);
+// Throws InputError for an unknown name.
+ModelType ParseModelType(const std::string& name);
+
+struct Model {
+  std::string name;
+  ModelType type = ModelType::kCoded;
+  int horizontal_lights = 0;
+  int vertical_lights = 0;
+  Eigen::MatrixXf multiplex;    // S: num_patterns x num_lights, weights in [0, 1]
+  Eigen::MatrixXf demultiplex;  // T: num_lights x num_patterns; may be empty
+
+  int num_lights() const { return horizontal_lights * vertical_lights; }
+  int num_patterns() const { return static_cast<int>(multiplex.rows()); }
+  bool IsCoded() const;  // one of the four coded types
+  bool HasComplements() const {
+    return type == ModelType::kCodedComplements ||
+           type == ModelType::kGrayComplements;
+  }
+  // Rows that carry code bits (the first half with complements), MSB first.
+  int num_code_bits() const {
+    return HasComplements() ? num_patterns() / 2 : num_patterns();
+  }
+  // Throws InputError naming `where` when S or T has the wrong size, a value
+  // outside [0, 1] or NaN, or a coded model whose codes are not unique.
+  void Check(const std::string& where = "model") const;
+};
+
+// Builds S (and T: closed form for coded models, S^-1 for square ones).
+// Hadamard needs an S-matrix order: 2^k - 1, or a prime p = 3 (mod 4).
+// Throws InputError for counts that cannot be built.
+Model CreateModel(ModelType type, int horizontal_lights, int vertical_lights,
+                  const std::string& name = "");
+
+// Pattern count of a coded model: 1 + ceil(log2 N) for binary,
+// 1 + ceil(log2 H) + ceil(log2 V) for Gray (equal when H, V are powers of 2).
+int CodedBitCount(ModelType type, int horizontal_lights, int vertical_lights);
+
+// Code word of a light (bit num_code_bits-1 = first pattern = MSB).
+// Binary: 2^m - (light + 1), as in the thesis's example (light 1 = 111).
+// Gray: MSB, then gray(column) bits, then gray(row) bits.
+uint64_t CodeOfLight(ModelType type, int horizontal_lights, int vertical_lights,
+                     int light);
+// Inverse of CodeOfLight: eq. 4.30 (light = 2^m - code, 1-based) for binary,
+// its Gray counterpart per axis; -1 for a code that names no light.
+int LightOfCode(ModelType type, int horizontal_lights, int vertical_lights,
+                uint64_t code);
+
+// Reflected binary Gray code and its inverse.
+inline uint64_t GrayEncode(uint64_t v) { return v ^ (v >> 1); }
+inline uint64_t GrayDecode(uint64_t g) {
+  for (uint64_t shift = 1; shift < 64; shift <<= 1) g ^= g >> shift;
+  return g;
+}
+
+// Code word -> light for any 0/1 multiplex matrix, built from S's columns:
+// the general form of pixel codification. Holds 2^bits entries for up to 24
+// bits, a sorted list beyond that.
+class CodeBook {
+ public:
+  explicit CodeBook(const Model& model);
+  int Lookup(uint64_t code) const;
+  int bits() const { return bits_; }
+
+ private:
+  int bits_ = 0;
+  std::vector<int32_t> table_;
+  std::vector<std::pair<uint64_t, int32_t>> sorted_;
+};
+
+}  // namespace mesoscan

@@ -1,0 +1,62 @@
+#include "mesoscan/illumination/patterns.h"
+
+#include <cmath>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+
+#include "mesoscan/io/image_io.h"
+#include "mesoscan/util/check.h"
+#include "mesoscan/util/file.h"
+#include "mesoscan/util/parallel.h"
+
+namespace mesoscan {
+namespace fs = std::filesystem;
+
+Plane<uint8_t> RenderPatternImage(const Model& model, const LightGrid& grid,
+                                  const Setup& setup, int pattern, int screen) {
+  MESO_CHECK(pattern >= 0 && pattern < model.num_patterns());
+  const Screen& s = setup.screens[screen];
+  Plane<uint8_t> image(s.width_px, s.height_px);
+  ParallelFor(0, s.height_px, [&](long y0, long y1) {
+    for (long y = y0; y < y1; ++y) {
+      uint8_t* row = image.Row(static_cast<int>(y));
+      for (int x = 0; x < s.width_px; ++x) {
+        const int light = grid.LightAtPixel(screen, x, static_cast<int>(y));
+        row[x] = static_cast<uint8_t>(
+            std::lround(255.f * model.multiplex(pattern, light)));
+      }
+    }
+  });
+  return image;
+}
+
+void WritePatterns(const fs::path& dir, const Model& model, const Setup& setup) {
+  const LightGrid grid(setup, model.horizontal_lights, model.vertical_lights);
+  EnsureDirectory(dir);
+  nlohmann::json j;
+  j["format"] = "mesoscan-patterns";
+  j["version"] = 1;
+  j["model"] = model.name;
+  j["type"] = ModelTypeName(model.type);
+  j["screens"] = nlohmann::json::array();
+  for (const Screen& s : setup.screens)
+    j["screens"].push_back({{"name", s.name},
+                            {"width_px", s.width_px},
+                            {"height_px", s.height_px}});
+  j["patterns"] = nlohmann::json::array();
+  for (int p = 0; p < model.num_patterns(); ++p) {
+    nlohmann::json entry;
+    entry["index"] = p;
+    for (int s = 0; s < static_cast<int>(setup.screens.size()); ++s) {
+      char name[256];
+      std::snprintf(name, sizeof(name), "pattern_%03d_%s.png", p,
+                    setup.screens[s].name.c_str());
+      WriteGray8(dir / name, RenderPatternImage(model, grid, setup, p, s));
+      entry["files"][setup.screens[s].name] = name;
+    }
+    j["patterns"].push_back(entry);
+  }
+  WriteTextFile(dir / "manifest.json", j.dump(2) + "\n");
+}
+
+}  // namespace mesoscan
