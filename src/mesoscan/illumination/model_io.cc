@@ -33,10 +33,10 @@ Eigen::MatrixXf ReadMatrixText(const fs::path& path) {
       row.push_back(v);
     }
     if (row.empty()) continue;
-    Require(rows.empty() || row.size() == rows[0].size(), where,
-            "line " + std::to_string(line_no) + " has " +
-                std::to_string(row.size()) + " values, line 1 has " +
-                std::to_string(rows[0].size()));
+    if (!rows.empty() && row.size() != rows[0].size())
+      throw InputError(where + ": line " + std::to_string(line_no) + " has " +
+                       std::to_string(row.size()) + " values, line 1 has " +
+                       std::to_string(rows[0].size()));
     rows.push_back(std::move(row));
   }
   Require(!rows.empty(), where, "empty matrix file");
