@@ -1,0 +1,85 @@
+// Synthetic captures (thesis 5.10): each light is a point at its block centre;
+// a pixel's radiance under pattern j is the superposition (eq. 4.3) of the
+// lights' Phong terms (eq. 5.8), k_s (V.R)^n plus diffuse and ambient light.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <vector>
+
+#include "mesoscan/geometry/light_grid.h"
+#include "mesoscan/geometry/setup.h"
+#include "mesoscan/illumination/model.h"
+#include "mesoscan/io/normal_map_io.h"
+#include "mesoscan/simulation/samples.h"
+#include "mesoscan/util/image.h"
+
+namespace mesoscan {
+
+struct RenderOptions {
+  double phong_exponent = 200;    // n of (V.R)^n, the thesis's default (eq. 5.9)
+  double specular = 1.0;          // k_s: peak radiance of one light's highlight
+  double diffuse_albedo = 0.0;    // Lambertian albedo; a light adds albedo/pi *
+                                  // cos * (its block's solid angle)
+  double ambient = 0.0;           // radiance added everywhere (room light)
+  double black_level = 0.0;       // emission of an "off" screen pixel, 0..1
+  double display_gamma = 2.2;     // emission = weight^gamma for weights in (0,1)
+  double lcd_falloff = 0.0;       // emission * cos^k of the angle off the
+                                  // screen normal (fig. 4.1); 0 = uniform
+  bool inverse_distance = false;  // the I_p / d factor of eq. 5.8
+  double exposure = 0.0;          // radiance -> fraction of full scale; 0 = auto
+                                  // (brightest image's 99.9th percentile at 90%)
+  double noise_sigma = 0.0;       // Gaussian sensor noise, fraction of full scale
+  int bit_depth = 16;             // 8 or 16: quantisation; saturation at full scale
+  uint64_t seed = 1;              // noise seed (per image: seed and image index)
+  double cutoff = 1e-7;           // a light whose (V.R)^n is below this is skipped
+  int diffuse_step = 8;           // pixel spacing of the diffuse-light grid
+  void Check() const;
+};
+
+class Renderer {
+ public:
+  // Throws InputError for bad options.
+  Renderer(const Setup& setup, const LightGrid& grid, const Sample& sample,
+           const RenderOptions& options);
+
+  int width() const { return width_; }
+  int height() const { return height_; }
+
+  // Radiance of every pattern of `multiplex` (patterns x lights), in one pass.
+  std::vector<Plane<float>> RenderPatterns(const Eigen::MatrixXf& multiplex) const;
+  // Radiance with only `light` on (the thesis's single-source image).
+  Plane<float> RenderSingle(int light) const;
+  // Radiance with everything on or off.
+  Plane<float> RenderUniform(double weight) const;
+
+  // Radiance -> 16-bit-scale intensity: exposure, noise, saturation and
+  // quantisation to bit_depth (8-bit values are stored times 257).
+  Plane<uint16_t> Expose(const Plane<float>& radiance, double exposure,
+                         uint64_t image_index) const;
+  // The exposure that puts the 99.9th percentile of `radiance` at 90 % of
+  // full scale (options.exposure if that is set).
+  double ChooseExposure(const Plane<float>& brightest) const;
+
+  // Ground truth: camera-frame normals (NaN off the sample), and 255 where the
+  // mirror reflection of the view ray reaches a screen.
+  const NormalMap& truth_normals() const { return normals_; }
+  const Plane<uint8_t>& sees_screen() const { return sees_screen_; }
+
+ private:
+  double Emission(double weight) const;
+
+  const Setup& setup_;
+  const LightGrid& grid_;
+  RenderOptions options_;
+  int width_, height_;
+  double cos_cutoff_;
+  // Per pixel: surface point, normal, mirror direction 2(N.V)N - V.
+  std::vector<Eigen::Vector3f> point_, mirror_;
+  NormalMap normals_;
+  Plane<uint8_t> sees_screen_;
+  // Per light (structure of arrays): position, emit direction, block area.
+  std::vector<float> lx_, ly_, lz_, ex_, ey_, ez_, area_;
+};
+
+}  // namespace mesoscan

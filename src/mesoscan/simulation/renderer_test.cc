@@ -1,0 +1,136 @@
+#include "mesoscan/simulation/renderer.h"
+
+#include <gtest/gtest.h>
+
+#include "mesoscan/geometry/default_setups.h"
+#include "mesoscan/illumination/model.h"
+#include "mesoscan/util/error.h"
+
+namespace mesoscan {
+namespace {
+
+mesoscan::Setup SmallSetup() {
+  TwoScreenOptions o;
+  o.camera_width = 48;
+  o.camera_height = 36;
+  return MakeTwoScreenSetup(o);
+}
+
+TEST(RendererTest, PatternsAreTheSuperpositionOfSingleLights) {
+  const mesoscan::Setup setup = SmallSetup();
+  const LightGrid grid(setup, 4, 4);
+  const auto sample = MakeBuiltInSample("bumps");
+  RenderOptions options;
+  options.phong_exponent = 20;
+  const Renderer renderer(setup, grid, *sample, options);
+  const Model model = CreateModel(ModelType::kGray, 4, 4);
+  const auto patterns = renderer.RenderPatterns(model.multiplex);
+  std::vector<Plane<float>> singles;
+  for (int l = 0; l < 16; ++l) singles.push_back(renderer.RenderSingle(l));
+  for (int j = 0; j < model.num_patterns(); ++j)
+    for (std::size_t i = 0; i < patterns[j].size(); ++i) {
+      double sum = 0;
+      for (int l = 0; l < 16; ++l) sum += model.multiplex(j, l) * singles[l].data()[i];
+      ASSERT_NEAR(patterns[j].data()[i], sum, 1e-4 * (1 + sum));  // float sums
+    }
+}
+
+TEST(RendererTest, BrightestSingleLightIsTheMirrorReflection) {
+  // (V.R)^n peaks where the light is nearest the mirror direction: where the
+  // reflection lands on a screen, that light's block is the brightest of all
+  // single-source images (no cutoff, so every light contributes).
+  const mesoscan::Setup setup = SmallSetup();
+  const LightGrid grid(setup, 8, 8);
+  const auto sample = MakeBuiltInSample("wall");
+  RenderOptions options;
+  options.phong_exponent = 500;
+  options.cutoff = 1e-300;
+  const Renderer renderer(setup, grid, *sample, options);
+  std::vector<Plane<float>> singles;
+  for (int l = 0; l < 64; ++l) singles.push_back(renderer.RenderSingle(l));
+  const Plane<Eigen::Vector3f> rays = ComputeRayMap(setup.camera);
+  int checked = 0;
+  for (int y = 0; y < 36; ++y)
+    for (int x = 0; x < 48; ++x) {
+      const Eigen::Vector3f& n = renderer.truth_normals()(x, y);
+      if (!HasNormal(n) || !renderer.sees_screen()(x, y)) continue;
+      const Eigen::Vector3d ray = rays(x, y).cast<double>();
+      const Eigen::Vector3d p = *setup.RayToSample(ray) * ray;
+      const Eigen::Vector3d nd = n.cast<double>();
+      const auto hit = setup.TraceToScreens(p, 2 * nd.dot(-ray) * nd + ray);
+      ASSERT_TRUE(hit.has_value());
+      const int expected = grid.LightAtPixel(hit->screen, int(hit->sx), int(hit->sy));
+      int best = 0;
+      for (int l = 1; l < 64; ++l)
+        if (singles[l](x, y) > singles[best](x, y)) best = l;
+      // Nearest in angle and block containing the hit agree but near block
+      // borders; allow the adjacent block there.
+      const bool same = best == expected;
+      const bool adjacent = std::max(std::abs(best % 8 - expected % 8), std::abs(best / 8 - expected / 8)) == 1;
+      EXPECT_TRUE(same || adjacent) << x << "," << y << " best " << best << " expected " << expected << " hit " << hit->screen << " " << hit->sx << " " << hit->sy;
+      checked += same;
+    }
+  EXPECT_GT(checked, 200);
+}
+
+TEST(RendererTest, BlackLevelAndAmbient) {
+  const mesoscan::Setup setup = SmallSetup();
+  const LightGrid grid(setup, 4, 4);
+  const auto sample = MakeBuiltInSample("bumps");
+  RenderOptions options;
+  options.phong_exponent = 20;
+  options.black_level = 0.1;
+  options.ambient = 0.05;
+  const Renderer renderer(setup, grid, *sample, options);
+  const Plane<float> on = renderer.RenderUniform(1.0), off = renderer.RenderUniform(0.0);
+  for (std::size_t i = 0; i < on.size(); ++i)
+    ASSERT_NEAR(off.data()[i] - 0.05, 0.1 * (on.data()[i] - 0.05), 1e-5);
+}
+
+TEST(RendererTest, ExposeQuantisesSaturatesAndSeedsNoise) {
+  const mesoscan::Setup setup = SmallSetup();
+  const LightGrid grid(setup, 2, 2);
+  const auto sample = MakeBuiltInSample("flat");
+  RenderOptions options;
+  options.bit_depth = 8;
+  Plane<float> radiance(100, 100, 0.5f);
+  radiance(0, 0) = 3.0f;
+  {
+    const Renderer r(setup, grid, *sample, options);
+    const Plane<uint16_t> image = r.Expose(radiance, 1.0, 0);
+    EXPECT_EQ(image(0, 0), 65535);  // saturated
+    EXPECT_EQ(image(5, 5), 128 * 257);
+  }
+  options.bit_depth = 16;
+  options.noise_sigma = 0.01;
+  const Renderer r(setup, grid, *sample, options);
+  const Plane<uint16_t> a = r.Expose(radiance, 1.0, 3), b = r.Expose(radiance, 1.0, 3),
+                        c = r.Expose(radiance, 1.0, 4);
+  double sum = 0, sum2 = 0, differ = 0;
+  for (std::size_t i = 1; i < a.size(); ++i) {
+    ASSERT_EQ(a.data()[i], b.data()[i]);
+    differ += a.data()[i] != c.data()[i];
+    const double v = a.data()[i] / 65535.0 - 0.5;
+    sum += v;
+    sum2 += v * v;
+  }
+  const double n = a.size() - 1.0;
+  EXPECT_GT(differ, 0.9 * n);
+  EXPECT_NEAR(sum / n, 0.0, 0.001);                 // 4 sigma of the mean
+  EXPECT_NEAR(std::sqrt(sum2 / n), 0.01, 0.0005);   // ~3.5 sigma of the std
+}
+
+TEST(RendererTest, RejectsBadOptions) {
+  const mesoscan::Setup setup = SmallSetup();
+  const LightGrid grid(setup, 2, 2);
+  const auto sample = MakeBuiltInSample("flat");
+  RenderOptions options;
+  options.bit_depth = 12;
+  EXPECT_THROW(Renderer(setup, grid, *sample, options), InputError);
+  options = {};
+  options.black_level = 1.5;
+  EXPECT_THROW(Renderer(setup, grid, *sample, options), InputError);
+}
+
+}  // namespace
+}  // namespace mesoscan
