@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstddef>
+#include <type_traits>
 #include <vector>
 
 #include "mesoscan/util/check.h"
@@ -11,6 +12,15 @@ namespace mesoscan {
 // Non-owning, row-major view of width x height elements (stride in elements).
 template <typename T>
 struct PlaneView {
+  PlaneView() = default;
+  PlaneView(T* d, int w, int h, std::ptrdiff_t s)
+      : data(d), width(w), height(h), stride(s) {}
+  // A view of T converts to a view of const T.
+  template <typename U,
+            typename = std::enable_if_t<std::is_same_v<const U, T>>>
+  PlaneView(const PlaneView<U>& o)  // NOLINT(runtime/explicit)
+      : data(o.data), width(o.width), height(o.height), stride(o.stride) {}
+
   T* data = nullptr;
   int width = 0;
   int height = 0;

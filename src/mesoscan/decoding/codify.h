@@ -1,0 +1,42 @@
+// One-pass pixel codification (thesis 4.3.1, 5.9): every pattern image gives
+// each pixel one bit of its light's code word; the code book (built from the
+// model's S columns: eq. 4.30 for binary codes, its per-axis counterpart for
+// Gray codes) names the light.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "mesoscan/decoding/light_map.h"
+#include "mesoscan/illumination/model.h"
+#include "mesoscan/util/image.h"
+
+namespace mesoscan {
+
+struct CodifyOptions {
+  enum class Rule {
+    // Bit = pattern >= half of (all-on + black): the natural decision for a
+    // highlight that is either lit or not; with complements: pattern >
+    // complement. The default.
+    kHalfOfAllOn,
+    // The thesis's 5.9 rule: bit = I >= t and I >= h - r, h the pixel's
+    // highest intensity over the patterns (without complements only).
+    kThesis,
+  };
+  Rule rule = Rule::kHalfOfAllOn;
+  double threshold = 0.05;       // t: a highlight needs all-on - black >= t
+                                 // (fraction of full scale); thesis rule: I >= t
+  double range = 1.0;            // r of the thesis rule
+  double min_bit_contrast = 0.0; // with complements: reject a pixel when some
+                                 // |pattern - complement| < this * (on - off)
+  void Check() const;            // throws InputError
+};
+
+// `patterns` in the model's order (16-bit scale); `black` is the all-off
+// frame or an empty view (then 0; with complements the all-off complement of
+// the MSB pattern serves).
+LightMap Codify(const Model& model,
+                const std::vector<PlaneView<const uint16_t>>& patterns,
+                PlaneView<const uint16_t> black, const CodifyOptions& options);
+
+}  // namespace mesoscan
