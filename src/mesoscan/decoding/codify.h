@@ -24,7 +24,7 @@ struct CodifyOptions {
     kThesis,
   };
   Rule rule = Rule::kHalfOfAllOn;
-  double threshold = 0.05;       // t: a highlight needs all-on - black >= t
+  double threshold = 0.02;       // t: a highlight needs all-on - black >= t
                                  // (fraction of full scale); thesis rule: I >= t
   double range = 1.0;            // r of the thesis rule
   double min_bit_contrast = 0.0; // with complements: reject a pixel when some

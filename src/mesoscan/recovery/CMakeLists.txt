@@ -1,1 +1,7 @@
+add_library(mesoscan_recovery normals.cc bilateral_filter.cc spill_rejection.cc capture_recovery.cc)
+target_link_libraries(mesoscan_recovery
+  PUBLIC mesoscan_decoding mesoscan_illumination mesoscan_geometry mesoscan_io mesoscan_util Eigen3::Eigen)
 
+mesoscan_add_test(recovery_test
+  SOURCES normals_test.cc bilateral_filter_test.cc capture_recovery_test.cc
+  LINKS mesoscan_recovery mesoscan_simulation)

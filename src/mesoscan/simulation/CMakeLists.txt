@@ -1,4 +1,4 @@
-add_library(mesoscan_simulation samples.cc renderer.cc)
+add_library(mesoscan_simulation samples.cc renderer.cc simulated_capture.cc)
 target_link_libraries(mesoscan_simulation
   PUBLIC mesoscan_illumination mesoscan_geometry mesoscan_io mesoscan_util Eigen3::Eigen)
 

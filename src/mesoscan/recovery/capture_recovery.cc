@@ -1,0 +1,142 @@
+#include "mesoscan/recovery/capture_recovery.h"
+
+#include <algorithm>
+
+#include "mesoscan/decoding/single_source.h"
+#include "mesoscan/geometry/light_grid.h"
+#include "mesoscan/illumination/model_io.h"
+#include "mesoscan/io/capture_manifest.h"
+#include "mesoscan/io/image_io.h"
+#include "mesoscan/recovery/normals.h"
+#include "mesoscan/util/error.h"
+#include "mesoscan/util/file.h"
+#include "mesoscan/util/parallel.h"
+
+namespace mesoscan {
+namespace fs = std::filesystem;
+namespace {
+
+void RequireCameraSize(const Plane<uint16_t>& image, const fs::path& path,
+                       const Setup& setup) {
+  Require(image.width() == setup.camera.width && image.height() == setup.camera.height,
+          path.string(),
+          "image is " + std::to_string(image.width()) + "x" + std::to_string(image.height()) +
+              " but the setup's camera is " + std::to_string(setup.camera.width) + "x" +
+              std::to_string(setup.camera.height) + " (images of different sizes?)");
+}
+
+// Reads `paths` with all threads; every image must have the camera's size.
+std::vector<Plane<uint16_t>> ReadAll(const std::vector<fs::path>& paths, const Setup& setup) {
+  std::vector<Plane<uint16_t>> images(paths.size());
+  ParallelFor(0, static_cast<long>(paths.size()), [&](long b, long e) {
+    for (long i = b; i < e; ++i) {
+      images[i] = ReadIntensity(paths[i]);
+      RequireCameraSize(images[i], paths[i], setup);
+    }
+  });
+  return images;
+}
+
+void SubtractBlack(Plane<uint16_t>* image, const Plane<uint16_t>& black) {
+  for (std::size_t i = 0; i < image->size(); ++i)
+    image->data()[i] = static_cast<uint16_t>(
+        std::max(0, int(image->data()[i]) - int(black.data()[i])));
+}
+
+}  // namespace
+
+std::string RecoveryMethodName(RecoveryMethod method) {
+  switch (method) {
+    case RecoveryMethod::kAuto: return "auto";
+    case RecoveryMethod::kSingle: return "single";
+    case RecoveryMethod::kDecode: return "decode";
+    case RecoveryMethod::kCodify: return "codify";
+  }
+  return "";
+}
+
+RecoveryMethod ParseRecoveryMethod(const std::string& name) {
+  for (RecoveryMethod m : {RecoveryMethod::kAuto, RecoveryMethod::kSingle,
+                           RecoveryMethod::kDecode, RecoveryMethod::kCodify})
+    if (RecoveryMethodName(m) == name) return m;
+  throw InputError("--method '" + name + "': use auto, single, decode or codify");
+}
+
+void RecoverOptions::Check() const {
+  threshold.Check();
+  codify.Check();
+  bilateral.Check();
+}
+
+Recovery RecoverCapture(const fs::path& dir, const RecoverOptions& options) {
+  options.Check();
+  const CaptureManifest manifest = ReadCaptureManifest(dir);
+  Recovery r;
+  r.setup = ReadSetup(manifest.setup);
+  r.model = ReadModel(manifest.model);
+  const LightGrid grid(r.setup, r.model.horizontal_lights, r.model.vertical_lights);
+  const std::string where = (dir / "manifest.json").string();
+  const bool single_kind = manifest.kind == "single";
+  const int expected = single_kind ? r.model.num_lights() : r.model.num_patterns();
+  Require(static_cast<int>(manifest.images.size()) == expected, where,
+          "lists " + std::to_string(manifest.images.size()) + " images but model '" +
+              r.model.name + "' needs " + std::to_string(expected) +
+              (single_kind ? " (one per light)" : " (one per pattern)"));
+  r.method = options.method;
+  if (r.method == RecoveryMethod::kAuto)
+    r.method = single_kind ? RecoveryMethod::kSingle
+                           : (r.model.IsCoded() ? RecoveryMethod::kCodify : RecoveryMethod::kDecode);
+  Require(single_kind == (r.method == RecoveryMethod::kSingle), where,
+          "method '" + RecoveryMethodName(r.method) + "' does not fit a '" + manifest.kind +
+              "' capture");
+  Require(r.method != RecoveryMethod::kCodify || r.model.IsCoded(), where,
+          "codify needs a coded model, not " + ModelTypeName(r.model.type));
+  Require(r.method != RecoveryMethod::kDecode || r.model.demultiplex.size() > 0, where,
+          "the model has no demultiplex matrix");
+
+  Plane<uint16_t> black;
+  if (!manifest.black.empty() && options.subtract_black) {
+    black = ReadIntensity(manifest.black);
+    RequireCameraSize(black, manifest.black, r.setup);
+  }
+  const int w = r.setup.camera.width, h = r.setup.camera.height;
+  if (r.method == RecoveryMethod::kSingle) {
+    // Streamed in batches of one image per thread: memory stays flat in N.
+    SingleSourceAccumulator accumulator(w, h, options.threshold);
+    const long batch = NumThreads();
+    for (long b = 0; b < expected; b += batch) {
+      const long e = std::min<long>(expected, b + batch);
+      std::vector<fs::path> paths(manifest.images.begin() + b, manifest.images.begin() + e);
+      std::vector<Plane<uint16_t>> images = ReadAll(paths, r.setup);
+      for (long i = b; i < e; ++i) {
+        if (!black.empty()) SubtractBlack(&images[i - b], black);
+        accumulator.Add(static_cast<int>(i), images[i - b].View());
+      }
+    }
+    r.lights = accumulator.TakeResult();
+  } else {
+    std::vector<Plane<uint16_t>> images = ReadAll(manifest.images, r.setup);
+    std::vector<PlaneView<const uint16_t>> views;
+    for (auto& image : images) views.push_back(image.View());
+    if (r.method == RecoveryMethod::kCodify) {
+      r.lights = Codify(r.model, views, black.empty() ? PlaneView<const uint16_t>() : black.View(),
+                        options.codify);
+    } else {
+      if (!black.empty())
+        for (auto& image : images) SubtractBlack(&image, black);
+      r.lights = RecoverDecoded(r.model.demultiplex, views, options.threshold);
+    }
+  }
+  r.normals = NormalsFromLights(grid, ComputeSurfacePoints(r.setup), r.lights.light.View());
+  if (options.filter) r.normals = BilateralFilterNormals(r.normals, options.bilateral);
+  return r;
+}
+
+void WriteRecovery(const fs::path& out_dir, const Recovery& r) {
+  EnsureDirectory(out_dir);
+  WriteNormalsNpy(out_dir / "normals.npy", r.normals);
+  WriteNormalsPng(out_dir / "normals.png", r.normals, r.setup.SampleFromCamera().cast<float>());
+  WriteMaskPng(out_dir / "mask.png", r.normals);
+}
+
+}  // namespace mesoscan

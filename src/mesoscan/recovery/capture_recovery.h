@@ -1,0 +1,55 @@
+// Recovery of a capture folder (manifest.json + images): reads and checks
+// every input, decodes with the chosen method, computes normals.
+#pragma once
+
+#include <filesystem>
+#include <string>
+
+#include "mesoscan/decoding/codify.h"
+#include "mesoscan/decoding/light_map.h"
+#include "mesoscan/decoding/threshold.h"
+#include "mesoscan/geometry/setup.h"
+#include "mesoscan/illumination/model.h"
+#include "mesoscan/io/normal_map_io.h"
+#include "mesoscan/recovery/bilateral_filter.h"
+
+namespace mesoscan {
+
+enum class RecoveryMethod {
+  kAuto,    // single-source captures: kSingle; coded models: kCodify; else kDecode
+  kSingle,  // one image per light (thesis 5.8)
+  kDecode,  // single-source estimates T a, then 5.8 (thesis 5.6)
+  kCodify,  // one-pass pixel codification (thesis 5.9)
+};
+std::string RecoveryMethodName(RecoveryMethod method);
+RecoveryMethod ParseRecoveryMethod(const std::string& name);  // throws InputError
+
+struct RecoverOptions {
+  RecoveryMethod method = RecoveryMethod::kAuto;
+  ThresholdOptions threshold;   // kSingle and kDecode
+  CodifyOptions codify;         // kCodify
+  bool subtract_black = true;   // subtract the capture's black frame, if any
+  bool filter = false;          // bilateral-filter the normal map
+  BilateralOptions bilateral;
+  void Check() const;
+};
+
+struct Recovery {
+  Setup setup;
+  Model model;
+  RecoveryMethod method = RecoveryMethod::kAuto;
+  LightMap lights;
+  NormalMap normals;           // camera frame, NaN where none
+};
+
+// Throws InputError naming the file for a wrong image count, images of
+// different sizes or not the camera's size, unreadable or truncated images,
+// a bad model or setup.
+Recovery RecoverCapture(const std::filesystem::path& capture_dir,
+                        const RecoverOptions& options);
+
+// Writes normals.npy, normals.png (sample frame, eq. 5.7) and mask.png into
+// `out_dir`, each through a temporary file.
+void WriteRecovery(const std::filesystem::path& out_dir, const Recovery& recovery);
+
+}  // namespace mesoscan

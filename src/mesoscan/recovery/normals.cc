@@ -1,0 +1,52 @@
+#include "mesoscan/recovery/normals.h"
+
+#include "mesoscan/util/check.h"
+#include "mesoscan/util/parallel.h"
+
+namespace mesoscan {
+
+Plane<Eigen::Vector3f> ComputeSurfacePoints(const Setup& setup) {
+  Plane<Eigen::Vector3f> points = ComputeRayMap(setup.camera);
+  const Eigen::Vector3f n = setup.sample.normal.cast<float>();
+  const float d = static_cast<float>(setup.sample.normal.dot(setup.sample.point));
+  ParallelFor(0, points.height(), [&](long y0, long y1) {
+    for (long y = y0; y < y1; ++y) {
+      Eigen::Vector3f* row = points.Row(static_cast<int>(y));
+      for (int x = 0; x < points.width(); ++x) {
+        const float denom = n.dot(row[x]);
+        const float t = denom != 0 ? d / denom : -1.f;
+        row[x] = t > 0 ? Eigen::Vector3f(t * row[x]) : NoNormal();
+      }
+    }
+  });
+  return points;
+}
+
+NormalMap NormalsFromLights(const LightGrid& grid,
+                            const Plane<Eigen::Vector3f>& points,
+                            PlaneView<const int32_t> light) {
+  MESO_CHECK(light.width == points.width() && light.height == points.height());
+  std::vector<Eigen::Vector3f> positions(grid.num_lights());
+  for (int l = 0; l < grid.num_lights(); ++l) positions[l] = grid.Position(l).cast<float>();
+  NormalMap normals(light.width, light.height);
+  ParallelFor(0, light.height, [&](long y0, long y1) {
+    for (long y = y0; y < y1; ++y) {
+      const int32_t* l = light.Row(static_cast<int>(y));
+      const Eigen::Vector3f* p = points.Row(static_cast<int>(y));
+      Eigen::Vector3f* out = normals.Row(static_cast<int>(y));
+      for (int x = 0; x < light.width; ++x) {
+        if (l[x] < 0 || !p[x].allFinite()) {
+          out[x] = NoNormal();
+          continue;
+        }
+        MESO_CHECK(l[x] < grid.num_lights());
+        const Eigen::Vector3f to_light = (positions[l[x]] - p[x]).normalized();  // eq. 5.4
+        const Eigen::Vector3f to_camera = (-p[x]).normalized();                  // eq. 5.5
+        out[x] = (to_light + to_camera).normalized();                            // eq. 5.6
+      }
+    }
+  });
+  return normals;
+}
+
+}  // namespace mesoscan

@@ -1,0 +1,79 @@
+#include "mesoscan/recovery/spill_rejection.h"
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "mesoscan/util/check.h"
+#include "mesoscan/util/error.h"
+
+namespace mesoscan {
+namespace {
+
+// Lights per steradian around light l, seen from p.
+double LightDensity(const LightGrid& grid, const Setup& setup, int l, const Eigen::Vector3f& p) {
+  const Screen& s = setup.screens[grid.ScreenOf(l)];
+  const Eigen::Vector3d d = p.cast<double>() - grid.Position(l);
+  const double dist = d.norm();
+  const double cos_emit = s.EmitDirection().dot(d) / dist;
+  const double area = s.width_px * s.pixel_pitch_mm.x() / grid.columns_per_screen() *
+                      s.height_px * s.pixel_pitch_mm.y() / grid.vertical();
+  return cos_emit > 1e-6 ? dist * dist / (area * cos_emit) : 0.0;
+}
+
+bool Interior(const LightGrid& grid, int l, int margin) {
+  const int col = l % grid.horizontal() - grid.ScreenOf(l) * grid.columns_per_screen();
+  const int row = l / grid.horizontal();
+  return col >= margin && col < grid.columns_per_screen() - margin && row >= margin &&
+         row < grid.vertical() - margin;
+}
+
+}  // namespace
+
+void SpillOptions::Check() const {
+  Require(min_lobe_fraction >= 0 && min_lobe_fraction < 1, "spill rejection",
+          "min lobe fraction must be in [0, 1)");
+  Require(edge_margin >= 0 && min_reference_pixels >= 1, "spill rejection",
+          "edge margin must be >= 0 and reference pixels >= 1");
+}
+
+long RejectSpill(const LightGrid& grid, const Setup& setup,
+                 const Plane<Eigen::Vector3f>& points, PlaneView<const float> white,
+                 const SpillOptions& options, LightMap* map) {
+  options.Check();
+  if (options.min_lobe_fraction <= 0) return 0;
+  const int w = map->light.width(), h = map->light.height();
+  MESO_CHECK(white.width == w && white.height == h && points.width() == w);
+  const int margin = std::min(options.edge_margin,
+                              (std::min(grid.columns_per_screen(), grid.vertical()) - 1) / 2);
+  Plane<float> ratio(w, h, 0.f);
+  std::vector<float> reference;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const int l = map->light(x, y);
+      if (l < 0 || !points(x, y).allFinite()) continue;
+      const double density = LightDensity(grid, setup, l, points(x, y));
+      ratio(x, y) = density > 0 ? static_cast<float>(white(x, y) / density) : 0.f;
+      if (Interior(grid, l, margin)) reference.push_back(ratio(x, y));
+    }
+  if (static_cast<int>(reference.size()) < options.min_reference_pixels) return 0;
+  std::sort(reference.begin(), reference.end());
+  const float median = reference[reference.size() / 2];
+  const float spread = (reference[reference.size() * 3 / 4] - reference[reference.size() / 4]) / median;
+  // A lobe narrower than the light spacing makes the white level lumpy (it
+  // depends on how near the nearest light is): the full-lobe model does not
+  // hold, and spill then costs no more than the light grid itself.
+  if (!(spread <= options.max_reference_spread)) return 0;
+  const float limit = static_cast<float>(options.min_lobe_fraction) * median;
+  long rejected = 0;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      if (map->light(x, y) >= 0 && ratio(x, y) < limit && !Interior(grid, map->light(x, y), 1)) {
+        map->light(x, y) = -1;
+        map->strength(x, y) = 0;
+        ++rejected;
+      }
+  return rejected;
+}
+
+}  // namespace mesoscan

@@ -1,0 +1,91 @@
+#include "mesoscan/simulation/simulated_capture.h"
+
+#include <cstdio>
+
+#include "mesoscan/geometry/light_grid.h"
+#include "mesoscan/illumination/model_io.h"
+#include "mesoscan/io/capture_manifest.h"
+#include "mesoscan/io/image_io.h"
+#include "mesoscan/io/normal_map_io.h"
+#include "mesoscan/util/file.h"
+
+namespace mesoscan {
+namespace fs = std::filesystem;
+namespace {
+
+void WriteCaptureImage(const fs::path& path, const Plane<uint16_t>& image, int bit_depth) {
+  if (bit_depth == 16) {
+    WriteGray16(path, image);
+    return;
+  }
+  Plane<uint8_t> eight(image.width(), image.height());
+  for (std::size_t i = 0; i < image.size(); ++i)
+    eight.data()[i] = static_cast<uint8_t>(image.data()[i] / 257);
+  WriteGray8(path, eight);
+}
+
+std::string Numbered(const char* stem, int i) {
+  char name[64];
+  std::snprintf(name, sizeof(name), "%s_%04d.png", stem, i);
+  return name;
+}
+
+}  // namespace
+
+int WriteSimulatedCapture(const fs::path& dir, const Setup& setup, const Model& model,
+                          const Sample& sample, const SimulateOptions& options) {
+  options.Check();
+  model.Check();
+  setup.Check();
+  const LightGrid grid(setup, model.horizontal_lights, model.vertical_lights);
+  const Renderer renderer(setup, grid, sample, options.render);
+  EnsureDirectory(dir);
+  EnsureDirectory(dir / "truth");
+  CaptureManifest manifest;
+  manifest.kind = options.single_sources ? "single" : "patterns";
+  manifest.setup = dir / "setup.json";
+  manifest.model = dir / "model.xml";
+  WriteSetup(manifest.setup, setup);
+  WriteModel(manifest.model, model);
+  const int bits = options.render.bit_depth;
+  double exposure = options.render.exposure;
+  int count = 0;
+  if (options.single_sources) {
+    // Streamed: one light at a time. Auto exposure puts a full highlight at 90 %.
+    if (exposure <= 0) exposure = 0.9 / (options.render.specular + options.render.ambient);
+    for (int l = 0; l < model.num_lights(); ++l) {
+      const std::string name = Numbered("light", l);
+      WriteCaptureImage(dir / name, renderer.Expose(renderer.RenderSingle(l), exposure, l), bits);
+      manifest.images.push_back(dir / name);
+    }
+    count = model.num_lights();
+  } else {
+    const std::vector<Plane<float>> radiance = renderer.RenderPatterns(model.multiplex);
+    if (exposure <= 0) {
+      exposure = 1e30;
+      for (const auto& r : radiance) exposure = std::min(exposure, renderer.ChooseExposure(r));
+    }
+    for (int j = 0; j < model.num_patterns(); ++j) {
+      const std::string name = Numbered("pattern", j);
+      WriteCaptureImage(dir / name, renderer.Expose(radiance[j], exposure, j), bits);
+      manifest.images.push_back(dir / name);
+    }
+    count = model.num_patterns();
+  }
+  if (options.black_white) {
+    manifest.black = dir / "black.png";
+    manifest.white = dir / "white.png";
+    WriteCaptureImage(manifest.black, renderer.Expose(renderer.RenderUniform(0), exposure, 1u << 30), bits);
+    WriteCaptureImage(manifest.white, renderer.Expose(renderer.RenderUniform(1), exposure, (1u << 30) + 1), bits);
+  }
+  manifest.truth_normals = dir / "truth" / "normals.npy";
+  manifest.truth_sees_screen = dir / "truth" / "sees_screen.png";
+  WriteNormalsNpy(manifest.truth_normals, renderer.truth_normals());
+  WriteNormalsPng(dir / "truth" / "normals.png", renderer.truth_normals(),
+                  setup.SampleFromCamera().cast<float>());
+  WriteGray8(manifest.truth_sees_screen, renderer.sees_screen());
+  WriteCaptureManifest(dir, manifest);
+  return count;
+}
+
+}  // namespace mesoscan

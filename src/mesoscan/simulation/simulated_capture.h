@@ -1,0 +1,29 @@
+// A complete synthetic capture folder, as `mesoscan capture` would leave it:
+// manifest.json, setup.json, the model, the images in pattern order, black
+// and white frames, and the ground truth under truth/.
+#pragma once
+
+#include <filesystem>
+#include <string>
+
+#include "mesoscan/geometry/setup.h"
+#include "mesoscan/illumination/model.h"
+#include "mesoscan/simulation/renderer.h"
+#include "mesoscan/simulation/samples.h"
+
+namespace mesoscan {
+
+struct SimulateOptions {
+  RenderOptions render;
+  bool single_sources = false;  // one image per light instead of the patterns
+  bool black_white = true;      // also write black.png and white.png
+  void Check() const { render.Check(); }
+};
+
+// Writes the capture into `dir` (created if needed). Returns the number of
+// images written (patterns or lights).
+int WriteSimulatedCapture(const std::filesystem::path& dir, const Setup& setup,
+                          const Model& model, const Sample& sample,
+                          const SimulateOptions& options);
+
+}  // namespace mesoscan
