@@ -1,1 +1,12 @@
+add_library(mesoscan_cli
+  command.cc options.cc run_demo.cc run_model.cc run_patterns.cc run_simulate.cc
+  run_recover.cc run_filter.cc run_evaluate.cc run_experiments.cc run_setup.cc)
+target_link_libraries(mesoscan_cli
+  PUBLIC mesoscan_evaluation mesoscan_recovery mesoscan_simulation mesoscan_illumination
+         mesoscan_geometry mesoscan_io mesoscan_util
+  PRIVATE CLI11::CLI11)
 
+add_executable(mesoscan main.cc)
+target_link_libraries(mesoscan PRIVATE mesoscan_cli)
+
+mesoscan_add_test(cli_test SOURCES cli_test.cc LINKS mesoscan_cli)

@@ -29,6 +29,18 @@ struct CodifyOptions {
   double range = 1.0;            // r of the thesis rule
   double min_bit_contrast = 0.0; // with complements: reject a pixel when some
                                  // |pattern - complement| < this * (on - off)
+  // Ambiguous bits (kHalfOfAllOn rule): a bit whose contrast, |pattern -
+  // complement| or |2 pattern - on - black|, is below this share of on -
+  // black carries no information (a glossy lobe wider than the finest
+  // stripes, or the lobe centred on a stripe edge). The decoder then takes
+  // every light the ambiguous bits allow and returns their centroid as a
+  // continuous position, provided they are compact (see below); 0 = off.
+  double ambiguous_contrast = 0.003;
+  int max_ambiguous_bits = 4;    // more ambiguous bits: no normal
+  double max_candidate_spread = 2.0;  // candidates farther than this (in
+                                 // lights) from their centroid: no normal.
+                                 // Gray codes pass; binary codes at a stripe
+                                 // edge (0111 vs 1000) are rejected.
   void Check() const;            // throws InputError
 };
 

@@ -88,7 +88,7 @@ ExperimentResult RunExperiment(const std::string& name, const ExperimentCase& c,
       }
     }
   }
-  NormalMap normals = NormalsFromLights(grid, ComputeSurfacePoints(scene.setup), lights.light.View());
+  NormalMap normals = NormalsFromLights(grid, ComputeSurfacePoints(scene.setup), lights);
   if (c.filtered) normals = BilateralFilterNormals(normals, o.bilateral);
   result.metrics = Evaluate(normals, renderer.truth_normals(), renderer.sees_screen());
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

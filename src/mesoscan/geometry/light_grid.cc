@@ -1,5 +1,7 @@
 #include "mesoscan/geometry/light_grid.h"
 
+#include <algorithm>
+
 #include "mesoscan/util/error.h"
 
 namespace mesoscan {
@@ -31,6 +33,19 @@ LightGrid::LightGrid(const Setup& setup, int horizontal, int vertical)
     const Eigen::Vector2d c = CentrePx(l);
     positions_[l] = setup.screens[ScreenOf(l)].PointInCamera(c.x(), c.y());
   }
+}
+
+bool LightGrid::PositionAt(double column, double row, Eigen::Vector3d* position) const {
+  if (!(column >= 0 && row >= 0 && column <= horizontal_ - 1 && row <= vertical_ - 1)) return false;
+  const int c0 = std::min(static_cast<int>(column), horizontal_ - 1);
+  const int r0 = std::min(static_cast<int>(row), vertical_ - 1);
+  const int c1 = std::min(c0 + 1, horizontal_ - 1), r1 = std::min(r0 + 1, vertical_ - 1);
+  const double fc = column - c0, fr = row - r0;
+  if (fc > 0 && ScreenOf(c0) != ScreenOf(c1)) return false;
+  auto at = [&](int c, int r) { return positions_[r * horizontal_ + c]; };
+  *position = (1 - fr) * ((1 - fc) * at(c0, r0) + fc * at(c1, r0)) +
+              fr * ((1 - fc) * at(c0, r1) + fc * at(c1, r1));
+  return true;
 }
 
 Eigen::Vector2d LightGrid::CentrePx(int light) const {

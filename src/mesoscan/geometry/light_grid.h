@@ -37,6 +37,10 @@ class LightGrid {
   const Eigen::Vector3d& Position(int light) const { return positions_[light]; }
   // Block centre in its screen's continuous pixel coordinates.
   Eigen::Vector2d CentrePx(int light) const;
+  // Point at continuous light-grid coordinates (column across screens, row),
+  // interpolated between block centres of one screen; false when the point
+  // lies between two screens or off the grid.
+  bool PositionAt(double column, double row, Eigen::Vector3d* position) const;
 
  private:
   const Setup* setup_;

@@ -9,7 +9,7 @@ namespace mesoscan {
 
 struct BilateralOptions {
   double sigma_spatial = 1.5;  // pixels
-  double sigma_range = 0.15;   // in vector distance between unit normals
+  double sigma_range = 0.05;   // in vector distance between unit normals (~3 deg)
   int radius = 0;              // window half size; 0 = ceil(2 sigma_spatial)
   bool fill_holes = false;     // give pixels without a normal the spatially
                                // weighted mean of their neighbours

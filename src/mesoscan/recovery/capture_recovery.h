@@ -12,6 +12,7 @@
 #include "mesoscan/illumination/model.h"
 #include "mesoscan/io/normal_map_io.h"
 #include "mesoscan/recovery/bilateral_filter.h"
+#include "mesoscan/recovery/spill_rejection.h"
 
 namespace mesoscan {
 
@@ -29,6 +30,8 @@ struct RecoverOptions {
   ThresholdOptions threshold;   // kSingle and kDecode
   CodifyOptions codify;         // kCodify
   bool subtract_black = true;   // subtract the capture's black frame, if any
+  SpillOptions spill;           // glossy-spill rejection; needs a white level:
+                                // codify has it, other methods use white.png
   bool filter = false;          // bilateral-filter the normal map
   BilateralOptions bilateral;
   void Check() const;

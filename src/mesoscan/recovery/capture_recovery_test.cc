@@ -16,7 +16,7 @@ namespace mesoscan {
 namespace {
 namespace fs = std::filesystem;
 
-fs::path SimulateSmall(const std::string& name, ModelType type, bool single = false) {
+fs::path SimulateSmall(const std::string& name, ModelType type, bool single = false, int lights = 32) {
   const fs::path dir = FreshTempDir(name);
   TwoScreenOptions o;
   o.camera_width = 64;
@@ -24,7 +24,7 @@ fs::path SimulateSmall(const std::string& name, ModelType type, bool single = fa
   const auto sample = MakeBuiltInSample("wall");
   SimulateOptions options;
   options.single_sources = single;
-  WriteSimulatedCapture(dir, MakeTwoScreenSetup(o), CreateModel(type, 8, 8), *sample, options);
+  WriteSimulatedCapture(dir, MakeTwoScreenSetup(o), CreateModel(type, lights, lights), *sample, options);
   return dir;
 }
 
@@ -40,19 +40,25 @@ double MeanDegrees(const NormalMap& a, const NormalMap& b, long* count) {
 }
 
 TEST(CaptureRecoveryTest, EveryMethodRecoversTheSimulatedWall) {
-  struct Case { ModelType type; bool single; RecoveryMethod method; };
-  for (const Case& c : {Case{ModelType::kGrayComplements, false, RecoveryMethod::kAuto},
-                        Case{ModelType::kCoded, false, RecoveryMethod::kDecode},
-                        Case{ModelType::kSingle, true, RecoveryMethod::kAuto}}) {
-    const fs::path dir = SimulateSmall("recover_" + ModelTypeName(c.type), c.type, c.single);
+  // Bounds: 32x32 lights make blocks of ~7.5 x 2.1 degrees of light
+  // direction, so snapping to block centres alone costs ~1 degree of normal
+  // on average (up to ~1.9); `single` also keeps glossy spill into the gap
+  // between the screens (thesis 5.8 has no test against it), worth ~0.7 more.
+  // Decoding (T a) loses most pixels at many lights (thesis table 6.2), so it
+  // runs at 16x16 lights, whose blocks alone cost ~1.8 degrees, and keeps
+  // only a few percent of the 3072 pixels.
+  struct Case { ModelType type; bool single; RecoveryMethod method; int lights; double bound; long min_count; };
+  for (const Case& c : {Case{ModelType::kGrayComplements, false, RecoveryMethod::kAuto, 32, 1.5, 1000},
+                        Case{ModelType::kCoded, false, RecoveryMethod::kDecode, 16, 2.5, 80},
+                        Case{ModelType::kSingle, true, RecoveryMethod::kAuto, 32, 2.0, 1000}}) {
+    const fs::path dir = SimulateSmall("recover_" + ModelTypeName(c.type), c.type, c.single, c.lights);
     RecoverOptions options;
     options.method = c.method;
     const Recovery r = RecoverCapture(dir, options);
     const NormalMap truth = ReadNormalsNpy(dir / "truth" / "normals.npy");
     long count = 0;
-    // 8x8 lights: a light block spans ~4 degrees of normal horizontally.
-    EXPECT_LT(MeanDegrees(r.normals, truth, &count), 2.0) << ModelTypeName(c.type);
-    EXPECT_GT(count, 500);
+    EXPECT_LT(MeanDegrees(r.normals, truth, &count), c.bound) << ModelTypeName(c.type);
+    EXPECT_GT(count, c.min_count) << ModelTypeName(c.type);
     const fs::path out = dir / "out";
     WriteRecovery(out, r);
     const NormalMap back = ReadNormalsNpy(out / "normals.npy");
@@ -78,7 +84,7 @@ TEST(CaptureRecoveryTest, BadCaptures) {
   auto fewer = manifest;
   fewer["images"].erase(fewer["images"].size() - 1);
   WriteTextFile(dir / "manifest.json", fewer.dump());
-  ExpectRejected(dir, "needs 7");
+  ExpectRejected(dir, "needs 11");
   WriteTextFile(dir / "manifest.json", manifest.dump());
   // An image of another size.
   const std::string third = manifest["images"][2];

@@ -22,6 +22,34 @@ Plane<Eigen::Vector3f> ComputeSurfacePoints(const Setup& setup) {
   return points;
 }
 
+namespace {
+
+Eigen::Vector3f NormalFrom(const Eigen::Vector3f& light_position, const Eigen::Vector3f& p) {
+  const Eigen::Vector3f to_light = (light_position - p).normalized();  // eq. 5.4
+  const Eigen::Vector3f to_camera = (-p).normalized();                 // eq. 5.5
+  return (to_light + to_camera).normalized();                          // eq. 5.6
+}
+
+}  // namespace
+
+NormalMap NormalsFromLights(const LightGrid& grid, const Plane<Eigen::Vector3f>& points,
+                            const LightMap& map) {
+  NormalMap normals = NormalsFromLights(grid, points, map.light.View());
+  ParallelFor(0, normals.height(), [&](long y0, long y1) {
+    for (long y = y0; y < y1; ++y)
+      for (int x = 0; x < normals.width(); ++x) {
+        const Eigen::Vector2f& c = map.position(x, static_cast<int>(y));
+        if (!c.allFinite() || !HasNormal(normals(x, static_cast<int>(y)))) continue;
+        Eigen::Vector3d position;
+        normals(x, static_cast<int>(y)) =
+            grid.PositionAt(c.x(), c.y(), &position)
+                ? NormalFrom(position.cast<float>(), points(x, static_cast<int>(y)))
+                : NoNormal();
+      }
+  });
+  return normals;
+}
+
 NormalMap NormalsFromLights(const LightGrid& grid,
                             const Plane<Eigen::Vector3f>& points,
                             PlaneView<const int32_t> light) {
@@ -40,9 +68,7 @@ NormalMap NormalsFromLights(const LightGrid& grid,
           continue;
         }
         MESO_CHECK(l[x] < grid.num_lights());
-        const Eigen::Vector3f to_light = (positions[l[x]] - p[x]).normalized();  // eq. 5.4
-        const Eigen::Vector3f to_camera = (-p[x]).normalized();                  // eq. 5.5
-        out[x] = (to_light + to_camera).normalized();                            // eq. 5.6
+        out[x] = NormalFrom(positions[l[x]], p[x]);
       }
     }
   });

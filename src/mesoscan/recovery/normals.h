@@ -5,6 +5,7 @@
 
 #include <cstdint>
 
+#include "mesoscan/decoding/light_map.h"
 #include "mesoscan/geometry/light_grid.h"
 #include "mesoscan/geometry/setup.h"
 #include "mesoscan/io/normal_map_io.h"
@@ -20,5 +21,8 @@ Plane<Eigen::Vector3f> ComputeSurfacePoints(const Setup& setup);
 NormalMap NormalsFromLights(const LightGrid& grid,
                             const Plane<Eigen::Vector3f>& points,
                             PlaneView<const int32_t> light);
+// The same, using the map's continuous positions where it has them.
+NormalMap NormalsFromLights(const LightGrid& grid,
+                            const Plane<Eigen::Vector3f>& points, const LightMap& map);
 
 }  // namespace mesoscan

@@ -54,17 +54,21 @@ class CoinSample : public HeightFieldSample {
     const double r = std::hypot(u, v);
     const double radius = 19;
     if (r >= radius) return 0;
-    // Rim: a rounded ridge near the edge, on a field raised 0.4 mm.
+    // Rim: a rounded ridge near the edge, on a field raised 0.4 mm whose
+    // diagonal guilloche lines tilt it enough to catch the screens.
     const double edge = 0.4 * (1 - Smooth(radius - 0.6, radius, r));
     const double rim = 0.5 * std::exp(-std::pow((r - 17.2) / 0.7, 2));
-    // Portrait: a smooth head-like mound with a nose and a ring of beads.
-    const double head = 0.9 * std::exp(-(std::pow((u + 1) / 6.0, 2) + std::pow((v - 1) / 7.5, 2)));
-    const double nose = 0.35 * std::exp(-(std::pow((u - 5.2) / 1.2, 2) + std::pow((v - 0.5) / 1.6, 2)));
+    const double field = r < 16 ? 0.15 * std::sin(2 * M_PI * (0.866 * u + 0.5 * v) / 2.4) *
+                                      (1 - Smooth(14.5, 16, r))
+                                : 0;
+    // Portrait: a head-like mound with a nose, and a ring of beads.
+    const double head = 2.0 * std::exp(-(std::pow((u + 1) / 6.0, 2) + std::pow((v - 1) / 7.5, 2)));
+    const double nose = 0.6 * std::exp(-(std::pow((u - 5.2) / 1.2, 2) + std::pow((v - 0.5) / 1.6, 2)));
     const double ring = r > 13.5 && r < 15.5
                             ? 0.12 * std::pow(std::sin(M_PI * (r - 13.5) / 2), 2) *
                                   (0.5 + 0.5 * std::cos(24 * std::atan2(v, u)))
                             : 0;
-    return edge + rim + head + nose + ring;
+    return edge + rim + field + head + nose + ring;
   }
 };
 

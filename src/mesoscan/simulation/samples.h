@@ -21,7 +21,8 @@ class Sample {
 // Built-in reliefs, generated analytically (exact ground truth):
 //   "wall"  : running-bond bricks with pillowed faces in flat mortar,
 //   "bumps" : the thesis's "simple bumps", a grid of Gaussian bumps,
-//   "coin"  : a coin-like disc: rounded rim, a raised portrait, ring lines,
+//   "coin"  : a coin-like disc: rounded rim, a raised portrait, a ring of
+//             beads, diagonal guilloche lines on the field,
 //   "flat"  : the bare base plane (a mirror).
 std::vector<std::string> BuiltInSampleNames();
 // Throws InputError for an unknown name.

@@ -5,26 +5,20 @@
 #include <stdexcept>
 
 #include "mesoscan/util/error.h"
+#include "mesoscan/util/test_util.h"
 
 namespace mesoscan {
 namespace {
 namespace fs = std::filesystem;
 
-fs::path TempDir(const std::string& name) {
-  fs::path dir = fs::temp_directory_path() / ("mesoscan_file_test_" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
 TEST(FileTest, TextRoundTrip) {
-  const fs::path dir = TempDir("roundtrip");
+  const fs::path dir = FreshTempDir("roundtrip");
   WriteTextFile(dir / "a.txt", "hello\nworld");
   EXPECT_EQ(ReadTextFile(dir / "a.txt"), "hello\nworld");
 }
 
 TEST(FileTest, FailedWriteLeavesOldFileAndNoTemporary) {
-  const fs::path dir = TempDir("failed");
+  const fs::path dir = FreshTempDir("failed");
   WriteTextFile(dir / "a.txt", "old");
   EXPECT_THROW(WriteAtomically(dir / "a.txt",
                                [](const fs::path& temp) {
@@ -52,7 +46,7 @@ TEST(FileTest, MissingFileNamesThePath) {
 }
 
 TEST(FileTest, EnsureDirectoryRejectsFile) {
-  const fs::path dir = TempDir("ensure");
+  const fs::path dir = FreshTempDir("ensure");
   WriteTextFile(dir / "f", "x");
   EXPECT_THROW(EnsureDirectory(dir / "f"), InputError);
   EnsureDirectory(dir / "sub" / "deeper");

@@ -1,0 +1,40 @@
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <sstream>
+
+#include "mesoscan/cli/command.h"
+#include "mesoscan/cli/options.h"
+#include "mesoscan/evaluation/experiments.h"
+#include "mesoscan/util/file.h"
+
+namespace mesoscan {
+
+int RunExperiments(int argc, char** argv) {
+  return Guarded("experiments", [&] {
+    CLI::App app("Reproduce the thesis's chapter-6 tables (6.2, 6.3, 6.4/6.5) on the simulator "
+                 "and print them as Markdown.", "mesoscan experiments");
+    std::string size = "640x480", samples = "wall,bumps", out;
+    ExperimentOptions o;
+    bool quick = false;
+    app.add_option("--size", size, "camera size")->capture_default_str();
+    app.add_option("--samples", samples, "comma-separated built-in samples")->capture_default_str();
+    app.add_option("--out", out, "also write the tables to this Markdown file");
+    app.add_flag("--quick", quick, "skip the decoded table and the 4096 single-source images");
+    AddRenderOptions(&app, &o.render);
+    app.parse(argc, argv);
+    ParseSize(size, "--size", &o.setup.camera_width, &o.setup.camera_height);
+    o.samples.clear();
+    std::stringstream ss(samples);
+    for (std::string s; std::getline(ss, s, ',');) o.samples.push_back(s);
+    if (quick) {
+      o.run_decoded = false;
+      o.run_single_large = false;
+    }
+    const std::string report = RunThesisExperiments(o, stderr);
+    std::printf("%s", report.c_str());
+    if (!out.empty()) WriteTextFile(out, report);
+    return 0;
+  });
+}
+
+}  // namespace mesoscan
