@@ -1,1 +1,16 @@
+find_package(benchmark REQUIRED)
+find_package(OpenCV REQUIRED COMPONENTS core structured_light)
 
+# Benchmarks link the library like any user; OpenCV's structured_light module
+# (Debian's libopencv-contrib-dev) is the baseline decoder.
+add_executable(bench_codify bench_codify.cc)
+target_include_directories(bench_codify PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(bench_codify PRIVATE mesoscan_recovery mesoscan_decoding
+  opencv_core opencv_structured_light benchmark::benchmark)
+
+add_executable(bench_recover bench_recover.cc)
+target_include_directories(bench_recover PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(bench_recover PRIVATE mesoscan_recovery mesoscan_io benchmark::benchmark)
+
+add_executable(bench_simulate bench_simulate.cc)
+target_link_libraries(bench_simulate PRIVATE mesoscan_simulation benchmark::benchmark)

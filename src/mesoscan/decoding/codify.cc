@@ -14,7 +14,7 @@ namespace {
 // Every light the ambiguous bits allow; their centroid when they are compact.
 // Returns the candidate nearest the centroid, or -1.
 int Resolve(const CodeBook& book, uint64_t code, uint64_t unsure, int lights_h,
-            const CodifyOptions& options, Eigen::Vector2f* position) {
+            const CodifyOptions& options, float* column, float* row) {
   if (std::popcount(unsure) > options.max_ambiguous_bits) return -1;
   const uint64_t fixed = code & ~unsure;
   double sum_c = 0, sum_r = 0;
@@ -42,7 +42,8 @@ int Resolve(const CodeBook& book, uint64_t code, uint64_t unsure, int lights_h,
       best = i;
     }
   }
-  *position = Eigen::Vector2f(static_cast<float>(cc), static_cast<float>(cr));
+  *column = static_cast<float>(cc);
+  *row = static_cast<float>(cr);
   return lights[best];
 }
 
@@ -61,9 +62,30 @@ void CodifyOptions::Check() const {
   Require(max_candidate_spread >= 0, "max candidate spread", "must be >= 0");
 }
 
+namespace {
+
+// The per-pixel kernel: bits of one row, pattern by pattern, so that the
+// inner loops run over contiguous pixels and vectorise.
+constexpr int kTile = 2048;
+struct RowScratch {
+  explicit RowScratch(int w) : code(w), unsure(w), limit(w), span(w), amb(w), weak(w), valid(w) {}
+  std::vector<uint32_t> code, unsure;
+  std::vector<int32_t> limit, span, amb, weak;
+  std::vector<uint8_t> valid;
+};
+
+}  // namespace
+
 LightMap Codify(const Model& model,
                 const std::vector<PlaneView<const uint16_t>>& patterns,
                 PlaneView<const uint16_t> black, const CodifyOptions& options) {
+  LightMap map;
+  Codify(model, patterns, black, options, &map);
+  return map;
+}
+
+void Codify(const Model& model, const std::vector<PlaneView<const uint16_t>>& patterns,
+            PlaneView<const uint16_t> black, const CodifyOptions& options, LightMap* out) {
   options.Check();
   MESO_CHECK(model.IsCoded());
   MESO_CHECK(static_cast<int>(patterns.size()) == model.num_patterns());
@@ -71,6 +93,7 @@ LightMap Codify(const Model& model,
   Require(!(complements && options.rule == CodifyOptions::Rule::kThesis), "codify",
           "the thesis rule is defined for models without complements");
   const int k = model.num_code_bits();
+  Require(k <= 32, "codify", "codes of more than 32 bits are not supported");
   int on_row = -1;
   for (int j = 0; j < k && on_row < 0; ++j)
     if (model.multiplex.row(j).isOnes()) on_row = j;
@@ -82,75 +105,108 @@ LightMap Codify(const Model& model,
   if (has_black) MESO_CHECK(black.width == w && black.height == h);
   const int t16 = static_cast<int>(std::lround(options.threshold * 65535));
   const int r16 = static_cast<int>(std::lround(options.range * 65535));
-  const float contrast = static_cast<float>(options.min_bit_contrast);
   const bool thesis = options.rule == CodifyOptions::Rule::kThesis;
-  LightMap map(w, h);
-  const float ambiguous = thesis ? 0.f : static_cast<float>(options.ambiguous_contrast);
+  // Shares of the span in 1/65536 units, so that the kernel stays integer.
+  const uint32_t amb_q = thesis ? 0 : static_cast<uint32_t>(std::lround(options.ambiguous_contrast * 65536));
+  const uint32_t weak_q = static_cast<uint32_t>(std::lround(options.min_bit_contrast * 65536));
   const int lights_h = model.horizontal_lights;
+  LightMap& map = *out;
+  if (map.light.width() != w || map.light.height() != h) {
+    map.light = Plane<int32_t>(w, h);
+    map.strength = Plane<float>(w, h);
+  }
+  map.refined.clear();
+  std::vector<std::vector<LightMap::Refined>> refined(h);
+  const int32_t* table = book.DirectTable();
   ParallelFor(0, h, [&](long y0, long y1) {
-    std::vector<uint64_t> code(w), unsure(w);
-    std::vector<int32_t> limit(w), span(w);
-    std::vector<uint8_t> valid(w);
+    const int width = w;  // a local bound lets the compiler vectorise
+    RowScratch s(width);
     for (long yl = y0; yl < y1; ++yl) {
       const int y = static_cast<int>(yl);
       const uint16_t* on = patterns[on_row].Row(y);
       const uint16_t* off = complements ? patterns[on_row + k].Row(y)
                                         : (has_black ? black.Row(y) : nullptr);
-      std::fill(code.begin(), code.end(), 0);
-      std::fill(unsure.begin(), unsure.end(), 0);
-      if (thesis) {
-        std::fill(limit.begin(), limit.end(), 0);
-        for (int j = 0; j < k; ++j) {
-          const uint16_t* a = patterns[j].Row(y);
-          for (int x = 0; x < w; ++x) limit[x] = std::max<int32_t>(limit[x], a[x]);
-        }
-        for (int x = 0; x < w; ++x) {
-          span[x] = limit[x];
-          limit[x] = std::max(t16, limit[x] - r16);
-          valid[x] = span[x] >= t16;
-        }
-        for (int j = 0; j < k; ++j) {
-          const uint16_t* a = patterns[j].Row(y);
-          for (int x = 0; x < w; ++x)
-            code[x] = (code[x] << 1) | static_cast<uint64_t>(a[x] >= limit[x]);
-        }
-      } else {
-        for (int x = 0; x < w; ++x) {
-          const int32_t b = off ? off[x] : 0;
-          span[x] = on[x] - b;
-          limit[x] = on[x] + b;  // compare 2a >= on + black
-          valid[x] = span[x] >= t16 && span[x] > 0;
-        }
-        for (int j = 0; j < k; ++j) {
-          const uint16_t* a = patterns[j].Row(y);
-          if (complements) {
-            const uint16_t* c = patterns[j + k].Row(y);
-            for (int x = 0; x < w; ++x) {
-              const int32_t d = int32_t(a[x]) - int32_t(c[x]);
-              code[x] = (code[x] << 1) | static_cast<uint64_t>(d > 0);
-              unsure[x] = (unsure[x] << 1) | static_cast<uint64_t>(std::abs(d) < ambiguous * span[x]);
-              if (std::abs(d) < contrast * span[x]) valid[x] = 0;
-            }
-          } else {
-            for (int x = 0; x < w; ++x) {
-              const int32_t d = 2 * int32_t(a[x]) - limit[x];
-              code[x] = (code[x] << 1) | static_cast<uint64_t>(d >= 0);
-              unsure[x] = (unsure[x] << 1) | static_cast<uint64_t>(std::abs(d) < ambiguous * span[x]);
+      // Tiles of a row keep the per-pixel state in L1 across the patterns.
+      for (int x0 = 0; x0 < width; x0 += kTile) {
+        const int x1 = std::min(width, x0 + kTile);
+        std::fill(s.code.begin() + x0, s.code.begin() + x1, 0u);
+        std::fill(s.unsure.begin() + x0, s.unsure.begin() + x1, 0u);
+        if (thesis) {
+          std::fill(s.limit.begin() + x0, s.limit.begin() + x1, 0);
+          for (int j = 0; j < k; ++j) {
+            const uint16_t* a = patterns[j].Row(y);
+            for (int x = x0; x < x1; ++x) s.limit[x] = std::max<int32_t>(s.limit[x], a[x]);
+          }
+          for (int x = x0; x < x1; ++x) {
+            s.span[x] = s.limit[x];
+            s.limit[x] = std::max(t16, s.limit[x] - r16);
+            s.valid[x] = s.span[x] >= t16;
+          }
+          for (int j = 0; j < k; ++j) {
+            const uint16_t* a = patterns[j].Row(y);
+            for (int x = x0; x < x1; ++x)
+              s.code[x] = (s.code[x] << 1) | static_cast<uint32_t>(a[x] >= s.limit[x]);
+          }
+        } else {
+          for (int x = x0; x < x1; ++x) {
+            const int32_t b = off ? off[x] : 0;
+            const int32_t span = on[x] - b;
+            s.span[x] = span;
+            s.limit[x] = on[x] + b;  // compare 2a >= on + black
+            s.valid[x] = span >= t16 && span > 0;
+            const uint32_t positive = static_cast<uint32_t>(std::max(span, 0));
+            // Complements compare a - c (range 2 span); without, 2a - on - b.
+            s.amb[x] = static_cast<int32_t>((positive * amb_q) >> 16);
+            s.weak[x] = static_cast<int32_t>((positive * weak_q) >> 16);
+          }
+          for (int j = 0; j < k; ++j) {
+            const uint16_t* a = patterns[j].Row(y);
+            uint32_t* __restrict code = s.code.data();
+            uint32_t* __restrict unsure = s.unsure.data();
+            const int32_t* __restrict amb = s.amb.data();
+            if (complements) {
+              const uint16_t* c = patterns[j + k].Row(y);
+              for (int x = x0; x < x1; ++x) {
+                const int32_t d = int32_t(a[x]) - int32_t(c[x]);
+                const int32_t ad = d < 0 ? -d : d;
+                code[x] = (code[x] << 1) | static_cast<uint32_t>(d > 0);
+                unsure[x] = (unsure[x] << 1) | static_cast<uint32_t>(ad < amb[x]);
+              }
+              if (weak_q > 0)
+                for (int x = x0; x < x1; ++x) {
+                  const int32_t d = int32_t(a[x]) - int32_t(c[x]);
+                  if ((d < 0 ? -d : d) < s.weak[x]) s.valid[x] = 0;
+                }
+            } else {
+              const int32_t* __restrict limit = s.limit.data();
+              for (int x = x0; x < x1; ++x) {
+                const int32_t d = 2 * int32_t(a[x]) - limit[x];
+                const int32_t ad = d < 0 ? -d : d;
+                code[x] = (code[x] << 1) | static_cast<uint32_t>(d >= 0);
+                unsure[x] = (unsure[x] << 1) | static_cast<uint32_t>(ad < amb[x]);
+              }
             }
           }
         }
-      }
-      int32_t* light = map.light.Row(y);
-      float* strength = map.strength.Row(y);
-      Eigen::Vector2f* position = map.position.Row(y);
-      for (int x = 0; x < w; ++x) {
-        light[x] = valid[x] ? book.Lookup(code[x]) : -1;
-        if (valid[x] && unsure[x]) light[x] = Resolve(book, code[x], unsure[x], lights_h, options, &position[x]);
-        strength[x] = light[x] >= 0 ? span[x] * (1.f / 65535.f) : 0.f;
+        int32_t* light = map.light.Row(y);
+        float* strength = map.strength.Row(y);
+        if (table) {
+          for (int x = x0; x < x1; ++x) light[x] = s.valid[x] ? table[s.code[x]] : -1;
+        } else {
+          for (int x = x0; x < x1; ++x) light[x] = s.valid[x] ? book.Lookup(s.code[x]) : -1;
+        }
+        for (int x = x0; x < x1; ++x) {
+          if (!s.valid[x] || !s.unsure[x]) continue;
+          float column = 0, row = 0;
+          light[x] = Resolve(book, s.code[x], s.unsure[x], lights_h, options, &column, &row);
+          if (light[x] >= 0) refined[y].push_back({static_cast<int64_t>(y) * width + x, column, row});
+        }
+        for (int x = x0; x < x1; ++x)
+          strength[x] = light[x] >= 0 ? static_cast<float>(s.span[x]) * (1.f / 65535.f) : 0.f;
       }
     }
   });
-  return map;
+  for (const auto& row : refined) map.refined.insert(map.refined.end(), row.begin(), row.end());
 }
 
 }  // namespace mesoscan

@@ -50,5 +50,9 @@ struct CodifyOptions {
 LightMap Codify(const Model& model,
                 const std::vector<PlaneView<const uint16_t>>& patterns,
                 PlaneView<const uint16_t> black, const CodifyOptions& options);
+// The same into `map`, reusing its memory when it already has the size (a
+// fresh 13.5 MP map costs about as much in page faults as decoding it).
+void Codify(const Model& model, const std::vector<PlaneView<const uint16_t>>& patterns,
+            PlaneView<const uint16_t> black, const CodifyOptions& options, LightMap* map);
 
 }  // namespace mesoscan

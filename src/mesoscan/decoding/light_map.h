@@ -1,9 +1,8 @@
 // What decoding produces: per pixel, the light whose highlight it saw.
 #pragma once
 
-#include <Eigen/Core>
 #include <cstdint>
-#include <limits>
+#include <vector>
 
 #include "mesoscan/util/image.h"
 
@@ -12,15 +11,16 @@ namespace mesoscan {
 struct LightMap {
   Plane<int32_t> light;   // light index, -1 where no highlight was found
   Plane<float> strength;  // that highlight's intensity (fraction of full scale)
-  // Continuous light-grid position (column, row), where a decoder knows the
-  // highlight lies between lights; NaN where `light` alone holds the answer.
-  Plane<Eigen::Vector2f> position;
+  // Pixels that a decoder placed between lights: a continuous light-grid
+  // position (column, row). Few pixels have one, so they are listed.
+  struct Refined {
+    int64_t pixel;  // y * width + x
+    float column, row;
+  };
+  std::vector<Refined> refined;
 
   LightMap() = default;
-  LightMap(int width, int height)
-      : light(width, height, -1), strength(width, height, 0.f),
-        position(width, height,
-                 Eigen::Vector2f::Constant(std::numeric_limits<float>::quiet_NaN())) {}
+  LightMap(int width, int height) : light(width, height, -1), strength(width, height, 0.f) {}
 };
 
 }  // namespace mesoscan

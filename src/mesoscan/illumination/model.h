@@ -84,6 +84,8 @@ class CodeBook {
   explicit CodeBook(const Model& model);
   int Lookup(uint64_t code) const;
   int bits() const { return bits_; }
+  // The table of 2^bits entries (-1: no light), or null beyond 24 bits.
+  const int32_t* DirectTable() const { return table_.empty() ? nullptr : table_.data(); }
 
  private:
   int bits_ = 0;

@@ -35,18 +35,13 @@ Eigen::Vector3f NormalFrom(const Eigen::Vector3f& light_position, const Eigen::V
 NormalMap NormalsFromLights(const LightGrid& grid, const Plane<Eigen::Vector3f>& points,
                             const LightMap& map) {
   NormalMap normals = NormalsFromLights(grid, points, map.light.View());
-  ParallelFor(0, normals.height(), [&](long y0, long y1) {
-    for (long y = y0; y < y1; ++y)
-      for (int x = 0; x < normals.width(); ++x) {
-        const Eigen::Vector2f& c = map.position(x, static_cast<int>(y));
-        if (!c.allFinite() || !HasNormal(normals(x, static_cast<int>(y)))) continue;
-        Eigen::Vector3d position;
-        normals(x, static_cast<int>(y)) =
-            grid.PositionAt(c.x(), c.y(), &position)
-                ? NormalFrom(position.cast<float>(), points(x, static_cast<int>(y)))
-                : NoNormal();
-      }
-  });
+  for (const LightMap::Refined& r : map.refined) {
+    if (map.light.data()[r.pixel] < 0 || !points.data()[r.pixel].allFinite()) continue;
+    Eigen::Vector3d position;
+    normals.data()[r.pixel] = grid.PositionAt(r.column, r.row, &position)
+                                  ? NormalFrom(position.cast<float>(), points.data()[r.pixel])
+                                  : NoNormal();
+  }
   return normals;
 }
 
