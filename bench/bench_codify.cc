@@ -46,6 +46,7 @@ void BM_PlainRead13(benchmark::State& state) {
 void BM_Codify13(benchmark::State& state) {
   const auto views = Views(Images());
   LightMap map;
+  Codify(GrayModel(), views, {}, CodifyOptions(), &map);  // first touch of the output
   for (auto _ : state) {
     Codify(GrayModel(), views, {}, CodifyOptions(), &map);
     benchmark::DoNotOptimize(map.light.data());
@@ -61,9 +62,11 @@ void BM_CodifyAndNormals13(benchmark::State& state) {
   o.camera_height = kHeight;
   const Setup setup = MakeTwoScreenSetup(o);
   const LightGrid grid(setup, 64, 64);
-  const Plane<Eigen::Vector3f> points = ComputeSurfacePoints(setup);
+  const SurfacePoints points(setup);
+  LightMap map;
+  Codify(GrayModel(), views, {}, CodifyOptions(), &map);
   for (auto _ : state) {
-    LightMap map = Codify(GrayModel(), views, {}, CodifyOptions());
+    Codify(GrayModel(), views, {}, CodifyOptions(), &map);
     NormalMap normals = NormalsFromLights(grid, points, map);
     benchmark::DoNotOptimize(normals.data());
   }
@@ -79,6 +82,7 @@ void BM_PlainRead26(benchmark::State& state) {
 void BM_Codify26Complements(benchmark::State& state) {
   const auto views = Views(ComplementImages());
   LightMap map;
+  Codify(GrayComplementsModel(), views, {}, CodifyOptions(), &map);
   for (auto _ : state) {
     Codify(GrayComplementsModel(), views, {}, CodifyOptions(), &map);
     benchmark::DoNotOptimize(map.light.data());

@@ -83,12 +83,12 @@ ExperimentResult RunExperiment(const std::string& name, const ExperimentCase& c,
       lights = Codify(model, Views(images), black.empty() ? PlaneView<const uint16_t>() : black.View(),
                       o.codify);
       if (c.reject_spill) {
-        const Plane<float> white = lights.strength.Clone();
-        RejectSpill(grid, scene.setup, ComputeSurfacePoints(scene.setup), white.View(), o.spill, &lights);
+        RejectSpill(grid, scene.setup, SurfacePoints(scene.setup), lights.strength.View(),
+                    o.spill, &lights);
       }
     }
   }
-  NormalMap normals = NormalsFromLights(grid, ComputeSurfacePoints(scene.setup), lights);
+  NormalMap normals = NormalsFromLights(grid, SurfacePoints(scene.setup), lights);
   if (c.filtered) normals = BilateralFilterNormals(normals, o.bilateral);
   result.metrics = Evaluate(normals, renderer.truth_normals(), renderer.sees_screen());
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

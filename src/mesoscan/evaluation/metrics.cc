@@ -76,13 +76,13 @@ Metrics Evaluate(const NormalMap& recovered, const NormalMap& truth,
 }
 
 NormalMap LightGridFloor(const Setup& setup, const LightGrid& grid, const NormalMap& truth) {
-  const Plane<Eigen::Vector3f> points = ComputeSurfacePoints(setup);
+  const SurfacePoints points(setup);
   MESO_CHECK(points.width() == truth.width() && points.height() == truth.height());
   Plane<int32_t> light(truth.width(), truth.height(), -1);
   for (int y = 0; y < truth.height(); ++y)
     for (int x = 0; x < truth.width(); ++x) {
       const Eigen::Vector3f& n = truth(x, y);
-      const Eigen::Vector3f& p = points(x, y);
+      const Eigen::Vector3f p = points(x, y);
       if (!HasNormal(n) || !p.allFinite()) continue;
       const Eigen::Vector3d nd = n.cast<double>(), v = -p.cast<double>().normalized();
       const auto hit = setup.TraceToScreens(p.cast<double>(), 2 * nd.dot(v) * nd - v);

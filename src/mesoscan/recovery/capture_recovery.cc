@@ -128,18 +128,19 @@ Recovery RecoverCapture(const fs::path& dir, const RecoverOptions& options) {
       r.lights = RecoverDecoded(r.model.demultiplex, views, options.threshold);
     }
   }
-  const Plane<Eigen::Vector3f> points = ComputeSurfacePoints(r.setup);
+  const SurfacePoints points(r.setup);
   Plane<float> white;
   if (r.method == RecoveryMethod::kCodify) {
-    white = r.lights.strength.Clone();
+    // Codification's strength is the white level (all-on minus black).
+    RejectSpill(grid, r.setup, points, r.lights.strength.View(), options.spill, &r.lights);
   } else if (!manifest.white.empty()) {
     const Plane<uint16_t> image = ReadIntensity(manifest.white);
     RequireCameraSize(image, manifest.white, r.setup);
     white = Plane<float>(w, h);
     for (std::size_t i = 0; i < white.size(); ++i)
       white.data()[i] = (image.data()[i] - (black.empty() ? 0.f : black.data()[i])) / 65535.f;
+    RejectSpill(grid, r.setup, points, white.View(), options.spill, &r.lights);
   }
-  if (!white.empty()) RejectSpill(grid, r.setup, points, white.View(), options.spill, &r.lights);
   r.normals = NormalsFromLights(grid, points, r.lights);
   if (options.filter) r.normals = BilateralFilterNormals(r.normals, options.bilateral);
   return r;

@@ -5,21 +5,15 @@
 
 namespace mesoscan {
 
-Plane<Eigen::Vector3f> ComputeSurfacePoints(const Setup& setup) {
-  Plane<Eigen::Vector3f> points = ComputeRayMap(setup.camera);
-  const Eigen::Vector3f n = setup.sample.normal.cast<float>();
-  const float d = static_cast<float>(setup.sample.normal.dot(setup.sample.point));
-  ParallelFor(0, points.height(), [&](long y0, long y1) {
-    for (long y = y0; y < y1; ++y) {
-      Eigen::Vector3f* row = points.Row(static_cast<int>(y));
-      for (int x = 0; x < points.width(); ++x) {
-        const float denom = n.dot(row[x]);
-        const float t = denom != 0 ? d / denom : -1.f;
-        row[x] = t > 0 ? Eigen::Vector3f(t * row[x]) : NoNormal();
-      }
-    }
-  });
-  return points;
+SurfacePoints::SurfacePoints(const Setup& setup)
+    : width_(setup.camera.width), height_(setup.camera.height),
+      cx_(static_cast<float>(setup.camera.K(0, 2))), cy_(static_cast<float>(setup.camera.K(1, 2))),
+      inv_fx_(static_cast<float>(1 / setup.camera.K(0, 0))),
+      inv_fy_(static_cast<float>(1 / setup.camera.K(1, 1))),
+      skew_(static_cast<float>(setup.camera.K(0, 1) / setup.camera.K(1, 1))),
+      normal_(setup.sample.normal.cast<float>()),
+      offset_(static_cast<float>(setup.sample.normal.dot(setup.sample.point))) {
+  if (setup.camera.HasDistortion()) rays_ = ComputeRayMap(setup.camera);
 }
 
 namespace {
@@ -32,21 +26,22 @@ Eigen::Vector3f NormalFrom(const Eigen::Vector3f& light_position, const Eigen::V
 
 }  // namespace
 
-NormalMap NormalsFromLights(const LightGrid& grid, const Plane<Eigen::Vector3f>& points,
+NormalMap NormalsFromLights(const LightGrid& grid, const SurfacePoints& points,
                             const LightMap& map) {
   NormalMap normals = NormalsFromLights(grid, points, map.light.View());
+  const int w = points.width();
   for (const LightMap::Refined& r : map.refined) {
-    if (map.light.data()[r.pixel] < 0 || !points.data()[r.pixel].allFinite()) continue;
+    const int x = static_cast<int>(r.pixel % w), y = static_cast<int>(r.pixel / w);
+    const Eigen::Vector3f p = points(x, y);
+    if (map.light.data()[r.pixel] < 0 || !p.allFinite()) continue;
     Eigen::Vector3d position;
-    normals.data()[r.pixel] = grid.PositionAt(r.column, r.row, &position)
-                                  ? NormalFrom(position.cast<float>(), points.data()[r.pixel])
-                                  : NoNormal();
+    normals.data()[r.pixel] =
+        grid.PositionAt(r.column, r.row, &position) ? NormalFrom(position.cast<float>(), p) : NoNormal();
   }
   return normals;
 }
 
-NormalMap NormalsFromLights(const LightGrid& grid,
-                            const Plane<Eigen::Vector3f>& points,
+NormalMap NormalsFromLights(const LightGrid& grid, const SurfacePoints& points,
                             PlaneView<const int32_t> light) {
   MESO_CHECK(light.width == points.width() && light.height == points.height());
   std::vector<Eigen::Vector3f> positions(grid.num_lights());
@@ -55,15 +50,15 @@ NormalMap NormalsFromLights(const LightGrid& grid,
   ParallelFor(0, light.height, [&](long y0, long y1) {
     for (long y = y0; y < y1; ++y) {
       const int32_t* l = light.Row(static_cast<int>(y));
-      const Eigen::Vector3f* p = points.Row(static_cast<int>(y));
       Eigen::Vector3f* out = normals.Row(static_cast<int>(y));
       for (int x = 0; x < light.width; ++x) {
-        if (l[x] < 0 || !p[x].allFinite()) {
+        if (l[x] < 0) {
           out[x] = NoNormal();
           continue;
         }
         MESO_CHECK(l[x] < grid.num_lights());
-        out[x] = NormalFrom(positions[l[x]], p[x]);
+        const Eigen::Vector3f p = points(x, static_cast<int>(y));
+        out[x] = p.allFinite() ? NormalFrom(positions[l[x]], p) : NoNormal();
       }
     }
   });

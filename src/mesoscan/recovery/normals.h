@@ -13,16 +13,37 @@
 
 namespace mesoscan {
 
-// Per pixel: the base-plane point in the camera frame (NaN where the ray
-// misses the plane), computed once per setup.
-Plane<Eigen::Vector3f> ComputeSurfacePoints(const Setup& setup);
+// The base-plane point of every pixel, in the camera frame: from K on the fly
+// when the camera has no distortion, from a precomputed map of undistorted
+// rays when it has (undistortion is iterative).
+class SurfacePoints {
+ public:
+  explicit SurfacePoints(const Setup& setup);
+  int width() const { return width_; }
+  int height() const { return height_; }
+  // NaN where the pixel's ray misses the plane.
+  Eigen::Vector3f operator()(int x, int y) const {
+    const Eigen::Vector3f ray =
+        rays_.empty() ? Eigen::Vector3f((x - cx_ - skew_ * (y - cy_)) * inv_fx_, (y - cy_) * inv_fy_, 1.f)
+                      : rays_(x, y);
+    const float denom = normal_.dot(ray);
+    const float t = denom != 0 ? offset_ / denom : -1.f;
+    return t > 0 ? Eigen::Vector3f(t * ray) : NoNormal();
+  }
 
-// `light` holds light indices, -1 for none; `points` from ComputeSurfacePoints.
-NormalMap NormalsFromLights(const LightGrid& grid,
-                            const Plane<Eigen::Vector3f>& points,
+ private:
+  int width_, height_;
+  float cx_, cy_, inv_fx_, inv_fy_, skew_;
+  Eigen::Vector3f normal_;
+  float offset_;  // normal . point of the plane
+  Plane<Eigen::Vector3f> rays_;
+};
+
+// `light` holds light indices, -1 for none.
+NormalMap NormalsFromLights(const LightGrid& grid, const SurfacePoints& points,
                             PlaneView<const int32_t> light);
 // The same, using the map's continuous positions where it has them.
-NormalMap NormalsFromLights(const LightGrid& grid,
-                            const Plane<Eigen::Vector3f>& points, const LightMap& map);
+NormalMap NormalsFromLights(const LightGrid& grid, const SurfacePoints& points,
+                            const LightMap& map);
 
 }  // namespace mesoscan

@@ -6,6 +6,7 @@
 
 #include "mesoscan/util/check.h"
 #include "mesoscan/util/error.h"
+#include "mesoscan/util/parallel.h"
 
 namespace mesoscan {
 namespace {
@@ -38,7 +39,7 @@ void SpillOptions::Check() const {
 }
 
 long RejectSpill(const LightGrid& grid, const Setup& setup,
-                 const Plane<Eigen::Vector3f>& points, PlaneView<const float> white,
+                 const SurfacePoints& points, PlaneView<const float> white,
                  const SpillOptions& options, LightMap* map) {
   options.Check();
   if (options.min_lobe_fraction <= 0) return 0;
@@ -46,33 +47,51 @@ long RejectSpill(const LightGrid& grid, const Setup& setup,
   MESO_CHECK(white.width == w && white.height == h && points.width() == w);
   const int margin = std::min(options.edge_margin,
                               (std::min(grid.columns_per_screen(), grid.vertical()) - 1) / 2);
-  Plane<float> ratio(w, h, 0.f);
+  // White level over the lobe model, for a decoded pixel.
+  auto ratio = [&](int x, int y) {
+    const double density = LightDensity(grid, setup, map->light(x, y), points(x, y));
+    return density > 0 ? static_cast<float>(white(x, y) / density) : 0.f;
+  };
+  // The reference from interior-light pixels; a sparse lattice of pixels is
+  // plenty for a median and keeps this off the recovery's critical path.
+  const long pixels = static_cast<long>(w) * h;
+  const int step = std::max(1, static_cast<int>(std::sqrt(pixels / 250000.0)));
   std::vector<float> reference;
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) {
+  for (int y = 0; y < h; y += step)
+    for (int x = 0; x < w; x += step) {
       const int l = map->light(x, y);
-      if (l < 0 || !points(x, y).allFinite()) continue;
-      const double density = LightDensity(grid, setup, l, points(x, y));
-      ratio(x, y) = density > 0 ? static_cast<float>(white(x, y) / density) : 0.f;
-      if (Interior(grid, l, margin)) reference.push_back(ratio(x, y));
+      if (l >= 0 && points(x, y).allFinite() && Interior(grid, l, margin))
+        reference.push_back(ratio(x, y));
     }
   if (static_cast<int>(reference.size()) < options.min_reference_pixels) return 0;
-  std::sort(reference.begin(), reference.end());
-  const float median = reference[reference.size() / 2];
-  const float spread = (reference[reference.size() * 3 / 4] - reference[reference.size() / 4]) / median;
+  auto quantile = [&](double q) {
+    auto it = reference.begin() + static_cast<long>(q * (reference.size() - 1));
+    std::nth_element(reference.begin(), it, reference.end());
+    return *it;
+  };
+  const float q25 = quantile(0.25), q75 = quantile(0.75), median = quantile(0.5);
   // A lobe narrower than the light spacing makes the white level lumpy (it
   // depends on how near the nearest light is): the full-lobe model does not
   // hold, and spill then costs no more than the light grid itself.
-  if (!(spread <= options.max_reference_spread)) return 0;
+  if (!(median > 0 && (q75 - q25) / median <= options.max_reference_spread)) return 0;
   const float limit = static_cast<float>(options.min_lobe_fraction) * median;
-  long rejected = 0;
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x)
-      if (map->light(x, y) >= 0 && ratio(x, y) < limit && !Interior(grid, map->light(x, y), 1)) {
-        map->light(x, y) = -1;
-        map->strength(x, y) = 0;
-        ++rejected;
+  std::vector<long> rejected_rows(h, 0);
+  ParallelFor(0, h, [&](long y0, long y1) {
+    for (long yl = y0; yl < y1; ++yl) {
+      const int y = static_cast<int>(yl);
+      for (int x = 0; x < w; ++x) {
+        const int l = map->light(x, y);
+        if (l < 0 || Interior(grid, l, 1) || !points(x, y).allFinite()) continue;
+        if (ratio(x, y) < limit) {
+          map->light(x, y) = -1;
+          map->strength(x, y) = 0;
+          ++rejected_rows[y];
+        }
       }
+    }
+  });
+  long rejected = 0;
+  for (long r : rejected_rows) rejected += r;
   return rejected;
 }
 

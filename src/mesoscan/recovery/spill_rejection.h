@@ -12,6 +12,7 @@
 
 #include "mesoscan/decoding/light_map.h"
 #include "mesoscan/geometry/light_grid.h"
+#include "mesoscan/recovery/normals.h"
 #include "mesoscan/util/image.h"
 
 #include <Eigen/Core>
@@ -34,7 +35,7 @@ struct SpillOptions {
 // `white` is the white level per pixel (fraction of full scale); pixels of
 // `map` that fail get light -1. Returns the number of pixels rejected.
 long RejectSpill(const LightGrid& grid, const Setup& setup,
-                 const Plane<Eigen::Vector3f>& points, PlaneView<const float> white,
+                 const SurfacePoints& points, PlaneView<const float> white,
                  const SpillOptions& options, LightMap* map);
 
 }  // namespace mesoscan

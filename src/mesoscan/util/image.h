@@ -2,6 +2,9 @@
 #pragma once
 
 #include <cstddef>
+#include <memory>
+#include <new>
+#include <utility>
 #include <type_traits>
 #include <vector>
 
@@ -31,13 +34,37 @@ struct PlaneView {
   bool empty() const { return data == nullptr || width == 0 || height == 0; }
 };
 
+// Allocator that leaves elements default-initialised (no zero fill): large
+// outputs are written once by their kernel, and a fill would only add a pass.
+template <typename T>
+struct DefaultInitAllocator : std::allocator<T> {
+  template <typename U>
+  struct rebind {
+    using other = DefaultInitAllocator<U>;
+  };
+  using std::allocator<T>::allocator;
+  template <typename U>
+  void construct(U* p) noexcept(std::is_nothrow_default_constructible_v<U>) {
+    ::new (static_cast<void*>(p)) U;
+  }
+  template <typename U, typename... Args>
+  void construct(U* p, Args&&... args) {
+    ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+  }
+};
+
 // Owning, contiguous plane. Copies are explicit (Clone) to keep large images
 // from being duplicated by accident.
 template <typename T>
 class Plane {
  public:
   Plane() = default;
-  Plane(int width, int height, T fill = T())
+  // Uninitialised for trivial T: the caller writes every element.
+  Plane(int width, int height)
+      : width_(width), height_(height), data_(static_cast<std::size_t>(width) * height) {
+    MESO_CHECK(width >= 0 && height >= 0);
+  }
+  Plane(int width, int height, T fill)
       : width_(width), height_(height),
         data_(static_cast<std::size_t>(width) * height, fill) {
     MESO_CHECK(width >= 0 && height >= 0);
@@ -78,7 +105,7 @@ class Plane {
  private:
   int width_ = 0;
   int height_ = 0;
-  std::vector<T> data_;
+  std::vector<T, DefaultInitAllocator<T>> data_;
 };
 
 }  // namespace mesoscan
