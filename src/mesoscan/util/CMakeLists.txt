@@ -1,4 +1,4 @@
-add_library(mesoscan_util parallel.cc file.cc)
+add_library(mesoscan_util parallel.cc file.cc image.cc)
 target_include_directories(mesoscan_util PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(mesoscan_util PUBLIC Threads::Threads)
 

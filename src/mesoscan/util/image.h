@@ -34,6 +34,13 @@ struct PlaneView {
   bool empty() const { return data == nullptr || width == 0 || height == 0; }
 };
 
+// Large buffers: 2 MiB aligned and, on Linux, backed by transparent huge
+// pages, so that first touching a 13.5 MP image costs a few page faults
+// instead of tens of thousands.
+void* AllocateLarge(std::size_t bytes);
+void FreeLarge(void* p, std::size_t bytes);
+constexpr std::size_t kLargeAllocation = std::size_t{4} << 20;
+
 // Allocator that leaves elements default-initialised (no zero fill): large
 // outputs are written once by their kernel, and a fill would only add a pass.
 template <typename T>
@@ -43,6 +50,17 @@ struct DefaultInitAllocator : std::allocator<T> {
     using other = DefaultInitAllocator<U>;
   };
   using std::allocator<T>::allocator;
+  T* allocate(std::size_t n) {
+    if (n * sizeof(T) >= kLargeAllocation) return static_cast<T*>(AllocateLarge(n * sizeof(T)));
+    return std::allocator<T>::allocate(n);
+  }
+  void deallocate(T* p, std::size_t n) {
+    if (n * sizeof(T) >= kLargeAllocation) {
+      FreeLarge(p, n * sizeof(T));
+      return;
+    }
+    std::allocator<T>::deallocate(p, n);
+  }
   template <typename U>
   void construct(U* p) noexcept(std::is_nothrow_default_constructible_v<U>) {
     ::new (static_cast<void*>(p)) U;
