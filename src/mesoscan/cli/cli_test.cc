@@ -44,12 +44,16 @@ TEST(CliTest, ModelPatternsSimulateRecoverEvaluate) {
   EXPECT_TRUE(fs::exists(dir / "filtered" / "normals.png"));
 }
 
-TEST(CliTest, DemoRunsSmall) {
+TEST(CliTest, DemoRunsSmallWithItsDefaultRelativeFolder) {
   const fs::path dir = FreshTempDir("cli_demo");
-  ASSERT_EQ(Mesoscan({"demo", "--out", dir.string(), "--size", "80x60", "--lights", "16"}), 0);
-  EXPECT_TRUE(fs::exists(dir / "metrics.md"));
-  EXPECT_TRUE(fs::exists(dir / "result" / "error.png"));
-  EXPECT_TRUE(fs::exists(dir / "result" / "relit.png"));
+  const fs::path cwd = fs::current_path();
+  fs::current_path(dir);
+  const int rc = Mesoscan({"demo", "--size", "80x60", "--lights", "16"});
+  fs::current_path(cwd);
+  ASSERT_EQ(rc, 0);
+  EXPECT_TRUE(fs::exists(dir / "mesoscan-demo" / "metrics.md"));
+  EXPECT_TRUE(fs::exists(dir / "mesoscan-demo" / "result" / "error.png"));
+  EXPECT_TRUE(fs::exists(dir / "mesoscan-demo" / "result" / "relit.png"));
 }
 
 TEST(CliTest, BadInputExitsNonZeroAndWritesNothing) {

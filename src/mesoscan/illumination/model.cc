@@ -108,6 +108,11 @@ int LightOfCode(ModelType type, int h, int v, uint64_t code) {
 void Model::Check(const std::string& where) const {
   Require(horizontal_lights > 0 && vertical_lights > 0, where,
           "horizontallights and verticallights must be positive");
+  if (type == ModelType::kSingle) {
+    Require(multiplex.size() == 0 && demultiplex.size() == 0, where,
+            "SINGLE models keep their identity matrices implicit");
+    return;
+  }
   Require(multiplex.cols() == num_lights(), where,
           "multiplex matrix has " + std::to_string(multiplex.cols()) +
               " columns, expected one per light (" +
@@ -152,9 +157,8 @@ Model CreateModel(ModelType type, int h, int v, const std::string& name) {
                             : name;
   switch (type) {
     case ModelType::kSingle:
-      model.multiplex = Eigen::MatrixXf::Identity(n, n);
-      model.demultiplex = Eigen::MatrixXf::Identity(n, n);
-      break;
+      break;  // S = T = I, implicit
+
     case ModelType::kHadamard: {
       Require(((n + 1) & n) == 0 || (IsPrime(n) && n % 4 == 3), "model",
               "Hadamard needs an S-matrix order (2^k - 1, or a prime = 3 mod "

@@ -30,11 +30,19 @@ struct Model {
   ModelType type = ModelType::kCoded;
   int horizontal_lights = 0;
   int vertical_lights = 0;
-  Eigen::MatrixXf multiplex;    // S: num_patterns x num_lights, weights in [0, 1]
+  // S: num_patterns x num_lights, weights in [0, 1]. Empty for SINGLE, whose
+  // S = T = I stay implicit so that memory does not grow as N^2.
+  Eigen::MatrixXf multiplex;
   Eigen::MatrixXf demultiplex;  // T: num_lights x num_patterns; may be empty
 
   int num_lights() const { return horizontal_lights * vertical_lights; }
-  int num_patterns() const { return static_cast<int>(multiplex.rows()); }
+  int num_patterns() const {
+    return type == ModelType::kSingle ? num_lights() : static_cast<int>(multiplex.rows());
+  }
+  // S(pattern, light), also for SINGLE.
+  float Weight(int pattern, int light) const {
+    return type == ModelType::kSingle ? (pattern == light ? 1.f : 0.f) : multiplex(pattern, light);
+  }
   bool IsCoded() const;  // one of the four coded types
   bool HasComplements() const {
     return type == ModelType::kCodedComplements ||

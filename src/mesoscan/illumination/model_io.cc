@@ -1,6 +1,7 @@
 #include "mesoscan/illumination/model_io.h"
 
 #include <cmath>
+#include <fstream>
 #include <pugixml.hpp>
 #include <sstream>
 #include <vector>
@@ -95,6 +96,14 @@ Model ReadModel(const fs::path& path) {
   const fs::path dir = path.parent_path();
   const std::string multiplex = text_of("multiplex", true);
   Require(!multiplex.empty(), where, "<multiplex> names no file");
+  if (model.type == ModelType::kSingle) {
+    // S = T = I: the files exist for the thesis's format; reading 2 N^2
+    // numbers back would only cost memory.
+    Require(patterns == model.num_lights(), where,
+            "a SINGLE model needs <numpatterns> equal to the number of lights");
+    Require(fs::exists(dir / multiplex), where, "missing matrix file " + (dir / multiplex).string());
+    return model;
+  }
   model.multiplex = ReadMatrixText(dir / multiplex);
   Require(model.multiplex.rows() == patterns, where,
           "<numpatterns> is " + std::to_string(patterns) + " but " + multiplex +
@@ -115,13 +124,39 @@ Model ReadModel(const fs::path& path) {
   return model;
 }
 
+namespace {
+
+// The identity as matrix text, row by row (SINGLE models of many lights).
+void WriteIdentityText(const fs::path& path, int n) {
+  WriteAtomically(path, [&](const fs::path& temp) {
+    std::ofstream out(temp, std::ios::binary);
+    Require(static_cast<bool>(out), path.string(), "cannot open for writing");
+    std::string row(2 * static_cast<std::size_t>(n), ' ');
+    for (int i = 0; i < n; ++i) row[2 * i] = '0';
+    row.back() = '\n';
+    for (int i = 0; i < n; ++i) {
+      row[2 * i] = '1';
+      out.write(row.data(), static_cast<std::streamsize>(row.size()));
+      row[2 * i] = '0';
+    }
+    Require(static_cast<bool>(out), path.string(), "write failed");
+  });
+}
+
+}  // namespace
+
 void WriteModel(const fs::path& path, const Model& model) {
   model.Check(path.string());
   const std::string stem = path.stem().string();
   const std::string s_name = stem + ".multiplex.txt";
   const std::string t_name = stem + ".demultiplex.txt";
-  WriteMatrixText(path.parent_path() / s_name, model.multiplex);
-  if (model.demultiplex.size() > 0)
+  if (model.type == ModelType::kSingle) {
+    WriteIdentityText(path.parent_path() / s_name, model.num_lights());
+    WriteIdentityText(path.parent_path() / t_name, model.num_lights());
+  } else {
+    WriteMatrixText(path.parent_path() / s_name, model.multiplex);
+  }
+  if (model.type != ModelType::kSingle && model.demultiplex.size() > 0)
     WriteMatrixText(path.parent_path() / t_name, model.demultiplex);
   pugi::xml_document doc;
   pugi::xml_node decl = doc.append_child(pugi::node_declaration);
@@ -136,7 +171,7 @@ void WriteModel(const fs::path& path, const Model& model) {
   add("verticallights", std::to_string(model.vertical_lights));
   add("numpatterns", std::to_string(model.num_patterns()));
   add("multiplex", s_name);
-  if (model.demultiplex.size() > 0) add("demultiplex", t_name);
+  if (model.type == ModelType::kSingle || model.demultiplex.size() > 0) add("demultiplex", t_name);
   std::ostringstream out;
   doc.save(out, "  ");
   WriteTextFile(path, out.str());

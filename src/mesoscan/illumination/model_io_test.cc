@@ -21,8 +21,14 @@ TEST(ModelIoTest, RoundTripEveryType) {
     EXPECT_EQ(back.type, m.type);
     EXPECT_EQ(back.name, m.name);
     EXPECT_EQ(back.horizontal_lights, m.horizontal_lights);
+    EXPECT_EQ(back.num_patterns(), m.num_patterns());
     EXPECT_EQ(back.multiplex, m.multiplex);
-    EXPECT_LT((back.demultiplex - m.demultiplex).cwiseAbs().maxCoeff(), 1e-6);
+    ASSERT_EQ(back.demultiplex.size(), m.demultiplex.size());
+    if (m.demultiplex.size() > 0) {
+      EXPECT_LT((back.demultiplex - m.demultiplex).cwiseAbs().maxCoeff(), 1e-6);
+    }
+    for (int p = 0; p < m.num_patterns(); p += 3)
+      for (int l = 0; l < m.num_lights(); ++l) EXPECT_EQ(back.Weight(p, l), m.Weight(p, l));
   }
   EXPECT_NE(ReadTextFile(dir / "m.xml").find("<multiplexedilluminaton>"), std::string::npos);
 }

@@ -23,7 +23,7 @@ Plane<uint8_t> RenderPatternImage(const Model& model, const LightGrid& grid,
       for (int x = 0; x < s.width_px; ++x) {
         const int light = grid.LightAtPixel(screen, x, static_cast<int>(y));
         row[x] = static_cast<uint8_t>(
-            std::lround(255.f * model.multiplex(pattern, light)));
+            std::lround(255.f * model.Weight(pattern, light)));
       }
     }
   });

@@ -11,9 +11,11 @@ using nlohmann::json;
 
 namespace {
 
+// `p` as written in a manifest in `dir`: relative to `dir`, whether the two
+// were given absolute or relative to the working directory.
 fs::path Relative(const fs::path& p, const fs::path& dir) {
   if (p.empty()) return p;
-  return p.is_absolute() ? p.lexically_relative(dir) : p;
+  return fs::absolute(p).lexically_normal().lexically_relative(fs::absolute(dir).lexically_normal());
 }
 
 }  // namespace

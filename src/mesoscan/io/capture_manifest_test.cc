@@ -28,6 +28,23 @@ TEST(CaptureManifestTest, RoundTrip) {
   EXPECT_EQ(back.truth_normals, m.truth_normals);
 }
 
+TEST(CaptureManifestTest, RelativeFolderRoundTrip) {
+  const auto dir = FreshTempDir("manifest_relative");
+  const auto cwd = std::filesystem::current_path();
+  std::filesystem::current_path(dir);
+  std::filesystem::create_directories("cap");
+  WriteTextFile("cap/p0.png", "x");
+  CaptureManifest m;
+  m.model = "cap/model.xml";
+  m.setup = "cap/setup.json";
+  m.images = {"cap/p0.png"};
+  WriteCaptureManifest("cap", m);
+  const CaptureManifest back = ReadCaptureManifest("cap");
+  EXPECT_EQ(back.images[0].lexically_normal(), std::filesystem::path("cap/p0.png"));
+  EXPECT_NE(ReadTextFile("cap/manifest.json").find("\"p0.png\""), std::string::npos);
+  std::filesystem::current_path(cwd);
+}
+
 TEST(CaptureManifestTest, BadManifestsAreErrors) {
   const auto dir = FreshTempDir("manifest_bad");
   EXPECT_THROW(ReadCaptureManifest(dir), InputError);  // no file

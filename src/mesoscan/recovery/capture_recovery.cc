@@ -77,7 +77,8 @@ Recovery RecoverCapture(const fs::path& dir, const RecoverOptions& options) {
   r.model = ReadModel(manifest.model);
   const LightGrid grid(r.setup, r.model.horizontal_lights, r.model.vertical_lights);
   const std::string where = (dir / "manifest.json").string();
-  const bool single_kind = manifest.kind == "single";
+  // A SINGLE model's patterns are single-source images whatever the kind.
+  const bool single_kind = manifest.kind == "single" || r.model.type == ModelType::kSingle;
   const int expected = single_kind ? r.model.num_lights() : r.model.num_patterns();
   Require(static_cast<int>(manifest.images.size()) == expected, where,
           "lists " + std::to_string(manifest.images.size()) + " images but model '" +

@@ -42,7 +42,9 @@ int WriteSimulatedCapture(const fs::path& dir, const Setup& setup, const Model& 
   EnsureDirectory(dir);
   EnsureDirectory(dir / "truth");
   CaptureManifest manifest;
-  manifest.kind = options.single_sources ? "single" : "patterns";
+  // A SINGLE model's patterns are the single-source images.
+  const bool single = options.single_sources || model.type == ModelType::kSingle;
+  manifest.kind = single ? "single" : "patterns";
   manifest.setup = dir / "setup.json";
   manifest.model = dir / "model.xml";
   WriteSetup(manifest.setup, setup);
@@ -50,7 +52,7 @@ int WriteSimulatedCapture(const fs::path& dir, const Setup& setup, const Model& 
   const int bits = options.render.bit_depth;
   double exposure = options.render.exposure;
   int count = 0;
-  if (options.single_sources) {
+  if (single) {
     // Streamed: one light at a time. Auto exposure puts a full highlight at 90 %.
     if (exposure <= 0) exposure = 0.9 / (options.render.specular + options.render.ambient);
     for (int l = 0; l < model.num_lights(); ++l) {
