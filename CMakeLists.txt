@@ -19,6 +19,8 @@ find_package(pugixml REQUIRED)
 find_package(CLI11 REQUIRED)
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+# sqrt without errno lets the normal kernels vectorise; nothing reads errno.
+add_compile_options(-fno-math-errno)
 
 if(MESOSCAN_BUILD_TESTS)
   enable_testing()

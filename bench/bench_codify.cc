@@ -22,16 +22,20 @@ const Model& GrayComplementsModel() {
   return model;
 }
 const std::vector<Plane<uint16_t>>& Images() {
-  static const std::vector<Plane<uint16_t>> images = MakePatternImages(GrayModel());
+  static const std::vector<Plane<uint16_t>> images =
+      MakePatternImages(GrayModel());
   return images;
 }
 const std::vector<Plane<uint16_t>>& ComplementImages() {
-  static const std::vector<Plane<uint16_t>> images = MakePatternImages(GrayComplementsModel());
+  static const std::vector<Plane<uint16_t>> images =
+      MakePatternImages(GrayComplementsModel());
   return images;
 }
 
-void SetBytes(benchmark::State& state, const std::vector<Plane<uint16_t>>& images) {
-  state.SetBytesProcessed(state.iterations() * images.size() * images[0].size() * 2);
+void SetBytes(benchmark::State& state,
+              const std::vector<Plane<uint16_t>>& images) {
+  state.SetBytesProcessed(state.iterations() * images.size() *
+                          images[0].size() * 2);
   state.counters["ns_per_pixel"] = benchmark::Counter(
       static_cast<double>(state.iterations()) * images[0].size(),
       benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
@@ -46,7 +50,8 @@ void BM_PlainRead13(benchmark::State& state) {
 void BM_Codify13(benchmark::State& state) {
   const auto views = Views(Images());
   LightMap map;
-  Codify(GrayModel(), views, {}, CodifyOptions(), &map);  // first touch of the output
+  Codify(GrayModel(), views, {}, CodifyOptions(),
+         &map);  // first touch of the output
   for (auto _ : state) {
     Codify(GrayModel(), views, {}, CodifyOptions(), &map);
     benchmark::DoNotOptimize(map.light.data());
@@ -103,7 +108,8 @@ void BM_OpenCVGetProjPixel(benchmark::State& state) {
     for (int which : {j, j + k}) {
       cv::Mat m(kHeight, kWidth, CV_8U);
       for (int y = 0; y < kHeight; ++y)
-        for (int x = 0; x < kWidth; ++x) m.at<uint8_t>(y, x) = images[which](x, y) >> 8;
+        for (int x = 0; x < kWidth; ++x)
+          m.at<uint8_t>(y, x) = images[which](x, y) >> 8;
       pattern_images.push_back(m);
     }
   cv::structured_light::GrayCodePattern::Params params;

@@ -15,14 +15,16 @@ namespace mesoscan::bench {
 
 constexpr int kWidth = 4500, kHeight = 3000;
 
-inline std::vector<Plane<uint16_t>> MakePatternImages(const Model& model, int width = kWidth,
+inline std::vector<Plane<uint16_t>> MakePatternImages(const Model& model,
+                                                      int width = kWidth,
                                                       int height = kHeight) {
   std::vector<Plane<uint16_t>> images;
-  for (int j = 0; j < model.num_patterns(); ++j) images.emplace_back(width, height);
+  for (int j = 0; j < model.num_patterns(); ++j)
+    images.emplace_back(width, height);
   ParallelFor(0, height, [&](long y0, long y1) {
     std::mt19937 rng(static_cast<unsigned>(y0));
-    std::uniform_int_distribution<int> light(0, model.num_lights() - 1), level(20000, 60000),
-        floor(0, 3000);
+    std::uniform_int_distribution<int> light(0, model.num_lights() - 1),
+        level(20000, 60000), floor(0, 3000);
     for (long y = y0; y < y1; ++y)
       for (int x = 0; x < width; ++x) {
         const int l = light(rng), v = level(rng), f = floor(rng);
@@ -34,7 +36,8 @@ inline std::vector<Plane<uint16_t>> MakePatternImages(const Model& model, int wi
   return images;
 }
 
-inline std::vector<PlaneView<const uint16_t>> Views(const std::vector<Plane<uint16_t>>& images) {
+inline std::vector<PlaneView<const uint16_t>> Views(
+    const std::vector<Plane<uint16_t>>& images) {
   std::vector<PlaneView<const uint16_t>> views;
   for (const auto& image : images) views.push_back(image.View());
   return views;

@@ -64,8 +64,14 @@ void BM_RecoverCapture(benchmark::State& state) {
   }
 }
 
-BENCHMARK(BM_DecodePngFiles)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(5);
-BENCHMARK(BM_RecoverCapture)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(5);
+BENCHMARK(BM_DecodePngFiles)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MinTime(5);
+BENCHMARK(BM_RecoverCapture)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MinTime(5);
 
 }  // namespace
 }  // namespace mesoscan::bench

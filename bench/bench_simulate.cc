@@ -26,11 +26,21 @@ void Render(benchmark::State& state, double cutoff) {
   }
 }
 
-void BM_Simulate13Patterns4096Lights(benchmark::State& state) { Render(state, 1e-7); }
-void BM_Simulate13Patterns4096LightsNoCutoff(benchmark::State& state) { Render(state, 1e-300); }
+void BM_Simulate13Patterns4096Lights(benchmark::State& state) {
+  Render(state, 1e-7);
+}
+void BM_Simulate13Patterns4096LightsNoCutoff(benchmark::State& state) {
+  Render(state, 1e-300);
+}
 
-BENCHMARK(BM_Simulate13Patterns4096Lights)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(2);
-BENCHMARK(BM_Simulate13Patterns4096LightsNoCutoff)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
+BENCHMARK(BM_Simulate13Patterns4096Lights)
+    ->Unit(benchmark::kSecond)
+    ->UseRealTime()
+    ->Iterations(2);
+BENCHMARK(BM_Simulate13Patterns4096LightsNoCutoff)
+    ->Unit(benchmark::kSecond)
+    ->UseRealTime()
+    ->Iterations(1);
 
 }  // namespace
 }  // namespace mesoscan

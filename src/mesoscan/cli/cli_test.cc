@@ -24,23 +24,35 @@ int Mesoscan(std::vector<std::string> args) {
 TEST(CliTest, ModelPatternsSimulateRecoverEvaluate) {
   const fs::path dir = FreshTempDir("cli");
   const std::string d = dir.string();
-  ASSERT_EQ(Mesoscan({"setup", "two-screen", "--out", d + "/setup.json", "--camera-px", "64x48",
-                 "--screen-px", "192x108", "--pitch-mm", "2.745"}), 0);
-  ASSERT_EQ(Mesoscan({"model", "create", "--type", "CODEDILLUMINATION_GRAY", "--horizontal", "8",
-                 "--vertical", "8", "--out", d + "/model.xml"}), 0);
-  ASSERT_EQ(Mesoscan({"patterns", "--model", d + "/model.xml", "--setup", d + "/setup.json", "--out",
-                 d + "/patterns"}), 0);
+  ASSERT_EQ(Mesoscan({"setup", "two-screen", "--out", d + "/setup.json",
+                      "--camera-px", "64x48", "--screen-px", "192x108",
+                      "--pitch-mm", "2.745"}),
+            0);
+  ASSERT_EQ(Mesoscan({"model", "create", "--type", "CODEDILLUMINATION_GRAY",
+                      "--horizontal", "8", "--vertical", "8", "--out",
+                      d + "/model.xml"}),
+            0);
+  ASSERT_EQ(Mesoscan({"patterns", "--model", d + "/model.xml", "--setup",
+                      d + "/setup.json", "--out", d + "/patterns"}),
+            0);
   EXPECT_TRUE(fs::exists(dir / "patterns" / "pattern_006_right.png"));
-  ASSERT_EQ(Mesoscan({"simulate", "--model", d + "/model.xml", "--setup", d + "/setup.json", "--out",
-                 d + "/capture", "--sample", "bumps"}), 0);
-  ASSERT_EQ(Mesoscan({"recover", "--captures", d + "/capture", "--out", d + "/result", "--filter"}), 0);
+  ASSERT_EQ(Mesoscan({"simulate", "--model", d + "/model.xml", "--setup",
+                      d + "/setup.json", "--out", d + "/capture", "--sample",
+                      "bumps"}),
+            0);
+  ASSERT_EQ(Mesoscan({"recover", "--captures", d + "/capture", "--out",
+                      d + "/result", "--filter"}),
+            0);
   const NormalMap n = ReadNormalsNpy(dir / "result" / "normals.npy");
   EXPECT_EQ(n.width(), 64);
-  ASSERT_EQ(Mesoscan({"evaluate", "--normals", d + "/result/normals.npy", "--truth",
-                 d + "/capture/truth/normals.npy", "--sees-screen",
-                 d + "/capture/truth/sees_screen.png"}), 0);
-  ASSERT_EQ(Mesoscan({"filter", "--normals", d + "/result/normals.npy", "--out", d + "/filtered",
-                 "--setup", d + "/setup.json", "--fill-holes"}), 0);
+  ASSERT_EQ(Mesoscan({"evaluate", "--normals", d + "/result/normals.npy",
+                      "--truth", d + "/capture/truth/normals.npy",
+                      "--sees-screen", d + "/capture/truth/sees_screen.png"}),
+            0);
+  ASSERT_EQ(
+      Mesoscan({"filter", "--normals", d + "/result/normals.npy", "--out",
+                d + "/filtered", "--setup", d + "/setup.json", "--fill-holes"}),
+      0);
   EXPECT_TRUE(fs::exists(dir / "filtered" / "normals.png"));
 }
 
@@ -60,14 +72,23 @@ TEST(CliTest, BadInputExitsNonZeroAndWritesNothing) {
   const fs::path dir = FreshTempDir("cli_bad");
   const std::string d = dir.string();
   EXPECT_EQ(Mesoscan({"nonsense"}), 2);
-  EXPECT_NE(Mesoscan({"recover", "--captures", d + "/missing", "--out", d + "/out"}), 0);
+  EXPECT_NE(
+      Mesoscan({"recover", "--captures", d + "/missing", "--out", d + "/out"}),
+      0);
   EXPECT_FALSE(fs::exists(dir / "out"));
-  EXPECT_NE(Mesoscan({"model", "create", "--type", "HADAMARD", "--horizontal", "4", "--vertical", "4",
-                 "--out", d + "/h.xml"}), 0);
+  EXPECT_NE(Mesoscan({"model", "create", "--type", "HADAMARD", "--horizontal",
+                      "4", "--vertical", "4", "--out", d + "/h.xml"}),
+            0);
   EXPECT_FALSE(fs::exists(dir / "h.xml"));
-  EXPECT_NE(Mesoscan({"recover", "--captures", d, "--out", d + "/o", "--method", "guess"}), 0);
-  EXPECT_NE(Mesoscan({"setup", "two-screen", "--out", d + "/s.json", "--camera-px", "64by48"}), 0);
-  EXPECT_NE(Mesoscan({"setup", "two-screen", "--out", d + "/s.json", "--distance-mm", "-5"}), 0);
+  EXPECT_NE(Mesoscan({"recover", "--captures", d, "--out", d + "/o", "--method",
+                      "guess"}),
+            0);
+  EXPECT_NE(Mesoscan({"setup", "two-screen", "--out", d + "/s.json",
+                      "--camera-px", "64by48"}),
+            0);
+  EXPECT_NE(Mesoscan({"setup", "two-screen", "--out", d + "/s.json",
+                      "--distance-mm", "-5"}),
+            0);
   EXPECT_FALSE(fs::exists(dir / "s.json"));
 }
 

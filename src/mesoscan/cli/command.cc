@@ -22,11 +22,13 @@ int Guarded(const std::string& command, const std::function<int()>& body) {
   }
 }
 
-void ParseSize(const std::string& text, const std::string& option, int* width, int* height) {
+void ParseSize(const std::string& text, const std::string& option, int* width,
+               int* height) {
   int w = 0, h = 0;
   char extra = 0;
-  Require(std::sscanf(text.c_str(), "%dx%d%c", &w, &h, &extra) == 2 && w > 0 && h > 0, option,
-          "'" + text + "' is not a size like 640x480");
+  Require(std::sscanf(text.c_str(), "%dx%d%c", &w, &h, &extra) == 2 && w > 0 &&
+              h > 0,
+          option, "'" + text + "' is not a size like 640x480");
   *width = w;
   *height = h;
 }
@@ -38,24 +40,32 @@ int RunMain(int argc, char** argv) {
     const char* help;
   };
   static const Command commands[] = {
-      {"demo", RunDemo, "simulate a scan of a built-in sample, recover it, report accuracy"},
-      {"model", RunModel, "create a multiplexed illumination model (thesis XML)"},
-      {"patterns", RunPatterns, "write a model's pattern images for each screen"},
-      {"simulate", RunSimulate, "render a capture folder of a sample (built-in, normal or height map)"},
+      {"demo", RunDemo,
+       "simulate a scan of a built-in sample, recover it, report accuracy"},
+      {"model", RunModel,
+       "create a multiplexed illumination model (thesis XML)"},
+      {"patterns", RunPatterns,
+       "write a model's pattern images for each screen"},
+      {"simulate", RunSimulate,
+       "render a capture folder of a sample (built-in, normal or height map)"},
       {"recover", RunRecover, "decode a capture folder into a normal map"},
       {"filter", RunFilter, "bilateral-filter a normal map"},
       {"evaluate", RunEvaluate, "compare a normal map with ground truth"},
-      {"experiments", RunExperiments, "reproduce the thesis's chapter-6 tables on the simulator"},
+      {"experiments", RunExperiments,
+       "reproduce the thesis's chapter-6 tables on the simulator"},
       {"setup", RunSetup, "write setup.json for a measured setup (two-screen)"},
   };
   if (argc >= 2) {
     for (const Command& c : commands)
       if (std::strcmp(argv[1], c.name) == 0) return c.run(argc - 1, argv + 1);
   }
-  std::fprintf(argc >= 2 && std::strcmp(argv[1], "--help") != 0 ? stderr : stdout,
-               "usage: mesoscan <command> [options]   (mesoscan <command> --help)\n\n");
+  std::fprintf(
+      argc >= 2 && std::strcmp(argv[1], "--help") != 0 ? stderr : stdout,
+      "usage: mesoscan <command> [options]   (mesoscan <command> --help)\n\n");
   for (const Command& c : commands) std::printf("  %-12s %s\n", c.name, c.help);
-  if (argc < 2 || std::strcmp(argv[1], "--help") == 0 || std::strcmp(argv[1], "-h") == 0) return argc < 2 ? 2 : 0;
+  if (argc < 2 || std::strcmp(argv[1], "--help") == 0 ||
+      std::strcmp(argv[1], "-h") == 0)
+    return argc < 2 ? 2 : 0;
   std::fprintf(stderr, "mesoscan: unknown command '%s'\n", argv[1]);
   return 2;
 }

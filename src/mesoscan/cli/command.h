@@ -26,6 +26,7 @@ int RunMain(int argc, char** argv);
 int Guarded(const std::string& command, const std::function<int()>& body);
 
 // "640x480" -> (640, 480); throws InputError naming `option`.
-void ParseSize(const std::string& text, const std::string& option, int* width, int* height);
+void ParseSize(const std::string& text, const std::string& option, int* width,
+               int* height);
 
 }  // namespace mesoscan

@@ -5,49 +5,81 @@
 namespace mesoscan {
 
 void AddRenderOptions(CLI::App* app, RenderOptions* o) {
-  app->add_option("--phong", o->phong_exponent, "Phong exponent n of (V.R)^n (eq. 5.9)")->capture_default_str();
-  app->add_option("--specular", o->specular, "k_s, a highlight's peak radiance")->capture_default_str();
-  app->add_option("--albedo", o->diffuse_albedo, "diffuse albedo")->capture_default_str();
-  app->add_option("--ambient", o->ambient, "ambient radiance")->capture_default_str();
-  app->add_option("--black-level", o->black_level, "screen black level, 0..1")->capture_default_str();
-  app->add_option("--gamma", o->display_gamma, "display gamma")->capture_default_str();
-  app->add_option("--lcd-falloff", o->lcd_falloff, "LCD angular falloff exponent (cos^k)")->capture_default_str();
-  app->add_flag("--inverse-distance", o->inverse_distance, "the I_p/d factor of eq. 5.8");
-  app->add_option("--exposure", o->exposure, "radiance to full scale; 0 = auto")->capture_default_str();
-  app->add_option("--noise", o->noise_sigma, "sensor noise sigma, fraction of full scale")->capture_default_str();
+  app->add_option("--phong", o->phong_exponent,
+                  "Phong exponent n of (V.R)^n (eq. 5.9)")
+      ->capture_default_str();
+  app->add_option("--specular", o->specular, "k_s, a highlight's peak radiance")
+      ->capture_default_str();
+  app->add_option("--albedo", o->diffuse_albedo, "diffuse albedo")
+      ->capture_default_str();
+  app->add_option("--ambient", o->ambient, "ambient radiance")
+      ->capture_default_str();
+  app->add_option("--black-level", o->black_level, "screen black level, 0..1")
+      ->capture_default_str();
+  app->add_option("--gamma", o->display_gamma, "display gamma")
+      ->capture_default_str();
+  app->add_option("--lcd-falloff", o->lcd_falloff,
+                  "LCD angular falloff exponent (cos^k)")
+      ->capture_default_str();
+  app->add_flag("--inverse-distance", o->inverse_distance,
+                "the I_p/d factor of eq. 5.8");
+  app->add_option("--exposure", o->exposure, "radiance to full scale; 0 = auto")
+      ->capture_default_str();
+  app->add_option("--noise", o->noise_sigma,
+                  "sensor noise sigma, fraction of full scale")
+      ->capture_default_str();
   app->add_option("--bits", o->bit_depth, "8 or 16")->capture_default_str();
   app->add_option("--seed", o->seed, "noise seed")->capture_default_str();
 }
 
 void AddRecoverOptions(CLI::App* app, RecoverOptions* o, RecoverFlags* f) {
-  app->add_option("--method", f->method, "auto, single, decode or codify")->capture_default_str();
-  app->add_option("--threshold", o->threshold.threshold,
-                  "t for single/decode: lowest highlight intensity, fraction of full scale")
+  app->add_option("--method", f->method, "auto, single, decode or codify")
       ->capture_default_str();
-  app->add_option("--range", o->threshold.range, "r for single/decode (1 = off)")->capture_default_str();
-  app->add_option("--rule", f->rule, "codify bit rule: half (default) or thesis (t and r of 5.9)")
+  app->add_option("--threshold", o->threshold.threshold,
+                  "t for single/decode: lowest highlight intensity, fraction "
+                  "of full scale")
+      ->capture_default_str();
+  app->add_option("--range", o->threshold.range,
+                  "r for single/decode (1 = off)")
+      ->capture_default_str();
+  app->add_option("--rule", f->rule,
+                  "codify bit rule: half (default) or thesis (t and r of 5.9)")
       ->capture_default_str();
   app->add_option("--code-threshold", o->codify.threshold,
-                  "codify: a highlight needs all-on minus black >= this")->capture_default_str();
-  app->add_option("--code-range", o->codify.range, "codify, thesis rule: r")->capture_default_str();
-  app->add_option("--min-bit-contrast", o->codify.min_bit_contrast,
-                  "complements: reject pixels with a weaker bit")->capture_default_str();
-  app->add_option("--ambiguous-contrast", o->codify.ambiguous_contrast,
-                  "bits weaker than this are resolved to the centroid of their lights; 0 = off")
+                  "codify: a highlight needs all-on minus black >= this")
       ->capture_default_str();
-  app->add_flag("--no-spill-rejection", f->no_spill_rejection, "keep glossy spill off the screens");
-  app->add_flag("--no-black", f->no_black, "do not subtract the capture's black frame");
+  app->add_option("--code-range", o->codify.range, "codify, thesis rule: r")
+      ->capture_default_str();
+  app->add_option("--min-bit-contrast", o->codify.min_bit_contrast,
+                  "complements: reject pixels with a weaker bit")
+      ->capture_default_str();
+  app->add_option("--ambiguous-contrast", o->codify.ambiguous_contrast,
+                  "bits weaker than this are resolved to the centroid of their "
+                  "lights; 0 = off")
+      ->capture_default_str();
+  app->add_flag("--no-spill-rejection", f->no_spill_rejection,
+                "keep glossy spill off the screens");
+  app->add_flag("--no-black", f->no_black,
+                "do not subtract the capture's black frame");
   app->add_flag("--filter", o->filter, "bilateral-filter the normal map");
-  app->add_option("--sigma-spatial", o->bilateral.sigma_spatial, "filter: pixels")->capture_default_str();
-  app->add_option("--sigma-range", o->bilateral.sigma_range, "filter: normal distance")->capture_default_str();
-  app->add_flag("--fill-holes", o->bilateral.fill_holes, "filter: fill pixels without a normal");
+  app->add_option("--sigma-spatial", o->bilateral.sigma_spatial,
+                  "filter: pixels")
+      ->capture_default_str();
+  app->add_option("--sigma-range", o->bilateral.sigma_range,
+                  "filter: normal distance")
+      ->capture_default_str();
+  app->add_flag("--fill-holes", o->bilateral.fill_holes,
+                "filter: fill pixels without a normal");
 }
 
 void FinishRecoverOptions(const RecoverFlags& f, RecoverOptions* o) {
   o->method = ParseRecoveryMethod(f.method);
-  if (f.rule == "half") o->codify.rule = CodifyOptions::Rule::kHalfOfAllOn;
-  else if (f.rule == "thesis") o->codify.rule = CodifyOptions::Rule::kThesis;
-  else throw InputError("--rule '" + f.rule + "': use half or thesis");
+  if (f.rule == "half")
+    o->codify.rule = CodifyOptions::Rule::kHalfOfAllOn;
+  else if (f.rule == "thesis")
+    o->codify.rule = CodifyOptions::Rule::kThesis;
+  else
+    throw InputError("--rule '" + f.rule + "': use half or thesis");
   if (f.no_spill_rejection) o->spill.min_lobe_fraction = 0;
   o->subtract_black = !f.no_black;
   o->Check();

@@ -10,15 +10,22 @@ namespace mesoscan {
 
 int RunEvaluate(int argc, char** argv) {
   return Guarded("evaluate", [&] {
-    CLI::App app("Compare a recovered normal map with ground truth: the thesis's measures (black "
-                 "pixels, average and highest vector distance, eq. 6.1) and angular errors.",
-                 "mesoscan evaluate");
+    CLI::App app(
+        "Compare a recovered normal map with ground truth: the thesis's "
+        "measures (black "
+        "pixels, average and highest vector distance, eq. 6.1) and angular "
+        "errors.",
+        "mesoscan evaluate");
     std::string normals, truth, sees;
     double wrong_deg = 5;
     app.add_option("--normals", normals, "recovered normals.npy")->required();
-    app.add_option("--truth", truth, "ground-truth normals.npy (a simulated capture's truth/)")->required();
-    app.add_option("--sees-screen", sees, "truth/sees_screen.png, for coverage");
-    app.add_option("--wrong-deg", wrong_deg, "errors above this count as wrong")->capture_default_str();
+    app.add_option("--truth", truth,
+                   "ground-truth normals.npy (a simulated capture's truth/)")
+        ->required();
+    app.add_option("--sees-screen", sees,
+                   "truth/sees_screen.png, for coverage");
+    app.add_option("--wrong-deg", wrong_deg, "errors above this count as wrong")
+        ->capture_default_str();
     app.parse(argc, argv);
     const NormalMap recovered = ReadNormalsNpy(normals);
     const NormalMap truth_map = ReadNormalsNpy(truth);
@@ -26,10 +33,12 @@ int RunEvaluate(int argc, char** argv) {
     if (!sees.empty()) {
       const Plane<uint16_t> m = ReadIntensity(sees);
       mask = Plane<uint8_t>(m.width(), m.height());
-      for (std::size_t i = 0; i < m.size(); ++i) mask.data()[i] = m.data()[i] > 0 ? 255 : 0;
+      for (std::size_t i = 0; i < m.size(); ++i)
+        mask.data()[i] = m.data()[i] > 0 ? 255 : 0;
     }
     const Metrics m = Evaluate(recovered, truth_map, mask, wrong_deg);
-    std::printf("%s%s", MetricsHeader().c_str(), MetricsRow(normals, m).c_str());
+    std::printf("%s%s", MetricsHeader().c_str(),
+                MetricsRow(normals, m).c_str());
     return 0;
   });
 }

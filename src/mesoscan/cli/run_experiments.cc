@@ -11,15 +11,20 @@ namespace mesoscan {
 
 int RunExperiments(int argc, char** argv) {
   return Guarded("experiments", [&] {
-    CLI::App app("Reproduce the thesis's chapter-6 tables (6.2, 6.3, 6.4/6.5) on the simulator "
-                 "and print them as Markdown.", "mesoscan experiments");
+    CLI::App app(
+        "Reproduce the thesis's chapter-6 tables (6.2, 6.3, 6.4/6.5) on the "
+        "simulator "
+        "and print them as Markdown.",
+        "mesoscan experiments");
     std::string size = "640x480", samples = "wall,bumps", out;
     ExperimentOptions o;
     bool quick = false;
     app.add_option("--size", size, "camera size")->capture_default_str();
-    app.add_option("--samples", samples, "comma-separated built-in samples")->capture_default_str();
+    app.add_option("--samples", samples, "comma-separated built-in samples")
+        ->capture_default_str();
     app.add_option("--out", out, "also write the tables to this Markdown file");
-    app.add_flag("--quick", quick, "skip the decoded table and the 4096 single-source images");
+    app.add_flag("--quick", quick,
+                 "skip the decoded table and the 4096 single-source images");
     AddRenderOptions(&app, &o.render);
     app.parse(argc, argv);
     ParseSize(size, "--size", &o.setup.camera_width, &o.setup.camera_height);

@@ -11,32 +11,44 @@ namespace mesoscan {
 
 int RunModel(int argc, char** argv) {
   return Guarded("model", [&] {
-    CLI::App app("Create a multiplexed illumination model: the thesis's XML file (fig. 5.2) "
-                 "with its multiplex and demultiplex matrices beside it.", "mesoscan model");
+    CLI::App app(
+        "Create a multiplexed illumination model: the thesis's XML file (fig. "
+        "5.2) "
+        "with its multiplex and demultiplex matrices beside it.",
+        "mesoscan model");
     app.require_subcommand(1);
     CLI::App* create = app.add_subcommand("create", "create a model file");
     std::string type = "CODEDILLUMINATION_GRAY_COMPLEMENTS", out, name;
     int horizontal = 64, vertical = 64;
     bool least_squares = false;
-    create->add_option("--type", type,
-                       "SINGLE, CODEDILLUMINATION, CODEDILLUMINATION_COMPLEMENTS, "
-                       "CODEDILLUMINATION_GRAY, CODEDILLUMINATION_GRAY_COMPLEMENTS, HADAMARD")
+    create
+        ->add_option(
+            "--type", type,
+            "SINGLE, CODEDILLUMINATION, CODEDILLUMINATION_COMPLEMENTS, "
+            "CODEDILLUMINATION_GRAY, CODEDILLUMINATION_GRAY_COMPLEMENTS, "
+            "HADAMARD")
         ->capture_default_str();
-    create->add_option("--horizontal", horizontal, "lights across (all screens)")->capture_default_str();
-    create->add_option("--vertical", vertical, "lights down")->capture_default_str();
+    create
+        ->add_option("--horizontal", horizontal, "lights across (all screens)")
+        ->capture_default_str();
+    create->add_option("--vertical", vertical, "lights down")
+        ->capture_default_str();
     create->add_option("--name", name, "model name (default: type and size)");
     create->add_option("--out", out, "model XML file to write")->required();
     create->add_flag("--least-squares", least_squares,
-                     "demultiplex by the thesis's per-row constrained least squares (eq. 4.13) "
+                     "demultiplex by the thesis's per-row constrained least "
+                     "squares (eq. 4.13) "
                      "instead of the closed form");
     app.parse(argc, argv);
     Model model = CreateModel(ParseModelType(type), horizontal, vertical, name);
     if (least_squares && model.IsCoded())
       model.demultiplex =
-          DemultiplexConstrainedLeastSquares(model.multiplex.cast<double>()).cast<float>();
+          DemultiplexConstrainedLeastSquares(model.multiplex.cast<double>())
+              .cast<float>();
     WriteModel(out, model);
     std::printf("wrote %s: %s, %d x %d lights, %d patterns\n", out.c_str(),
-                ModelTypeName(model.type).c_str(), horizontal, vertical, model.num_patterns());
+                ModelTypeName(model.type).c_str(), horizontal, vertical,
+                model.num_patterns());
     return 0;
   });
 }

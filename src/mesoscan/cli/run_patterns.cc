@@ -9,8 +9,11 @@ namespace mesoscan {
 
 int RunPatterns(int argc, char** argv) {
   return Guarded("patterns", [&] {
-    CLI::App app("Write every pattern of a model as one 8-bit PNG per screen at the screen's "
-                 "native resolution (MSB first), plus DIR/manifest.json.", "mesoscan patterns");
+    CLI::App app(
+        "Write every pattern of a model as one 8-bit PNG per screen at the "
+        "screen's "
+        "native resolution (MSB first), plus DIR/manifest.json.",
+        "mesoscan patterns");
     std::string model_path, setup_path, out;
     app.add_option("--model", model_path, "model XML")->required();
     app.add_option("--setup", setup_path, "setup.json")->required();

@@ -10,16 +10,21 @@ namespace mesoscan {
 
 int RunRecover(int argc, char** argv) {
   return Guarded("recover", [&] {
-    CLI::App app("Decode a capture folder into normals.npy (HxWx3 float32, camera frame, NaN "
-                 "where none), normals.png (16-bit, sample frame, eq. 5.7) and mask.png.",
-                 "mesoscan recover");
+    CLI::App app(
+        "Decode a capture folder into normals.npy (HxWx3 float32, camera "
+        "frame, NaN "
+        "where none), normals.png (16-bit, sample frame, eq. 5.7) and "
+        "mask.png.",
+        "mesoscan recover");
     std::string captures, out;
     int threads = 0;
     RecoverOptions options;
     RecoverFlags flags;
-    app.add_option("--captures", captures, "capture folder with manifest.json")->required();
+    app.add_option("--captures", captures, "capture folder with manifest.json")
+        ->required();
     app.add_option("--out", out, "output folder")->required();
-    app.add_option("--threads", threads, "worker threads (0 = all cores)")->capture_default_str();
+    app.add_option("--threads", threads, "worker threads (0 = all cores)")
+        ->capture_default_str();
     AddRecoverOptions(&app, &options, &flags);
     app.parse(argc, argv);
     FinishRecoverOptions(flags, &options);
@@ -27,10 +32,13 @@ int RunRecover(int argc, char** argv) {
     const Recovery r = RecoverCapture(captures, options);
     WriteRecovery(out, r);
     long found = 0;
-    for (std::size_t i = 0; i < r.normals.size(); ++i) found += HasNormal(r.normals.data()[i]);
-    std::printf("%s: %ld of %zu pixels have a normal (%.1f %%); wrote %s/normals.npy, normals.png, mask.png\n",
-                RecoveryMethodName(r.method).c_str(), found, r.normals.size(),
-                100.0 * found / r.normals.size(), out.c_str());
+    for (std::size_t i = 0; i < r.normals.size(); ++i)
+      found += HasNormal(r.normals.data()[i]);
+    std::printf(
+        "%s: %ld of %zu pixels have a normal (%.1f %%); wrote %s/normals.npy, "
+        "normals.png, mask.png\n",
+        RecoveryMethodName(r.method).c_str(), found, r.normals.size(),
+        100.0 * found / r.normals.size(), out.c_str());
     return 0;
   });
 }

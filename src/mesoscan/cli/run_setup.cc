@@ -10,18 +10,29 @@ int RunSetup(int argc, char** argv) {
   return Guarded("setup", [&] {
     CLI::App app("Write setup.json for a measured setup.", "mesoscan setup");
     app.require_subcommand(1);
-    CLI::App* two = app.add_subcommand(
-        "two-screen", "two side-by-side screens facing the sample, camera in the gap (thesis fig. 5.1b-c)");
+    CLI::App* two =
+        app.add_subcommand("two-screen",
+                           "two side-by-side screens facing the sample, camera "
+                           "in the gap (thesis fig. 5.1b-c)");
     TwoScreenOptions o;
     std::string out, camera = "640x480", screen = "1920x1080";
     two->add_option("--out", out, "setup.json to write")->required();
-    two->add_option("--camera-px", camera, "camera image size")->capture_default_str();
-    two->add_option("--fov-mm", o.field_of_view_mm, "width of the sample area the camera sees")->capture_default_str();
-    two->add_option("--distance-mm", o.distance_mm, "camera centre to sample plane")->capture_default_str();
-    two->add_option("--gap-mm", o.gap_mm, "between the screens' inner edges")->capture_default_str();
-    two->add_option("--screen-px", screen, "each screen's resolution")->capture_default_str();
-    two->add_option("--pitch-mm", o.pixel_pitch_mm, "screen pixel pitch")->capture_default_str();
-    two->add_option("--screen-offset-mm", o.screen_offset_mm, "screen plane z (negative: behind the lens)")
+    two->add_option("--camera-px", camera, "camera image size")
+        ->capture_default_str();
+    two->add_option("--fov-mm", o.field_of_view_mm,
+                    "width of the sample area the camera sees")
+        ->capture_default_str();
+    two->add_option("--distance-mm", o.distance_mm,
+                    "camera centre to sample plane")
+        ->capture_default_str();
+    two->add_option("--gap-mm", o.gap_mm, "between the screens' inner edges")
+        ->capture_default_str();
+    two->add_option("--screen-px", screen, "each screen's resolution")
+        ->capture_default_str();
+    two->add_option("--pitch-mm", o.pixel_pitch_mm, "screen pixel pitch")
+        ->capture_default_str();
+    two->add_option("--screen-offset-mm", o.screen_offset_mm,
+                    "screen plane z (negative: behind the lens)")
         ->capture_default_str();
     app.parse(argc, argv);
     ParseSize(camera, "--camera-px", &o.camera_width, &o.camera_height);

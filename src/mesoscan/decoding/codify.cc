@@ -55,10 +55,10 @@ void CodifyOptions::Check() const {
   Require(range > 0 && range <= 1, "range", "r must be in (0, 1]");
   Require(min_bit_contrast >= 0 && min_bit_contrast < 1, "min bit contrast",
           "must be in [0, 1)");
-  Require(ambiguous_contrast >= 0 && ambiguous_contrast < 1, "ambiguous contrast",
-          "must be in [0, 1)");
-  Require(max_ambiguous_bits >= 0 && max_ambiguous_bits <= 12, "max ambiguous bits",
-          "must be in [0, 12]");
+  Require(ambiguous_contrast >= 0 && ambiguous_contrast < 1,
+          "ambiguous contrast", "must be in [0, 1)");
+  Require(max_ambiguous_bits >= 0 && max_ambiguous_bits <= 12,
+          "max ambiguous bits", "must be in [0, 12]");
   Require(max_candidate_spread >= 0, "max candidate spread", "must be >= 0");
 }
 
@@ -69,8 +69,17 @@ namespace {
 constexpr int kTile = 2048;
 struct RowScratch {
   explicit RowScratch(int w)
-      : code(w), unsure(w), limit(w), span(w), amb(w), weak(w), valid(w), code16(w),
-        unsure16(w), half16(w), amb16(w) {}
+      : code(w),
+        unsure(w),
+        limit(w),
+        span(w),
+        amb(w),
+        weak(w),
+        valid(w),
+        code16(w),
+        unsure16(w),
+        half16(w),
+        amb16(w) {}
   std::vector<uint32_t> code, unsure;
   std::vector<int32_t> limit, span, amb, weak;
   std::vector<uint8_t> valid;
@@ -80,14 +89,16 @@ struct RowScratch {
 // |a - b| of unsigned 16-bit values with saturating subtractions (one SIMD
 // instruction each).
 inline uint16_t AbsDiff(uint16_t a, uint16_t b) {
-  const uint16_t ab = a > b ? uint16_t(a - b) : 0, ba = b > a ? uint16_t(b - a) : 0;
+  const uint16_t ab = a > b ? uint16_t(a - b) : 0,
+                 ba = b > a ? uint16_t(b - a) : 0;
   return ab | ba;
 }
 
 // Codes of up to 16 bits in 16-bit lanes: twice the pixels per instruction of
 // the 32-bit path. Fills s->code and s->unsure for [x0, x1).
-void CodeTile16(const std::vector<PlaneView<const uint16_t>>& patterns, int y, int k,
-                bool complements, bool weak_check, int x0, int x1, RowScratch* s) {
+void CodeTile16(const std::vector<PlaneView<const uint16_t>>& patterns, int y,
+                int k, bool complements, bool weak_check, int x0, int x1,
+                RowScratch* s) {
   uint16_t* __restrict code = s->code16.data();
   uint16_t* __restrict unsure = s->unsure16.data();
   uint16_t* __restrict half = s->half16.data();
@@ -98,7 +109,8 @@ void CodeTile16(const std::vector<PlaneView<const uint16_t>>& patterns, int y, i
     // Without complements: bit = 2a >= on + black <=> a >= half, and the bit
     // is unsure when |2a - on - black| < amb <=> |a - half| < amb / 2.
     half[x] = static_cast<uint16_t>((s->limit[x] + 1) >> 1);
-    amb[x] = static_cast<uint16_t>(complements ? s->amb[x] : (s->amb[x] + 1) >> 1);
+    amb[x] =
+        static_cast<uint16_t>(complements ? s->amb[x] : (s->amb[x] + 1) >> 1);
   }
   for (int j = 0; j < k; ++j) {
     const uint16_t* __restrict a = patterns[j].Row(y);
@@ -106,7 +118,8 @@ void CodeTile16(const std::vector<PlaneView<const uint16_t>>& patterns, int y, i
     if (complements) {
       for (int x = x0; x < x1; ++x) {
         code[x] = static_cast<uint16_t>((code[x] << 1) | (a[x] > c[x]));
-        unsure[x] = static_cast<uint16_t>((unsure[x] << 1) | (AbsDiff(a[x], c[x]) < amb[x]));
+        unsure[x] = static_cast<uint16_t>((unsure[x] << 1) |
+                                          (AbsDiff(a[x], c[x]) < amb[x]));
       }
       if (weak_check)
         for (int x = x0; x < x1; ++x)
@@ -114,7 +127,8 @@ void CodeTile16(const std::vector<PlaneView<const uint16_t>>& patterns, int y, i
     } else {
       for (int x = x0; x < x1; ++x) {
         code[x] = static_cast<uint16_t>((code[x] << 1) | (a[x] >= c[x]));
-        unsure[x] = static_cast<uint16_t>((unsure[x] << 1) | (AbsDiff(a[x], c[x]) < amb[x]));
+        unsure[x] = static_cast<uint16_t>((unsure[x] << 1) |
+                                          (AbsDiff(a[x], c[x]) < amb[x]));
       }
     }
   }
@@ -134,13 +148,16 @@ LightMap Codify(const Model& model,
   return map;
 }
 
-void Codify(const Model& model, const std::vector<PlaneView<const uint16_t>>& patterns,
-            PlaneView<const uint16_t> black, const CodifyOptions& options, LightMap* out) {
+void Codify(const Model& model,
+            const std::vector<PlaneView<const uint16_t>>& patterns,
+            PlaneView<const uint16_t> black, const CodifyOptions& options,
+            LightMap* out) {
   options.Check();
   MESO_CHECK(model.IsCoded());
   MESO_CHECK(static_cast<int>(patterns.size()) == model.num_patterns());
   const bool complements = model.HasComplements();
-  Require(!(complements && options.rule == CodifyOptions::Rule::kThesis), "codify",
+  Require(!(complements && options.rule == CodifyOptions::Rule::kThesis),
+          "codify",
           "the thesis rule is defined for models without complements");
   const int k = model.num_code_bits();
   Require(k <= 32, "codify", "codes of more than 32 bits are not supported");
@@ -157,8 +174,11 @@ void Codify(const Model& model, const std::vector<PlaneView<const uint16_t>>& pa
   const int r16 = static_cast<int>(std::lround(options.range * 65535));
   const bool thesis = options.rule == CodifyOptions::Rule::kThesis;
   // Shares of the span in 1/65536 units, so that the kernel stays integer.
-  const uint32_t amb_q = thesis ? 0 : static_cast<uint32_t>(std::lround(options.ambiguous_contrast * 65536));
-  const uint32_t weak_q = static_cast<uint32_t>(std::lround(options.min_bit_contrast * 65536));
+  const uint32_t amb_q = thesis ? 0
+                                : static_cast<uint32_t>(std::lround(
+                                      options.ambiguous_contrast * 65536));
+  const uint32_t weak_q =
+      static_cast<uint32_t>(std::lround(options.min_bit_contrast * 65536));
   const int lights_h = model.horizontal_lights;
   LightMap& map = *out;
   if (map.light.width() != w || map.light.height() != h) {
@@ -185,7 +205,8 @@ void Codify(const Model& model, const std::vector<PlaneView<const uint16_t>>& pa
           std::fill(s.limit.begin() + x0, s.limit.begin() + x1, 0);
           for (int j = 0; j < k; ++j) {
             const uint16_t* a = patterns[j].Row(y);
-            for (int x = x0; x < x1; ++x) s.limit[x] = std::max<int32_t>(s.limit[x], a[x]);
+            for (int x = x0; x < x1; ++x)
+              s.limit[x] = std::max<int32_t>(s.limit[x], a[x]);
           }
           for (int x = x0; x < x1; ++x) {
             s.span[x] = s.limit[x];
@@ -195,7 +216,8 @@ void Codify(const Model& model, const std::vector<PlaneView<const uint16_t>>& pa
           for (int j = 0; j < k; ++j) {
             const uint16_t* a = patterns[j].Row(y);
             for (int x = x0; x < x1; ++x)
-              s.code[x] = (s.code[x] << 1) | static_cast<uint32_t>(a[x] >= s.limit[x]);
+              s.code[x] =
+                  (s.code[x] << 1) | static_cast<uint32_t>(a[x] >= s.limit[x]);
           }
         } else {
           for (int x = x0; x < x1; ++x) {
@@ -223,7 +245,8 @@ void Codify(const Model& model, const std::vector<PlaneView<const uint16_t>>& pa
                   const int32_t d = int32_t(a[x]) - int32_t(c[x]);
                   const int32_t ad = d < 0 ? -d : d;
                   code[x] = (code[x] << 1) | static_cast<uint32_t>(d > 0);
-                  unsure[x] = (unsure[x] << 1) | static_cast<uint32_t>(ad < amb[x]);
+                  unsure[x] =
+                      (unsure[x] << 1) | static_cast<uint32_t>(ad < amb[x]);
                 }
                 if (weak_q > 0)
                   for (int x = x0; x < x1; ++x) {
@@ -236,7 +259,8 @@ void Codify(const Model& model, const std::vector<PlaneView<const uint16_t>>& pa
                   const int32_t d = 2 * int32_t(a[x]) - limit[x];
                   const int32_t ad = d < 0 ? -d : d;
                   code[x] = (code[x] << 1) | static_cast<uint32_t>(d >= 0);
-                  unsure[x] = (unsure[x] << 1) | static_cast<uint32_t>(ad < amb[x]);
+                  unsure[x] =
+                      (unsure[x] << 1) | static_cast<uint32_t>(ad < amb[x]);
                 }
               }
             }
@@ -245,22 +269,30 @@ void Codify(const Model& model, const std::vector<PlaneView<const uint16_t>>& pa
         int32_t* light = map.light.Row(y);
         float* strength = map.strength.Row(y);
         if (table) {
-          for (int x = x0; x < x1; ++x) light[x] = s.valid[x] ? table[s.code[x]] : -1;
+          for (int x = x0; x < x1; ++x)
+            light[x] = s.valid[x] ? table[s.code[x]] : -1;
         } else {
-          for (int x = x0; x < x1; ++x) light[x] = s.valid[x] ? book.Lookup(s.code[x]) : -1;
+          for (int x = x0; x < x1; ++x)
+            light[x] = s.valid[x] ? book.Lookup(s.code[x]) : -1;
         }
         for (int x = x0; x < x1; ++x) {
           if (!s.valid[x] || !s.unsure[x]) continue;
           float column = 0, row = 0;
-          light[x] = Resolve(book, s.code[x], s.unsure[x], lights_h, options, &column, &row);
-          if (light[x] >= 0) refined[y].push_back({static_cast<int64_t>(y) * width + x, column, row});
+          light[x] = Resolve(book, s.code[x], s.unsure[x], lights_h, options,
+                             &column, &row);
+          if (light[x] >= 0)
+            refined[y].push_back(
+                {static_cast<int64_t>(y) * width + x, column, row});
         }
         for (int x = x0; x < x1; ++x)
-          strength[x] = light[x] >= 0 ? static_cast<float>(s.span[x]) * (1.f / 65535.f) : 0.f;
+          strength[x] = light[x] >= 0
+                            ? static_cast<float>(s.span[x]) * (1.f / 65535.f)
+                            : 0.f;
       }
     }
   });
-  for (const auto& row : refined) map.refined.insert(map.refined.end(), row.begin(), row.end());
+  for (const auto& row : refined)
+    map.refined.insert(map.refined.end(), row.begin(), row.end());
 }
 
 }  // namespace mesoscan

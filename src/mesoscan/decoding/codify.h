@@ -24,11 +24,11 @@ struct CodifyOptions {
     kThesis,
   };
   Rule rule = Rule::kHalfOfAllOn;
-  double threshold = 0.02;       // t: a highlight needs all-on - black >= t
-                                 // (fraction of full scale); thesis rule: I >= t
-  double range = 1.0;            // r of the thesis rule
-  double min_bit_contrast = 0.0; // with complements: reject a pixel when some
-                                 // |pattern - complement| < this * (on - off)
+  double threshold = 0.02;  // t: a highlight needs all-on - black >= t
+                            // (fraction of full scale); thesis rule: I >= t
+  double range = 1.0;       // r of the thesis rule
+  double min_bit_contrast = 0.0;  // with complements: reject a pixel when some
+                                  // |pattern - complement| < this * (on - off)
   // Ambiguous bits (kHalfOfAllOn rule): a bit whose contrast, |pattern -
   // complement| or |2 pattern - on - black|, is below this share of on -
   // black carries no information (a glossy lobe wider than the finest
@@ -36,12 +36,13 @@ struct CodifyOptions {
   // every light the ambiguous bits allow and returns their centroid as a
   // continuous position, provided they are compact (see below); 0 = off.
   double ambiguous_contrast = 0.003;
-  int max_ambiguous_bits = 4;    // more ambiguous bits: no normal
-  double max_candidate_spread = 2.0;  // candidates farther than this (in
-                                 // lights) from their centroid: no normal.
-                                 // Gray codes pass; binary codes at a stripe
-                                 // edge (0111 vs 1000) are rejected.
-  void Check() const;            // throws InputError
+  int max_ambiguous_bits = 4;  // more ambiguous bits: no normal
+  double max_candidate_spread =
+      2.0;             // candidates farther than this (in
+                       // lights) from their centroid: no normal.
+                       // Gray codes pass; binary codes at a stripe
+                       // edge (0111 vs 1000) are rejected.
+  void Check() const;  // throws InputError
 };
 
 // `patterns` in the model's order (16-bit scale); `black` is the all-off
@@ -52,7 +53,9 @@ LightMap Codify(const Model& model,
                 PlaneView<const uint16_t> black, const CodifyOptions& options);
 // The same into `map`, reusing its memory when it already has the size (a
 // fresh 13.5 MP map costs about as much in page faults as decoding it).
-void Codify(const Model& model, const std::vector<PlaneView<const uint16_t>>& patterns,
-            PlaneView<const uint16_t> black, const CodifyOptions& options, LightMap* map);
+void Codify(const Model& model,
+            const std::vector<PlaneView<const uint16_t>>& patterns,
+            PlaneView<const uint16_t> black, const CodifyOptions& options,
+            LightMap* map);
 
 }  // namespace mesoscan

@@ -11,24 +11,29 @@ namespace {
 
 // Pattern images of highlights: pixel i lit by light truth[i] at `level`,
 // plus `floor` everywhere, plus seeded noise.
-std::vector<Plane<uint16_t>> Render(const Model& model, const std::vector<int>& truth,
-                                    int w, int h, double level, double floor,
-                                    double noise, unsigned seed) {
+std::vector<Plane<uint16_t>> Render(const Model& model,
+                                    const std::vector<int>& truth, int w, int h,
+                                    double level, double floor, double noise,
+                                    unsigned seed) {
   std::mt19937 rng(seed);
   std::normal_distribution<double> n(0, noise);
   std::vector<Plane<uint16_t>> out;
   for (int j = 0; j < model.num_patterns(); ++j) {
     Plane<uint16_t> p(w, h);
     for (int i = 0; i < w * h; ++i) {
-      double v = floor + (truth[i] >= 0 ? level * model.multiplex(j, truth[i]) : 0) + n(rng);
-      p.data()[i] = static_cast<uint16_t>(std::lround(std::clamp(v, 0.0, 1.0) * 65535));
+      double v = floor +
+                 (truth[i] >= 0 ? level * model.multiplex(j, truth[i]) : 0) +
+                 n(rng);
+      p.data()[i] =
+          static_cast<uint16_t>(std::lround(std::clamp(v, 0.0, 1.0) * 65535));
     }
     out.push_back(std::move(p));
   }
   return out;
 }
 
-std::vector<PlaneView<const uint16_t>> Views(const std::vector<Plane<uint16_t>>& planes) {
+std::vector<PlaneView<const uint16_t>> Views(
+    const std::vector<Plane<uint16_t>>& planes) {
   std::vector<PlaneView<const uint16_t>> v;
   for (auto& p : planes) v.push_back(p.View());
   return v;
@@ -49,13 +54,16 @@ TEST_P(CodifyTest, DecodesEveryLightOfSeededRandomScenes) {
     CodifyOptions options;
     options.threshold = 0.2;
     const LightMap map = Codify(model, Views(patterns), black.View(), options);
-    for (int i = 0; i < w * h; ++i) ASSERT_EQ(map.light.data()[i], truth[i]) << i;
+    for (int i = 0; i < w * h; ++i)
+      ASSERT_EQ(map.light.data()[i], truth[i]) << i;
   }
 }
 
 INSTANTIATE_TEST_SUITE_P(AllCodedTypes, CodifyTest,
-                         ::testing::Values(ModelType::kCoded, ModelType::kCodedComplements,
-                                           ModelType::kGray, ModelType::kGrayComplements));
+                         ::testing::Values(ModelType::kCoded,
+                                           ModelType::kCodedComplements,
+                                           ModelType::kGray,
+                                           ModelType::kGrayComplements));
 
 TEST(CodifyThesisRuleTest, ThresholdAndRangeAsIn59) {
   // 4 lights, eq. 4.27; a pixel lit by light 2 (code 110) sees 0.8, 0.8, 0.

@@ -20,7 +20,8 @@ struct LightMap {
   std::vector<Refined> refined;
 
   LightMap() = default;
-  LightMap(int width, int height) : light(width, height, -1), strength(width, height, 0.f) {}
+  LightMap(int width, int height)
+      : light(width, height, -1), strength(width, height, 0.f) {}
 };
 
 }  // namespace mesoscan

@@ -5,8 +5,8 @@
 
 namespace mesoscan {
 
-SingleSourceAccumulator::SingleSourceAccumulator(int width, int height,
-                                                 const ThresholdOptions& options)
+SingleSourceAccumulator::SingleSourceAccumulator(
+    int width, int height, const ThresholdOptions& options)
     : options_(options), map_(width, height), scratch_(width, height) {
   options_.Check();
 }
@@ -14,8 +14,9 @@ SingleSourceAccumulator::SingleSourceAccumulator(int width, int height,
 void SingleSourceAccumulator::Add(int light, PlaneView<const float> intensity) {
   MESO_CHECK(intensity.width == map_.light.width() &&
              intensity.height == map_.light.height());
-  const float low = std::max(static_cast<float>(options_.threshold),
-                             ImageMax(intensity) - static_cast<float>(options_.range));
+  const float low =
+      std::max(static_cast<float>(options_.threshold),
+               ImageMax(intensity) - static_cast<float>(options_.range));
   ParallelFor(0, intensity.height, [&](long y0, long y1) {
     for (long y = y0; y < y1; ++y) {
       const float* in = intensity.Row(static_cast<int>(y));
@@ -30,8 +31,10 @@ void SingleSourceAccumulator::Add(int light, PlaneView<const float> intensity) {
   });
 }
 
-void SingleSourceAccumulator::Add(int light, PlaneView<const uint16_t> intensity) {
-  MESO_CHECK(intensity.width == scratch_.width() && intensity.height == scratch_.height());
+void SingleSourceAccumulator::Add(int light,
+                                  PlaneView<const uint16_t> intensity) {
+  MESO_CHECK(intensity.width == scratch_.width() &&
+             intensity.height == scratch_.height());
   for (int y = 0; y < intensity.height; ++y) {
     const uint16_t* in = intensity.Row(y);
     float* out = scratch_.Row(y);
@@ -43,7 +46,8 @@ void SingleSourceAccumulator::Add(int light, PlaneView<const uint16_t> intensity
 LightMap RecoverDecoded(const Eigen::MatrixXf& t,
                         const std::vector<PlaneView<const uint16_t>>& patterns,
                         const ThresholdOptions& options) {
-  MESO_CHECK(!patterns.empty() && t.cols() == static_cast<long>(patterns.size()));
+  MESO_CHECK(!patterns.empty() &&
+             t.cols() == static_cast<long>(patterns.size()));
   const int w = patterns[0].width, h = patterns[0].height;
   const int m = static_cast<int>(patterns.size());
   SingleSourceAccumulator accumulator(w, h, options);

@@ -16,7 +16,8 @@ namespace mesoscan {
 
 class SingleSourceAccumulator {
  public:
-  SingleSourceAccumulator(int width, int height, const ThresholdOptions& options);
+  SingleSourceAccumulator(int width, int height,
+                          const ThresholdOptions& options);
 
   // Thresholds the image of `light` (fractions of full scale) and keeps, per
   // pixel, the light with the highest thresholded intensity.

@@ -57,8 +57,10 @@ TEST(SingleSourceTest, DecodedEstimatesRecoverTheLights) {
     Plane<uint16_t> p(scene.w, scene.h);
     for (int i = 0; i < scene.w * scene.h; ++i) {
       double sum = 0;
-      for (int l = 0; l < scene.n; ++l) sum += model.multiplex(j, l) * scene.singles[l].data()[i];
-      p.data()[i] = static_cast<uint16_t>(std::lround(std::min(1.0, sum / 2) * 65535));
+      for (int l = 0; l < scene.n; ++l)
+        sum += model.multiplex(j, l) * scene.singles[l].data()[i];
+      p.data()[i] =
+          static_cast<uint16_t>(std::lround(std::min(1.0, sum / 2) * 65535));
     }
     patterns.push_back(std::move(p));
   }
@@ -68,7 +70,8 @@ TEST(SingleSourceTest, DecodedEstimatesRecoverTheLights) {
   options.threshold = 0.1;
   const LightMap map = RecoverDecoded(model.demultiplex, views, options);
   int right = 0;
-  for (int i = 0; i < scene.w * scene.h; ++i) right += map.light.data()[i] == scene.truth[i];
+  for (int i = 0; i < scene.w * scene.h; ++i)
+    right += map.light.data()[i] == scene.truth[i];
   // The diffuse floor, summed 16 times, is what the thesis calls loss of
   // information (table 6.2); at 0.01 per light it costs nothing here.
   EXPECT_EQ(right, scene.w * scene.h);

@@ -26,8 +26,9 @@ float ImageMax(PlaneView<const float> image) {
 Plane<float> SpecularityField(PlaneView<const float> intensity,
                               const ThresholdOptions& options) {
   options.Check();
-  const float low = std::max(static_cast<float>(options.threshold),
-                             ImageMax(intensity) - static_cast<float>(options.range));
+  const float low =
+      std::max(static_cast<float>(options.threshold),
+               ImageMax(intensity) - static_cast<float>(options.range));
   Plane<float> field(intensity.width, intensity.height, 0.f);
   for (int y = 0; y < intensity.height; ++y) {
     const float* in = intensity.Row(y);

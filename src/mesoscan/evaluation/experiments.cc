@@ -23,7 +23,8 @@ Scene MakeScene(const std::string& name, const ExperimentOptions& o) {
   return s;
 }
 
-std::vector<PlaneView<const uint16_t>> Views(const std::vector<Plane<uint16_t>>& images) {
+std::vector<PlaneView<const uint16_t>> Views(
+    const std::vector<Plane<uint16_t>>& images) {
   std::vector<PlaneView<const uint16_t>> views;
   for (const auto& image : images) views.push_back(image.View());
   return views;
@@ -59,18 +60,22 @@ ExperimentResult RunExperiment(const std::string& name, const ExperimentCase& c,
   LightMap lights;
   if (c.method == RecoveryMethod::kSingle) {
     // Streamed: render, expose and threshold one light at a time.
-    const double exposure = o.render.exposure > 0 ? o.render.exposure
-                                                  : 0.9 / (o.render.specular + o.render.ambient);
+    const double exposure = o.render.exposure > 0
+                                ? o.render.exposure
+                                : 0.9 / (o.render.specular + o.render.ambient);
     SingleSourceAccumulator accumulator(w, h, o.threshold);
     for (int l = 0; l < grid.num_lights(); ++l)
-      accumulator.Add(l, renderer.Expose(renderer.RenderSingle(l), exposure, l).View());
+      accumulator.Add(
+          l, renderer.Expose(renderer.RenderSingle(l), exposure, l).View());
     lights = accumulator.TakeResult();
     result.images = grid.num_lights();
   } else {
     const Model model = CreateModel(c.type, c.horizontal, c.vertical);
-    const std::vector<Plane<float>> radiance = renderer.RenderPatterns(model.multiplex);
+    const std::vector<Plane<float>> radiance =
+        renderer.RenderPatterns(model.multiplex);
     double exposure = 1e30;
-    for (const auto& r : radiance) exposure = std::min(exposure, renderer.ChooseExposure(r));
+    for (const auto& r : radiance)
+      exposure = std::min(exposure, renderer.ChooseExposure(r));
     std::vector<Plane<uint16_t>> images;
     for (int j = 0; j < model.num_patterns(); ++j)
       images.push_back(renderer.Expose(radiance[j], exposure, j));
@@ -79,19 +84,25 @@ ExperimentResult RunExperiment(const std::string& name, const ExperimentCase& c,
       lights = RecoverDecoded(model.demultiplex, Views(images), o.threshold);
     } else {
       Plane<uint16_t> black;
-      if (!model.HasComplements()) black = renderer.Expose(renderer.RenderUniform(0), exposure, 999);
-      lights = Codify(model, Views(images), black.empty() ? PlaneView<const uint16_t>() : black.View(),
-                      o.codify);
+      if (!model.HasComplements())
+        black = renderer.Expose(renderer.RenderUniform(0), exposure, 999);
+      lights = Codify(
+          model, Views(images),
+          black.empty() ? PlaneView<const uint16_t>() : black.View(), o.codify);
       if (c.reject_spill) {
-        RejectSpill(grid, scene.setup, SurfacePoints(scene.setup), lights.strength.View(),
-                    o.spill, &lights);
+        RejectSpill(grid, scene.setup, SurfacePoints(scene.setup),
+                    lights.strength.View(), o.spill, &lights);
       }
     }
   }
-  NormalMap normals = NormalsFromLights(grid, SurfacePoints(scene.setup), lights);
+  NormalMap normals =
+      NormalsFromLights(grid, SurfacePoints(scene.setup), lights);
   if (c.filtered) normals = BilateralFilterNormals(normals, o.bilateral);
-  result.metrics = Evaluate(normals, renderer.truth_normals(), renderer.sees_screen());
-  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  result.metrics =
+      Evaluate(normals, renderer.truth_normals(), renderer.sees_screen());
+  result.seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
+          .count();
   return result;
 }
 
@@ -105,15 +116,19 @@ Metrics FloorMetrics(const std::string& name, int horizontal, int vertical,
                   renderer.truth_normals(), renderer.sees_screen());
 }
 
-std::string RunThesisExperiments(const ExperimentOptions& o, std::FILE* progress) {
+std::string RunThesisExperiments(const ExperimentOptions& o,
+                                 std::FILE* progress) {
   o.Check();
   std::string out;
-  auto run = [&](const std::string& sample, const ExperimentCase& c, const std::string& label) {
+  auto run = [&](const std::string& sample, const ExperimentCase& c,
+                 const std::string& label) {
     const ExperimentResult r = RunExperiment(sample, c, o);
     if (progress)
-      std::fprintf(progress, "%s %s: %d images, %.3f deg mean, %.1f %% coverage (%.1f s)\n",
-                   sample.c_str(), label.c_str(), r.images, r.metrics.mean_deg,
-                   r.metrics.coverage_percent, r.seconds);
+      std::fprintf(
+          progress,
+          "%s %s: %d images, %.3f deg mean, %.1f %% coverage (%.1f s)\n",
+          sample.c_str(), label.c_str(), r.images, r.metrics.mean_deg,
+          r.metrics.coverage_percent, r.seconds);
     return r;
   };
   for (const std::string& sample : o.samples) {
@@ -121,19 +136,23 @@ std::string RunThesisExperiments(const ExperimentOptions& o, std::FILE* progress
     if (o.run_decoded) {
       out += "### Table 6.2: decoded vs original single-source images\n\n";
       std::string header = "| Light sources |", sep = "|---|";
-      std::string rows[6] = {"| Black px %, original |", "| Black px %, decoded |",
-                             "| Difference black px |", "| Mean deg, original |",
-                             "| Mean deg, decoded |", "| Coverage %, decoded |"};
+      std::string rows[6] = {
+          "| Black px %, original |", "| Black px %, decoded |",
+          "| Difference black px |",  "| Mean deg, original |",
+          "| Mean deg, decoded |",    "| Coverage %, decoded |"};
       for (int g : o.small_grids) {
-        const ExperimentResult single = run(sample, {ModelType::kSingle, g, g, RecoveryMethod::kSingle, false},
-                                            std::to_string(g * g) + " single");
-        const ExperimentResult decoded = run(sample, {ModelType::kCoded, g, g, RecoveryMethod::kDecode, false},
-                                             std::to_string(g * g) + " decoded");
+        const ExperimentResult single = run(
+            sample, {ModelType::kSingle, g, g, RecoveryMethod::kSingle, false},
+            std::to_string(g * g) + " single");
+        const ExperimentResult decoded = run(
+            sample, {ModelType::kCoded, g, g, RecoveryMethod::kDecode, false},
+            std::to_string(g * g) + " decoded");
         header += " " + std::to_string(g * g) + " |";
         sep += "---|";
         rows[0] += Fmt(" %.2f |", single.metrics.black_percent);
         rows[1] += Fmt(" %.2f |", decoded.metrics.black_percent);
-        rows[2] += Fmt(" %.2f |", decoded.metrics.black_percent - single.metrics.black_percent);
+        rows[2] += Fmt(" %.2f |", decoded.metrics.black_percent -
+                                      single.metrics.black_percent);
         rows[3] += Fmt(" %.3f |", single.metrics.mean_deg);
         rows[4] += Fmt(" %.3f |", decoded.metrics.mean_deg);
         rows[5] += Fmt(" %.1f |", decoded.metrics.coverage_percent);
@@ -142,53 +161,79 @@ std::string RunThesisExperiments(const ExperimentOptions& o, std::FILE* progress
       for (const auto& r : rows) out += r + "\n";
       out += "\n";
     }
-    out += "### Table 6.3: original (single-source) vs coded (one-pass codification, binary code)\n\n";
+    out +=
+        "### Table 6.3: original (single-source) vs coded (one-pass "
+        "codification, binary code)\n\n";
     std::vector<int> grids = o.small_grids;
     grids.push_back(o.large_grid);
     std::string header = "| Light sources |", sep = "|---|";
-    std::string rows[6] = {"| Black px % |", "| Average error (6.1) |", "| Highest error |",
-                           "| Mean deg |", "| Coverage % |", "| Images |"};
+    std::string rows[6] = {"| Black px % |",    "| Average error (6.1) |",
+                           "| Highest error |", "| Mean deg |",
+                           "| Coverage % |",    "| Images |"};
     for (int g : grids) {
       const bool single_ok = g != o.large_grid || o.run_single_large;
       ExperimentResult single;
       if (single_ok)
-        single = run(sample, {ModelType::kSingle, g, g, RecoveryMethod::kSingle, false},
+        single = run(sample,
+                     {ModelType::kSingle, g, g, RecoveryMethod::kSingle, false},
                      std::to_string(g * g) + " single");
-      const ExperimentResult coded = run(sample, {ModelType::kCoded, g, g, RecoveryMethod::kCodify, false},
-                                         std::to_string(g * g) + " coded");
-      header += " " + std::to_string(g * g) + " orig | " + std::to_string(g * g) + " coded |";
+      const ExperimentResult coded =
+          run(sample, {ModelType::kCoded, g, g, RecoveryMethod::kCodify, false},
+              std::to_string(g * g) + " coded");
+      header += " " + std::to_string(g * g) + " orig | " +
+                std::to_string(g * g) + " coded |";
       sep += "---|---|";
-      auto cell = [&](const char* f, double v, bool ok) { return ok ? Fmt(f, v) : std::string(" - |"); };
-      rows[0] += cell(" %.2f |", single.metrics.black_percent, single_ok) + Fmt(" %.2f |", coded.metrics.black_percent);
-      rows[1] += cell(" %.4f |", single.metrics.mean_distance, single_ok) + Fmt(" %.4f |", coded.metrics.mean_distance);
-      rows[2] += cell(" %.4f |", single.metrics.max_distance, single_ok) + Fmt(" %.4f |", coded.metrics.max_distance);
-      rows[3] += cell(" %.3f |", single.metrics.mean_deg, single_ok) + Fmt(" %.3f |", coded.metrics.mean_deg);
-      rows[4] += cell(" %.1f |", single.metrics.coverage_percent, single_ok) + Fmt(" %.1f |", coded.metrics.coverage_percent);
-      rows[5] += cell(" %.0f |", single.images, single_ok) + Fmt(" %.0f |", coded.images);
+      auto cell = [&](const char* f, double v, bool ok) {
+        return ok ? Fmt(f, v) : std::string(" - |");
+      };
+      rows[0] += cell(" %.2f |", single.metrics.black_percent, single_ok) +
+                 Fmt(" %.2f |", coded.metrics.black_percent);
+      rows[1] += cell(" %.4f |", single.metrics.mean_distance, single_ok) +
+                 Fmt(" %.4f |", coded.metrics.mean_distance);
+      rows[2] += cell(" %.4f |", single.metrics.max_distance, single_ok) +
+                 Fmt(" %.4f |", coded.metrics.max_distance);
+      rows[3] += cell(" %.3f |", single.metrics.mean_deg, single_ok) +
+                 Fmt(" %.3f |", coded.metrics.mean_deg);
+      rows[4] += cell(" %.1f |", single.metrics.coverage_percent, single_ok) +
+                 Fmt(" %.1f |", coded.metrics.coverage_percent);
+      rows[5] += cell(" %.0f |", single.images, single_ok) +
+                 Fmt(" %.0f |", coded.images);
     }
     out += header + "\n" + sep + "\n";
     for (const auto& r : rows) out += r + "\n";
     out += "\n";
     const int g = o.large_grid;
-    out += "### Tables 6.4/6.5: " + std::to_string(g * g) + " lights, codification\n\n" + MetricsHeader();
-    struct Row { ModelType type; bool filtered; const char* label; };
+    out += "### Tables 6.4/6.5: " + std::to_string(g * g) +
+           " lights, codification\n\n" + MetricsHeader();
+    struct Row {
+      ModelType type;
+      bool filtered;
+      const char* label;
+    };
     const Row table[] = {
         {ModelType::kCoded, false, "binary, 13 patterns, not filtered"},
         {ModelType::kCoded, true, "binary, 13 patterns, bilateral filtered"},
-        {ModelType::kCodedComplements, false, "binary + complements, 26, not filtered"},
-        {ModelType::kCodedComplements, true, "binary + complements, 26, bilateral filtered"},
+        {ModelType::kCodedComplements, false,
+         "binary + complements, 26, not filtered"},
+        {ModelType::kCodedComplements, true,
+         "binary + complements, 26, bilateral filtered"},
         {ModelType::kGray, false, "Gray, 13 patterns, not filtered"},
-        {ModelType::kGrayComplements, false, "Gray + complements, 26, not filtered"},
-        {ModelType::kGrayComplements, true, "Gray + complements, 26, bilateral filtered"},
+        {ModelType::kGrayComplements, false,
+         "Gray + complements, 26, not filtered"},
+        {ModelType::kGrayComplements, true,
+         "Gray + complements, 26, bilateral filtered"},
     };
     for (const Row& row : table) {
-      const ExperimentResult r = run(sample, {row.type, g, g, RecoveryMethod::kCodify, row.filtered}, row.label);
+      const ExperimentResult r =
+          run(sample, {row.type, g, g, RecoveryMethod::kCodify, row.filtered},
+              row.label);
       std::string label = row.label;
       if (g != 64) label += " (" + std::to_string(r.images) + " images)";
       out += MetricsRow(label, r.metrics);
     }
-    out += MetricsRow("light-grid floor (true reflection snapped to its block centre)",
-                      FloorMetrics(sample, g, g, o));
+    out += MetricsRow(
+        "light-grid floor (true reflection snapped to its block centre)",
+        FloorMetrics(sample, g, g, o));
     out += "\n";
   }
   return out;

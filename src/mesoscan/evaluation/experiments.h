@@ -20,18 +20,19 @@
 namespace mesoscan {
 
 struct ExperimentOptions {
-  TwoScreenOptions setup;       // camera size etc. (default 640x480 in the
-                                // thesis's two-screen setup)
-  RenderOptions render;         // n = 200, 16 bit, no noise by default
-  ThresholdOptions threshold;   // single-source and decoded recovery
-  CodifyOptions codify;         // one-pass codification
-  BilateralOptions bilateral;   // the "filtered" columns
-  SpillOptions spill;           // glossy-spill rejection (coded models)
+  TwoScreenOptions setup;      // camera size etc. (default 640x480 in the
+                               // thesis's two-screen setup)
+  RenderOptions render;        // n = 200, 16 bit, no noise by default
+  ThresholdOptions threshold;  // single-source and decoded recovery
+  CodifyOptions codify;        // one-pass codification
+  BilateralOptions bilateral;  // the "filtered" columns
+  SpillOptions spill;          // glossy-spill rejection (coded models)
   std::vector<std::string> samples = {"wall", "bumps"};
-  std::vector<int> small_grids = {2, 4, 8, 16};  // sqrt of 4, 16, 64, 256 lights
-  int large_grid = 64;                            // 4096 lights
-  bool run_decoded = true;      // table 6.2
-  bool run_single_large = true; // 4096 single-source images in table 6.3
+  std::vector<int> small_grids = {2, 4, 8,
+                                  16};  // sqrt of 4, 16, 64, 256 lights
+  int large_grid = 64;                  // 4096 lights
+  bool run_decoded = true;              // table 6.2
+  bool run_single_large = true;  // 4096 single-source images in table 6.3
   void Check() const;
 };
 
@@ -48,7 +49,8 @@ struct ExperimentResult {
   int images = 0;
   double seconds = 0;
 };
-ExperimentResult RunExperiment(const std::string& sample, const ExperimentCase& c,
+ExperimentResult RunExperiment(const std::string& sample,
+                               const ExperimentCase& c,
                                const ExperimentOptions& options);
 // The light-grid floor for a sample and grid.
 Metrics FloorMetrics(const std::string& sample, int horizontal, int vertical,

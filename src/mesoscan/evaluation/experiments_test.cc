@@ -23,8 +23,10 @@ TEST(ExperimentsTest, GrayComplementsNearTheLightGridFloor) {
   const ExperimentOptions o = Small();
   for (const char* sample : {"wall", "bumps", "coin"}) {
     const Metrics floor = FloorMetrics(sample, 64, 64, o);
-    const ExperimentResult r =
-        RunExperiment(sample, {ModelType::kGrayComplements, 64, 64, RecoveryMethod::kCodify, false}, o);
+    const ExperimentResult r = RunExperiment(
+        sample,
+        {ModelType::kGrayComplements, 64, 64, RecoveryMethod::kCodify, false},
+        o);
     EXPECT_EQ(r.images, 26);
     EXPECT_LE(r.metrics.mean_deg, 1.6 * floor.mean_deg) << sample;
     EXPECT_GE(r.metrics.coverage_percent, 95.0) << sample;
@@ -36,10 +38,10 @@ TEST(ExperimentsTest, GrayComplementsNearTheLightGridFloor) {
 TEST(ExperimentsTest, GrayBeatsBinaryAtStripeEdges) {
   // Binary codes misread at stripe edges (0111 vs 1000) and land far away.
   const ExperimentOptions o = Small();
-  const ExperimentResult binary =
-      RunExperiment("bumps", {ModelType::kCoded, 64, 64, RecoveryMethod::kCodify, false}, o);
-  const ExperimentResult gray =
-      RunExperiment("bumps", {ModelType::kGray, 64, 64, RecoveryMethod::kCodify, false}, o);
+  const ExperimentResult binary = RunExperiment(
+      "bumps", {ModelType::kCoded, 64, 64, RecoveryMethod::kCodify, false}, o);
+  const ExperimentResult gray = RunExperiment(
+      "bumps", {ModelType::kGray, 64, 64, RecoveryMethod::kCodify, false}, o);
   EXPECT_LT(gray.metrics.mean_deg, 0.7 * binary.metrics.mean_deg);
   EXPECT_LT(gray.metrics.max_deg, binary.metrics.max_deg);
 }
@@ -48,13 +50,14 @@ TEST(ExperimentsTest, CodedMatchesTheOriginalTechnique) {
   // Thesis 6.3: codification sees at least what the N single-source images
   // see (more here: it needs no single light to pass the threshold t).
   const ExperimentOptions o = Small();
-  const ExperimentResult single =
-      RunExperiment("bumps", {ModelType::kSingle, 8, 8, RecoveryMethod::kSingle, false}, o);
-  const ExperimentResult coded =
-      RunExperiment("bumps", {ModelType::kGray, 8, 8, RecoveryMethod::kCodify, false}, o);
+  const ExperimentResult single = RunExperiment(
+      "bumps", {ModelType::kSingle, 8, 8, RecoveryMethod::kSingle, false}, o);
+  const ExperimentResult coded = RunExperiment(
+      "bumps", {ModelType::kGray, 8, 8, RecoveryMethod::kCodify, false}, o);
   EXPECT_EQ(single.images, 64);
   EXPECT_EQ(coded.images, 7);
-  EXPECT_GE(coded.metrics.coverage_percent, single.metrics.coverage_percent - 2.0);
+  EXPECT_GE(coded.metrics.coverage_percent,
+            single.metrics.coverage_percent - 2.0);
   EXPECT_LE(coded.metrics.mean_deg, 1.3 * single.metrics.mean_deg);
 }
 

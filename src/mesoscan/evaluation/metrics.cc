@@ -13,13 +13,17 @@ namespace mesoscan {
 
 Metrics Evaluate(const NormalMap& recovered, const NormalMap& truth,
                  const Plane<uint8_t>& sees_screen, double wrong_deg) {
-  Require(recovered.width() == truth.width() && recovered.height() == truth.height(),
-          "evaluate", "recovered normals are " + std::to_string(recovered.width()) + "x" +
-                          std::to_string(recovered.height()) + ", ground truth is " +
-                          std::to_string(truth.width()) + "x" + std::to_string(truth.height()));
+  Require(recovered.width() == truth.width() &&
+              recovered.height() == truth.height(),
+          "evaluate",
+          "recovered normals are " + std::to_string(recovered.width()) + "x" +
+              std::to_string(recovered.height()) + ", ground truth is " +
+              std::to_string(truth.width()) + "x" +
+              std::to_string(truth.height()));
   const bool have_mask = !sees_screen.empty();
   if (have_mask)
-    Require(sees_screen.width() == truth.width() && sees_screen.height() == truth.height(),
+    Require(sees_screen.width() == truth.width() &&
+                sees_screen.height() == truth.height(),
             "evaluate", "sees-screen mask has another size than the normals");
   Metrics m;
   m.wrong_deg = wrong_deg;
@@ -42,7 +46,8 @@ Metrics Evaluate(const NormalMap& recovered, const NormalMap& truth,
     distance_sum += d;
     m.max_distance = std::max(m.max_distance, d);
     // atan2 of |cross| and dot is accurate for tiny angles, unlike acos.
-    const Eigen::Vector3d a = r.cast<double>().normalized(), b = t.cast<double>().normalized();
+    const Eigen::Vector3d a = r.cast<double>().normalized(),
+                          b = t.cast<double>().normalized();
     const double deg = std::atan2(a.cross(b).norm(), a.dot(b)) * 180.0 / M_PI;
     degrees.push_back(deg);
     m.wrong += deg > wrong_deg;
@@ -65,35 +70,43 @@ Metrics Evaluate(const NormalMap& recovered, const NormalMap& truth,
       m.max_deg = std::max(m.max_deg, d);
     }
     m.mean_deg = sum / degrees.size();
-    std::nth_element(degrees.begin(), degrees.begin() + degrees.size() / 2, degrees.end());
+    std::nth_element(degrees.begin(), degrees.begin() + degrees.size() / 2,
+                     degrees.end());
     m.median_deg = degrees[degrees.size() / 2];
     m.within_1deg_percent = 100.0 * within1 / degrees.size();
     m.within_5deg_percent = 100.0 * within5 / degrees.size();
   }
   m.mean_deg_on_screen = on_screen_count ? on_screen_sum / on_screen_count : 0;
-  m.coverage_percent = m.sees_screen ? 100.0 * m.recovered_on_screen / m.sees_screen : 0;
+  m.coverage_percent =
+      m.sees_screen ? 100.0 * m.recovered_on_screen / m.sees_screen : 0;
   return m;
 }
 
-NormalMap LightGridFloor(const Setup& setup, const LightGrid& grid, const NormalMap& truth) {
+NormalMap LightGridFloor(const Setup& setup, const LightGrid& grid,
+                         const NormalMap& truth) {
   const SurfacePoints points(setup);
-  MESO_CHECK(points.width() == truth.width() && points.height() == truth.height());
+  MESO_CHECK(points.width() == truth.width() &&
+             points.height() == truth.height());
   Plane<int32_t> light(truth.width(), truth.height(), -1);
   for (int y = 0; y < truth.height(); ++y)
     for (int x = 0; x < truth.width(); ++x) {
       const Eigen::Vector3f& n = truth(x, y);
       const Eigen::Vector3f p = points(x, y);
       if (!HasNormal(n) || !p.allFinite()) continue;
-      const Eigen::Vector3d nd = n.cast<double>(), v = -p.cast<double>().normalized();
-      const auto hit = setup.TraceToScreens(p.cast<double>(), 2 * nd.dot(v) * nd - v);
-      if (hit) light(x, y) = grid.LightAtPixel(hit->screen, static_cast<int>(hit->sx),
-                                               static_cast<int>(hit->sy));
+      const Eigen::Vector3d nd = n.cast<double>(),
+                            v = -p.cast<double>().normalized();
+      const auto hit =
+          setup.TraceToScreens(p.cast<double>(), 2 * nd.dot(v) * nd - v);
+      if (hit)
+        light(x, y) = grid.LightAtPixel(hit->screen, static_cast<int>(hit->sx),
+                                        static_cast<int>(hit->sy));
     }
   return NormalsFromLights(grid, points, light.View());
 }
 
 std::string MetricsHeader() {
-  return "| | black px % | avg dist (6.1) | max dist | mean deg | median deg | max deg | "
+  return "| | black px % | avg dist (6.1) | max dist | mean deg | median deg | "
+         "max deg | "
          "<=1 deg % | <=5 deg % | coverage % | wrong (>5 deg) |\n"
          "|---|---|---|---|---|---|---|---|---|---|---|\n";
 }
@@ -101,10 +114,11 @@ std::string MetricsHeader() {
 std::string MetricsRow(const std::string& label, const Metrics& m) {
   char row[512];
   std::snprintf(row, sizeof(row),
-                "| %s | %.2f | %.4f | %.4f | %.3f | %.3f | %.2f | %.1f | %.1f | %.1f | %ld |\n",
-                label.c_str(), m.black_percent, m.mean_distance, m.max_distance, m.mean_deg,
-                m.median_deg, m.max_deg, m.within_1deg_percent, m.within_5deg_percent,
-                m.coverage_percent, m.wrong);
+                "| %s | %.2f | %.4f | %.4f | %.3f | %.3f | %.2f | %.1f | %.1f "
+                "| %.1f | %ld |\n",
+                label.c_str(), m.black_percent, m.mean_distance, m.max_distance,
+                m.mean_deg, m.median_deg, m.max_deg, m.within_1deg_percent,
+                m.within_5deg_percent, m.coverage_percent, m.wrong);
   return row;
 }
 

@@ -14,21 +14,22 @@
 namespace mesoscan {
 
 struct Metrics {
-  long pixels = 0;            // all pixels of the image
-  long recovered = 0;         // pixels with a recovered normal
-  long scored = 0;            // recovered pixels that have a true normal
-  long sees_screen = 0;       // pixels whose true reflection reaches a screen
+  long pixels = 0;       // all pixels of the image
+  long recovered = 0;    // pixels with a recovered normal
+  long scored = 0;       // recovered pixels that have a true normal
+  long sees_screen = 0;  // pixels whose true reflection reaches a screen
   long recovered_on_screen = 0;
-  double black_percent = 0;   // thesis: pixels without a normal / all pixels
-  double mean_distance = 0;   // thesis "average error", eq. 6.1
-  double max_distance = 0;    // thesis "highest error"
+  double black_percent = 0;  // thesis: pixels without a normal / all pixels
+  double mean_distance = 0;  // thesis "average error", eq. 6.1
+  double max_distance = 0;   // thesis "highest error"
   double mean_deg = 0, median_deg = 0, max_deg = 0;
   double within_1deg_percent = 0, within_5deg_percent = 0;
   double coverage_percent = 0;  // recovered_on_screen / sees_screen
   long off_screen = 0;          // recovered although the true reflection
                                 // reaches no screen (glossy spill, noise)
-  double mean_deg_on_screen = 0;  // mean over recovered pixels that see a screen
-  long wrong = 0;               // scored pixels with an error above wrong_deg
+  double mean_deg_on_screen =
+      0;           // mean over recovered pixels that see a screen
+  long wrong = 0;  // scored pixels with an error above wrong_deg
   double wrong_deg = 5;
 };
 

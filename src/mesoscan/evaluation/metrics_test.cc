@@ -24,7 +24,8 @@ TEST(MetricsTest, KnownAnglesAndThesisMeasures) {
   EXPECT_NEAR(m.median_deg, 1.0, 1e-4);
   EXPECT_NEAR(m.max_deg, 10.0, 1e-4);
   EXPECT_NEAR(m.max_distance, 2 * std::sin(a10 / 2), 1e-6);  // chord of 10 deg
-  EXPECT_NEAR(m.within_1deg_percent, 200.0 / 3, 1e-3);  // 1.0 deg counts as within
+  EXPECT_NEAR(m.within_1deg_percent, 200.0 / 3,
+              1e-3);  // 1.0 deg counts as within
   EXPECT_EQ(m.wrong, 1);
   EXPECT_DOUBLE_EQ(m.coverage_percent, 75.0);
 }
@@ -43,7 +44,8 @@ TEST(MetricsTest, FloorShrinksWithTheLightGrid) {
   NormalMap truth(40, 30);
   for (int y = 0; y < 30; ++y)
     for (int x = 0; x < 40; ++x)
-      truth(x, y) = Eigen::Vector3f(-0.3f + 0.003f * x, 0.1f - 0.006f * y, -1).normalized();
+      truth(x, y) = Eigen::Vector3f(-0.3f + 0.003f * x, 0.1f - 0.006f * y, -1)
+                        .normalized();
   double previous = 1e9;
   for (int g : {4, 16, 64}) {
     const LightGrid grid(setup, g, g);

@@ -64,7 +64,8 @@ Plane<Eigen::Vector3f> ComputeRayMap(const Camera& camera) {
         for (int x = 0; x < camera.width; ++x) in[x] = {double(x), double(y)};
         cv::undistortPoints(in, out, k, dist);
         for (int x = 0; x < camera.width; ++x)
-          row[x] = Eigen::Vector3d(out[x].x, out[x].y, 1).normalized().cast<float>();
+          row[x] =
+              Eigen::Vector3d(out[x].x, out[x].y, 1).normalized().cast<float>();
       } else {
         for (int x = 0; x < camera.width; ++x)
           row[x] = camera.PixelRay(x, static_cast<double>(y)).cast<float>();

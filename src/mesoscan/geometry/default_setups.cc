@@ -21,8 +21,8 @@ Setup MakeTwoScreenSetup(const TwoScreenOptions& o) {
   c.width = o.camera_width;
   c.height = o.camera_height;
   const double f = o.camera_width * o.distance_mm / o.field_of_view_mm;
-  c.K << f, 0, (o.camera_width - 1) / 2.0, 0, f, (o.camera_height - 1) / 2.0,
-      0, 0, 1;
+  c.K << f, 0, (o.camera_width - 1) / 2.0, 0, f, (o.camera_height - 1) / 2.0, 0,
+      0, 1;
   // Facing the sample, screen x runs along camera -x, screen y along camera y.
   Eigen::Matrix3d r;
   r << -1, 0, 0, 0, 1, 0, 0, 0, -1;
@@ -36,7 +36,8 @@ Setup MakeTwoScreenSetup(const TwoScreenOptions& o) {
     s.pixel_pitch_mm = {o.pixel_pitch_mm, o.pixel_pitch_mm};
     s.camera_from_screen.linear() = r;
     const double x0 = i == 0 ? o.gap_mm / 2 + w : -o.gap_mm / 2;
-    s.camera_from_screen.translation() = Eigen::Vector3d(x0, -h / 2, o.screen_offset_mm);
+    s.camera_from_screen.translation() =
+        Eigen::Vector3d(x0, -h / 2, o.screen_offset_mm);
     setup.screens.push_back(s);
   }
   setup.sample.point = {0, 0, o.distance_mm};

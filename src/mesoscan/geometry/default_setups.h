@@ -10,15 +10,15 @@ namespace mesoscan {
 // screens at `distance_mm`. "left" is the left screen for a person standing at
 // the sample and facing the screens (the camera's +x side).
 struct TwoScreenOptions {
-  int camera_width = 640;           // pixels
-  int camera_height = 480;          // pixels
-  double field_of_view_mm = 48;     // width of the sample area the camera sees
-  double distance_mm = 250;         // camera centre to sample plane
-  double gap_mm = 80;               // between the screens' inner edges
+  int camera_width = 640;        // pixels
+  int camera_height = 480;       // pixels
+  double field_of_view_mm = 48;  // width of the sample area the camera sees
+  double distance_mm = 250;      // camera centre to sample plane
+  double gap_mm = 80;            // between the screens' inner edges
   int screen_width_px = 1920;
   int screen_height_px = 1080;
-  double pixel_pitch_mm = 0.2745;   // a 24" 1920x1080 panel
-  double screen_offset_mm = 0;      // screen plane z (negative: behind the lens)
+  double pixel_pitch_mm = 0.2745;  // a 24" 1920x1080 panel
+  double screen_offset_mm = 0;     // screen plane z (negative: behind the lens)
   void Check() const;
 };
 

@@ -27,7 +27,8 @@ LightGrid::LightGrid(const Setup& setup, int horizontal, int vertical)
   columns_per_screen_ = horizontal / screens;
   for (const Screen& s : setup.screens)
     Require(s.width_px >= columns_per_screen_ && s.height_px >= vertical,
-            "setup", "screen '" + s.name + "' has fewer pixels than light blocks");
+            "setup",
+            "screen '" + s.name + "' has fewer pixels than light blocks");
   positions_.resize(num_lights());
   for (int l = 0; l < num_lights(); ++l) {
     const Eigen::Vector2d c = CentrePx(l);
@@ -35,11 +36,15 @@ LightGrid::LightGrid(const Setup& setup, int horizontal, int vertical)
   }
 }
 
-bool LightGrid::PositionAt(double column, double row, Eigen::Vector3d* position) const {
-  if (!(column >= 0 && row >= 0 && column <= horizontal_ - 1 && row <= vertical_ - 1)) return false;
+bool LightGrid::PositionAt(double column, double row,
+                           Eigen::Vector3d* position) const {
+  if (!(column >= 0 && row >= 0 && column <= horizontal_ - 1 &&
+        row <= vertical_ - 1))
+    return false;
   const int c0 = std::min(static_cast<int>(column), horizontal_ - 1);
   const int r0 = std::min(static_cast<int>(row), vertical_ - 1);
-  const int c1 = std::min(c0 + 1, horizontal_ - 1), r1 = std::min(r0 + 1, vertical_ - 1);
+  const int c1 = std::min(c0 + 1, horizontal_ - 1),
+            r1 = std::min(r0 + 1, vertical_ - 1);
   const double fc = column - c0, fr = row - r0;
   if (fc > 0 && ScreenOf(c0) != ScreenOf(c1)) return false;
   auto at = [&](int c, int r) { return positions_[r * horizontal_ + c]; };

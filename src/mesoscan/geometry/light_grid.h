@@ -28,11 +28,15 @@ class LightGrid {
   // Light lit by screen pixel (col, row) of screen `screen`.
   int LightAtPixel(int screen, int col, int row) const {
     const Screen& s = setup_->screens[screen];
-    const int bc = static_cast<int>(static_cast<long>(col) * columns_per_screen_ / s.width_px);
-    const int br = static_cast<int>(static_cast<long>(row) * vertical_ / s.height_px);
+    const int bc = static_cast<int>(static_cast<long>(col) *
+                                    columns_per_screen_ / s.width_px);
+    const int br =
+        static_cast<int>(static_cast<long>(row) * vertical_ / s.height_px);
     return br * horizontal_ + screen * columns_per_screen_ + bc;
   }
-  int ScreenOf(int light) const { return (light % horizontal_) / columns_per_screen_; }
+  int ScreenOf(int light) const {
+    return (light % horizontal_) / columns_per_screen_;
+  }
   // Block centre of a light, in the camera frame (mm).
   const Eigen::Vector3d& Position(int light) const { return positions_[light]; }
   // Block centre in its screen's continuous pixel coordinates.

@@ -14,7 +14,8 @@ namespace {
 
 bool Finite(double v) { return std::isfinite(v); }
 
-double Number(const json& j, const std::string& where, const std::string& what) {
+double Number(const json& j, const std::string& where,
+              const std::string& what) {
   Require(j.is_number(), where, what + " must be a number");
   const double v = j.get<double>();
   Require(Finite(v), where, what + " is not finite");
@@ -81,14 +82,17 @@ void Setup::Check(const std::string& where) const {
     const Eigen::Matrix3d r = s.camera_from_screen.linear();
     Require((r.transpose() * r - Eigen::Matrix3d::Identity()).norm() < 1e-6 &&
                 r.determinant() > 0,
-            w, "camera_from_screen rotation is not a rotation (R^T R != I or det != 1)");
+            w,
+            "camera_from_screen rotation is not a rotation (R^T R != I or det "
+            "!= 1)");
   }
   Require(sample.point.allFinite() && sample.normal.allFinite(), where,
           "sample point/normal has a non-finite value");
   Require(std::abs(sample.normal.norm() - 1.0) < 1e-6, where,
           "sample normal must be a unit vector");
-  Require(sample.normal.dot(sample.point) < 0, where,
-          "sample plane must lie in front of the camera with its normal toward it");
+  Require(
+      sample.normal.dot(sample.point) < 0, where,
+      "sample plane must lie in front of the camera with its normal toward it");
 }
 
 std::optional<double> Setup::RayToSample(const Eigen::Vector3d& ray) const {
@@ -99,8 +103,8 @@ std::optional<double> Setup::RayToSample(const Eigen::Vector3d& ray) const {
   return t;
 }
 
-std::optional<ScreenHit> Setup::TraceToScreens(const Eigen::Vector3d& origin,
-                                               const Eigen::Vector3d& dir) const {
+std::optional<ScreenHit> Setup::TraceToScreens(
+    const Eigen::Vector3d& origin, const Eigen::Vector3d& dir) const {
   std::optional<ScreenHit> best;
   double best_t = std::numeric_limits<double>::infinity();
   for (int i = 0; i < static_cast<int>(screens.size()); ++i) {
@@ -150,8 +154,10 @@ Setup ReadSetup(const fs::path& path) {
     Require(j.value("units", "mm") == "mm", where, "units must be \"mm\"");
     Require(j.contains("camera"), where, "missing 'camera'");
     const json& c = j["camera"];
-    setup.camera.width = static_cast<int>(Number(c.at("width"), where, "camera width"));
-    setup.camera.height = static_cast<int>(Number(c.at("height"), where, "camera height"));
+    setup.camera.width =
+        static_cast<int>(Number(c.at("width"), where, "camera width"));
+    setup.camera.height =
+        static_cast<int>(Number(c.at("height"), where, "camera height"));
     setup.camera.K = Matrix<3, 3>(c.at("K"), where, "camera K");
     if (c.contains("distortion")) {
       const json& d = c["distortion"];
@@ -164,21 +170,27 @@ Setup ReadSetup(const fs::path& path) {
             "missing 'screens' list");
     for (const json& s : j["screens"]) {
       Screen screen;
-      screen.name = s.value("name", "screen" + std::to_string(setup.screens.size()));
+      screen.name =
+          s.value("name", "screen" + std::to_string(setup.screens.size()));
       const std::string w = "screen '" + screen.name + "'";
-      screen.width_px = static_cast<int>(Number(s.at("width_px"), where, w + " width_px"));
-      screen.height_px = static_cast<int>(Number(s.at("height_px"), where, w + " height_px"));
+      screen.width_px =
+          static_cast<int>(Number(s.at("width_px"), where, w + " width_px"));
+      screen.height_px =
+          static_cast<int>(Number(s.at("height_px"), where, w + " height_px"));
       const json& p = s.at("pixel_pitch_mm");
-      Require(p.is_array() && p.size() == 2, where, w + " pixel_pitch_mm must be [px, py]");
+      Require(p.is_array() && p.size() == 2, where,
+              w + " pixel_pitch_mm must be [px, py]");
       screen.pixel_pitch_mm = {Number(p[0], where, w + " pitch"),
                                Number(p[1], where, w + " pitch")};
-      screen.camera_from_screen.matrix() =
-          Matrix<4, 4>(s.at("camera_from_screen"), where, w + " camera_from_screen");
+      screen.camera_from_screen.matrix() = Matrix<4, 4>(
+          s.at("camera_from_screen"), where, w + " camera_from_screen");
       setup.screens.push_back(screen);
     }
     Require(j.contains("sample"), where, "missing 'sample'");
-    setup.sample.point = Vector3(j["sample"].at("point"), where, "sample point");
-    setup.sample.normal = Vector3(j["sample"].at("normal"), where, "sample normal");
+    setup.sample.point =
+        Vector3(j["sample"].at("point"), where, "sample point");
+    setup.sample.normal =
+        Vector3(j["sample"].at("normal"), where, "sample normal");
   } catch (const json::exception& e) {
     throw InputError(where + ": missing or wrong field (" + e.what() + ")");
   }

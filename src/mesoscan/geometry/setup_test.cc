@@ -50,8 +50,10 @@ TEST(SetupTest, SampleFrameIsRightHandedWithZTowardCamera) {
   const mesoscan::Setup s = MakeTwoScreenSetup({});
   const Eigen::Matrix3d m = s.SampleFromCamera();
   EXPECT_NEAR(m.determinant(), 1.0, 1e-12);
-  EXPECT_TRUE((m * Eigen::Vector3d(0, 0, -1)).isApprox(Eigen::Vector3d::UnitZ()));
-  EXPECT_TRUE((m * Eigen::Vector3d(0, -1, 0)).isApprox(Eigen::Vector3d::UnitY()));
+  EXPECT_TRUE(
+      (m * Eigen::Vector3d(0, 0, -1)).isApprox(Eigen::Vector3d::UnitZ()));
+  EXPECT_TRUE(
+      (m * Eigen::Vector3d(0, -1, 0)).isApprox(Eigen::Vector3d::UnitY()));
 }
 
 class BadSetupTest : public ::testing::Test {

@@ -69,12 +69,13 @@ Eigen::MatrixXd DemultiplexConstrainedLeastSquares(
   const Eigen::MatrixXd q = a.transpose() * a;  // objective on feasible set
   const Eigen::LLT<Eigen::MatrixXd> llt(q);
   const Eigen::MatrixXd b = llt.solve(a.transpose());  // column j: Q^-1 a_j
-  const Eigen::VectorXd g = (a * b).diagonal();         // a_j^T Q^-1 a_j
+  const Eigen::VectorXd g = (a * b).diagonal();        // a_j^T Q^-1 a_j
   Eigen::MatrixXd t(n, m);
   for (int i = 0; i < n; ++i) {
     Eigen::VectorXd lambda = Eigen::VectorXd::Zero(n);
     double nu = 0;
-    Eigen::VectorXd z = Eigen::VectorXd::Zero(rank);  // Q^-1 (nu a_i - sum lambda_j a_j)
+    Eigen::VectorXd z =
+        Eigen::VectorXd::Zero(rank);  // Q^-1 (nu a_i - sum lambda_j a_j)
     bool converged = false;
     for (int sweep = 0; sweep < options.max_sweeps && !converged; ++sweep) {
       double largest_step = 0;

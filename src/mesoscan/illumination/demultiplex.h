@@ -16,13 +16,13 @@ namespace mesoscan {
 // 2^(bits-1)); for other N that optimum differs (see demultiplex_test.cc).
 // With complements (second half of the rows = 1 - first half) T works on
 // pattern - complement differences and (T S)_ij = 1 - Hamming over the code
-// bits, the least-squares optimum's T S. Other square invertible S (Hadamard, SINGLE) get S^-1. Throws InputError
-// when neither applies.
+// bits, the least-squares optimum's T S. Other square invertible S (Hadamard,
+// SINGLE) get S^-1. Throws InputError when neither applies.
 Eigen::MatrixXd DemultiplexClosedForm(const Eigen::MatrixXd& s);
 
 struct ConstrainedLeastSquaresOptions {
-  double tolerance = 1e-10;    // on primal feasibility and on dual steps
-  int max_sweeps = 200000;     // coordinate-ascent sweeps over the constraints
+  double tolerance = 1e-10;  // on primal feasibility and on dual steps
+  int max_sweeps = 200000;   // coordinate-ascent sweeps over the constraints
   void Check() const;
 };
 
@@ -31,6 +31,7 @@ struct ConstrainedLeastSquaresOptions {
 // (S^T x)_i = 1. Solved by coordinate ascent on the dual (Hildreth), in the
 // row space of S so that rank-deficient S (complements) work too.
 Eigen::MatrixXd DemultiplexConstrainedLeastSquares(
-    const Eigen::MatrixXd& s, const ConstrainedLeastSquaresOptions& options = {});
+    const Eigen::MatrixXd& s,
+    const ConstrainedLeastSquaresOptions& options = {});
 
 }  // namespace mesoscan

@@ -16,7 +16,9 @@ TEST(DemultiplexTest, ClosedFormGivesEq429) {
   expected << -1, 1, 1, 0, 1, -1, 0, -1, 1, 1, -1, -1;
   EXPECT_EQ(DemultiplexClosedForm(s), expected);
   EXPECT_EQ(DemultiplexConstrainedLeastSquares(s).rows(), 4);
-  EXPECT_LT((DemultiplexConstrainedLeastSquares(s) - expected).cwiseAbs().maxCoeff(), 1e-6);
+  EXPECT_LT(
+      (DemultiplexConstrainedLeastSquares(s) - expected).cwiseAbs().maxCoeff(),
+      1e-6);
 }
 
 TEST(DemultiplexTest, TSIsOneMinusHammingDistance) {
@@ -30,8 +32,8 @@ TEST(DemultiplexTest, TSIsOneMinusHammingDistance) {
       const Eigen::MatrixXd codes = s.topRows(m.num_code_bits());
       for (int i = 0; i < n; ++i)
         for (int j = 0; j < n; ++j) {
-          const int hamming =
-              static_cast<int>((codes.col(i) - codes.col(j)).cwiseAbs().sum() + 0.5);
+          const int hamming = static_cast<int>(
+              (codes.col(i) - codes.col(j)).cwiseAbs().sum() + 0.5);
           EXPECT_DOUBLE_EQ(ts(i, j), 1.0 - hamming);
           if (i == j) {
             EXPECT_EQ(ts(i, j), 1.0);
@@ -49,9 +51,11 @@ TEST(DemultiplexTest, TSIsOneMinusHammingDistance) {
 // deficient. With unused code words (N = 15, say) the least-squares optimum
 // is a different T: it still meets eq. 4.12 and its objective is no larger.
 TEST(DemultiplexTest, ConstrainedLeastSquaresAgreesWithClosedForm) {
-  for (ModelType type : {ModelType::kCoded, ModelType::kGray,
-                         ModelType::kCodedComplements, ModelType::kGrayComplements}) {
-    for (auto [h, v] : {std::pair{2, 2}, {4, 2}, {4, 4}, {3, 5}, {8, 8}, {6, 1}}) {
+  for (ModelType type :
+       {ModelType::kCoded, ModelType::kGray, ModelType::kCodedComplements,
+        ModelType::kGrayComplements}) {
+    for (auto [h, v] :
+         {std::pair{2, 2}, {4, 2}, {4, 4}, {3, 5}, {8, 8}, {6, 1}}) {
       const Model m = CreateModel(type, h, v);
       const int n = m.num_lights();
       const Eigen::MatrixXd s = m.multiplex.cast<double>();
@@ -66,10 +70,12 @@ TEST(DemultiplexTest, ConstrainedLeastSquaresAgreesWithClosedForm) {
             EXPECT_LE(ts(i, j), 1e-6);
           }
         }
-      const bool complete = (n & (n - 1)) == 0 && (type == ModelType::kCoded ||
-                                                    type == ModelType::kCodedComplements ||
-                                                    ((h & (h - 1)) == 0 && (v & (v - 1)) == 0));
-      const std::string what = ModelTypeName(type) + " " + std::to_string(h) + "x" + std::to_string(v);
+      const bool complete =
+          (n & (n - 1)) == 0 &&
+          (type == ModelType::kCoded || type == ModelType::kCodedComplements ||
+           ((h & (h - 1)) == 0 && (v & (v - 1)) == 0));
+      const std::string what = ModelTypeName(type) + " " + std::to_string(h) +
+                               "x" + std::to_string(v);
       if (complete) {
         EXPECT_LT((ts - closed * s).cwiseAbs().maxCoeff(), 1e-5) << what;
         if (!m.HasComplements()) {
@@ -78,9 +84,12 @@ TEST(DemultiplexTest, ConstrainedLeastSquaresAgreesWithClosedForm) {
       } else {
         // Row by row, the optimum's objective is at most the closed form's.
         const Eigen::MatrixXd off_ls = ts - Eigen::MatrixXd::Identity(n, n);
-        const Eigen::MatrixXd off_cf = closed * s - Eigen::MatrixXd::Identity(n, n);
+        const Eigen::MatrixXd off_cf =
+            closed * s - Eigen::MatrixXd::Identity(n, n);
         for (int i = 0; i < n; ++i)
-          EXPECT_LE(off_ls.row(i).squaredNorm(), off_cf.row(i).squaredNorm() + 1e-6) << what;
+          EXPECT_LE(off_ls.row(i).squaredNorm(),
+                    off_cf.row(i).squaredNorm() + 1e-6)
+              << what;
       }
     }
   }
@@ -89,7 +98,9 @@ TEST(DemultiplexTest, ConstrainedLeastSquaresAgreesWithClosedForm) {
 TEST(DemultiplexTest, SquareMatricesAreInverted) {
   const Model m = CreateModel(ModelType::kHadamard, 7, 1);
   const Eigen::MatrixXd t = DemultiplexClosedForm(m.multiplex.cast<double>());
-  EXPECT_LT((t * m.multiplex.cast<double>() - Eigen::MatrixXd::Identity(7, 7)).norm(), 1e-9);
+  EXPECT_LT(
+      (t * m.multiplex.cast<double>() - Eigen::MatrixXd::Identity(7, 7)).norm(),
+      1e-9);
 }
 
 }  // namespace

@@ -36,7 +36,8 @@ Eigen::MatrixXf HadamardS(int n) {
     std::vector<bool> residue(n, false);
     for (long x = 1; x < n; ++x) residue[(x * x) % n] = true;
     for (int i = 0; i < n; ++i)
-      for (int j = 0; j < n; ++j) s(i, j) = residue[(j - i + n) % n] ? 0.f : 1.f;
+      for (int j = 0; j < n; ++j)
+        s(i, j) = residue[(j - i + n) % n] ? 0.f : 1.f;
   }
   return s;
 }
@@ -45,21 +46,27 @@ Eigen::MatrixXf HadamardS(int n) {
 
 std::string ModelTypeName(ModelType type) {
   switch (type) {
-    case ModelType::kSingle: return "SINGLE";
-    case ModelType::kCoded: return "CODEDILLUMINATION";
-    case ModelType::kCodedComplements: return "CODEDILLUMINATION_COMPLEMENTS";
-    case ModelType::kGray: return "CODEDILLUMINATION_GRAY";
-    case ModelType::kGrayComplements: return "CODEDILLUMINATION_GRAY_COMPLEMENTS";
-    case ModelType::kHadamard: return "HADAMARD";
+    case ModelType::kSingle:
+      return "SINGLE";
+    case ModelType::kCoded:
+      return "CODEDILLUMINATION";
+    case ModelType::kCodedComplements:
+      return "CODEDILLUMINATION_COMPLEMENTS";
+    case ModelType::kGray:
+      return "CODEDILLUMINATION_GRAY";
+    case ModelType::kGrayComplements:
+      return "CODEDILLUMINATION_GRAY_COMPLEMENTS";
+    case ModelType::kHadamard:
+      return "HADAMARD";
   }
   MESO_CHECK(false);
   return "";
 }
 
 ModelType ParseModelType(const std::string& name) {
-  for (ModelType t : {ModelType::kSingle, ModelType::kCoded,
-                      ModelType::kCodedComplements, ModelType::kGray,
-                      ModelType::kGrayComplements, ModelType::kHadamard})
+  for (ModelType t :
+       {ModelType::kSingle, ModelType::kCoded, ModelType::kCodedComplements,
+        ModelType::kGray, ModelType::kGrayComplements, ModelType::kHadamard})
     if (ModelTypeName(t) == name) return t;
   throw InputError("model type '" + name +
                    "': unknown; use SINGLE, CODEDILLUMINATION, "
@@ -96,7 +103,8 @@ int LightOfCode(ModelType type, int h, int v, uint64_t code) {
     const uint64_t lower = code & ((uint64_t{1} << (m - 1)) - 1);
     const uint64_t col = GrayDecode(lower >> row_bits);
     const uint64_t row = GrayDecode(lower & ((uint64_t{1} << row_bits) - 1));
-    if (col >= static_cast<uint64_t>(h) || row >= static_cast<uint64_t>(v)) return -1;
+    if (col >= static_cast<uint64_t>(h) || row >= static_cast<uint64_t>(v))
+      return -1;
     return static_cast<int>(row * h + col);
   }
   // Eq. 4.30: light number (1-based) = 2^m - code.
@@ -124,9 +132,10 @@ void Model::Check(const std::string& where) const {
   if (demultiplex.size() > 0) {
     Require(demultiplex.rows() == num_lights() &&
                 demultiplex.cols() == num_patterns(),
-            where, "demultiplex matrix must be lights x patterns (" +
-                       std::to_string(num_lights()) + "x" +
-                       std::to_string(num_patterns()) + ")");
+            where,
+            "demultiplex matrix must be lights x patterns (" +
+                std::to_string(num_lights()) + "x" +
+                std::to_string(num_patterns()) + ")");
     Require(demultiplex.allFinite(), where,
             "demultiplex matrix has NaN or infinity");
   }
@@ -162,7 +171,8 @@ Model CreateModel(ModelType type, int h, int v, const std::string& name) {
     case ModelType::kHadamard: {
       Require(((n + 1) & n) == 0 || (IsPrime(n) && n % 4 == 3), "model",
               "Hadamard needs an S-matrix order (2^k - 1, or a prime = 3 mod "
-              "4) of lights; " + std::to_string(n) + " is not one");
+              "4) of lights; " +
+                  std::to_string(n) + " is not one");
       model.multiplex = HadamardS(n);
       // S^-1 = 2/(n+1) (2 S^T - J) for an S-matrix.
       model.demultiplex =
@@ -185,7 +195,8 @@ Model CreateModel(ModelType type, int h, int v, const std::string& name) {
       } else {
         model.multiplex = s;
       }
-      model.demultiplex = DemultiplexClosedForm(model.multiplex.cast<double>()).cast<float>();
+      model.demultiplex =
+          DemultiplexClosedForm(model.multiplex.cast<double>()).cast<float>();
     }
   }
   model.Check();

@@ -11,12 +11,12 @@
 namespace mesoscan {
 
 enum class ModelType {
-  kSingle,                     // one light per pattern, W = I (original technique)
-  kCoded,                      // binary light index + always-on MSB (eq. 4.27)
-  kCodedComplements,           // kCoded followed by the complement of each row
-  kGray,                       // reflected Gray code per axis + always-on MSB
-  kGrayComplements,            // kGray followed by the complement of each row
-  kHadamard,                   // Schechner et al. 2003 S-matrix, W^-1 decoding
+  kSingle,            // one light per pattern, W = I (original technique)
+  kCoded,             // binary light index + always-on MSB (eq. 4.27)
+  kCodedComplements,  // kCoded followed by the complement of each row
+  kGray,              // reflected Gray code per axis + always-on MSB
+  kGrayComplements,   // kGray followed by the complement of each row
+  kHadamard,          // Schechner et al. 2003 S-matrix, W^-1 decoding
 };
 
 // XML names: SINGLE, CODEDILLUMINATION, CODEDILLUMINATION_COMPLEMENTS,
@@ -37,11 +37,13 @@ struct Model {
 
   int num_lights() const { return horizontal_lights * vertical_lights; }
   int num_patterns() const {
-    return type == ModelType::kSingle ? num_lights() : static_cast<int>(multiplex.rows());
+    return type == ModelType::kSingle ? num_lights()
+                                      : static_cast<int>(multiplex.rows());
   }
   // S(pattern, light), also for SINGLE.
   float Weight(int pattern, int light) const {
-    return type == ModelType::kSingle ? (pattern == light ? 1.f : 0.f) : multiplex(pattern, light);
+    return type == ModelType::kSingle ? (pattern == light ? 1.f : 0.f)
+                                      : multiplex(pattern, light);
   }
   bool IsCoded() const;  // one of the four coded types
   bool HasComplements() const {
@@ -93,7 +95,9 @@ class CodeBook {
   int Lookup(uint64_t code) const;
   int bits() const { return bits_; }
   // The table of 2^bits entries (-1: no light), or null beyond 24 bits.
-  const int32_t* DirectTable() const { return table_.empty() ? nullptr : table_.data(); }
+  const int32_t* DirectTable() const {
+    return table_.empty() ? nullptr : table_.data();
+  }
 
  private:
   int bits_ = 0;

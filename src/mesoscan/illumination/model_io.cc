@@ -28,7 +28,8 @@ Eigen::MatrixXf ReadMatrixText(const fs::path& path) {
       char* end = nullptr;
       const float v = std::strtof(token.c_str(), &end);
       Require(end && *end == '\0', where,
-              "line " + std::to_string(line_no) + ": '" + token + "' is not a number");
+              "line " + std::to_string(line_no) + ": '" + token +
+                  "' is not a number");
       Require(std::isfinite(v), where,
               "line " + std::to_string(line_no) + ": non-finite value");
       row.push_back(v);
@@ -101,7 +102,8 @@ Model ReadModel(const fs::path& path) {
     // numbers back would only cost memory.
     Require(patterns == model.num_lights(), where,
             "a SINGLE model needs <numpatterns> equal to the number of lights");
-    Require(fs::exists(dir / multiplex), where, "missing matrix file " + (dir / multiplex).string());
+    Require(fs::exists(dir / multiplex), where,
+            "missing matrix file " + (dir / multiplex).string());
     return model;
   }
   model.multiplex = ReadMatrixText(dir / multiplex);
@@ -171,7 +173,8 @@ void WriteModel(const fs::path& path, const Model& model) {
   add("verticallights", std::to_string(model.vertical_lights));
   add("numpatterns", std::to_string(model.num_patterns()));
   add("multiplex", s_name);
-  if (model.type == ModelType::kSingle || model.demultiplex.size() > 0) add("demultiplex", t_name);
+  if (model.type == ModelType::kSingle || model.demultiplex.size() > 0)
+    add("demultiplex", t_name);
   std::ostringstream out;
   doc.save(out, "  ");
   WriteTextFile(path, out.str());

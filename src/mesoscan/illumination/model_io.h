@@ -18,6 +18,7 @@ void WriteModel(const std::filesystem::path& path, const Model& model);
 
 // Matrix text files.
 Eigen::MatrixXf ReadMatrixText(const std::filesystem::path& path);
-void WriteMatrixText(const std::filesystem::path& path, const Eigen::MatrixXf& m);
+void WriteMatrixText(const std::filesystem::path& path,
+                     const Eigen::MatrixXf& m);
 
 }  // namespace mesoscan

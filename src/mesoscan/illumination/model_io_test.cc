@@ -12,8 +12,9 @@ namespace fs = std::filesystem;
 
 TEST(ModelIoTest, RoundTripEveryType) {
   const auto dir = FreshTempDir("model_io");
-  for (ModelType type : {ModelType::kSingle, ModelType::kCoded, ModelType::kCodedComplements,
-                         ModelType::kGray, ModelType::kGrayComplements, ModelType::kHadamard}) {
+  for (ModelType type :
+       {ModelType::kSingle, ModelType::kCoded, ModelType::kCodedComplements,
+        ModelType::kGray, ModelType::kGrayComplements, ModelType::kHadamard}) {
     const Model m = type == ModelType::kHadamard ? CreateModel(type, 15, 1)
                                                  : CreateModel(type, 4, 2);
     WriteModel(dir / "m.xml", m);
@@ -28,19 +29,23 @@ TEST(ModelIoTest, RoundTripEveryType) {
       EXPECT_LT((back.demultiplex - m.demultiplex).cwiseAbs().maxCoeff(), 1e-6);
     }
     for (int p = 0; p < m.num_patterns(); p += 3)
-      for (int l = 0; l < m.num_lights(); ++l) EXPECT_EQ(back.Weight(p, l), m.Weight(p, l));
+      for (int l = 0; l < m.num_lights(); ++l)
+        EXPECT_EQ(back.Weight(p, l), m.Weight(p, l));
   }
-  EXPECT_NE(ReadTextFile(dir / "m.xml").find("<multiplexedilluminaton>"), std::string::npos);
+  EXPECT_NE(ReadTextFile(dir / "m.xml").find("<multiplexedilluminaton>"),
+            std::string::npos);
 }
 
 TEST(ModelIoTest, MissingDemultiplexIsComputed) {
   const auto dir = FreshTempDir("model_io_nodemux");
-  WriteMatrixText(dir / "s.txt", CreateModel(ModelType::kCoded, 2, 2).multiplex);
-  WriteTextFile(dir / "m.xml",
-                "<?xml version=\"1.0\"?><multiplexedillumination><name>x</name>"
-                "<type>CODEDILLUMINATION</type><horizontallights>2</horizontallights>"
-                "<verticallights>2</verticallights><numpatterns>3</numpatterns>"
-                "<multiplex>s.txt</multiplex></multiplexedillumination>");
+  WriteMatrixText(dir / "s.txt",
+                  CreateModel(ModelType::kCoded, 2, 2).multiplex);
+  WriteTextFile(
+      dir / "m.xml",
+      "<?xml version=\"1.0\"?><multiplexedillumination><name>x</name>"
+      "<type>CODEDILLUMINATION</type><horizontallights>2</horizontallights>"
+      "<verticallights>2</verticallights><numpatterns>3</numpatterns>"
+      "<multiplex>s.txt</multiplex></multiplexedillumination>");
   const Model m = ReadModel(dir / "m.xml");
   EXPECT_EQ(m.demultiplex(0, 0), -1.f);  // eq. 4.29
 }
@@ -51,7 +56,8 @@ std::string Xml(const std::string& type, int h, int v, int patterns,
          "</type><horizontallights>" + std::to_string(h) +
          "</horizontallights><verticallights>" + std::to_string(v) +
          "</verticallights><numpatterns>" + std::to_string(patterns) +
-         "</numpatterns><multiplex>" + multiplex + "</multiplex></multiplexedilluminaton>";
+         "</numpatterns><multiplex>" + multiplex +
+         "</multiplex></multiplexedilluminaton>";
 }
 
 void ExpectRejected(const fs::path& path, const std::string& fragment) {
@@ -66,8 +72,10 @@ void ExpectRejected(const fs::path& path, const std::string& fragment) {
 
 TEST(ModelIoTest, BadModelFiles) {
   const auto dir = FreshTempDir("model_io_bad");
-  WriteMatrixText(dir / "s.txt", CreateModel(ModelType::kCoded, 2, 2).multiplex);
-  WriteTextFile(dir / "missing.xml", Xml("CODEDILLUMINATION", 2, 2, 3, "nope.txt"));
+  WriteMatrixText(dir / "s.txt",
+                  CreateModel(ModelType::kCoded, 2, 2).multiplex);
+  WriteTextFile(dir / "missing.xml",
+                Xml("CODEDILLUMINATION", 2, 2, 3, "nope.txt"));
   ExpectRejected(dir / "missing.xml", "nope.txt");
   WriteTextFile(dir / "count.xml", Xml("CODEDILLUMINATION", 2, 2, 4, "s.txt"));
   ExpectRejected(dir / "count.xml", "numpatterns");
@@ -83,7 +91,8 @@ TEST(ModelIoTest, BadModelFiles) {
   WriteTextFile(dir / "nan.xml", Xml("CODEDILLUMINATION", 2, 2, 3, "nan.txt"));
   ExpectRejected(dir / "nan.xml", "nan.txt");
   WriteTextFile(dir / "ragged.txt", "1 1 1 1\n1 1 0\n1 0 1 0\n");
-  WriteTextFile(dir / "ragged.xml", Xml("CODEDILLUMINATION", 2, 2, 3, "ragged.txt"));
+  WriteTextFile(dir / "ragged.xml",
+                Xml("CODEDILLUMINATION", 2, 2, 3, "ragged.txt"));
   ExpectRejected(dir / "ragged.xml", "line 2");
 }
 

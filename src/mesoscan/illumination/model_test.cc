@@ -9,8 +9,9 @@
 namespace mesoscan {
 namespace {
 
-constexpr ModelType kCodedTypes[] = {ModelType::kCoded, ModelType::kCodedComplements,
-                                     ModelType::kGray, ModelType::kGrayComplements};
+constexpr ModelType kCodedTypes[] = {
+    ModelType::kCoded, ModelType::kCodedComplements, ModelType::kGray,
+    ModelType::kGrayComplements};
 
 TEST(ModelTest, ThesisFourLightCodes) {
   // Eq. 4.27 and section 4.3.1: i1 = 111, i2 = 110, i3 = 101, i4 = 100.
@@ -24,10 +25,13 @@ TEST(ModelTest, ThesisFourLightCodes) {
 
 TEST(ModelTest, PatternCounts) {
   EXPECT_EQ(CreateModel(ModelType::kCoded, 64, 64).num_patterns(), 13);
-  EXPECT_EQ(CreateModel(ModelType::kCodedComplements, 64, 64).num_patterns(), 26);
+  EXPECT_EQ(CreateModel(ModelType::kCodedComplements, 64, 64).num_patterns(),
+            26);
   EXPECT_EQ(CreateModel(ModelType::kGray, 64, 64).num_patterns(), 13);
-  EXPECT_EQ(CreateModel(ModelType::kGrayComplements, 64, 64).num_patterns(), 26);
-  EXPECT_EQ(CreateModel(ModelType::kCoded, 5, 3).num_patterns(), 5);  // 15 lights
+  EXPECT_EQ(CreateModel(ModelType::kGrayComplements, 64, 64).num_patterns(),
+            26);
+  EXPECT_EQ(CreateModel(ModelType::kCoded, 5, 3).num_patterns(),
+            5);  // 15 lights
   EXPECT_EQ(CreateModel(ModelType::kSingle, 4, 4).num_patterns(), 16);
 }
 
@@ -59,9 +63,11 @@ TEST(ModelTest, GrayNeighboursDifferInOneBit) {
   for (int l = 0; l < h * v; ++l) {
     const uint64_t c = CodeOfLight(ModelType::kGray, h, v, l);
     if (l % h + 1 < h)
-      EXPECT_EQ(std::popcount(c ^ CodeOfLight(ModelType::kGray, h, v, l + 1)), 1);
+      EXPECT_EQ(std::popcount(c ^ CodeOfLight(ModelType::kGray, h, v, l + 1)),
+                1);
     if (l / h + 1 < v)
-      EXPECT_EQ(std::popcount(c ^ CodeOfLight(ModelType::kGray, h, v, l + h)), 1);
+      EXPECT_EQ(std::popcount(c ^ CodeOfLight(ModelType::kGray, h, v, l + h)),
+                1);
   }
   // Plain binary does not have this property (e.g. 7 -> 8).
   EXPECT_GT(std::popcount(CodeOfLight(ModelType::kCoded, 16, 1, 7) ^
@@ -76,13 +82,19 @@ TEST(ModelTest, HadamardIsAnSMatrixWithExactInverse) {
     const Eigen::MatrixXd s = m.multiplex.cast<double>();
     // S S^T = (n+1)/4 (I + J) characterises an S-matrix.
     const Eigen::MatrixXd expected =
-        (n + 1) / 4.0 * (Eigen::MatrixXd::Identity(n, n) + Eigen::MatrixXd::Ones(n, n));
+        (n + 1) / 4.0 *
+        (Eigen::MatrixXd::Identity(n, n) + Eigen::MatrixXd::Ones(n, n));
     EXPECT_LT((s * s.transpose() - expected).norm(), 1e-9) << n;
-    EXPECT_LT((m.demultiplex.cast<double>() * s - Eigen::MatrixXd::Identity(n, n))
-                  .cwiseAbs().maxCoeff(), 1e-5) << n;
+    EXPECT_LT(
+        (m.demultiplex.cast<double>() * s - Eigen::MatrixXd::Identity(n, n))
+            .cwiseAbs()
+            .maxCoeff(),
+        1e-5)
+        << n;
   }
   EXPECT_THROW(CreateModel(ModelType::kHadamard, 4, 4), InputError);
-  EXPECT_THROW(CreateModel(ModelType::kHadamard, 13, 1), InputError);  // 13 = 1 mod 4
+  EXPECT_THROW(CreateModel(ModelType::kHadamard, 13, 1),
+               InputError);  // 13 = 1 mod 4
 }
 
 TEST(ModelTest, ComplementsFollowPrimaries) {

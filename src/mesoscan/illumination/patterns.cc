@@ -30,7 +30,8 @@ Plane<uint8_t> RenderPatternImage(const Model& model, const LightGrid& grid,
   return image;
 }
 
-void WritePatterns(const fs::path& dir, const Model& model, const Setup& setup) {
+void WritePatterns(const fs::path& dir, const Model& model,
+                   const Setup& setup) {
   const LightGrid grid(setup, model.horizontal_lights, model.vertical_lights);
   EnsureDirectory(dir);
   nlohmann::json j;

@@ -30,7 +30,8 @@ TEST(PatternsTest, PixelsShowTheirLightsWeight) {
       ASSERT_EQ(image.width(), 64);
       for (int y = 0; y < 36; y += 5)
         for (int x = 0; x < 64; x += 3)
-          EXPECT_EQ(image(x, y), m.multiplex(p, grid.LightAtPixel(s, x, y)) * 255);
+          EXPECT_EQ(image(x, y),
+                    m.multiplex(p, grid.LightAtPixel(s, x, y)) * 255);
     }
 }
 

@@ -15,7 +15,8 @@ namespace {
 // were given absolute or relative to the working directory.
 fs::path Relative(const fs::path& p, const fs::path& dir) {
   if (p.empty()) return p;
-  return fs::absolute(p).lexically_normal().lexically_relative(fs::absolute(dir).lexically_normal());
+  return fs::absolute(p).lexically_normal().lexically_relative(
+      fs::absolute(dir).lexically_normal());
 }
 
 }  // namespace
@@ -37,9 +38,9 @@ CaptureManifest ReadCaptureManifest(const fs::path& dir) {
             "kind must be 'patterns' or 'single', not '" + m.kind + "'");
     Require(j.contains("model"), where, "missing 'model'");
     Require(j.contains("setup"), where, "missing 'setup'");
-    Require(j.contains("images") && j["images"].is_array() &&
-                !j["images"].empty(),
-            where, "missing or empty 'images' list");
+    Require(
+        j.contains("images") && j["images"].is_array() && !j["images"].empty(),
+        where, "missing or empty 'images' list");
     m.model = dir / j["model"].get<std::string>();
     m.setup = dir / j["setup"].get<std::string>();
     for (const auto& image : j["images"])

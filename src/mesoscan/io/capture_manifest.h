@@ -12,13 +12,14 @@ struct CaptureManifest {
   // "patterns": one image per row of the model's multiplex matrix;
   // "single": one image per light (the thesis's original technique).
   std::string kind = "patterns";
-  std::filesystem::path model;   // relative to the manifest's folder
-  std::filesystem::path setup;   // relative to the manifest's folder
+  std::filesystem::path model;  // relative to the manifest's folder
+  std::filesystem::path setup;  // relative to the manifest's folder
   std::vector<std::filesystem::path> images;
-  std::filesystem::path black;   // optional: all lights off
-  std::filesystem::path white;   // optional: all lights on
+  std::filesystem::path black;          // optional: all lights off
+  std::filesystem::path white;          // optional: all lights on
   std::filesystem::path truth_normals;  // optional: simulator ground truth
-  std::filesystem::path truth_sees_screen;  // optional: 255 where a screen is seen
+  std::filesystem::path
+      truth_sees_screen;  // optional: 255 where a screen is seen
 };
 
 // Reads `dir`/manifest.json; paths are returned resolved against `dir`.

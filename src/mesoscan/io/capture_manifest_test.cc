@@ -40,8 +40,10 @@ TEST(CaptureManifestTest, RelativeFolderRoundTrip) {
   m.images = {"cap/p0.png"};
   WriteCaptureManifest("cap", m);
   const CaptureManifest back = ReadCaptureManifest("cap");
-  EXPECT_EQ(back.images[0].lexically_normal(), std::filesystem::path("cap/p0.png"));
-  EXPECT_NE(ReadTextFile("cap/manifest.json").find("\"p0.png\""), std::string::npos);
+  EXPECT_EQ(back.images[0].lexically_normal(),
+            std::filesystem::path("cap/p0.png"));
+  EXPECT_NE(ReadTextFile("cap/manifest.json").find("\"p0.png\""),
+            std::string::npos);
   std::filesystem::current_path(cwd);
 }
 

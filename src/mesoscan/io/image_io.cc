@@ -19,12 +19,13 @@ cv::Mat ReadUnchanged(const fs::path& path) {
     image = cv::imread(path.string(), cv::IMREAD_UNCHANGED);
   } catch (const cv::Exception&) {
   }
-  Require(!image.empty(), where, "cannot decode image (unreadable or truncated)");
+  Require(!image.empty(), where,
+          "cannot decode image (unreadable or truncated)");
   Require(image.depth() == CV_8U || image.depth() == CV_16U, where,
           "unsupported bit depth; use 8- or 16-bit images");
-  Require(image.channels() == 1 || image.channels() == 3 ||
-              image.channels() == 4,
-          where, "unsupported channel count " + std::to_string(image.channels()));
+  Require(
+      image.channels() == 1 || image.channels() == 3 || image.channels() == 4,
+      where, "unsupported channel count " + std::to_string(image.channels()));
   return image;
 }
 
@@ -75,9 +76,12 @@ void ReadRgb16(const fs::path& path, int* width, int* height,
                std::vector<uint16_t>* rgb) {
   cv::Mat image = ReadUnchanged(path);
   cv::Mat converted;
-  if (image.channels() == 1) cv::cvtColor(image, converted, cv::COLOR_GRAY2RGB);
-  else if (image.channels() == 4) cv::cvtColor(image, converted, cv::COLOR_BGRA2RGB);
-  else cv::cvtColor(image, converted, cv::COLOR_BGR2RGB);
+  if (image.channels() == 1)
+    cv::cvtColor(image, converted, cv::COLOR_GRAY2RGB);
+  else if (image.channels() == 4)
+    cv::cvtColor(image, converted, cv::COLOR_BGRA2RGB);
+  else
+    cv::cvtColor(image, converted, cv::COLOR_BGR2RGB);
   if (converted.depth() == CV_8U) converted.convertTo(converted, CV_16U, 257.0);
   *width = converted.cols;
   *height = converted.rows;

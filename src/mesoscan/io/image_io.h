@@ -18,7 +18,8 @@ Plane<uint16_t> ReadIntensity(const std::filesystem::path& path);
 void ReadImageSize(const std::filesystem::path& path, int* width, int* height);
 
 // Atomic writers; the format follows the extension (.png, .tif).
-void WriteGray16(const std::filesystem::path& path, const Plane<uint16_t>& image);
+void WriteGray16(const std::filesystem::path& path,
+                 const Plane<uint16_t>& image);
 void WriteGray8(const std::filesystem::path& path, const Plane<uint8_t>& image);
 // Interleaved RGB, 3 values per pixel, row-major, width*height*3 elements.
 void WriteRgb16(const std::filesystem::path& path, int width, int height,

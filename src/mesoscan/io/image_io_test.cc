@@ -15,7 +15,8 @@ TEST(ImageIoTest, Gray16RoundTrip) {
   const auto dir = FreshTempDir("img16");
   Plane<uint16_t> image(9, 4);
   for (int y = 0; y < 4; ++y)
-    for (int x = 0; x < 9; ++x) image(x, y) = static_cast<uint16_t>(x * 7001 + y);
+    for (int x = 0; x < 9; ++x)
+      image(x, y) = static_cast<uint16_t>(x * 7001 + y);
   WriteGray16(dir / "a.png", image);
   const Plane<uint16_t> back = ReadIntensity(dir / "a.png");
   ASSERT_EQ(back.width(), 9);

@@ -27,9 +27,8 @@ NormalMap ReadNormalsNpy(const fs::path& path) {
   NormalMap normals(static_cast<int>(array.shape[1]),
                     static_cast<int>(array.shape[0]));
   for (std::size_t i = 0; i < normals.size(); ++i)
-    normals.data()[i] = Eigen::Vector3f(array.values[3 * i],
-                                        array.values[3 * i + 1],
-                                        array.values[3 * i + 2]);
+    normals.data()[i] = Eigen::Vector3f(
+        array.values[3 * i], array.values[3 * i + 1], array.values[3 * i + 2]);
   return normals;
 }
 

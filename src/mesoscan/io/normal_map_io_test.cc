@@ -1,10 +1,10 @@
 #include "mesoscan/io/normal_map_io.h"
-#include "mesoscan/io/npy.h"
 
 #include <gtest/gtest.h>
 
 #include <random>
 
+#include "mesoscan/io/npy.h"
 #include "mesoscan/util/error.h"
 #include "mesoscan/util/test_util.h"
 
@@ -16,9 +16,10 @@ NormalMap RandomNormals(int w, int h, unsigned seed) {
   std::normal_distribution<float> dist;
   NormalMap n(w, h);
   for (std::size_t i = 0; i < n.size(); ++i)
-    n.data()[i] = (i % 5 == 3) ? NoNormal()
-                               : Eigen::Vector3f(dist(rng), dist(rng), dist(rng))
-                                     .normalized();
+    n.data()[i] =
+        (i % 5 == 3)
+            ? NoNormal()
+            : Eigen::Vector3f(dist(rng), dist(rng), dist(rng)).normalized();
   return n;
 }
 

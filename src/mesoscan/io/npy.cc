@@ -24,9 +24,9 @@ NpyArray ReadNpy(const fs::path& path) {
   } else {
     Require(bytes.size() >= 12, where, "truncated .npy header");
     for (int i = 0; i < 4; ++i)
-      header_len |= static_cast<std::size_t>(
-                        static_cast<unsigned char>(bytes[8 + i]))
-                    << (8 * i);
+      header_len |=
+          static_cast<std::size_t>(static_cast<unsigned char>(bytes[8 + i]))
+          << (8 * i);
     offset = 12;
   }
   Require(bytes.size() >= offset + header_len, where, "truncated .npy header");
@@ -37,10 +37,12 @@ NpyArray ReadNpy(const fs::path& path) {
           where, "no dtype in .npy header");
   const std::string endian = m[1], dtype = m[2];
   Require(endian != ">", where, "big-endian .npy is not supported");
-  Require(!std::regex_search(header, std::regex("'fortran_order'\\s*:\\s*True")),
-          where, "Fortran-order .npy is not supported; save C order");
-  Require(std::regex_search(header, m, std::regex("'shape'\\s*:\\s*\\(([^)]*)\\)")),
-          where, "no shape in .npy header");
+  Require(
+      !std::regex_search(header, std::regex("'fortran_order'\\s*:\\s*True")),
+      where, "Fortran-order .npy is not supported; save C order");
+  Require(
+      std::regex_search(header, m, std::regex("'shape'\\s*:\\s*\\(([^)]*)\\)")),
+      where, "no shape in .npy header");
   NpyArray array;
   std::size_t count = 1;
   const std::string dims = m[1];
@@ -52,10 +54,14 @@ NpyArray ReadNpy(const fs::path& path) {
   }
   Require(!array.shape.empty(), where, "scalar .npy where an array is needed");
   std::size_t item = 0;
-  if (dtype == "f4" || dtype == "i4") item = 4;
-  else if (dtype == "f8") item = 8;
-  else if (dtype == "u2" || dtype == "i2") item = 2;
-  else if (dtype == "u1") item = 1;
+  if (dtype == "f4" || dtype == "i4")
+    item = 4;
+  else if (dtype == "f8")
+    item = 8;
+  else if (dtype == "u2" || dtype == "i2")
+    item = 2;
+  else if (dtype == "u1")
+    item = 1;
   Require(item > 0, where, "unsupported dtype '" + dtype + "'");
   const std::size_t data = offset + header_len;
   Require(bytes.size() >= data + count * item, where,
@@ -64,12 +70,29 @@ NpyArray ReadNpy(const fs::path& path) {
   array.values.resize(count);
   const char* p = bytes.data() + data;
   for (std::size_t i = 0; i < count; ++i, p += item) {
-    if (dtype == "f4") { float v; std::memcpy(&v, p, 4); array.values[i] = v; }
-    else if (dtype == "f8") { double v; std::memcpy(&v, p, 8); array.values[i] = static_cast<float>(v); }
-    else if (dtype == "i4") { int32_t v; std::memcpy(&v, p, 4); array.values[i] = static_cast<float>(v); }
-    else if (dtype == "u2") { uint16_t v; std::memcpy(&v, p, 2); array.values[i] = v; }
-    else if (dtype == "i2") { int16_t v; std::memcpy(&v, p, 2); array.values[i] = v; }
-    else { array.values[i] = static_cast<unsigned char>(*p); }
+    if (dtype == "f4") {
+      float v;
+      std::memcpy(&v, p, 4);
+      array.values[i] = v;
+    } else if (dtype == "f8") {
+      double v;
+      std::memcpy(&v, p, 8);
+      array.values[i] = static_cast<float>(v);
+    } else if (dtype == "i4") {
+      int32_t v;
+      std::memcpy(&v, p, 4);
+      array.values[i] = static_cast<float>(v);
+    } else if (dtype == "u2") {
+      uint16_t v;
+      std::memcpy(&v, p, 2);
+      array.values[i] = v;
+    } else if (dtype == "i2") {
+      int16_t v;
+      std::memcpy(&v, p, 2);
+      array.values[i] = v;
+    } else {
+      array.values[i] = static_cast<unsigned char>(*p);
+    }
   }
   return array;
 }

@@ -11,20 +11,26 @@ namespace mesoscan {
 void BilateralOptions::Check() const {
   Require(sigma_spatial > 0 && sigma_range > 0, "bilateral filter",
           "sigmas must be positive");
-  Require(radius >= 0 && radius <= 50, "bilateral filter", "radius must be in [0, 50]");
-  Require(min_neighbours >= 1, "bilateral filter", "min_neighbours must be >= 1");
+  Require(radius >= 0 && radius <= 50, "bilateral filter",
+          "radius must be in [0, 50]");
+  Require(min_neighbours >= 1, "bilateral filter",
+          "min_neighbours must be >= 1");
 }
 
-NormalMap BilateralFilterNormals(const NormalMap& in, const BilateralOptions& o) {
+NormalMap BilateralFilterNormals(const NormalMap& in,
+                                 const BilateralOptions& o) {
   o.Check();
-  const int radius = o.radius > 0 ? o.radius : static_cast<int>(std::ceil(2 * o.sigma_spatial));
+  const int radius = o.radius > 0
+                         ? o.radius
+                         : static_cast<int>(std::ceil(2 * o.sigma_spatial));
   const int side = 2 * radius + 1;
   std::vector<float> spatial(side * side);
   for (int dy = -radius; dy <= radius; ++dy)
     for (int dx = -radius; dx <= radius; ++dx)
-      spatial[(dy + radius) * side + dx + radius] =
-          static_cast<float>(std::exp(-(dx * dx + dy * dy) / (2 * o.sigma_spatial * o.sigma_spatial)));
-  const float inv_range = static_cast<float>(1.0 / (2 * o.sigma_range * o.sigma_range));
+      spatial[(dy + radius) * side + dx + radius] = static_cast<float>(std::exp(
+          -(dx * dx + dy * dy) / (2 * o.sigma_spatial * o.sigma_spatial)));
+  const float inv_range =
+      static_cast<float>(1.0 / (2 * o.sigma_range * o.sigma_range));
   const int w = in.width(), h = in.height();
   NormalMap out(w, h);
   ParallelFor(0, h, [&](long y0, long y1) {
@@ -54,7 +60,9 @@ NormalMap BilateralFilterNormals(const NormalMap& in, const BilateralOptions& o)
           }
         }
         const bool enough = has || count >= o.min_neighbours;
-        out(x, y) = enough && sum.norm() > 1e-12f ? Eigen::Vector3f(sum.normalized()) : NoNormal();
+        out(x, y) = enough && sum.norm() > 1e-12f
+                        ? Eigen::Vector3f(sum.normalized())
+                        : NoNormal();
       }
     }
   });

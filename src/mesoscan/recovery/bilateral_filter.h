@@ -9,12 +9,13 @@ namespace mesoscan {
 
 struct BilateralOptions {
   double sigma_spatial = 1.5;  // pixels
-  double sigma_range = 0.05;   // in vector distance between unit normals (~3 deg)
-  int radius = 0;              // window half size; 0 = ceil(2 sigma_spatial)
-  bool fill_holes = false;     // give pixels without a normal the spatially
-                               // weighted mean of their neighbours
-  int min_neighbours = 3;      // neighbours with normals a filled pixel needs
-  void Check() const;          // throws InputError
+  double sigma_range =
+      0.05;                 // in vector distance between unit normals (~3 deg)
+  int radius = 0;           // window half size; 0 = ceil(2 sigma_spatial)
+  bool fill_holes = false;  // give pixels without a normal the spatially
+                            // weighted mean of their neighbours
+  int min_neighbours = 3;   // neighbours with normals a filled pixel needs
+  void Check() const;       // throws InputError
 };
 
 NormalMap BilateralFilterNormals(const NormalMap& normals,

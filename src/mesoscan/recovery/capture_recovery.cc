@@ -18,15 +18,19 @@ namespace {
 
 void RequireCameraSize(const Plane<uint16_t>& image, const fs::path& path,
                        const Setup& setup) {
-  Require(image.width() == setup.camera.width && image.height() == setup.camera.height,
+  Require(image.width() == setup.camera.width &&
+              image.height() == setup.camera.height,
           path.string(),
-          "image is " + std::to_string(image.width()) + "x" + std::to_string(image.height()) +
-              " but the setup's camera is " + std::to_string(setup.camera.width) + "x" +
-              std::to_string(setup.camera.height) + " (images of different sizes?)");
+          "image is " + std::to_string(image.width()) + "x" +
+              std::to_string(image.height()) + " but the setup's camera is " +
+              std::to_string(setup.camera.width) + "x" +
+              std::to_string(setup.camera.height) +
+              " (images of different sizes?)");
 }
 
 // Reads `paths` with all threads; every image must have the camera's size.
-std::vector<Plane<uint16_t>> ReadAll(const std::vector<fs::path>& paths, const Setup& setup) {
+std::vector<Plane<uint16_t>> ReadAll(const std::vector<fs::path>& paths,
+                                     const Setup& setup) {
   std::vector<Plane<uint16_t>> images(paths.size());
   ParallelFor(0, static_cast<long>(paths.size()), [&](long b, long e) {
     for (long i = b; i < e; ++i) {
@@ -47,10 +51,14 @@ void SubtractBlack(Plane<uint16_t>* image, const Plane<uint16_t>& black) {
 
 std::string RecoveryMethodName(RecoveryMethod method) {
   switch (method) {
-    case RecoveryMethod::kAuto: return "auto";
-    case RecoveryMethod::kSingle: return "single";
-    case RecoveryMethod::kDecode: return "decode";
-    case RecoveryMethod::kCodify: return "codify";
+    case RecoveryMethod::kAuto:
+      return "auto";
+    case RecoveryMethod::kSingle:
+      return "single";
+    case RecoveryMethod::kDecode:
+      return "decode";
+    case RecoveryMethod::kCodify:
+      return "codify";
   }
   return "";
 }
@@ -59,7 +67,8 @@ RecoveryMethod ParseRecoveryMethod(const std::string& name) {
   for (RecoveryMethod m : {RecoveryMethod::kAuto, RecoveryMethod::kSingle,
                            RecoveryMethod::kDecode, RecoveryMethod::kCodify})
     if (RecoveryMethodName(m) == name) return m;
-  throw InputError("--method '" + name + "': use auto, single, decode or codify");
+  throw InputError("--method '" + name +
+                   "': use auto, single, decode or codify");
 }
 
 void RecoverOptions::Check() const {
@@ -75,26 +84,31 @@ Recovery RecoverCapture(const fs::path& dir, const RecoverOptions& options) {
   Recovery r;
   r.setup = ReadSetup(manifest.setup);
   r.model = ReadModel(manifest.model);
-  const LightGrid grid(r.setup, r.model.horizontal_lights, r.model.vertical_lights);
+  const LightGrid grid(r.setup, r.model.horizontal_lights,
+                       r.model.vertical_lights);
   const std::string where = (dir / "manifest.json").string();
   // A SINGLE model's patterns are single-source images whatever the kind.
-  const bool single_kind = manifest.kind == "single" || r.model.type == ModelType::kSingle;
-  const int expected = single_kind ? r.model.num_lights() : r.model.num_patterns();
+  const bool single_kind =
+      manifest.kind == "single" || r.model.type == ModelType::kSingle;
+  const int expected =
+      single_kind ? r.model.num_lights() : r.model.num_patterns();
   Require(static_cast<int>(manifest.images.size()) == expected, where,
-          "lists " + std::to_string(manifest.images.size()) + " images but model '" +
-              r.model.name + "' needs " + std::to_string(expected) +
+          "lists " + std::to_string(manifest.images.size()) +
+              " images but model '" + r.model.name + "' needs " +
+              std::to_string(expected) +
               (single_kind ? " (one per light)" : " (one per pattern)"));
   r.method = options.method;
   if (r.method == RecoveryMethod::kAuto)
     r.method = single_kind ? RecoveryMethod::kSingle
-                           : (r.model.IsCoded() ? RecoveryMethod::kCodify : RecoveryMethod::kDecode);
+                           : (r.model.IsCoded() ? RecoveryMethod::kCodify
+                                                : RecoveryMethod::kDecode);
   Require(single_kind == (r.method == RecoveryMethod::kSingle), where,
-          "method '" + RecoveryMethodName(r.method) + "' does not fit a '" + manifest.kind +
-              "' capture");
+          "method '" + RecoveryMethodName(r.method) + "' does not fit a '" +
+              manifest.kind + "' capture");
   Require(r.method != RecoveryMethod::kCodify || r.model.IsCoded(), where,
           "codify needs a coded model, not " + ModelTypeName(r.model.type));
-  Require(r.method != RecoveryMethod::kDecode || r.model.demultiplex.size() > 0, where,
-          "the model has no demultiplex matrix");
+  Require(r.method != RecoveryMethod::kDecode || r.model.demultiplex.size() > 0,
+          where, "the model has no demultiplex matrix");
 
   Plane<uint16_t> black;
   if (!manifest.black.empty() && options.subtract_black) {
@@ -108,7 +122,8 @@ Recovery RecoverCapture(const fs::path& dir, const RecoverOptions& options) {
     const long batch = NumThreads();
     for (long b = 0; b < expected; b += batch) {
       const long e = std::min<long>(expected, b + batch);
-      std::vector<fs::path> paths(manifest.images.begin() + b, manifest.images.begin() + e);
+      std::vector<fs::path> paths(manifest.images.begin() + b,
+                                  manifest.images.begin() + e);
       std::vector<Plane<uint16_t>> images = ReadAll(paths, r.setup);
       for (long i = b; i < e; ++i) {
         if (!black.empty()) SubtractBlack(&images[i - b], black);
@@ -121,8 +136,10 @@ Recovery RecoverCapture(const fs::path& dir, const RecoverOptions& options) {
     std::vector<PlaneView<const uint16_t>> views;
     for (auto& image : images) views.push_back(image.View());
     if (r.method == RecoveryMethod::kCodify) {
-      r.lights = Codify(r.model, views, black.empty() ? PlaneView<const uint16_t>() : black.View(),
-                        options.codify);
+      r.lights =
+          Codify(r.model, views,
+                 black.empty() ? PlaneView<const uint16_t>() : black.View(),
+                 options.codify);
     } else {
       if (!black.empty())
         for (auto& image : images) SubtractBlack(&image, black);
@@ -133,24 +150,28 @@ Recovery RecoverCapture(const fs::path& dir, const RecoverOptions& options) {
   Plane<float> white;
   if (r.method == RecoveryMethod::kCodify) {
     // Codification's strength is the white level (all-on minus black).
-    RejectSpill(grid, r.setup, points, r.lights.strength.View(), options.spill, &r.lights);
+    RejectSpill(grid, r.setup, points, r.lights.strength.View(), options.spill,
+                &r.lights);
   } else if (!manifest.white.empty()) {
     const Plane<uint16_t> image = ReadIntensity(manifest.white);
     RequireCameraSize(image, manifest.white, r.setup);
     white = Plane<float>(w, h);
     for (std::size_t i = 0; i < white.size(); ++i)
-      white.data()[i] = (image.data()[i] - (black.empty() ? 0.f : black.data()[i])) / 65535.f;
+      white.data()[i] =
+          (image.data()[i] - (black.empty() ? 0.f : black.data()[i])) / 65535.f;
     RejectSpill(grid, r.setup, points, white.View(), options.spill, &r.lights);
   }
   r.normals = NormalsFromLights(grid, points, r.lights);
-  if (options.filter) r.normals = BilateralFilterNormals(r.normals, options.bilateral);
+  if (options.filter)
+    r.normals = BilateralFilterNormals(r.normals, options.bilateral);
   return r;
 }
 
 void WriteRecovery(const fs::path& out_dir, const Recovery& r) {
   EnsureDirectory(out_dir);
   WriteNormalsNpy(out_dir / "normals.npy", r.normals);
-  WriteNormalsPng(out_dir / "normals.png", r.normals, r.setup.SampleFromCamera().cast<float>());
+  WriteNormalsPng(out_dir / "normals.png", r.normals,
+                  r.setup.SampleFromCamera().cast<float>());
   WriteMaskPng(out_dir / "mask.png", r.normals);
 }
 

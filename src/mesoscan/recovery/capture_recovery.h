@@ -17,22 +17,24 @@
 namespace mesoscan {
 
 enum class RecoveryMethod {
-  kAuto,    // single-source captures: kSingle; coded models: kCodify; else kDecode
+  kAuto,    // single-source captures: kSingle; coded models: kCodify; else
+            // kDecode
   kSingle,  // one image per light (thesis 5.8)
   kDecode,  // single-source estimates T a, then 5.8 (thesis 5.6)
   kCodify,  // one-pass pixel codification (thesis 5.9)
 };
 std::string RecoveryMethodName(RecoveryMethod method);
-RecoveryMethod ParseRecoveryMethod(const std::string& name);  // throws InputError
+RecoveryMethod ParseRecoveryMethod(
+    const std::string& name);  // throws InputError
 
 struct RecoverOptions {
   RecoveryMethod method = RecoveryMethod::kAuto;
-  ThresholdOptions threshold;   // kSingle and kDecode
-  CodifyOptions codify;         // kCodify
-  bool subtract_black = true;   // subtract the capture's black frame, if any
-  SpillOptions spill;           // glossy-spill rejection; needs a white level:
-                                // codify has it, other methods use white.png
-  bool filter = false;          // bilateral-filter the normal map
+  ThresholdOptions threshold;  // kSingle and kDecode
+  CodifyOptions codify;        // kCodify
+  bool subtract_black = true;  // subtract the capture's black frame, if any
+  SpillOptions spill;          // glossy-spill rejection; needs a white level:
+                               // codify has it, other methods use white.png
+  bool filter = false;         // bilateral-filter the normal map
   BilateralOptions bilateral;
   void Check() const;
 };
@@ -42,7 +44,7 @@ struct Recovery {
   Model model;
   RecoveryMethod method = RecoveryMethod::kAuto;
   LightMap lights;
-  NormalMap normals;           // camera frame, NaN where none
+  NormalMap normals;  // camera frame, NaN where none
 };
 
 // Throws InputError naming the file for a wrong image count, images of
@@ -53,6 +55,7 @@ Recovery RecoverCapture(const std::filesystem::path& capture_dir,
 
 // Writes normals.npy, normals.png (sample frame, eq. 5.7) and mask.png into
 // `out_dir`, each through a temporary file.
-void WriteRecovery(const std::filesystem::path& out_dir, const Recovery& recovery);
+void WriteRecovery(const std::filesystem::path& out_dir,
+                   const Recovery& recovery);
 
 }  // namespace mesoscan

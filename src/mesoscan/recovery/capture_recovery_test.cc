@@ -16,7 +16,8 @@ namespace mesoscan {
 namespace {
 namespace fs = std::filesystem;
 
-fs::path SimulateSmall(const std::string& name, ModelType type, bool single = false, int lights = 32) {
+fs::path SimulateSmall(const std::string& name, ModelType type,
+                       bool single = false, int lights = 32) {
   const fs::path dir = FreshTempDir(name);
   TwoScreenOptions o;
   o.camera_width = 64;
@@ -24,7 +25,8 @@ fs::path SimulateSmall(const std::string& name, ModelType type, bool single = fa
   const auto sample = MakeBuiltInSample("wall");
   SimulateOptions options;
   options.single_sources = single;
-  WriteSimulatedCapture(dir, MakeTwoScreenSetup(o), CreateModel(type, lights, lights), *sample, options);
+  WriteSimulatedCapture(dir, MakeTwoScreenSetup(o),
+                        CreateModel(type, lights, lights), *sample, options);
   return dir;
 }
 
@@ -33,7 +35,8 @@ double MeanDegrees(const NormalMap& a, const NormalMap& b, long* count) {
   *count = 0;
   for (std::size_t i = 0; i < a.size(); ++i) {
     if (!HasNormal(a.data()[i]) || !HasNormal(b.data()[i])) continue;
-    sum += std::acos(std::clamp(a.data()[i].dot(b.data()[i]), -1.f, 1.f)) * 180 / M_PI;
+    sum += std::acos(std::clamp(a.data()[i].dot(b.data()[i]), -1.f, 1.f)) *
+           180 / M_PI;
     ++*count;
   }
   return *count ? sum / *count : 1e9;
@@ -47,17 +50,28 @@ TEST(CaptureRecoveryTest, EveryMethodRecoversTheSimulatedWall) {
   // Decoding (T a) loses most pixels at many lights (thesis table 6.2), so it
   // runs at 16x16 lights, whose blocks alone cost ~1.8 degrees, and keeps
   // only a few percent of the 3072 pixels.
-  struct Case { ModelType type; bool single; RecoveryMethod method; int lights; double bound; long min_count; };
-  for (const Case& c : {Case{ModelType::kGrayComplements, false, RecoveryMethod::kAuto, 32, 1.5, 1000},
-                        Case{ModelType::kCoded, false, RecoveryMethod::kDecode, 16, 2.5, 80},
-                        Case{ModelType::kSingle, true, RecoveryMethod::kAuto, 32, 2.0, 1000}}) {
-    const fs::path dir = SimulateSmall("recover_" + ModelTypeName(c.type), c.type, c.single, c.lights);
+  struct Case {
+    ModelType type;
+    bool single;
+    RecoveryMethod method;
+    int lights;
+    double bound;
+    long min_count;
+  };
+  for (const Case& c :
+       {Case{ModelType::kGrayComplements, false, RecoveryMethod::kAuto, 32, 1.5,
+             1000},
+        Case{ModelType::kCoded, false, RecoveryMethod::kDecode, 16, 2.5, 80},
+        Case{ModelType::kSingle, true, RecoveryMethod::kAuto, 32, 2.0, 1000}}) {
+    const fs::path dir = SimulateSmall("recover_" + ModelTypeName(c.type),
+                                       c.type, c.single, c.lights);
     RecoverOptions options;
     options.method = c.method;
     const Recovery r = RecoverCapture(dir, options);
     const NormalMap truth = ReadNormalsNpy(dir / "truth" / "normals.npy");
     long count = 0;
-    EXPECT_LT(MeanDegrees(r.normals, truth, &count), c.bound) << ModelTypeName(c.type);
+    EXPECT_LT(MeanDegrees(r.normals, truth, &count), c.bound)
+        << ModelTypeName(c.type);
     EXPECT_GT(count, c.min_count) << ModelTypeName(c.type);
     const fs::path out = dir / "out";
     WriteRecovery(out, r);
@@ -73,7 +87,8 @@ void ExpectRejected(const fs::path& dir, const std::string& fragment) {
     RecoverCapture(dir, {});
     FAIL() << "accepted";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos)
+        << e.what();
   }
 }
 

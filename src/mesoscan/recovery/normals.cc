@@ -1,13 +1,19 @@
 #include "mesoscan/recovery/normals.h"
 
+#include <cmath>
+#include <limits>
+#include <vector>
+
 #include "mesoscan/util/check.h"
 #include "mesoscan/util/parallel.h"
 
 namespace mesoscan {
 
 SurfacePoints::SurfacePoints(const Setup& setup)
-    : width_(setup.camera.width), height_(setup.camera.height),
-      cx_(static_cast<float>(setup.camera.K(0, 2))), cy_(static_cast<float>(setup.camera.K(1, 2))),
+    : width_(setup.camera.width),
+      height_(setup.camera.height),
+      cx_(static_cast<float>(setup.camera.K(0, 2))),
+      cy_(static_cast<float>(setup.camera.K(1, 2))),
       inv_fx_(static_cast<float>(1 / setup.camera.K(0, 0))),
       inv_fy_(static_cast<float>(1 / setup.camera.K(1, 1))),
       skew_(static_cast<float>(setup.camera.K(0, 1) / setup.camera.K(1, 1))),
@@ -16,12 +22,37 @@ SurfacePoints::SurfacePoints(const Setup& setup)
   if (setup.camera.HasDistortion()) rays_ = ComputeRayMap(setup.camera);
 }
 
+void SurfacePoints::Row(int y, float* __restrict px, float* __restrict py,
+                        float* __restrict pz) const {
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  const float ry = (y - cy_) * inv_fy_;
+  for (int x = 0; x < width_; ++x) {
+    float rx, ryy, rz;
+    if (rays_.empty()) {
+      rx = (x - cx_ - skew_ * (y - cy_)) * inv_fx_;
+      ryy = ry;
+      rz = 1.f;
+    } else {
+      rx = rays_(x, y).x();
+      ryy = rays_(x, y).y();
+      rz = rays_(x, y).z();
+    }
+    const float denom = normal_.x() * rx + normal_.y() * ryy + normal_.z() * rz;
+    const float t = denom != 0 ? offset_ / denom : -1.f;
+    px[x] = t > 0 ? t * rx : nan;
+    py[x] = t > 0 ? t * ryy : nan;
+    pz[x] = t > 0 ? t * rz : nan;
+  }
+}
+
 namespace {
 
-Eigen::Vector3f NormalFrom(const Eigen::Vector3f& light_position, const Eigen::Vector3f& p) {
-  const Eigen::Vector3f to_light = (light_position - p).normalized();  // eq. 5.4
-  const Eigen::Vector3f to_camera = (-p).normalized();                 // eq. 5.5
-  return (to_light + to_camera).normalized();                          // eq. 5.6
+Eigen::Vector3f NormalFrom(const Eigen::Vector3f& light_position,
+                           const Eigen::Vector3f& p) {
+  const Eigen::Vector3f to_light =
+      (light_position - p).normalized();                // eq. 5.4
+  const Eigen::Vector3f to_camera = (-p).normalized();  // eq. 5.5
+  return (to_light + to_camera).normalized();           // eq. 5.6
 }
 
 }  // namespace
@@ -31,12 +62,14 @@ NormalMap NormalsFromLights(const LightGrid& grid, const SurfacePoints& points,
   NormalMap normals = NormalsFromLights(grid, points, map.light.View());
   const int w = points.width();
   for (const LightMap::Refined& r : map.refined) {
-    const int x = static_cast<int>(r.pixel % w), y = static_cast<int>(r.pixel / w);
+    const int x = static_cast<int>(r.pixel % w),
+              y = static_cast<int>(r.pixel / w);
     const Eigen::Vector3f p = points(x, y);
     if (map.light.data()[r.pixel] < 0 || !p.allFinite()) continue;
     Eigen::Vector3d position;
-    normals.data()[r.pixel] =
-        grid.PositionAt(r.column, r.row, &position) ? NormalFrom(position.cast<float>(), p) : NoNormal();
+    normals.data()[r.pixel] = grid.PositionAt(r.column, r.row, &position)
+                                  ? NormalFrom(position.cast<float>(), p)
+                                  : NoNormal();
   }
   return normals;
 }
@@ -44,22 +77,46 @@ NormalMap NormalsFromLights(const LightGrid& grid, const SurfacePoints& points,
 NormalMap NormalsFromLights(const LightGrid& grid, const SurfacePoints& points,
                             PlaneView<const int32_t> light) {
   MESO_CHECK(light.width == points.width() && light.height == points.height());
-  std::vector<Eigen::Vector3f> positions(grid.num_lights());
-  for (int l = 0; l < grid.num_lights(); ++l) positions[l] = grid.Position(l).cast<float>();
+  const int n = grid.num_lights();
+  std::vector<float> lights_x(n), lights_y(n), lights_z(n);
+  for (int l = 0; l < n; ++l) {
+    lights_x[l] = static_cast<float>(grid.Position(l).x());
+    lights_y[l] = static_cast<float>(grid.Position(l).y());
+    lights_z[l] = static_cast<float>(grid.Position(l).z());
+  }
   NormalMap normals(light.width, light.height);
   ParallelFor(0, light.height, [&](long y0, long y1) {
-    for (long y = y0; y < y1; ++y) {
-      const int32_t* l = light.Row(static_cast<int>(y));
-      Eigen::Vector3f* out = normals.Row(static_cast<int>(y));
-      for (int x = 0; x < light.width; ++x) {
-        if (l[x] < 0) {
-          out[x] = NoNormal();
-          continue;
-        }
-        MESO_CHECK(l[x] < grid.num_lights());
-        const Eigen::Vector3f p = points(x, static_cast<int>(y));
-        out[x] = p.allFinite() ? NormalFrom(positions[l[x]], p) : NoNormal();
+    const int w = light.width;  // local bound: the loops below vectorise
+    std::vector<float> px(w), py(w), pz(w), lx(w), ly(w), lz(w), nx(w), ny(w),
+        nz(w);
+    for (long yl = y0; yl < y1; ++yl) {
+      const int y = static_cast<int>(yl);
+      const int32_t* l = light.Row(y);
+      for (int x = 0; x < w; ++x) {
+        MESO_CHECK(l[x] < n);
+        const int i = l[x] >= 0 ? l[x] : 0;
+        lx[x] = lights_x[i];
+        ly[x] = lights_y[i];
+        lz[x] = lights_z[i];
       }
+      points.Row(y, px.data(), py.data(), pz.data());
+      // Eq. 5.4-5.6 in structure-of-arrays form.
+      for (int x = 0; x < w; ++x) {
+        const float dx = lx[x] - px[x], dy = ly[x] - py[x], dz = lz[x] - pz[x];
+        const float inv_l = 1.f / std::sqrt(dx * dx + dy * dy + dz * dz);
+        const float inv_v =
+            1.f / std::sqrt(px[x] * px[x] + py[x] * py[x] + pz[x] * pz[x]);
+        const float hx = dx * inv_l - px[x] * inv_v,
+                    hy = dy * inv_l - py[x] * inv_v,
+                    hz = dz * inv_l - pz[x] * inv_v;
+        const float inv_h = 1.f / std::sqrt(hx * hx + hy * hy + hz * hz);
+        nx[x] = hx * inv_h;
+        ny[x] = hy * inv_h;
+        nz[x] = hz * inv_h;
+      }
+      Eigen::Vector3f* out = normals.Row(y);
+      for (int x = 0; x < w; ++x)
+        out[x] = l[x] >= 0 ? Eigen::Vector3f(nx[x], ny[x], nz[x]) : NoNormal();
     }
   });
   return normals;

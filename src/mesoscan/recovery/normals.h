@@ -24,12 +24,15 @@ class SurfacePoints {
   // NaN where the pixel's ray misses the plane.
   Eigen::Vector3f operator()(int x, int y) const {
     const Eigen::Vector3f ray =
-        rays_.empty() ? Eigen::Vector3f((x - cx_ - skew_ * (y - cy_)) * inv_fx_, (y - cy_) * inv_fy_, 1.f)
+        rays_.empty() ? Eigen::Vector3f((x - cx_ - skew_ * (y - cy_)) * inv_fx_,
+                                        (y - cy_) * inv_fy_, 1.f)
                       : rays_(x, y);
     const float denom = normal_.dot(ray);
     const float t = denom != 0 ? offset_ / denom : -1.f;
     return t > 0 ? Eigen::Vector3f(t * ray) : NoNormal();
   }
+  // Row y as three coordinate arrays of width() floats (NaN where none).
+  void Row(int y, float* px, float* py, float* pz) const;
 
  private:
   int width_, height_;

@@ -19,7 +19,8 @@ TEST(NormalsTest, RecoveredNormalReflectsTheViewOntoTheLight) {
   std::mt19937 rng(5);
   std::uniform_int_distribution<int> light(0, 63);
   Plane<int32_t> lights(32, 24);
-  for (std::size_t i = 0; i < lights.size(); ++i) lights.data()[i] = i % 7 == 0 ? -1 : light(rng);
+  for (std::size_t i = 0; i < lights.size(); ++i)
+    lights.data()[i] = i % 7 == 0 ? -1 : light(rng);
   const NormalMap normals = NormalsFromLights(grid, points, lights.View());
   for (int y = 0; y < 24; ++y)
     for (int x = 0; x < 32; ++x) {
@@ -28,8 +29,10 @@ TEST(NormalsTest, RecoveredNormalReflectsTheViewOntoTheLight) {
         continue;
       }
       const Eigen::Vector3d p = points(x, y).cast<double>();
-      EXPECT_NEAR(setup.sample.normal.dot(p - setup.sample.point), 0.0, 1e-3);  // on the plane
-      const Eigen::Vector3d n = normals(x, y).cast<double>(), v = -p.normalized();
+      EXPECT_NEAR(setup.sample.normal.dot(p - setup.sample.point), 0.0,
+                  1e-3);  // on the plane
+      const Eigen::Vector3d n = normals(x, y).cast<double>(),
+                            v = -p.normalized();
       const Eigen::Vector3d r = 2 * n.dot(v) * n - v;  // eq. 3.1
       const Eigen::Vector3d l = (grid.Position(lights(x, y)) - p).normalized();
       EXPECT_LT((r - l).norm(), 1e-5);
@@ -47,7 +50,8 @@ TEST(SurfacePointsTest, MatchTheRayHitWithAndWithoutDistortion) {
   o.camera_width = 40;
   o.camera_height = 30;
   mesoscan::Setup setup = MakeTwoScreenSetup(o);
-  setup.sample.normal = Eigen::Vector3d(0.1, -0.05, -1).normalized();  // a tilted plane
+  setup.sample.normal =
+      Eigen::Vector3d(0.1, -0.05, -1).normalized();  // a tilted plane
   for (bool distorted : {false, true}) {
     if (distorted) setup.camera.distortion = {-0.15, 0.02, 0.001, 0.0005, 0};
     const SurfacePoints points(setup);
@@ -55,7 +59,8 @@ TEST(SurfacePointsTest, MatchTheRayHitWithAndWithoutDistortion) {
       for (int x = 0; x < 40; x += 3) {
         const Eigen::Vector3d ray = setup.camera.PixelRay(x, y);
         const Eigen::Vector3d expected = *setup.RayToSample(ray) * ray;
-        EXPECT_LT((points(x, y).cast<double>() - expected).norm(), 1e-3) << distorted;
+        EXPECT_LT((points(x, y).cast<double>() - expected).norm(), 1e-3)
+            << distorted;
       }
   }
 }

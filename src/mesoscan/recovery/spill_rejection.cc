@@ -12,21 +12,24 @@ namespace mesoscan {
 namespace {
 
 // Lights per steradian around light l, seen from p.
-double LightDensity(const LightGrid& grid, const Setup& setup, int l, const Eigen::Vector3f& p) {
+double LightDensity(const LightGrid& grid, const Setup& setup, int l,
+                    const Eigen::Vector3f& p) {
   const Screen& s = setup.screens[grid.ScreenOf(l)];
   const Eigen::Vector3d d = p.cast<double>() - grid.Position(l);
   const double dist = d.norm();
   const double cos_emit = s.EmitDirection().dot(d) / dist;
-  const double area = s.width_px * s.pixel_pitch_mm.x() / grid.columns_per_screen() *
-                      s.height_px * s.pixel_pitch_mm.y() / grid.vertical();
+  const double area = s.width_px * s.pixel_pitch_mm.x() /
+                      grid.columns_per_screen() * s.height_px *
+                      s.pixel_pitch_mm.y() / grid.vertical();
   return cos_emit > 1e-6 ? dist * dist / (area * cos_emit) : 0.0;
 }
 
 bool Interior(const LightGrid& grid, int l, int margin) {
-  const int col = l % grid.horizontal() - grid.ScreenOf(l) * grid.columns_per_screen();
+  const int col =
+      l % grid.horizontal() - grid.ScreenOf(l) * grid.columns_per_screen();
   const int row = l / grid.horizontal();
-  return col >= margin && col < grid.columns_per_screen() - margin && row >= margin &&
-         row < grid.vertical() - margin;
+  return col >= margin && col < grid.columns_per_screen() - margin &&
+         row >= margin && row < grid.vertical() - margin;
 }
 
 }  // namespace
@@ -45,11 +48,13 @@ long RejectSpill(const LightGrid& grid, const Setup& setup,
   if (options.min_lobe_fraction <= 0) return 0;
   const int w = map->light.width(), h = map->light.height();
   MESO_CHECK(white.width == w && white.height == h && points.width() == w);
-  const int margin = std::min(options.edge_margin,
-                              (std::min(grid.columns_per_screen(), grid.vertical()) - 1) / 2);
+  const int margin =
+      std::min(options.edge_margin,
+               (std::min(grid.columns_per_screen(), grid.vertical()) - 1) / 2);
   // White level over the lobe model, for a decoded pixel.
   auto ratio = [&](int x, int y) {
-    const double density = LightDensity(grid, setup, map->light(x, y), points(x, y));
+    const double density =
+        LightDensity(grid, setup, map->light(x, y), points(x, y));
     return density > 0 ? static_cast<float>(white(x, y) / density) : 0.f;
   };
   // The reference from interior-light pixels; a sparse lattice of pixels is
@@ -63,17 +68,20 @@ long RejectSpill(const LightGrid& grid, const Setup& setup,
       if (l >= 0 && points(x, y).allFinite() && Interior(grid, l, margin))
         reference.push_back(ratio(x, y));
     }
-  if (static_cast<int>(reference.size()) < options.min_reference_pixels) return 0;
+  if (static_cast<int>(reference.size()) < options.min_reference_pixels)
+    return 0;
   auto quantile = [&](double q) {
     auto it = reference.begin() + static_cast<long>(q * (reference.size() - 1));
     std::nth_element(reference.begin(), it, reference.end());
     return *it;
   };
-  const float q25 = quantile(0.25), q75 = quantile(0.75), median = quantile(0.5);
+  const float q25 = quantile(0.25), q75 = quantile(0.75),
+              median = quantile(0.5);
   // A lobe narrower than the light spacing makes the white level lumpy (it
   // depends on how near the nearest light is): the full-lobe model does not
   // hold, and spill then costs no more than the light grid itself.
-  if (!(median > 0 && (q75 - q25) / median <= options.max_reference_spread)) return 0;
+  if (!(median > 0 && (q75 - q25) / median <= options.max_reference_spread))
+    return 0;
   const float limit = static_cast<float>(options.min_lobe_fraction) * median;
   std::vector<long> rejected_rows(h, 0);
   ParallelFor(0, h, [&](long y0, long y1) {
@@ -81,7 +89,8 @@ long RejectSpill(const LightGrid& grid, const Setup& setup,
       const int y = static_cast<int>(yl);
       for (int x = 0; x < w; ++x) {
         const int l = map->light(x, y);
-        if (l < 0 || Interior(grid, l, 1) || !points(x, y).allFinite()) continue;
+        if (l < 0 || Interior(grid, l, 1) || !points(x, y).allFinite())
+          continue;
         if (ratio(x, y) < limit) {
           map->light(x, y) = -1;
           map->strength(x, y) = 0;

@@ -10,12 +10,12 @@
 // they are tested. Assumes one material (gloss) over the sample.
 #pragma once
 
+#include <Eigen/Core>
+
 #include "mesoscan/decoding/light_map.h"
 #include "mesoscan/geometry/light_grid.h"
 #include "mesoscan/recovery/normals.h"
 #include "mesoscan/util/image.h"
-
-#include <Eigen/Core>
 
 namespace mesoscan {
 
@@ -27,9 +27,9 @@ struct SpillOptions {
                                    // to estimate the full-lobe level
   int min_reference_pixels = 20;   // fewer interior pixels: rejection skipped
   double max_reference_spread = 0.15;  // interquartile range / median of the
-                                   // interior levels above which the lobe is
-                                   // narrower than the lights: skipped
-  void Check() const;              // throws InputError
+                                       // interior levels above which the lobe
+                                       // is narrower than the lights: skipped
+  void Check() const;  // throws InputError
 };
 
 // `white` is the white level per pixel (fraction of full scale); pixels of

@@ -12,13 +12,16 @@ namespace mesoscan {
 
 void RenderOptions::Check() const {
   const std::string w = "render options";
-  Require(phong_exponent >= 1 && std::isfinite(phong_exponent), w, "phong exponent must be >= 1");
+  Require(phong_exponent >= 1 && std::isfinite(phong_exponent), w,
+          "phong exponent must be >= 1");
   Require(specular >= 0 && diffuse_albedo >= 0 && ambient >= 0, w,
           "specular, diffuse albedo and ambient must be >= 0");
-  Require(black_level >= 0 && black_level < 1, w, "black level must be in [0, 1)");
+  Require(black_level >= 0 && black_level < 1, w,
+          "black level must be in [0, 1)");
   Require(display_gamma > 0, w, "display gamma must be positive");
   Require(lcd_falloff >= 0, w, "LCD falloff exponent must be >= 0");
-  Require(exposure >= 0 && std::isfinite(exposure), w, "exposure must be >= 0 (0 = auto)");
+  Require(exposure >= 0 && std::isfinite(exposure), w,
+          "exposure must be >= 0 (0 = auto)");
   Require(noise_sigma >= 0, w, "noise sigma must be >= 0");
   Require(bit_depth == 8 || bit_depth == 16, w, "bit depth must be 8 or 16");
   Require(cutoff > 0 && cutoff < 1, w, "cutoff must be in (0, 1)");
@@ -27,8 +30,11 @@ void RenderOptions::Check() const {
 
 Renderer::Renderer(const Setup& setup, const LightGrid& grid,
                    const Sample& sample, const RenderOptions& options)
-    : setup_(setup), grid_(grid), options_(options),
-      width_(setup.camera.width), height_(setup.camera.height) {
+    : setup_(setup),
+      grid_(grid),
+      options_(options),
+      width_(setup.camera.width),
+      height_(setup.camera.height) {
   options_.Check();
   cos_cutoff_ = std::pow(options_.cutoff, 1.0 / options_.phong_exponent);
   const std::size_t pixels = static_cast<std::size_t>(width_) * height_;
@@ -47,8 +53,10 @@ Renderer::Renderer(const Setup& setup, const LightGrid& grid,
         const auto t = setup.RayToSample(ray);
         if (!t) continue;
         const Eigen::Vector3d p = *t * ray;
-        const Eigen::Vector3d uv = sample_from_camera * (p - setup.sample.point);
-        const Eigen::Vector3d n = camera_from_sample * sample.NormalAt(uv.x(), uv.y());
+        const Eigen::Vector3d uv =
+            sample_from_camera * (p - setup.sample.point);
+        const Eigen::Vector3d n =
+            camera_from_sample * sample.NormalAt(uv.x(), uv.y());
         const Eigen::Vector3d v = -ray;
         if (n.dot(v) <= 0) continue;
         const Eigen::Vector3d r = 2 * n.dot(v) * n - v;
@@ -63,21 +71,28 @@ Renderer::Renderer(const Setup& setup, const LightGrid& grid,
     const Eigen::Vector3d p = grid.Position(l);
     const Screen& s = setup.screens[grid.ScreenOf(l)];
     const Eigen::Vector3d e = s.EmitDirection();
-    const double block_w = s.width_px * s.pixel_pitch_mm.x() / grid.columns_per_screen();
+    const double block_w =
+        s.width_px * s.pixel_pitch_mm.x() / grid.columns_per_screen();
     const double block_h = s.height_px * s.pixel_pitch_mm.y() / grid.vertical();
-    lx_.push_back(p.x()); ly_.push_back(p.y()); lz_.push_back(p.z());
-    ex_.push_back(e.x()); ey_.push_back(e.y()); ez_.push_back(e.z());
+    lx_.push_back(p.x());
+    ly_.push_back(p.y());
+    lz_.push_back(p.z());
+    ex_.push_back(e.x());
+    ey_.push_back(e.y());
+    ez_.push_back(e.z());
     area_.push_back(block_w * block_h);
   }
 }
 
 double Renderer::Emission(double weight) const {
   const double w = std::clamp(weight, 0.0, 1.0);
-  const double on = w <= 0 ? 0.0 : (w >= 1 ? 1.0 : std::pow(w, options_.display_gamma));
+  const double on =
+      w <= 0 ? 0.0 : (w >= 1 ? 1.0 : std::pow(w, options_.display_gamma));
   return options_.black_level + (1 - options_.black_level) * on;
 }
 
-std::vector<Plane<float>> Renderer::RenderPatterns(const Eigen::MatrixXf& s) const {
+std::vector<Plane<float>> Renderer::RenderPatterns(
+    const Eigen::MatrixXf& s) const {
   MESO_CHECK(s.cols() == grid_.num_lights());
   const int m = static_cast<int>(s.rows()), n = grid_.num_lights();
   std::vector<Plane<float>> out;
@@ -85,7 +100,8 @@ std::vector<Plane<float>> Renderer::RenderPatterns(const Eigen::MatrixXf& s) con
   // Emission of every (pattern, light), light-major for the inner loop.
   std::vector<float> emission(static_cast<std::size_t>(n) * m);
   for (int l = 0; l < n; ++l)
-    for (int j = 0; j < m; ++j) emission[l * m + j] = static_cast<float>(Emission(s(j, l)));
+    for (int j = 0; j < m; ++j)
+      emission[l * m + j] = static_cast<float>(Emission(s(j, l)));
   const float cos_cut2 = static_cast<float>(cos_cutoff_ * cos_cutoff_);
   const double exponent = options_.phong_exponent;
   const float falloff = static_cast<float>(options_.lcd_falloff);
@@ -100,13 +116,16 @@ std::vector<Plane<float>> Renderer::RenderPatterns(const Eigen::MatrixXf& s) con
         const Eigen::Vector3f& r = mirror_[i];
         std::fill(sums.begin(), sums.end(), 0.f);
         for (int l = 0; l < n; ++l) {
-          const float dx = lx_[l] - p.x(), dy = ly_[l] - p.y(), dz = lz_[l] - p.z();
+          const float dx = lx_[l] - p.x(), dy = ly_[l] - p.y(),
+                      dz = lz_[l] - p.z();
           const float dot = r.x() * dx + r.y() * dy + r.z() * dz;
           const float d2 = dx * dx + dy * dy + dz * dz;
           if (dot <= 0 || dot * dot < cos_cut2 * d2) continue;
           const float d = std::sqrt(d2);
-          if (n_px.x() * dx + n_px.y() * dy + n_px.z() * dz <= 0) continue;  // self shadow
-          float c = static_cast<float>(options_.specular * std::pow(dot / d, exponent));
+          if (n_px.x() * dx + n_px.y() * dy + n_px.z() * dz <= 0)
+            continue;  // self shadow
+          float c = static_cast<float>(options_.specular *
+                                       std::pow(dot / d, exponent));
           if (falloff > 0) {
             const float ce = -(ex_[l] * dx + ey_[l] * dy + ez_[l] * dz) / d;
             c *= ce > 0 ? std::pow(ce, falloff) : 0.f;
@@ -126,25 +145,32 @@ std::vector<Plane<float>> Renderer::RenderPatterns(const Eigen::MatrixXf& s) con
     const int step = options_.diffuse_step;
     const int gw = (width_ - 1) / step + 2, gh = (height_ - 1) / step + 2;
     const Plane<Eigen::Vector3f> rays = ComputeRayMap(setup_.camera);
-    std::vector<Eigen::Vector3f> grid(static_cast<std::size_t>(gw) * gh * m, Eigen::Vector3f::Zero());
+    std::vector<Eigen::Vector3f> grid(static_cast<std::size_t>(gw) * gh * m,
+                                      Eigen::Vector3f::Zero());
     ParallelFor(0, gh, [&](long g0, long g1) {
       for (long gy = g0; gy < g1; ++gy)
         for (int gx = 0; gx < gw; ++gx) {
-          const int px = std::min(gx * step, width_ - 1), py = std::min(static_cast<int>(gy) * step, height_ - 1);
+          const int px = std::min(gx * step, width_ - 1),
+                    py = std::min(static_cast<int>(gy) * step, height_ - 1);
           const auto t = setup_.RayToSample(rays(px, py).cast<double>());
           if (!t) continue;
-          const Eigen::Vector3f p = (*t * rays(px, py).cast<double>()).cast<float>();
+          const Eigen::Vector3f p =
+              (*t * rays(px, py).cast<double>()).cast<float>();
           Eigen::Vector3f* d_out = &grid[(gy * gw + gx) * m];
           for (int l = 0; l < n; ++l) {
             Eigen::Vector3f d(lx_[l] - p.x(), ly_[l] - p.y(), lz_[l] - p.z());
             const float dist = d.norm();
             d /= dist;
-            const float ce = -(ex_[l] * d.x() + ey_[l] * d.y() + ez_[l] * d.z());
+            const float ce =
+                -(ex_[l] * d.x() + ey_[l] * d.y() + ez_[l] * d.z());
             if (ce <= 0) continue;
             const float omega = area_[l] * ce / (dist * dist);
-            float w = static_cast<float>(options_.diffuse_albedo / M_PI) * omega;
+            float w =
+                static_cast<float>(options_.diffuse_albedo / M_PI) * omega;
             if (falloff > 0) w *= std::pow(ce, falloff);
-            for (int j = 0; j < m; ++j) d_out[j] += (w * emission[static_cast<std::size_t>(l) * m + j]) * d;
+            for (int j = 0; j < m; ++j)
+              d_out[j] +=
+                  (w * emission[static_cast<std::size_t>(l) * m + j]) * d;
           }
         }
     });
@@ -155,11 +181,15 @@ std::vector<Plane<float>> Renderer::RenderPatterns(const Eigen::MatrixXf& s) con
           const Eigen::Vector3f& n_px = normals_.data()[i];
           if (!HasNormal(n_px)) continue;
           const int gx = x / step, gy = static_cast<int>(y) / step;
-          const float fx = float(x - gx * step) / step, fy = float(y - gy * step) / step;
+          const float fx = float(x - gx * step) / step,
+                      fy = float(y - gy * step) / step;
           for (int j = 0; j < m; ++j) {
-            auto at = [&](int ax, int ay) -> const Eigen::Vector3f& { return grid[(static_cast<std::size_t>(ay) * gw + ax) * m + j]; };
-            const Eigen::Vector3f d = (1 - fy) * ((1 - fx) * at(gx, gy) + fx * at(gx + 1, gy)) +
-                                      fy * ((1 - fx) * at(gx, gy + 1) + fx * at(gx + 1, gy + 1));
+            auto at = [&](int ax, int ay) -> const Eigen::Vector3f& {
+              return grid[(static_cast<std::size_t>(ay) * gw + ax) * m + j];
+            };
+            const Eigen::Vector3f d =
+                (1 - fy) * ((1 - fx) * at(gx, gy) + fx * at(gx + 1, gy)) +
+                fy * ((1 - fx) * at(gx, gy + 1) + fx * at(gx + 1, gy + 1));
             out[j].data()[i] += std::max(0.f, n_px.dot(d));
           }
         }
@@ -167,7 +197,8 @@ std::vector<Plane<float>> Renderer::RenderPatterns(const Eigen::MatrixXf& s) con
   }
   if (options_.ambient > 0)
     for (auto& image : out)
-      for (std::size_t i = 0; i < image.size(); ++i) image.data()[i] += static_cast<float>(options_.ambient);
+      for (std::size_t i = 0; i < image.size(); ++i)
+        image.data()[i] += static_cast<float>(options_.ambient);
   return out;
 }
 
@@ -192,10 +223,12 @@ Plane<float> Renderer::RenderSingle(int light) const {
         const float dist = d.norm();
         const float dot = mirror_[i].dot(d) / dist;
         if (dot < cos_cutoff_ || n_px.dot(d) <= 0) continue;
-        float c = static_cast<float>(options_.specular * std::pow(dot, options_.phong_exponent));
+        float c = static_cast<float>(options_.specular *
+                                     std::pow(dot, options_.phong_exponent));
         if (options_.lcd_falloff > 0) {
           const float ce = -e.dot(d) / dist;
-          c *= ce > 0 ? std::pow(ce, static_cast<float>(options_.lcd_falloff)) : 0.f;
+          c *= ce > 0 ? std::pow(ce, static_cast<float>(options_.lcd_falloff))
+                      : 0.f;
         }
         if (options_.inverse_distance) c /= dist;
         out.data()[i] += c;
@@ -205,14 +238,17 @@ Plane<float> Renderer::RenderSingle(int light) const {
 }
 
 Plane<float> Renderer::RenderUniform(double weight) const {
-  Eigen::MatrixXf s = Eigen::MatrixXf::Constant(1, grid_.num_lights(), static_cast<float>(weight));
+  Eigen::MatrixXf s = Eigen::MatrixXf::Constant(1, grid_.num_lights(),
+                                                static_cast<float>(weight));
   return std::move(RenderPatterns(s)[0]);
 }
 
 double Renderer::ChooseExposure(const Plane<float>& brightest) const {
   if (options_.exposure > 0) return options_.exposure;
-  std::vector<float> values(brightest.data(), brightest.data() + brightest.size());
-  const std::size_t k = std::min(values.size() - 1, static_cast<std::size_t>(values.size() * 0.999));
+  std::vector<float> values(brightest.data(),
+                            brightest.data() + brightest.size());
+  const std::size_t k = std::min(
+      values.size() - 1, static_cast<std::size_t>(values.size() * 0.999));
   std::nth_element(values.begin(), values.begin() + k, values.end());
   const double high = values[k];
   return high > 0 ? 0.9 / high : 1.0;
@@ -226,13 +262,15 @@ Plane<uint16_t> Renderer::Expose(const Plane<float>& radiance, double exposure,
   ParallelFor(0, radiance.height(), [&](long y0, long y1) {
     // One stream per row keeps results independent of the thread count.
     for (long y = y0; y < y1; ++y) {
-      std::mt19937_64 rng(options_.seed * 0x9E3779B97F4A7C15ull + image_index * 100003ull + y);
+      std::mt19937_64 rng(options_.seed * 0x9E3779B97F4A7C15ull +
+                          image_index * 100003ull + y);
       std::normal_distribution<double> noise(0.0, options_.noise_sigma);
       for (int x = 0; x < radiance.width(); ++x) {
         double v = exposure * radiance(x, static_cast<int>(y));
         if (options_.noise_sigma > 0) v += noise(rng);
         v = std::clamp(v, 0.0, 1.0);
-        out(x, static_cast<int>(y)) = static_cast<uint16_t>(std::lround(std::lround(v * levels) * scale));
+        out(x, static_cast<int>(y)) =
+            static_cast<uint16_t>(std::lround(std::lround(v * levels) * scale));
       }
     }
   });

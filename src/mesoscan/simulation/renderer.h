@@ -17,23 +17,23 @@
 namespace mesoscan {
 
 struct RenderOptions {
-  double phong_exponent = 200;    // n of (V.R)^n, the thesis's default (eq. 5.9)
-  double specular = 1.0;          // k_s: peak radiance of one light's highlight
-  double diffuse_albedo = 0.0;    // Lambertian albedo; a light adds albedo/pi *
-                                  // cos * (its block's solid angle)
-  double ambient = 0.0;           // radiance added everywhere (room light)
-  double black_level = 0.0;       // emission of an "off" screen pixel, 0..1
-  double display_gamma = 2.2;     // emission = weight^gamma for weights in (0,1)
-  double lcd_falloff = 0.0;       // emission * cos^k of the angle off the
-                                  // screen normal (fig. 4.1); 0 = uniform
+  double phong_exponent = 200;  // n of (V.R)^n, the thesis's default (eq. 5.9)
+  double specular = 1.0;        // k_s: peak radiance of one light's highlight
+  double diffuse_albedo = 0.0;  // Lambertian albedo; a light adds albedo/pi *
+                                // cos * (its block's solid angle)
+  double ambient = 0.0;         // radiance added everywhere (room light)
+  double black_level = 0.0;     // emission of an "off" screen pixel, 0..1
+  double display_gamma = 2.2;   // emission = weight^gamma for weights in (0,1)
+  double lcd_falloff = 0.0;     // emission * cos^k of the angle off the
+                                // screen normal (fig. 4.1); 0 = uniform
   bool inverse_distance = false;  // the I_p / d factor of eq. 5.8
-  double exposure = 0.0;          // radiance -> fraction of full scale; 0 = auto
-                                  // (brightest image's 99.9th percentile at 90%)
-  double noise_sigma = 0.0;       // Gaussian sensor noise, fraction of full scale
-  int bit_depth = 16;             // 8 or 16: quantisation; saturation at full scale
-  uint64_t seed = 1;              // noise seed (per image: seed and image index)
-  double cutoff = 1e-7;           // a light whose (V.R)^n is below this is skipped
-  int diffuse_step = 8;           // pixel spacing of the diffuse-light grid
+  double exposure = 0.0;     // radiance -> fraction of full scale; 0 = auto
+                             // (brightest image's 99.9th percentile at 90%)
+  double noise_sigma = 0.0;  // Gaussian sensor noise, fraction of full scale
+  int bit_depth = 16;        // 8 or 16: quantisation; saturation at full scale
+  uint64_t seed = 1;         // noise seed (per image: seed and image index)
+  double cutoff = 1e-7;      // a light whose (V.R)^n is below this is skipped
+  int diffuse_step = 8;      // pixel spacing of the diffuse-light grid
   void Check() const;
 };
 
@@ -47,7 +47,8 @@ class Renderer {
   int height() const { return height_; }
 
   // Radiance of every pattern of `multiplex` (patterns x lights), in one pass.
-  std::vector<Plane<float>> RenderPatterns(const Eigen::MatrixXf& multiplex) const;
+  std::vector<Plane<float>> RenderPatterns(
+      const Eigen::MatrixXf& multiplex) const;
   // Radiance with only `light` on (the thesis's single-source image).
   Plane<float> RenderSingle(int light) const;
   // Radiance with everything on or off.

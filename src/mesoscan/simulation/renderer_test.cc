@@ -30,7 +30,8 @@ TEST(RendererTest, PatternsAreTheSuperpositionOfSingleLights) {
   for (int j = 0; j < model.num_patterns(); ++j)
     for (std::size_t i = 0; i < patterns[j].size(); ++i) {
       double sum = 0;
-      for (int l = 0; l < 16; ++l) sum += model.multiplex(j, l) * singles[l].data()[i];
+      for (int l = 0; l < 16; ++l)
+        sum += model.multiplex(j, l) * singles[l].data()[i];
       ASSERT_NEAR(patterns[j].data()[i], sum, 1e-4 * (1 + sum));  // float sums
     }
 }
@@ -59,15 +60,19 @@ TEST(RendererTest, BrightestSingleLightIsTheMirrorReflection) {
       const Eigen::Vector3d nd = n.cast<double>();
       const auto hit = setup.TraceToScreens(p, 2 * nd.dot(-ray) * nd + ray);
       ASSERT_TRUE(hit.has_value());
-      const int expected = grid.LightAtPixel(hit->screen, int(hit->sx), int(hit->sy));
+      const int expected =
+          grid.LightAtPixel(hit->screen, int(hit->sx), int(hit->sy));
       int best = 0;
       for (int l = 1; l < 64; ++l)
         if (singles[l](x, y) > singles[best](x, y)) best = l;
       // Nearest in angle and block containing the hit agree but near block
       // borders; allow the adjacent block there.
       const bool same = best == expected;
-      const bool adjacent = std::max(std::abs(best % 8 - expected % 8), std::abs(best / 8 - expected / 8)) == 1;
-      EXPECT_TRUE(same || adjacent) << x << "," << y << " best " << best << " expected " << expected << " hit " << hit->screen << " " << hit->sx << " " << hit->sy;
+      const bool adjacent = std::max(std::abs(best % 8 - expected % 8),
+                                     std::abs(best / 8 - expected / 8)) == 1;
+      EXPECT_TRUE(same || adjacent)
+          << x << "," << y << " best " << best << " expected " << expected
+          << " hit " << hit->screen << " " << hit->sx << " " << hit->sy;
       checked += same;
     }
   EXPECT_GT(checked, 200);
@@ -82,7 +87,8 @@ TEST(RendererTest, BlackLevelAndAmbient) {
   options.black_level = 0.1;
   options.ambient = 0.05;
   const Renderer renderer(setup, grid, *sample, options);
-  const Plane<float> on = renderer.RenderUniform(1.0), off = renderer.RenderUniform(0.0);
+  const Plane<float> on = renderer.RenderUniform(1.0),
+                     off = renderer.RenderUniform(0.0);
   for (std::size_t i = 0; i < on.size(); ++i)
     ASSERT_NEAR(off.data()[i] - 0.05, 0.1 * (on.data()[i] - 0.05), 1e-5);
 }
@@ -104,7 +110,8 @@ TEST(RendererTest, ExposeQuantisesSaturatesAndSeedsNoise) {
   options.bit_depth = 16;
   options.noise_sigma = 0.01;
   const Renderer r(setup, grid, *sample, options);
-  const Plane<uint16_t> a = r.Expose(radiance, 1.0, 3), b = r.Expose(radiance, 1.0, 3),
+  const Plane<uint16_t> a = r.Expose(radiance, 1.0, 3),
+                        b = r.Expose(radiance, 1.0, 3),
                         c = r.Expose(radiance, 1.0, 4);
   double sum = 0, sum2 = 0, differ = 0;
   for (std::size_t i = 1; i < a.size(); ++i) {
@@ -116,8 +123,8 @@ TEST(RendererTest, ExposeQuantisesSaturatesAndSeedsNoise) {
   }
   const double n = a.size() - 1.0;
   EXPECT_GT(differ, 0.9 * n);
-  EXPECT_NEAR(sum / n, 0.0, 0.001);                 // 4 sigma of the mean
-  EXPECT_NEAR(std::sqrt(sum2 / n), 0.01, 0.0005);   // ~3.5 sigma of the std
+  EXPECT_NEAR(sum / n, 0.0, 0.001);                // 4 sigma of the mean
+  EXPECT_NEAR(std::sqrt(sum2 / n), 0.01, 0.0005);  // ~3.5 sigma of the std
 }
 
 TEST(RendererTest, RejectsBadOptions) {

@@ -58,14 +58,19 @@ class CoinSample : public HeightFieldSample {
     // diagonal guilloche lines tilt it enough to catch the screens.
     const double edge = 0.4 * (1 - Smooth(radius - 0.6, radius, r));
     const double rim = 0.5 * std::exp(-std::pow((r - 17.2) / 0.7, 2));
-    const double field = r < 16 ? 0.15 * std::sin(2 * M_PI * (0.866 * u + 0.5 * v) / 2.4) *
-                                      (1 - Smooth(14.5, 16, r))
-                                : 0;
+    const double field =
+        r < 16 ? 0.15 * std::sin(2 * M_PI * (0.866 * u + 0.5 * v) / 2.4) *
+                     (1 - Smooth(14.5, 16, r))
+               : 0;
     // Portrait: a head-like mound with a nose, and a ring of beads.
-    const double head = 2.0 * std::exp(-(std::pow((u + 1) / 6.0, 2) + std::pow((v - 1) / 7.5, 2)));
-    const double nose = 0.6 * std::exp(-(std::pow((u - 5.2) / 1.2, 2) + std::pow((v - 0.5) / 1.6, 2)));
+    const double head =
+        2.0 *
+        std::exp(-(std::pow((u + 1) / 6.0, 2) + std::pow((v - 1) / 7.5, 2)));
+    const double nose = 0.6 * std::exp(-(std::pow((u - 5.2) / 1.2, 2) +
+                                         std::pow((v - 0.5) / 1.6, 2)));
     const double ring = r > 13.5 && r < 15.5
-                            ? 0.12 * std::pow(std::sin(M_PI * (r - 13.5) / 2), 2) *
+                            ? 0.12 *
+                                  std::pow(std::sin(M_PI * (r - 13.5) / 2), 2) *
                                   (0.5 + 0.5 * std::cos(24 * std::atan2(v, u)))
                             : 0;
     return edge + rim + field + head + nose + ring;
@@ -84,7 +89,9 @@ class GridNormalSample : public Sample {
  public:
   GridNormalSample(int width, int height, double mm_per_pixel,
                    std::vector<Eigen::Vector3d> normals)
-      : width_(width), height_(height), pitch_(mm_per_pixel),
+      : width_(width),
+        height_(height),
+        pitch_(mm_per_pixel),
         normals_(std::move(normals)) {}
   Eigen::Vector3d NormalAt(double u, double v) const override {
     // Pixel (x, y) centre at u = (x - (W-1)/2) pitch, v = -(y - (H-1)/2) pitch.
@@ -92,17 +99,23 @@ class GridNormalSample : public Sample {
     const double y = -v / pitch_ + (height_ - 1) / 2.0;
     if (x < 0 || y < 0 || x > width_ - 1 || y > height_ - 1)
       return Eigen::Vector3d::UnitZ();
-    const int x0 = std::min(static_cast<int>(x), width_ - 2 < 0 ? 0 : width_ - 2);
-    const int y0 = std::min(static_cast<int>(y), height_ - 2 < 0 ? 0 : height_ - 2);
-    const int x1 = std::min(x0 + 1, width_ - 1), y1 = std::min(y0 + 1, height_ - 1);
+    const int x0 =
+        std::min(static_cast<int>(x), width_ - 2 < 0 ? 0 : width_ - 2);
+    const int y0 =
+        std::min(static_cast<int>(y), height_ - 2 < 0 ? 0 : height_ - 2);
+    const int x1 = std::min(x0 + 1, width_ - 1),
+              y1 = std::min(y0 + 1, height_ - 1);
     const double fx = x - x0, fy = y - y0;
-    const Eigen::Vector3d n = (1 - fy) * ((1 - fx) * At(x0, y0) + fx * At(x1, y0)) +
-                              fy * ((1 - fx) * At(x0, y1) + fx * At(x1, y1));
+    const Eigen::Vector3d n =
+        (1 - fy) * ((1 - fx) * At(x0, y0) + fx * At(x1, y0)) +
+        fy * ((1 - fx) * At(x0, y1) + fx * At(x1, y1));
     return n.normalized();
   }
 
  private:
-  const Eigen::Vector3d& At(int x, int y) const { return normals_[y * width_ + x]; }
+  const Eigen::Vector3d& At(int x, int y) const {
+    return normals_[y * width_ + x];
+  }
   int width_, height_;
   double pitch_;
   std::vector<Eigen::Vector3d> normals_;
@@ -126,7 +139,8 @@ std::unique_ptr<Sample> MakeBuiltInSample(const std::string& name) {
   if (name == "bumps") return std::make_unique<BumpsSample>();
   if (name == "coin") return std::make_unique<CoinSample>();
   if (name == "flat") return std::make_unique<FlatSample>();
-  throw InputError("sample '" + name + "': unknown; built-in samples are wall, bumps, coin, flat");
+  throw InputError("sample '" + name +
+                   "': unknown; built-in samples are wall, bumps, coin, flat");
 }
 
 std::unique_ptr<Sample> LoadNormalMapSample(const fs::path& path,
@@ -137,7 +151,8 @@ std::unique_ptr<Sample> LoadNormalMapSample(const fs::path& path,
   std::vector<Eigen::Vector3d> normals(map.size());
   for (std::size_t i = 0; i < map.size(); ++i) {
     const Eigen::Vector3f& n = map.data()[i];
-    normals[i] = HasNormal(n) ? Eigen::Vector3d(n.cast<double>()) : Eigen::Vector3d::UnitZ();
+    normals[i] = HasNormal(n) ? Eigen::Vector3d(n.cast<double>())
+                              : Eigen::Vector3d::UnitZ();
     Require(normals[i].z() > 0, path.string(),
             "normal at pixel " + std::to_string(i % map.width()) + "," +
                 std::to_string(i / map.width()) + " faces away (blue < 0.5)");
@@ -169,7 +184,8 @@ std::unique_ptr<Sample> LoadHeightMapSample(const fs::path& path,
     h.assign(image.data(), image.data() + image.size());
   }
   Require(width >= 2 && height >= 2, where, "height map must be at least 2x2");
-  for (float v : h) Require(std::isfinite(v), where, "height map has NaN or infinity");
+  for (float v : h)
+    Require(std::isfinite(v), where, "height map has NaN or infinity");
   auto at = [&](int x, int y) {
     x = std::clamp(x, 0, width - 1);
     y = std::clamp(y, 0, height - 1);

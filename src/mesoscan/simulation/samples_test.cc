@@ -50,7 +50,8 @@ TEST(SamplesTest, HeightMapPlaneGivesItsSlope) {
   // 0.5 units per pixel along u at 0.1 mm/unit and 0.2 mm/pixel: slope 0.25;
   // rows go down, v goes up: slope along v is +0.125.
   const auto sample = LoadHeightMapSample(dir / "h.npy", 0.2, 0.1);
-  const Eigen::Vector3d expected = Eigen::Vector3d(-0.25, -0.125, 1).normalized();
+  const Eigen::Vector3d expected =
+      Eigen::Vector3d(-0.25, -0.125, 1).normalized();
   EXPECT_LT((sample->NormalAt(0.3, -0.2) - expected).norm(), 1e-6);
   EXPECT_THROW(LoadHeightMapSample(dir / "h.npy", 0.0, 0.1), InputError);
   EXPECT_THROW(LoadHeightMapSample(dir / "h.npy", 0.2, -1), InputError);

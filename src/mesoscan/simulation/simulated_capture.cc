@@ -13,7 +13,8 @@ namespace mesoscan {
 namespace fs = std::filesystem;
 namespace {
 
-void WriteCaptureImage(const fs::path& path, const Plane<uint16_t>& image, int bit_depth) {
+void WriteCaptureImage(const fs::path& path, const Plane<uint16_t>& image,
+                       int bit_depth) {
   if (bit_depth == 16) {
     WriteGray16(path, image);
     return;
@@ -32,8 +33,9 @@ std::string Numbered(const char* stem, int i) {
 
 }  // namespace
 
-int WriteSimulatedCapture(const fs::path& dir, const Setup& setup, const Model& model,
-                          const Sample& sample, const SimulateOptions& options) {
+int WriteSimulatedCapture(const fs::path& dir, const Setup& setup,
+                          const Model& model, const Sample& sample,
+                          const SimulateOptions& options) {
   options.Check();
   model.Check();
   setup.Check();
@@ -43,7 +45,8 @@ int WriteSimulatedCapture(const fs::path& dir, const Setup& setup, const Model& 
   EnsureDirectory(dir / "truth");
   CaptureManifest manifest;
   // A SINGLE model's patterns are the single-source images.
-  const bool single = options.single_sources || model.type == ModelType::kSingle;
+  const bool single =
+      options.single_sources || model.type == ModelType::kSingle;
   manifest.kind = single ? "single" : "patterns";
   manifest.setup = dir / "setup.json";
   manifest.model = dir / "model.xml";
@@ -53,23 +56,30 @@ int WriteSimulatedCapture(const fs::path& dir, const Setup& setup, const Model& 
   double exposure = options.render.exposure;
   int count = 0;
   if (single) {
-    // Streamed: one light at a time. Auto exposure puts a full highlight at 90 %.
-    if (exposure <= 0) exposure = 0.9 / (options.render.specular + options.render.ambient);
+    // Streamed: one light at a time. Auto exposure puts a full highlight at 90
+    // %.
+    if (exposure <= 0)
+      exposure = 0.9 / (options.render.specular + options.render.ambient);
     for (int l = 0; l < model.num_lights(); ++l) {
       const std::string name = Numbered("light", l);
-      WriteCaptureImage(dir / name, renderer.Expose(renderer.RenderSingle(l), exposure, l), bits);
+      WriteCaptureImage(dir / name,
+                        renderer.Expose(renderer.RenderSingle(l), exposure, l),
+                        bits);
       manifest.images.push_back(dir / name);
     }
     count = model.num_lights();
   } else {
-    const std::vector<Plane<float>> radiance = renderer.RenderPatterns(model.multiplex);
+    const std::vector<Plane<float>> radiance =
+        renderer.RenderPatterns(model.multiplex);
     if (exposure <= 0) {
       exposure = 1e30;
-      for (const auto& r : radiance) exposure = std::min(exposure, renderer.ChooseExposure(r));
+      for (const auto& r : radiance)
+        exposure = std::min(exposure, renderer.ChooseExposure(r));
     }
     for (int j = 0; j < model.num_patterns(); ++j) {
       const std::string name = Numbered("pattern", j);
-      WriteCaptureImage(dir / name, renderer.Expose(radiance[j], exposure, j), bits);
+      WriteCaptureImage(dir / name, renderer.Expose(radiance[j], exposure, j),
+                        bits);
       manifest.images.push_back(dir / name);
     }
     count = model.num_patterns();
@@ -77,8 +87,13 @@ int WriteSimulatedCapture(const fs::path& dir, const Setup& setup, const Model& 
   if (options.black_white) {
     manifest.black = dir / "black.png";
     manifest.white = dir / "white.png";
-    WriteCaptureImage(manifest.black, renderer.Expose(renderer.RenderUniform(0), exposure, 1u << 30), bits);
-    WriteCaptureImage(manifest.white, renderer.Expose(renderer.RenderUniform(1), exposure, (1u << 30) + 1), bits);
+    WriteCaptureImage(
+        manifest.black,
+        renderer.Expose(renderer.RenderUniform(0), exposure, 1u << 30), bits);
+    WriteCaptureImage(
+        manifest.white,
+        renderer.Expose(renderer.RenderUniform(1), exposure, (1u << 30) + 1),
+        bits);
   }
   manifest.truth_normals = dir / "truth" / "normals.npy";
   manifest.truth_sees_screen = dir / "truth" / "sees_screen.png";

@@ -5,11 +5,11 @@
 #include <cstdio>
 #include <cstdlib>
 
-#define MESO_CHECK(cond)                                                  \
-  do {                                                                    \
-    if (!(cond)) {                                                        \
+#define MESO_CHECK(cond)                                                    \
+  do {                                                                      \
+    if (!(cond)) {                                                          \
       std::fprintf(stderr, "%s:%d: check failed: %s\n", __FILE__, __LINE__, \
-                   #cond);                                                \
-      std::abort();                                                       \
-    }                                                                     \
+                   #cond);                                                  \
+      std::abort();                                                         \
+    }                                                                       \
   } while (false)

@@ -10,9 +10,9 @@ namespace mesoscan {
 
 // Calls write(temp_path), then renames temp_path onto `path`. If write throws,
 // the temporary is removed and the exception propagates.
-void WriteAtomically(const std::filesystem::path& path,
-                     const std::function<void(const std::filesystem::path&)>&
-                         write);
+void WriteAtomically(
+    const std::filesystem::path& path,
+    const std::function<void(const std::filesystem::path&)>& write);
 
 // Writes `text` to `path` atomically; throws InputError naming `path`.
 void WriteTextFile(const std::filesystem::path& path, const std::string& text);

@@ -4,8 +4,8 @@
 #include <cstddef>
 #include <memory>
 #include <new>
-#include <utility>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "mesoscan/util/check.h"
@@ -19,8 +19,7 @@ struct PlaneView {
   PlaneView(T* d, int w, int h, std::ptrdiff_t s)
       : data(d), width(w), height(h), stride(s) {}
   // A view of T converts to a view of const T.
-  template <typename U,
-            typename = std::enable_if_t<std::is_same_v<const U, T>>>
+  template <typename U, typename = std::enable_if_t<std::is_same_v<const U, T>>>
   PlaneView(const PlaneView<U>& o)  // NOLINT(runtime/explicit)
       : data(o.data), width(o.width), height(o.height), stride(o.stride) {}
 
@@ -51,7 +50,8 @@ struct DefaultInitAllocator : std::allocator<T> {
   };
   using std::allocator<T>::allocator;
   T* allocate(std::size_t n) {
-    if (n * sizeof(T) >= kLargeAllocation) return static_cast<T*>(AllocateLarge(n * sizeof(T)));
+    if (n * sizeof(T) >= kLargeAllocation)
+      return static_cast<T*>(AllocateLarge(n * sizeof(T)));
     return std::allocator<T>::allocate(n);
   }
   void deallocate(T* p, std::size_t n) {
@@ -79,11 +79,14 @@ class Plane {
   Plane() = default;
   // Uninitialised for trivial T: the caller writes every element.
   Plane(int width, int height)
-      : width_(width), height_(height), data_(static_cast<std::size_t>(width) * height) {
+      : width_(width),
+        height_(height),
+        data_(static_cast<std::size_t>(width) * height) {
     MESO_CHECK(width >= 0 && height >= 0);
   }
   Plane(int width, int height, T fill)
-      : width_(width), height_(height),
+      : width_(width),
+        height_(height),
         data_(static_cast<std::size_t>(width) * height, fill) {
     MESO_CHECK(width >= 0 && height >= 0);
   }

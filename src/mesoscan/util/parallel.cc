@@ -26,7 +26,8 @@ void ParallelFor(long begin, long end,
   if (count <= 0) return;
   grain = std::max(1L, grain);
   const long max_chunks = std::max(1L, count / grain);
-  const int threads = static_cast<int>(std::min<long>(NumThreads(), max_chunks));
+  const int threads =
+      static_cast<int>(std::min<long>(NumThreads(), max_chunks));
   if (threads <= 1) {
     fn(begin, end);
     return;
