@@ -147,7 +147,7 @@ std::string RunThesisExperiments(const ExperimentOptions& o,
         const ExperimentResult decoded = run(
             sample, {ModelType::kCoded, g, g, RecoveryMethod::kDecode, false},
             std::to_string(g * g) + " decoded");
-        header += " " + std::to_string(g * g) + " |";
+        header += Fmt(" %.0f |", g * g);
         sep += "---|";
         rows[0] += Fmt(" %.2f |", single.metrics.black_percent);
         rows[1] += Fmt(" %.2f |", decoded.metrics.black_percent);
@@ -180,8 +180,7 @@ std::string RunThesisExperiments(const ExperimentOptions& o,
       const ExperimentResult coded =
           run(sample, {ModelType::kCoded, g, g, RecoveryMethod::kCodify, false},
               std::to_string(g * g) + " coded");
-      header += " " + std::to_string(g * g) + " orig | " +
-                std::to_string(g * g) + " coded |";
+      header += Fmt(" %.0f orig |", g * g) + Fmt(" %.0f coded |", g * g);
       sep += "---|---|";
       auto cell = [&](const char* f, double v, bool ok) {
         return ok ? Fmt(f, v) : std::string(" - |");

@@ -84,6 +84,18 @@ Renderer::Renderer(const Setup& setup, const LightGrid& grid,
   }
 }
 
+float Renderer::Specular(int l, float cos_rl, float dx, float dy, float dz,
+                         float d) const {
+  float c = static_cast<float>(options_.specular *
+                               std::pow(cos_rl, options_.phong_exponent));
+  if (options_.lcd_falloff > 0) {
+    const float ce = -(ex_[l] * dx + ey_[l] * dy + ez_[l] * dz) / d;
+    c *= ce > 0 ? std::pow(ce, static_cast<float>(options_.lcd_falloff)) : 0.f;
+  }
+  if (options_.inverse_distance) c /= d;
+  return c;
+}
+
 double Renderer::Emission(double weight) const {
   const double w = std::clamp(weight, 0.0, 1.0);
   const double on =
@@ -103,7 +115,6 @@ std::vector<Plane<float>> Renderer::RenderPatterns(
     for (int j = 0; j < m; ++j)
       emission[l * m + j] = static_cast<float>(Emission(s(j, l)));
   const float cos_cut2 = static_cast<float>(cos_cutoff_ * cos_cutoff_);
-  const double exponent = options_.phong_exponent;
   const float falloff = static_cast<float>(options_.lcd_falloff);
   ParallelFor(0, height_, [&](long y0, long y1) {
     std::vector<float> sums(m);
@@ -124,13 +135,7 @@ std::vector<Plane<float>> Renderer::RenderPatterns(
           const float d = std::sqrt(d2);
           if (n_px.x() * dx + n_px.y() * dy + n_px.z() * dz <= 0)
             continue;  // self shadow
-          float c = static_cast<float>(options_.specular *
-                                       std::pow(dot / d, exponent));
-          if (falloff > 0) {
-            const float ce = -(ex_[l] * dx + ey_[l] * dy + ez_[l] * dz) / d;
-            c *= ce > 0 ? std::pow(ce, falloff) : 0.f;
-          }
-          if (options_.inverse_distance) c /= d;
+          const float c = Specular(l, dot / d, dx, dy, dz, d);
           const float* e = &emission[static_cast<std::size_t>(l) * m];
           for (int j = 0; j < m; ++j) sums[j] += c * e[j];
         }
@@ -174,25 +179,20 @@ std::vector<Plane<float>> Renderer::RenderPatterns(
           }
         }
     });
-    ParallelFor(0, height_, [&](long y0, long y1) {
-      for (long y = y0; y < y1; ++y)
-        for (int x = 0; x < width_; ++x) {
-          const std::size_t i = y * width_ + x;
-          const Eigen::Vector3f& n_px = normals_.data()[i];
-          if (!HasNormal(n_px)) continue;
-          const int gx = x / step, gy = static_cast<int>(y) / step;
-          const float fx = float(x - gx * step) / step,
-                      fy = float(y - gy * step) / step;
-          for (int j = 0; j < m; ++j) {
-            auto at = [&](int ax, int ay) -> const Eigen::Vector3f& {
-              return grid[(static_cast<std::size_t>(ay) * gw + ax) * m + j];
-            };
-            const Eigen::Vector3f d =
-                (1 - fy) * ((1 - fx) * at(gx, gy) + fx * at(gx + 1, gy)) +
-                fy * ((1 - fx) * at(gx, gy + 1) + fx * at(gx + 1, gy + 1));
-            out[j].data()[i] += std::max(0.f, n_px.dot(d));
-          }
-        }
+    ForEachSurfacePixel([&](int x, int y, std::size_t i) {
+      const Eigen::Vector3f& n_px = normals_.data()[i];
+      const int gx = x / step, gy = static_cast<int>(y) / step;
+      const float fx = float(x - gx * step) / step,
+                  fy = float(y - gy * step) / step;
+      for (int j = 0; j < m; ++j) {
+        auto at = [&](int ax, int ay) -> const Eigen::Vector3f& {
+          return grid[(static_cast<std::size_t>(ay) * gw + ax) * m + j];
+        };
+        const Eigen::Vector3f d =
+            (1 - fy) * ((1 - fx) * at(gx, gy) + fx * at(gx + 1, gy)) +
+            fy * ((1 - fx) * at(gx, gy + 1) + fx * at(gx + 1, gy + 1));
+        out[j].data()[i] += std::max(0.f, n_px.dot(d));
+      }
     });
   }
   if (options_.ambient > 0)
@@ -212,27 +212,13 @@ Plane<float> Renderer::RenderSingle(int light) const {
   // Fast path: one light, no light from the others.
   Plane<float> out(width_, height_, static_cast<float>(options_.ambient));
   const Eigen::Vector3f pos(lx_[light], ly_[light], lz_[light]);
-  const Eigen::Vector3f e(ex_[light], ey_[light], ez_[light]);
-  ParallelFor(0, height_, [&](long y0, long y1) {
-    for (long y = y0; y < y1; ++y)
-      for (int x = 0; x < width_; ++x) {
-        const std::size_t i = y * width_ + x;
-        const Eigen::Vector3f& n_px = normals_.data()[i];
-        if (!HasNormal(n_px)) continue;
-        const Eigen::Vector3f d = pos - point_[i];
-        const float dist = d.norm();
-        const float dot = mirror_[i].dot(d) / dist;
-        if (dot < cos_cutoff_ || n_px.dot(d) <= 0) continue;
-        float c = static_cast<float>(options_.specular *
-                                     std::pow(dot, options_.phong_exponent));
-        if (options_.lcd_falloff > 0) {
-          const float ce = -e.dot(d) / dist;
-          c *= ce > 0 ? std::pow(ce, static_cast<float>(options_.lcd_falloff))
-                      : 0.f;
-        }
-        if (options_.inverse_distance) c /= dist;
-        out.data()[i] += c;
-      }
+  ForEachSurfacePixel([&](int, int, std::size_t i) {
+    const Eigen::Vector3f& n_px = normals_.data()[i];
+    const Eigen::Vector3f d = pos - point_[i];
+    const float dist = d.norm();
+    const float dot = mirror_[i].dot(d) / dist;
+    if (dot < cos_cutoff_ || n_px.dot(d) <= 0) return;
+    out.data()[i] += Specular(light, dot, d.x(), d.y(), d.z(), dist);
   });
   return out;
 }

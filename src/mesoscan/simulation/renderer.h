@@ -13,6 +13,7 @@
 #include "mesoscan/io/normal_map_io.h"
 #include "mesoscan/simulation/samples.h"
 #include "mesoscan/util/image.h"
+#include "mesoscan/util/parallel.h"
 
 namespace mesoscan {
 
@@ -69,6 +70,22 @@ class Renderer {
 
  private:
   double Emission(double weight) const;
+  // fn(x, y, pixel index) for every pixel on the sample, from all threads.
+  template <typename F>
+  void ForEachSurfacePixel(F&& fn) const {
+    ParallelFor(0, height_, [&](long y0, long y1) {
+      for (long y = y0; y < y1; ++y)
+        for (int x = 0; x < width_; ++x) {
+          const std::size_t i = static_cast<std::size_t>(y) * width_ + x;
+          if (HasNormal(normals_.data()[i])) fn(x, static_cast<int>(y), i);
+        }
+    });
+  }
+  // k_s (V.R)^n of light l times its LCD falloff (and 1/d): cos_rl is the
+  // cosine between the mirror direction and the light, (dx, dy, dz) the
+  // vector to the light, d its length.
+  float Specular(int l, float cos_rl, float dx, float dy, float dz,
+                 float d) const;
 
   const Setup& setup_;
   const LightGrid& grid_;
