@@ -138,6 +138,70 @@ void CodeTile16(const std::vector<PlaneView<const uint16_t>>& patterns, int y,
   }
 }
 
+// The whole decision for codes of up to 16 bits (the common case: 4096
+// lights take 13), in 16-bit lanes from the white level to the code.
+// Returns nothing; fills code16, unsure16, valid and span of the tile.
+void FastTile16(const std::vector<PlaneView<const uint16_t>>& patterns, int y,
+                int k, bool complements, const uint16_t* __restrict on,
+                const uint16_t* __restrict off, int t16, uint32_t amb_q,
+                uint32_t weak_q, int x0, int x1, RowScratch* s) {
+  uint16_t* __restrict code = s->code16.data();
+  uint16_t* __restrict unsure = s->unsure16.data();
+  uint16_t* __restrict half = s->half16.data();
+  uint16_t* __restrict amb = s->amb16.data();
+  int32_t* __restrict span = s->span.data();
+  int32_t* __restrict weak = s->weak.data();
+  uint8_t* __restrict valid = s->valid.data();
+  const uint32_t amb_shift =
+      complements ? 16 : 17;  // half the margin on 2a - on - b
+  for (int x = x0; x < x1; ++x) {
+    const uint32_t o = on[x], b = off ? off[x] : 0u;
+    const uint32_t sp = o > b ? o - b : 0u;
+    span[x] = static_cast<int32_t>(sp);
+    valid[x] = static_cast<uint8_t>(static_cast<int>(sp) >= t16 && sp > 0);
+    half[x] = static_cast<uint16_t>((o + b + 1) >> 1);
+    amb[x] = static_cast<uint16_t>((sp * amb_q) >> amb_shift);
+    weak[x] = static_cast<int32_t>((sp * weak_q) >> 16);
+    code[x] = 0;
+    unsure[x] = 0;
+  }
+  int j = 0;
+  if (!complements) {
+    // Two patterns per pass halve the traffic on code and unsure.
+    for (; j + 1 < k; j += 2) {
+      const uint16_t* __restrict a = patterns[j].Row(y);
+      const uint16_t* __restrict b = patterns[j + 1].Row(y);
+      for (int x = x0; x < x1; ++x) {
+        code[x] = static_cast<uint16_t>(
+            (code[x] << 2) | ((a[x] >= half[x]) << 1) | (b[x] >= half[x]));
+        unsure[x] = static_cast<uint16_t>(
+            (unsure[x] << 2) | ((AbsDiff(a[x], half[x]) < amb[x]) << 1) |
+            (AbsDiff(b[x], half[x]) < amb[x]));
+      }
+    }
+  }
+  for (; j < k; ++j) {
+    const uint16_t* __restrict a = patterns[j].Row(y);
+    if (complements) {
+      const uint16_t* __restrict c = patterns[j + k].Row(y);
+      for (int x = x0; x < x1; ++x) {
+        code[x] = static_cast<uint16_t>((code[x] << 1) | (a[x] > c[x]));
+        unsure[x] = static_cast<uint16_t>((unsure[x] << 1) |
+                                          (AbsDiff(a[x], c[x]) < amb[x]));
+      }
+      if (weak_q > 0)
+        for (int x = x0; x < x1; ++x)
+          if (AbsDiff(a[x], c[x]) < weak[x]) valid[x] = 0;
+    } else {
+      for (int x = x0; x < x1; ++x) {
+        code[x] = static_cast<uint16_t>((code[x] << 1) | (a[x] >= half[x]));
+        unsure[x] = static_cast<uint16_t>((unsure[x] << 1) |
+                                          (AbsDiff(a[x], half[x]) < amb[x]));
+      }
+    }
+  }
+}
+
 }  // namespace
 
 LightMap Codify(const Model& model,
@@ -199,68 +263,75 @@ void Codify(const Model& model,
       // Tiles of a row keep the per-pixel state in L1 across the patterns.
       for (int x0 = 0; x0 < width; x0 += kTile) {
         const int x1 = std::min(width, x0 + kTile);
-        std::fill(s.code.begin() + x0, s.code.begin() + x1, 0u);
-        std::fill(s.unsure.begin() + x0, s.unsure.begin() + x1, 0u);
-        if (thesis) {
-          std::fill(s.limit.begin() + x0, s.limit.begin() + x1, 0);
-          for (int j = 0; j < k; ++j) {
-            const uint16_t* a = patterns[j].Row(y);
-            for (int x = x0; x < x1; ++x)
-              s.limit[x] = std::max<int32_t>(s.limit[x], a[x]);
-          }
-          for (int x = x0; x < x1; ++x) {
-            s.span[x] = s.limit[x];
-            s.limit[x] = std::max(t16, s.limit[x] - r16);
-            s.valid[x] = s.span[x] >= t16;
-          }
-          for (int j = 0; j < k; ++j) {
-            const uint16_t* a = patterns[j].Row(y);
-            for (int x = x0; x < x1; ++x)
-              s.code[x] =
-                  (s.code[x] << 1) | static_cast<uint32_t>(a[x] >= s.limit[x]);
-          }
+        const bool fast = !thesis && k <= 16;
+        if (fast) {
+          FastTile16(patterns, y, k, complements, on, off, t16, amb_q, weak_q,
+                     x0, x1, &s);
         } else {
-          for (int x = x0; x < x1; ++x) {
-            const int32_t b = off ? off[x] : 0;
-            const int32_t span = on[x] - b;
-            s.span[x] = span;
-            s.limit[x] = on[x] + b;  // compare 2a >= on + black
-            s.valid[x] = span >= t16 && span > 0;
-            const uint32_t positive = static_cast<uint32_t>(std::max(span, 0));
-            // Complements compare a - c (range 2 span); without, 2a - on - b.
-            s.amb[x] = static_cast<int32_t>((positive * amb_q) >> 16);
-            s.weak[x] = static_cast<int32_t>((positive * weak_q) >> 16);
-          }
-          if (k <= 16) {
-            CodeTile16(patterns, y, k, complements, weak_q > 0, x0, x1, &s);
-          } else {
+          std::fill(s.code.begin() + x0, s.code.begin() + x1, 0u);
+          std::fill(s.unsure.begin() + x0, s.unsure.begin() + x1, 0u);
+          if (thesis) {
+            std::fill(s.limit.begin() + x0, s.limit.begin() + x1, 0);
             for (int j = 0; j < k; ++j) {
               const uint16_t* a = patterns[j].Row(y);
-              uint32_t* __restrict code = s.code.data();
-              uint32_t* __restrict unsure = s.unsure.data();
-              const int32_t* __restrict amb = s.amb.data();
-              if (complements) {
-                const uint16_t* c = patterns[j + k].Row(y);
-                for (int x = x0; x < x1; ++x) {
-                  const int32_t d = int32_t(a[x]) - int32_t(c[x]);
-                  const int32_t ad = d < 0 ? -d : d;
-                  code[x] = (code[x] << 1) | static_cast<uint32_t>(d > 0);
-                  unsure[x] =
-                      (unsure[x] << 1) | static_cast<uint32_t>(ad < amb[x]);
-                }
-                if (weak_q > 0)
+              for (int x = x0; x < x1; ++x)
+                s.limit[x] = std::max<int32_t>(s.limit[x], a[x]);
+            }
+            for (int x = x0; x < x1; ++x) {
+              s.span[x] = s.limit[x];
+              s.limit[x] = std::max(t16, s.limit[x] - r16);
+              s.valid[x] = s.span[x] >= t16;
+            }
+            for (int j = 0; j < k; ++j) {
+              const uint16_t* a = patterns[j].Row(y);
+              for (int x = x0; x < x1; ++x)
+                s.code[x] = (s.code[x] << 1) |
+                            static_cast<uint32_t>(a[x] >= s.limit[x]);
+            }
+          } else {
+            for (int x = x0; x < x1; ++x) {
+              const int32_t b = off ? off[x] : 0;
+              const int32_t span = on[x] - b;
+              s.span[x] = span;
+              s.limit[x] = on[x] + b;  // compare 2a >= on + black
+              s.valid[x] = span >= t16 && span > 0;
+              const uint32_t positive =
+                  static_cast<uint32_t>(std::max(span, 0));
+              // Complements compare a - c (range 2 span); without, 2a - on - b.
+              s.amb[x] = static_cast<int32_t>((positive * amb_q) >> 16);
+              s.weak[x] = static_cast<int32_t>((positive * weak_q) >> 16);
+            }
+            if (k <= 16) {
+              CodeTile16(patterns, y, k, complements, weak_q > 0, x0, x1, &s);
+            } else {
+              for (int j = 0; j < k; ++j) {
+                const uint16_t* a = patterns[j].Row(y);
+                uint32_t* __restrict code = s.code.data();
+                uint32_t* __restrict unsure = s.unsure.data();
+                const int32_t* __restrict amb = s.amb.data();
+                if (complements) {
+                  const uint16_t* c = patterns[j + k].Row(y);
                   for (int x = x0; x < x1; ++x) {
                     const int32_t d = int32_t(a[x]) - int32_t(c[x]);
-                    if ((d < 0 ? -d : d) < s.weak[x]) s.valid[x] = 0;
+                    const int32_t ad = d < 0 ? -d : d;
+                    code[x] = (code[x] << 1) | static_cast<uint32_t>(d > 0);
+                    unsure[x] =
+                        (unsure[x] << 1) | static_cast<uint32_t>(ad < amb[x]);
                   }
-              } else {
-                const int32_t* __restrict limit = s.limit.data();
-                for (int x = x0; x < x1; ++x) {
-                  const int32_t d = 2 * int32_t(a[x]) - limit[x];
-                  const int32_t ad = d < 0 ? -d : d;
-                  code[x] = (code[x] << 1) | static_cast<uint32_t>(d >= 0);
-                  unsure[x] =
-                      (unsure[x] << 1) | static_cast<uint32_t>(ad < amb[x]);
+                  if (weak_q > 0)
+                    for (int x = x0; x < x1; ++x) {
+                      const int32_t d = int32_t(a[x]) - int32_t(c[x]);
+                      if ((d < 0 ? -d : d) < s.weak[x]) s.valid[x] = 0;
+                    }
+                } else {
+                  const int32_t* __restrict limit = s.limit.data();
+                  for (int x = x0; x < x1; ++x) {
+                    const int32_t d = 2 * int32_t(a[x]) - limit[x];
+                    const int32_t ad = d < 0 ? -d : d;
+                    code[x] = (code[x] << 1) | static_cast<uint32_t>(d >= 0);
+                    unsure[x] =
+                        (unsure[x] << 1) | static_cast<uint32_t>(ad < amb[x]);
+                  }
                 }
               }
             }
@@ -268,15 +339,25 @@ void Codify(const Model& model,
         }
         int32_t* light = map.light.Row(y);
         float* strength = map.strength.Row(y);
-        if (table) {
+        if (fast && table) {
+          const uint16_t* code16 = s.code16.data();
+          for (int x = x0; x < x1; ++x)
+            light[x] = s.valid[x] ? table[code16[x]] : -1;
+          for (int x = x0; x < x1; ++x) {
+            if (!s.valid[x] || !s.unsure16[x]) continue;
+            s.code[x] = s.code16[x];
+            s.unsure[x] = s.unsure16[x];
+          }
+        } else if (table) {
           for (int x = x0; x < x1; ++x)
             light[x] = s.valid[x] ? table[s.code[x]] : -1;
         } else {
           for (int x = x0; x < x1; ++x)
             light[x] = s.valid[x] ? book.Lookup(s.code[x]) : -1;
         }
+        const uint16_t* unsure16 = s.unsure16.data();
         for (int x = x0; x < x1; ++x) {
-          if (!s.valid[x] || !s.unsure[x]) continue;
+          if (!s.valid[x] || !(fast ? unsure16[x] : s.unsure[x])) continue;
           float column = 0, row = 0;
           light[x] = Resolve(book, s.code[x], s.unsure[x], lights_h, options,
                              &column, &row);
