@@ -8,5 +8,6 @@ target_link_libraries(mesoscan_cli
 
 add_executable(mesoscan main.cc)
 target_link_libraries(mesoscan PRIVATE mesoscan_cli)
+install(TARGETS mesoscan RUNTIME DESTINATION bin)
 
 mesoscan_add_test(cli_test SOURCES cli_test.cc LINKS mesoscan_cli)
