@@ -147,7 +147,6 @@ Recovery RecoverCapture(const fs::path& dir, const RecoverOptions& options) {
     }
   }
   const SurfacePoints points(r.setup);
-  Plane<float> white;
   if (r.method == RecoveryMethod::kCodify) {
     // Codification's strength is the white level (all-on minus black).
     RejectSpill(grid, r.setup, points, r.lights.strength.View(), options.spill,
@@ -155,7 +154,7 @@ Recovery RecoverCapture(const fs::path& dir, const RecoverOptions& options) {
   } else if (!manifest.white.empty()) {
     const Plane<uint16_t> image = ReadIntensity(manifest.white);
     RequireCameraSize(image, manifest.white, r.setup);
-    white = Plane<float>(w, h);
+    Plane<float> white(w, h);
     for (std::size_t i = 0; i < white.size(); ++i)
       white.data()[i] =
           (image.data()[i] - (black.empty() ? 0.f : black.data()[i])) / 65535.f;

@@ -181,7 +181,7 @@ std::vector<Plane<float>> Renderer::RenderPatterns(
     });
     ForEachSurfacePixel([&](int x, int y, std::size_t i) {
       const Eigen::Vector3f& n_px = normals_.data()[i];
-      const int gx = x / step, gy = static_cast<int>(y) / step;
+      const int gx = x / step, gy = y / step;
       const float fx = float(x - gx * step) / step,
                   fy = float(y - gy * step) / step;
       for (int j = 0; j < m; ++j) {
