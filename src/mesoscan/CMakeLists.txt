@@ -2,6 +2,7 @@
 add_subdirectory(util)
 add_subdirectory(io)
 add_subdirectory(geometry)
+add_subdirectory(calibration)
 add_subdirectory(illumination)
 add_subdirectory(simulation)
 add_subdirectory(decoding)

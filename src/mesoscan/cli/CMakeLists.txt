@@ -1,8 +1,9 @@
 add_library(mesoscan_cli
   command.cc options.cc run_demo.cc run_model.cc run_patterns.cc run_simulate.cc
-  run_recover.cc run_filter.cc run_evaluate.cc run_experiments.cc run_setup.cc)
+  run_recover.cc run_filter.cc run_evaluate.cc run_experiments.cc run_setup.cc
+  run_calibrate.cc)
 target_link_libraries(mesoscan_cli
-  PUBLIC mesoscan_evaluation mesoscan_recovery mesoscan_simulation mesoscan_illumination
+  PUBLIC mesoscan_calibration mesoscan_evaluation mesoscan_recovery mesoscan_simulation mesoscan_illumination
          mesoscan_geometry mesoscan_io mesoscan_util
   PRIVATE CLI11::CLI11)
 
@@ -11,3 +12,7 @@ target_link_libraries(mesoscan PRIVATE mesoscan_cli)
 install(TARGETS mesoscan RUNTIME DESTINATION bin)
 
 mesoscan_add_test(cli_test SOURCES cli_test.cc LINKS mesoscan_cli)
+if(MESOSCAN_BUILD_TESTS)
+  target_compile_definitions(cli_test PRIVATE
+    MESOSCAN_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data")
+endif()

@@ -68,6 +68,27 @@ TEST(CliTest, DemoRunsSmallWithItsDefaultRelativeFolder) {
   EXPECT_TRUE(fs::exists(dir / "mesoscan-demo" / "result" / "relit.png"));
 }
 
+TEST(CliTest, CalibrateCameraMergesIntoSetup) {
+  const fs::path data = fs::path(MESOSCAN_SHARED_DATA) / "circle-grid-640x512";
+  if (!fs::exists(data)) GTEST_SKIP() << "no shared data";
+  const fs::path dir = FreshTempDir("cli_calibrate");
+  const std::string d = dir.string();
+  ASSERT_EQ(Mesoscan({"setup", "two-screen", "--out", d + "/setup.json",
+                      "--camera-px", "640x512"}),
+            0);
+  std::vector<std::string> args = {"calibrate", "camera", "--setup",
+                                   d + "/setup.json"};
+  for (int i = 1; i <= 8; ++i)
+    args.push_back((data / ("left0" + std::to_string(i) + ".jpg")).string());
+  ASSERT_EQ(Mesoscan(args), 0);
+  const std::string text = ReadTextFile(dir / "setup.json");
+  EXPECT_EQ(text.find("3333"),
+            std::string::npos);  // the two-screen default focal length is gone
+  EXPECT_NE(Mesoscan({"calibrate", "camera", "--setup", d + "/setup.json",
+                      d + "/nothing.jpg"}),
+            0);
+}
+
 TEST(CliTest, BadInputExitsNonZeroAndWritesNothing) {
   const fs::path dir = FreshTempDir("cli_bad");
   const std::string d = dir.string();

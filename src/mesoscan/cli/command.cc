@@ -54,6 +54,8 @@ int RunMain(int argc, char** argv) {
       {"experiments", RunExperiments,
        "reproduce the thesis's chapter-6 tables on the simulator"},
       {"setup", RunSetup, "write setup.json for a measured setup (two-screen)"},
+      {"calibrate", RunCalibrate,
+       "camera intrinsics from target photos, or import OpenCV's"},
   };
   if (argc >= 2) {
     for (const Command& c : commands)

@@ -29,7 +29,7 @@ struct SpillOptions {
   double max_reference_spread = 0.15;  // interquartile range / median of the
                                        // interior levels above which the lobe
                                        // is narrower than the lights: skipped
-  void Check() const;  // throws InputError
+  void Check() const;                  // throws InputError
 };
 
 // `white` is the white level per pixel (fraction of full scale); pixels of

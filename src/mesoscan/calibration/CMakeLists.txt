@@ -1,0 +1,11 @@
+add_library(mesoscan_calibration camera_calibration.cc target_renderer.cc)
+target_link_libraries(mesoscan_calibration
+  PUBLIC mesoscan_geometry mesoscan_util Eigen3::Eigen
+  PRIVATE mesoscan_io nlohmann_json::nlohmann_json opencv_core opencv_imgproc
+          opencv_imgcodecs opencv_calib3d)
+
+mesoscan_add_test(calibration_test
+  SOURCES camera_calibration_test.cc
+  LINKS mesoscan_calibration mesoscan_io opencv_core opencv_imgcodecs)
+target_compile_definitions(calibration_test PRIVATE
+  MESOSCAN_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data")

@@ -1,0 +1,68 @@
+// Camera intrinsics from photos of a planar target (thesis 2.1, 5.5.1):
+// chessboards and symmetric or asymmetric circle grids (the thesis's dotted
+// pattern), OpenCV's detectors and calibrateCamera underneath. Also reading
+// an existing OpenCV calibration file.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "mesoscan/geometry/camera.h"
+
+namespace mesoscan {
+
+enum class TargetType { kChessboard, kCircles, kAsymmetricCircles };
+// "chessboard", "circles", "asymmetric-circles"; throws InputError otherwise.
+TargetType ParseTargetType(const std::string& name);
+
+struct TargetOptions {
+  TargetType type = TargetType::kAsymmetricCircles;
+  int columns = 4;         // points per row (OpenCV's pattern width): inner
+                           // corners of a chessboard, circles of a grid
+  int rows = 11;           // points per column
+  double spacing_mm = 20;  // chessboard square / circle spacing (OpenCV's
+                           // square_size; asymmetric grids: half the distance
+                           // between circles in a row)
+  void Check() const;      // throws InputError
+};
+
+// The target's points on its plane (z = 0), in OpenCV's order; asymmetric
+// grids: point (row i, column j) = ((2 j + i mod 2) s, i s, 0).
+std::vector<Eigen::Vector3d> TargetPoints(const TargetOptions& target);
+
+struct CameraCalibrationOptions {
+  TargetOptions target;
+  bool fix_k3 = true;  // estimate k1, k2, p1, p2 only (k3 overfits small sets)
+  int min_images = 3;  // fewer photos with the target found: an error
+  void Check() const;
+};
+
+struct CalibrationImage {
+  std::filesystem::path path;
+  bool found = false;
+  double rms_px = 0;  // reprojection RMS of this photo (found ones)
+};
+
+struct CameraCalibration {
+  Camera camera;
+  double rms_px = 0;  // over all points of all used photos
+  std::vector<CalibrationImage> images;
+};
+
+// Photos where the target is not found are listed (found = false) and
+// skipped. Throws InputError for unreadable photos, photos of different
+// sizes, or fewer than min_images usable photos.
+CameraCalibration CalibrateCamera(
+    const std::vector<std::filesystem::path>& photos,
+    const CameraCalibrationOptions& options);
+
+// A FileStorage file (XML/YAML) from OpenCV's calibration sample:
+// camera_matrix, distortion_coefficients, image_width, image_height.
+Camera ReadOpenCvCalibration(const std::filesystem::path& path);
+
+// Replaces the camera of `setup_path` (which must exist) atomically.
+void MergeCameraIntoSetup(const std::filesystem::path& setup_path,
+                          const Camera& camera);
+
+}  // namespace mesoscan

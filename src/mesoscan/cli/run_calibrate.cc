@@ -1,0 +1,95 @@
+#include <CLI/CLI.hpp>
+#include <cstdio>
+
+#include "mesoscan/calibration/camera_calibration.h"
+#include "mesoscan/cli/command.h"
+#include "mesoscan/util/error.h"
+
+namespace mesoscan {
+namespace {
+
+void PrintCamera(const Camera& c) {
+  std::printf(
+      "camera %dx%d\n  K = [[%.3f, %.3f, %.3f], [0, %.3f, %.3f], [0, 0, 1]]\n",
+      c.width, c.height, c.K(0, 0), c.K(0, 1), c.K(0, 2), c.K(1, 1), c.K(1, 2));
+  std::printf("  distortion (k1 k2 p1 p2 k3) = %.6f %.6f %.6f %.6f %.6f\n",
+              c.distortion[0], c.distortion[1], c.distortion[2],
+              c.distortion[3], c.distortion[4]);
+}
+
+}  // namespace
+
+int RunCalibrate(int argc, char** argv) {
+  return Guarded("calibrate", [&] {
+    CLI::App app("Calibrate the camera; results merge into setup.json.",
+                 "mesoscan calibrate");
+    app.require_subcommand(1);
+    CLI::App* camera = app.add_subcommand(
+        "camera",
+        "intrinsics and distortion from photos of a chessboard or circle grid");
+    std::vector<std::string> photos;
+    std::string target = "asymmetric-circles", setup;
+    CameraCalibrationOptions options;
+    bool k3 = false;
+    camera->add_option("photos", photos, "photos of the target")->required();
+    camera
+        ->add_option("--target", target,
+                     "chessboard, circles or asymmetric-circles")
+        ->capture_default_str();
+    camera
+        ->add_option("--columns", options.target.columns,
+                     "points per row (inner corners or circles)")
+        ->capture_default_str();
+    camera->add_option("--rows", options.target.rows, "points per column")
+        ->capture_default_str();
+    camera
+        ->add_option("--spacing-mm", options.target.spacing_mm,
+                     "square size / circle spacing (OpenCV's square_size)")
+        ->capture_default_str();
+    camera->add_flag("--k3", k3, "also estimate k3");
+    camera->add_option("--setup", setup, "setup.json whose camera is replaced");
+    CLI::App* import = app.add_subcommand(
+        "import-opencv",
+        "take K and distortion from an OpenCV calibration file (XML/YAML)");
+    std::string file, import_setup;
+    import
+        ->add_option("--file", file, "FileStorage file with camera_matrix etc.")
+        ->required();
+    import
+        ->add_option("--setup", import_setup,
+                     "setup.json whose camera is replaced")
+        ->required();
+    app.parse(argc, argv);
+    if (*import) {
+      const Camera c = ReadOpenCvCalibration(file);
+      PrintCamera(c);
+      MergeCameraIntoSetup(import_setup, c);
+      std::printf("merged into %s\n", import_setup.c_str());
+      return 0;
+    }
+    options.target.type = ParseTargetType(target);
+    options.fix_k3 = !k3;
+    std::vector<std::filesystem::path> paths(photos.begin(), photos.end());
+    const CameraCalibration c = CalibrateCamera(paths, options);
+    int found = 0;
+    for (const CalibrationImage& image : c.images) {
+      found += image.found;
+      if (image.found)
+        std::printf("  %-40s rms %.3f px\n", image.path.string().c_str(),
+                    image.rms_px);
+      else
+        std::printf("  %-40s target not found, skipped\n",
+                    image.path.string().c_str());
+    }
+    std::printf("%d of %zu photos used, rms %.3f px\n", found, c.images.size(),
+                c.rms_px);
+    PrintCamera(c.camera);
+    if (!setup.empty()) {
+      MergeCameraIntoSetup(setup, c.camera);
+      std::printf("merged into %s\n", setup.c_str());
+    }
+    return 0;
+  });
+}
+
+}  // namespace mesoscan
