@@ -184,6 +184,63 @@ Camera ReadOpenCvCalibration(const fs::path& path) {
   return c;
 }
 
+SamplePoseResult EstimateSamplePlane(const Camera& camera,
+                                     const fs::path& photo,
+                                     const TargetOptions& target,
+                                     double thickness_mm) {
+  target.Check();
+  Require(thickness_mm >= 0 && std::isfinite(thickness_mm), "--thickness-mm",
+          "must be >= 0");
+  cv::Mat image;
+  try {
+    image = cv::imread(photo.string(), cv::IMREAD_GRAYSCALE);
+  } catch (const cv::Exception&) {
+  }
+  Require(!image.empty(), photo.string(), "cannot read image");
+  Require(
+      image.cols == camera.width && image.rows == camera.height, photo.string(),
+      "photo is " + std::to_string(image.cols) + "x" +
+          std::to_string(image.rows) + " but the setup's camera is " +
+          std::to_string(camera.width) + "x" + std::to_string(camera.height));
+  std::vector<cv::Point2f> corners;
+  Require(
+      FindTarget(image, target, &corners), photo.string(),
+      "target not found: check --target, --columns, --rows and that the whole "
+      "target is sharp and in view");
+  std::vector<cv::Point3f> object;
+  for (const Eigen::Vector3d& p : TargetPoints(target))
+    object.emplace_back(static_cast<float>(p.x()), static_cast<float>(p.y()),
+                        0.f);
+  cv::Mat k(3, 3, CV_64F), dist(1, 5, CV_64F), rvec, tvec;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) k.at<double>(r, c) = camera.K(r, c);
+  for (int i = 0; i < 5; ++i) dist.at<double>(0, i) = camera.distortion[i];
+  cv::solvePnP(object, corners, k, dist, rvec, tvec, false,
+               cv::SOLVEPNP_ITERATIVE);
+  std::vector<cv::Point2f> projected;
+  cv::projectPoints(object, rvec, tvec, k, dist, projected);
+  double sum = 0;
+  for (std::size_t i = 0; i < projected.size(); ++i) {
+    const cv::Point2f d = projected[i] - corners[i];
+    sum += d.dot(d);
+  }
+  cv::Mat rm;
+  cv::Rodrigues(rvec, rm);
+  Eigen::Matrix3d r;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) r(i, j) = rm.at<double>(i, j);
+  const Eigen::Vector3d t(tvec.at<double>(0), tvec.at<double>(1),
+                          tvec.at<double>(2));
+  SamplePoseResult result;
+  result.rms_px = std::sqrt(sum / projected.size());
+  result.normal = r.col(2);
+  if (result.normal.dot(t) > 0)
+    result.normal = -result.normal;  // toward the camera
+  // The target's points lie on its top face; the base plane is below it.
+  result.point = t - thickness_mm * result.normal;
+  return result;
+}
+
 void MergeCameraIntoSetup(const fs::path& setup_path, const Camera& camera) {
   Setup setup = ReadSetup(setup_path);
   setup.camera = camera;

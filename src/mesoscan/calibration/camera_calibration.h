@@ -61,6 +61,21 @@ CameraCalibration CalibrateCamera(
 // camera_matrix, distortion_coefficients, image_width, image_height.
 Camera ReadOpenCvCalibration(const std::filesystem::path& path);
 
+// The sample's base plane from one photo of a target laid where the sample
+// will be (thesis 5.5): the target's pose by PnP with the calibrated camera,
+// its plane moved down by the target's thickness. Throws InputError when the
+// target is not found or the photo is not the camera's size.
+struct SamplePoseResult {
+  Eigen::Vector3d point =
+      Eigen::Vector3d::Zero();  // on the base plane, camera frame
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  // toward the camera
+  double rms_px = 0;                                  // PnP reprojection RMS
+};
+SamplePoseResult EstimateSamplePlane(const Camera& camera,
+                                     const std::filesystem::path& photo,
+                                     const TargetOptions& target,
+                                     double thickness_mm);
+
 // Replaces the camera of `setup_path` (which must exist) atomically.
 void MergeCameraIntoSetup(const std::filesystem::path& setup_path,
                           const Camera& camera);

@@ -131,6 +131,45 @@ TEST(CameraCalibrationTest, RealCircleGridPhotos) {
       c.camera.distortion[2], c.camera.distortion[3]);
 }
 
+TEST(SamplePlaneTest, RecoversAKnownBasePlane) {
+  const fs::path dir = FreshTempDir("calib_sample");
+  const Camera camera = TrueCamera();
+  TargetOptions target;
+  target.type = TargetType::kChessboard;
+  target.columns = 9;
+  target.rows = 6;
+  target.spacing_mm = 12;
+  Eigen::Isometry3d camera_from_target = Eigen::Isometry3d::Identity();
+  camera_from_target.linear() =
+      Eigen::AngleAxisd(M_PI + 0.2, Eigen::Vector3d::UnitX())
+          .toRotationMatrix() *
+      Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  camera_from_target.translation() = Eigen::Vector3d(-50, 30, 250);
+  TargetRenderOptions o;
+  o.noise_sigma = 2;
+  WriteGray8(dir / "t.png",
+             RenderTarget(camera, camera_from_target, target, o));
+  const double thickness = 3.0;
+  const SamplePoseResult r =
+      EstimateSamplePlane(camera, dir / "t.png", target, thickness);
+  Eigen::Vector3d normal = camera_from_target.linear().col(2);
+  if (normal.dot(camera_from_target.translation()) > 0) normal = -normal;
+  const Eigen::Vector3d point =
+      camera_from_target.translation() - thickness * normal;
+  // Board corners at 2 grey levels of noise: ~0.05 px, so a tenth of a degree
+  // and a fraction of a mm at 250 mm.
+  EXPECT_LT(std::acos(std::min(1.0, r.normal.dot(normal))) * 180 / M_PI, 0.2);
+  EXPECT_LT(std::abs(normal.dot(r.point - point)),
+            0.5);  // distance between the planes
+  EXPECT_LT(r.rms_px, 0.3);
+  WriteGray8(dir / "blank.png", Plane<uint8_t>(480, 360, 200));
+  EXPECT_THROW(EstimateSamplePlane(camera, dir / "blank.png", target, 0),
+               InputError);
+  WriteGray8(dir / "small.png", Plane<uint8_t>(48, 36, 200));
+  EXPECT_THROW(EstimateSamplePlane(camera, dir / "small.png", target, 0),
+               InputError);
+}
+
 TEST(CameraCalibrationTest, BadPhotoSets) {
   const fs::path dir = FreshTempDir("calib_bad");
   CameraCalibrationOptions options;

@@ -22,8 +22,8 @@ int RunCalibrate(int argc, char** argv);
 // Dispatches argv[1] to its RunX; prints usage for none or an unknown one.
 int RunMain(int argc, char** argv);
 
-// Runs `body`, turning InputError and CLI11 parse errors into one line on
-// stderr and exit code 1 (CLI11's --help prints and returns 0).
+// Runs `body`, turning an InputError into one line on stderr and exit code 1.
+// (Commands parse with ParseArgs, which prints --help and option errors.)
 int Guarded(const std::string& command, const std::function<int()>& body);
 
 // "640x480" -> (640, 480); throws InputError naming `option`.

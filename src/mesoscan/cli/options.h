@@ -8,6 +8,17 @@
 
 namespace mesoscan {
 
+// Parses argv into `app`. On --help, or a parse error, prints as CLI11 does
+// and returns the exit code; returns -1 when the command should run.
+inline int ParseArgs(CLI::App& app, int argc, char** argv) {
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  return -1;
+}
+
 void AddRenderOptions(CLI::App* app, RenderOptions* o);
 
 // Options of `recover`; `method` and `rule` are parsed by FinishRecoverOptions.

@@ -3,6 +3,8 @@
 
 #include "mesoscan/calibration/camera_calibration.h"
 #include "mesoscan/cli/command.h"
+#include "mesoscan/cli/options.h"
+#include "mesoscan/geometry/setup.h"
 #include "mesoscan/util/error.h"
 
 namespace mesoscan {
@@ -59,7 +61,58 @@ int RunCalibrate(int argc, char** argv) {
         ->add_option("--setup", import_setup,
                      "setup.json whose camera is replaced")
         ->required();
-    app.parse(argc, argv);
+    CLI::App* sample =
+        app.add_subcommand("sample",
+                           "the sample's base plane from a photo of a target "
+                           "laid where the sample goes");
+    std::string sample_photo, sample_setup, sample_target = "chessboard";
+    TargetOptions sample_options;
+    sample_options.type = TargetType::kChessboard;
+    sample_options.columns = 9;
+    sample_options.rows = 6;
+    sample_options.spacing_mm = 10;
+    double thickness = 0;
+    sample
+        ->add_option("--photo", sample_photo,
+                     "photo of the target on the sample area")
+        ->required();
+    sample
+        ->add_option("--setup", sample_setup,
+                     "setup.json (calibrated camera) to update")
+        ->required();
+    sample
+        ->add_option("--target", sample_target,
+                     "chessboard, circles or asymmetric-circles")
+        ->capture_default_str();
+    sample->add_option("--columns", sample_options.columns, "points per row")
+        ->capture_default_str();
+    sample->add_option("--rows", sample_options.rows, "points per column")
+        ->capture_default_str();
+    sample
+        ->add_option("--spacing-mm", sample_options.spacing_mm,
+                     "square size / circle spacing")
+        ->capture_default_str();
+    sample
+        ->add_option("--thickness-mm", thickness,
+                     "target thickness above the base plane")
+        ->capture_default_str();
+    if (const int rc = ParseArgs(app, argc, argv); rc >= 0) return rc;
+    if (*sample) {
+      sample_options.type = ParseTargetType(sample_target);
+      Setup s = ReadSetup(sample_setup);
+      const SamplePoseResult r = EstimateSamplePlane(s.camera, sample_photo,
+                                                     sample_options, thickness);
+      s.sample.point = r.point;
+      s.sample.normal = r.normal;
+      WriteSetup(sample_setup, s);
+      std::printf(
+          "base plane: point [%.3f, %.3f, %.3f] mm, normal [%.5f, %.5f, %.5f], "
+          "rms %.3f px\n",
+          r.point.x(), r.point.y(), r.point.z(), r.normal.x(), r.normal.y(),
+          r.normal.z(), r.rms_px);
+      std::printf("merged into %s\n", sample_setup.c_str());
+      return 0;
+    }
     if (*import) {
       const Camera c = ReadOpenCvCalibration(file);
       PrintCamera(c);

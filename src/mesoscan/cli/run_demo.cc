@@ -37,7 +37,7 @@ int RunDemo(int argc, char** argv) {
         ->capture_default_str();
     app.add_option("--type", type, "model type")->capture_default_str();
     AddRenderOptions(&app, &sim.render);
-    app.parse(argc, argv);
+    if (const int rc = ParseArgs(app, argc, argv); rc >= 0) return rc;
     const auto start = std::chrono::steady_clock::now();
     TwoScreenOptions two;
     ParseSize(size, "--size", &two.camera_width, &two.camera_height);

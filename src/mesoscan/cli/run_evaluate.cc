@@ -2,6 +2,7 @@
 #include <cstdio>
 
 #include "mesoscan/cli/command.h"
+#include "mesoscan/cli/options.h"
 #include "mesoscan/evaluation/metrics.h"
 #include "mesoscan/io/image_io.h"
 #include "mesoscan/io/normal_map_io.h"
@@ -26,7 +27,7 @@ int RunEvaluate(int argc, char** argv) {
                    "truth/sees_screen.png, for coverage");
     app.add_option("--wrong-deg", wrong_deg, "errors above this count as wrong")
         ->capture_default_str();
-    app.parse(argc, argv);
+    if (const int rc = ParseArgs(app, argc, argv); rc >= 0) return rc;
     const NormalMap recovered = ReadNormalsNpy(normals);
     const NormalMap truth_map = ReadNormalsNpy(truth);
     Plane<uint8_t> mask;

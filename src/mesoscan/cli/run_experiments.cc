@@ -26,7 +26,7 @@ int RunExperiments(int argc, char** argv) {
     app.add_flag("--quick", quick,
                  "skip the decoded table and the 4096 single-source images");
     AddRenderOptions(&app, &o.render);
-    app.parse(argc, argv);
+    if (const int rc = ParseArgs(app, argc, argv); rc >= 0) return rc;
     ParseSize(size, "--size", &o.setup.camera_width, &o.setup.camera_height);
     o.samples.clear();
     std::stringstream ss(samples);

@@ -2,6 +2,7 @@
 #include <cstdio>
 
 #include "mesoscan/cli/command.h"
+#include "mesoscan/cli/options.h"
 #include "mesoscan/geometry/setup.h"
 #include "mesoscan/io/normal_map_io.h"
 #include "mesoscan/recovery/bilateral_filter.h"
@@ -31,7 +32,7 @@ int RunFilter(int argc, char** argv) {
         ->capture_default_str();
     app.add_flag("--fill-holes", o.fill_holes,
                  "fill pixels without a normal from their neighbours");
-    app.parse(argc, argv);
+    if (const int rc = ParseArgs(app, argc, argv); rc >= 0) return rc;
     const NormalMap normals = ReadNormalsNpy(in);
     const NormalMap filtered = BilateralFilterNormals(normals, o);
     Eigen::Matrix3f png_from_camera = Eigen::Vector3f(1, -1, -1).asDiagonal();

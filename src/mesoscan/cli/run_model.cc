@@ -2,6 +2,7 @@
 #include <cstdio>
 
 #include "mesoscan/cli/command.h"
+#include "mesoscan/cli/options.h"
 #include "mesoscan/illumination/demultiplex.h"
 #include "mesoscan/illumination/model.h"
 #include "mesoscan/illumination/model_io.h"
@@ -39,7 +40,7 @@ int RunModel(int argc, char** argv) {
                      "demultiplex by the thesis's per-row constrained least "
                      "squares (eq. 4.13) "
                      "instead of the closed form");
-    app.parse(argc, argv);
+    if (const int rc = ParseArgs(app, argc, argv); rc >= 0) return rc;
     Model model = CreateModel(ParseModelType(type), horizontal, vertical, name);
     if (least_squares && model.IsCoded())
       model.demultiplex =

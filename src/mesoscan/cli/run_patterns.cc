@@ -2,6 +2,7 @@
 #include <cstdio>
 
 #include "mesoscan/cli/command.h"
+#include "mesoscan/cli/options.h"
 #include "mesoscan/illumination/model_io.h"
 #include "mesoscan/illumination/patterns.h"
 
@@ -18,7 +19,7 @@ int RunPatterns(int argc, char** argv) {
     app.add_option("--model", model_path, "model XML")->required();
     app.add_option("--setup", setup_path, "setup.json")->required();
     app.add_option("--out", out, "output folder")->required();
-    app.parse(argc, argv);
+    if (const int rc = ParseArgs(app, argc, argv); rc >= 0) return rc;
     const Model model = ReadModel(model_path);
     const Setup setup = ReadSetup(setup_path);
     WritePatterns(out, model, setup);

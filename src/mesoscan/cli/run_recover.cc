@@ -26,7 +26,7 @@ int RunRecover(int argc, char** argv) {
     app.add_option("--threads", threads, "worker threads (0 = all cores)")
         ->capture_default_str();
     AddRecoverOptions(&app, &options, &flags);
-    app.parse(argc, argv);
+    if (const int rc = ParseArgs(app, argc, argv); rc >= 0) return rc;
     FinishRecoverOptions(flags, &options);
     SetNumThreads(threads);
     const Recovery r = RecoverCapture(captures, options);

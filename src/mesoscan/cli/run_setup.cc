@@ -2,6 +2,7 @@
 #include <cstdio>
 
 #include "mesoscan/cli/command.h"
+#include "mesoscan/cli/options.h"
 #include "mesoscan/geometry/default_setups.h"
 
 namespace mesoscan {
@@ -34,7 +35,7 @@ int RunSetup(int argc, char** argv) {
     two->add_option("--screen-offset-mm", o.screen_offset_mm,
                     "screen plane z (negative: behind the lens)")
         ->capture_default_str();
-    app.parse(argc, argv);
+    if (const int rc = ParseArgs(app, argc, argv); rc >= 0) return rc;
     ParseSize(camera, "--camera-px", &o.camera_width, &o.camera_height);
     ParseSize(screen, "--screen-px", &o.screen_width_px, &o.screen_height_px);
     WriteSetup(out, MakeTwoScreenSetup(o));

@@ -42,7 +42,7 @@ int RunSimulate(int argc, char** argv) {
     app.add_flag("--no-black-white", no_black_white,
                  "skip black.png and white.png");
     AddRenderOptions(&app, &options.render);
-    app.parse(argc, argv);
+    if (const int rc = ParseArgs(app, argc, argv); rc >= 0) return rc;
     options.black_white = !no_black_white;
     Require(normal_map.empty() || height_map.empty(),
             "--normal-map/--height-map", "give one, not both");
