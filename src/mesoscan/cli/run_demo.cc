@@ -11,6 +11,7 @@
 #include "mesoscan/io/image_io.h"
 #include "mesoscan/recovery/capture_recovery.h"
 #include "mesoscan/simulation/simulated_capture.h"
+#include "mesoscan/util/error.h"
 #include "mesoscan/util/file.h"
 
 namespace mesoscan {
@@ -27,6 +28,7 @@ int RunDemo(int argc, char** argv) {
     std::string out = "mesoscan-demo", sample = "coin", size = "640x480",
                 type = "CODEDILLUMINATION_GRAY_COMPLEMENTS";
     int lights = 64;
+    std::string rig = "two-screen";
     SimulateOptions sim;
     app.add_option("--out", out, "output folder")->capture_default_str();
     app.add_option("--sample", sample, "wall, bumps, coin or flat")
@@ -36,12 +38,25 @@ int RunDemo(int argc, char** argv) {
                    "lights per side (lights x lights in all)")
         ->capture_default_str();
     app.add_option("--type", type, "model type")->capture_default_str();
+    app.add_option(
+           "--rig", rig,
+           "two-screen (thesis fig. 5.1b-c) or camera-above-screen (5.1a)")
+        ->capture_default_str();
     AddRenderOptions(&app, &sim.render);
     if (const int rc = ParseArgs(app, argc, argv); rc >= 0) return rc;
     const auto start = std::chrono::steady_clock::now();
-    TwoScreenOptions two;
-    ParseSize(size, "--size", &two.camera_width, &two.camera_height);
-    const Setup setup = MakeTwoScreenSetup(two);
+    Require(rig == "two-screen" || rig == "camera-above-screen", "--rig",
+            "'" + rig + "': use two-screen or camera-above-screen");
+    Setup setup;
+    if (rig == "two-screen") {
+      TwoScreenOptions two;
+      ParseSize(size, "--size", &two.camera_width, &two.camera_height);
+      setup = MakeTwoScreenSetup(two);
+    } else {
+      CameraAboveScreenOptions above;
+      ParseSize(size, "--size", &above.camera_width, &above.camera_height);
+      setup = MakeCameraAboveScreenSetup(above);
+    }
     const Model model = CreateModel(ParseModelType(type), lights, lights);
     const auto sample_relief = MakeBuiltInSample(sample);
     const fs::path root = out, capture = root / "capture",

@@ -24,4 +24,24 @@ struct TwoScreenOptions {
 
 Setup MakeTwoScreenSetup(const TwoScreenOptions& options);
 
+// A laptop or desktop webcam on top of one screen (thesis fig. 5.1a): the
+// screen stands upright facing the sample; the sample is parallel to it, in
+// front of it and below the camera; the camera is tilted down to look at the
+// sample's centre.
+struct CameraAboveScreenOptions {
+  int camera_width = 1280;  // pixels
+  int camera_height = 720;
+  double field_of_view_mm = 60;  // width of the sample area the camera sees
+  double distance_mm = 250;      // from the screen plane to the sample plane
+  double sample_below_mm = 120;  // sample centre below the camera centre
+  double screen_gap_mm = 10;     // camera centre above the screen's top edge
+  int screen_width_px = 1920;
+  int screen_height_px = 1080;
+  double pixel_pitch_mm = 0.1796;  // a 15.6" 1920x1080 laptop panel
+  double screen_offset_mm = 0;     // screen plane behind (-) the lens
+  void Check() const;
+};
+
+Setup MakeCameraAboveScreenSetup(const CameraAboveScreenOptions& options);
+
 }  // namespace mesoscan

@@ -46,6 +46,28 @@ TEST(SetupTest, TwoScreenGeometry) {
   EXPECT_FALSE(s.TraceToScreens(from, -from.normalized()).has_value());
 }
 
+TEST(SetupTest, CameraAboveScreenGeometry) {
+  CameraAboveScreenOptions o;
+  // A flat sample at the image centre reflects the camera's ray onto the
+  // screen plane at twice the sample's drop: aim it at the screen's middle.
+  const double screen_h = o.screen_height_px * o.pixel_pitch_mm;
+  o.sample_below_mm = (o.screen_gap_mm + screen_h / 2) / 2;
+  const mesoscan::Setup s = MakeCameraAboveScreenSetup(o);
+  const Eigen::Vector3d centre_ray = s.camera.PixelRay(
+      (o.camera_width - 1) / 2.0, (o.camera_height - 1) / 2.0);
+  const Eigen::Vector3d p = *s.RayToSample(centre_ray) * centre_ray;
+  EXPECT_LT((p - s.sample.point).norm(),
+            1e-6);  // the camera looks at the sample centre
+  const Eigen::Vector3d n = s.sample.normal, v = -centre_ray;
+  const auto hit = s.TraceToScreens(p, 2 * n.dot(v) * n - v);
+  ASSERT_TRUE(hit.has_value());
+  EXPECT_NEAR(hit->sx, o.screen_width_px / 2.0, 1e-6);
+  EXPECT_NEAR(hit->sy, o.screen_height_px / 2.0, 1e-6);
+  EXPECT_TRUE(s.screens[0].EmitDirection().isApprox(-s.sample.normal));
+  o.distance_mm = -1;
+  EXPECT_THROW(MakeCameraAboveScreenSetup(o), InputError);
+}
+
 TEST(SetupTest, SampleFrameIsRightHandedWithZTowardCamera) {
   const mesoscan::Setup s = MakeTwoScreenSetup({});
   const Eigen::Matrix3d m = s.SampleFromCamera();

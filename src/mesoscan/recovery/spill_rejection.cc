@@ -24,12 +24,16 @@ double LightDensity(const LightGrid& grid, const Setup& setup, int l,
   return cos_emit > 1e-6 ? dist * dist / (area * cos_emit) : 0.0;
 }
 
-bool Interior(const LightGrid& grid, int l, int margin) {
+// Lights at least (margin_columns, margin_rows) from every edge of their
+// screen.
+bool Interior(const LightGrid& grid, int l, int margin_columns,
+              int margin_rows) {
   const int col =
       l % grid.horizontal() - grid.ScreenOf(l) * grid.columns_per_screen();
   const int row = l / grid.horizontal();
-  return col >= margin && col < grid.columns_per_screen() - margin &&
-         row >= margin && row < grid.vertical() - margin;
+  return col >= margin_columns &&
+         col < grid.columns_per_screen() - margin_columns &&
+         row >= margin_rows && row < grid.vertical() - margin_rows;
 }
 
 }  // namespace
@@ -37,8 +41,9 @@ bool Interior(const LightGrid& grid, int l, int margin) {
 void SpillOptions::Check() const {
   Require(min_lobe_fraction >= 0 && min_lobe_fraction < 1, "spill rejection",
           "min lobe fraction must be in [0, 1)");
-  Require(edge_margin >= 0 && min_reference_pixels >= 1, "spill rejection",
-          "edge margin must be >= 0 and reference pixels >= 1");
+  Require(edge_margin >= 0 && edge_margin < 0.5 && min_reference_pixels >= 1,
+          "spill rejection",
+          "edge margin must be in [0, 0.5) and reference pixels >= 1");
 }
 
 long RejectSpill(const LightGrid& grid, const Setup& setup,
@@ -48,9 +53,13 @@ long RejectSpill(const LightGrid& grid, const Setup& setup,
   if (options.min_lobe_fraction <= 0) return 0;
   const int w = map->light.width(), h = map->light.height();
   MESO_CHECK(white.width == w && white.height == h && points.width() == w);
-  const int margin =
-      std::min(options.edge_margin,
-               (std::min(grid.columns_per_screen(), grid.vertical()) - 1) / 2);
+  // A glossy lobe spans several lights: spill can decode a few lights in
+  // from an edge, and the reference must come from lights well inside.
+  const int mx =
+      std::max(1, static_cast<int>(std::lround(options.edge_margin *
+                                               grid.columns_per_screen())));
+  const int my = std::max(
+      1, static_cast<int>(std::lround(options.edge_margin * grid.vertical())));
   // White level over the lobe model, for a decoded pixel.
   auto ratio = [&](int x, int y) {
     const double density =
@@ -65,7 +74,7 @@ long RejectSpill(const LightGrid& grid, const Setup& setup,
   for (int y = 0; y < h; y += step)
     for (int x = 0; x < w; x += step) {
       const int l = map->light(x, y);
-      if (l >= 0 && points(x, y).allFinite() && Interior(grid, l, margin))
+      if (l >= 0 && points(x, y).allFinite() && Interior(grid, l, mx, my))
         reference.push_back(ratio(x, y));
     }
   if (static_cast<int>(reference.size()) < options.min_reference_pixels)
@@ -89,7 +98,7 @@ long RejectSpill(const LightGrid& grid, const Setup& setup,
       const int y = static_cast<int>(yl);
       for (int x = 0; x < w; ++x) {
         const int l = map->light(x, y);
-        if (l < 0 || Interior(grid, l, 1) || !points(x, y).allFinite())
+        if (l < 0 || Interior(grid, l, mx, my) || !points(x, y).allFinite())
           continue;
         if (ratio(x, y) < limit) {
           map->light(x, y) = -1;

@@ -6,7 +6,7 @@
 // lobe's level is the density of lights per steradian at the decoded light
 // (d^2 / (block area * cos of the emission angle)) times one constant for the
 // sample, estimated from pixels decoded to lights away from every screen edge.
-// Only pixels decoded to a light on a screen's edge can be spill, so only
+// Only pixels decoded to lights near a screen's edge can be spill, so only
 // they are tested. Assumes one material (gloss) over the sample.
 #pragma once
 
@@ -23,8 +23,9 @@ struct SpillOptions {
   double min_lobe_fraction = 0.5;  // reject below this share of the full lobe;
                                    // 0.5 keeps exactly the reflections that
                                    // land on a screen; 0 turns rejection off
-  int edge_margin = 2;             // lights this close to an edge are not used
-                                   // to estimate the full-lobe level
+  double edge_margin = 0.15;       // share of a screen's lights, from each
+                                   // edge, whose pixels are tested; the
+                                   // others give the full-lobe reference
   int min_reference_pixels = 20;   // fewer interior pixels: rejection skipped
   double max_reference_spread = 0.15;  // interquartile range / median of the
                                        // interior levels above which the lobe
