@@ -16,9 +16,9 @@ ExperimentOptions Small() {
 // grid's floor (each true reflection snapped to its block centre), >= 95 % of
 // the pixels that see a screen, no normal more than 5 degrees off, and
 // glossy spill off the screens rejected. 4096 lights as in tables 6.4/6.5 on
-// a small image. The mean stays within 1.6x of the floor here; the issue asks
-// 1.5x, which n = 200 lobes (about 4 light rows wide) miss on some samples:
-// see docs/experiments.md.
+// a small image. The mean stays within 1.6x of the floor here; the issue's
+// 1.5x is met at 640 x 480 (1.45-1.48x, docs/experiments.md) but only just:
+// n = 200 lobes are about 4 light rows wide.
 TEST(ExperimentsTest, GrayComplementsNearTheLightGridFloor) {
   const ExperimentOptions o = Small();
   for (const char* sample : {"wall", "bumps", "coin"}) {
