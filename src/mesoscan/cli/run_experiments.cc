@@ -19,10 +19,14 @@ int RunExperiments(int argc, char** argv) {
     std::string size = "640x480", samples = "wall,bumps", out;
     ExperimentOptions o;
     bool quick = false;
+    bool pose = false;
     app.add_option("--size", size, "camera size")->capture_default_str();
     app.add_option("--samples", samples, "comma-separated built-in samples")
         ->capture_default_str();
     app.add_option("--out", out, "also write the tables to this Markdown file");
+    app.add_flag(
+        "--screen-pose-sensitivity", pose,
+        "instead: the normal error a screen-pose error causes (first sample)");
     app.add_flag("--quick", quick,
                  "skip the decoded table and the 4096 single-source images");
     AddRenderOptions(&app, &o.render);
@@ -35,7 +39,9 @@ int RunExperiments(int argc, char** argv) {
       o.run_decoded = false;
       o.run_single_large = false;
     }
-    const std::string report = RunThesisExperiments(o, stderr);
+    const std::string report = pose
+                                   ? ScreenPoseSensitivity(o.samples.front(), o)
+                                   : RunThesisExperiments(o, stderr);
     std::printf("%s", report.c_str());
     if (!out.empty()) WriteTextFile(out, report);
     return 0;

@@ -95,8 +95,19 @@ ExperimentResult RunExperiment(const std::string& name, const ExperimentCase& c,
       }
     }
   }
+  // Recovery with the (possibly wrong) calibrated screen pose.
+  Setup believed = scene.setup;
+  for (Screen& screen : believed.screens) {
+    Eigen::Isometry3d centre = Eigen::Isometry3d::Identity();
+    centre.translation() =
+        Eigen::Vector3d(screen.width_px * screen.pixel_pitch_mm.x() / 2,
+                        screen.height_px * screen.pixel_pitch_mm.y() / 2, 0);
+    screen.camera_from_screen =
+        screen.camera_from_screen * centre * c.screen_error * centre.inverse();
+  }
+  const LightGrid believed_grid(believed, c.horizontal, c.vertical);
   NormalMap normals =
-      NormalsFromLights(grid, SurfacePoints(scene.setup), lights);
+      NormalsFromLights(believed_grid, SurfacePoints(scene.setup), lights);
   if (c.filtered) normals = BilateralFilterNormals(normals, o.bilateral);
   result.metrics =
       Evaluate(normals, renderer.truth_normals(), renderer.sees_screen());
@@ -114,6 +125,44 @@ Metrics FloorMetrics(const std::string& name, int horizontal, int vertical,
   const Renderer renderer(scene.setup, grid, *scene.sample, quick);
   return Evaluate(LightGridFloor(scene.setup, grid, renderer.truth_normals()),
                   renderer.truth_normals(), renderer.sees_screen());
+}
+
+std::string ScreenPoseSensitivity(const std::string& sample,
+                                  const ExperimentOptions& o) {
+  o.Check();
+  std::string out =
+      "| screen-pose error | mean deg | median deg | max deg | mean deg "
+      "increase |\n|---|---|---|---|---|\n";
+  const ExperimentCase base{ModelType::kGrayComplements, 64, 64,
+                            RecoveryMethod::kCodify, false};
+  const double reference = RunExperiment(sample, base, o).metrics.mean_deg;
+  struct Row {
+    const char* label;
+    double degrees, mm;
+  };
+  const Row rows[] = {{"none", 0, 0},
+                      {"0.1 deg about the screen's vertical", 0.1, 0},
+                      {"0.2 deg about the screen's vertical", 0.2, 0},
+                      {"0.5 deg about the screen's vertical", 0.5, 0},
+                      {"1 deg about the screen's vertical", 1.0, 0},
+                      {"0.5 mm along the rows", 0, 0.5},
+                      {"1 mm along the rows", 0, 1.0},
+                      {"2 mm along the rows", 0, 2.0},
+                      {"5 mm along the rows", 0, 5.0}};
+  for (const Row& row : rows) {
+    ExperimentCase c = base;
+    c.screen_error.linear() =
+        Eigen::AngleAxisd(row.degrees * M_PI / 180, Eigen::Vector3d::UnitY())
+            .toRotationMatrix();
+    c.screen_error.translation() = Eigen::Vector3d(row.mm, 0, 0);
+    const Metrics m = RunExperiment(sample, c, o).metrics;
+    char line[256];
+    std::snprintf(line, sizeof(line), "| %s | %.3f | %.3f | %.2f | %+.3f |\n",
+                  row.label, m.mean_deg, m.median_deg, m.max_deg,
+                  m.mean_deg - reference);
+    out += line;
+  }
+  return out;
 }
 
 std::string RunThesisExperiments(const ExperimentOptions& o,

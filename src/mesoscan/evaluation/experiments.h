@@ -43,6 +43,10 @@ struct ExperimentCase {
   RecoveryMethod method = RecoveryMethod::kCodify;
   bool filtered = false;
   bool reject_spill = true;
+  // A calibration error: recovery believes every screen sits at
+  // camera_from_screen * screen_error, applied about the screen's centre
+  // (screen frame), while the images are rendered with the true pose.
+  Eigen::Isometry3d screen_error = Eigen::Isometry3d::Identity();
 };
 struct ExperimentResult {
   Metrics metrics;
@@ -55,6 +59,12 @@ ExperimentResult RunExperiment(const std::string& sample,
 // The light-grid floor for a sample and grid.
 Metrics FloorMetrics(const std::string& sample, int horizontal, int vertical,
                      const ExperimentOptions& options);
+
+// Normal error caused by a screen-pose error (issue 3): Gray code +
+// complements, 64 x 64 lights, for rotations about each screen's vertical
+// axis and shifts along its rows, as a Markdown table.
+std::string ScreenPoseSensitivity(const std::string& sample,
+                                  const ExperimentOptions& options);
 
 // All tables as Markdown; `progress` (may be null) gets one line per run.
 std::string RunThesisExperiments(const ExperimentOptions& options,

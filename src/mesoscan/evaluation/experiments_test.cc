@@ -35,6 +35,24 @@ TEST(ExperimentsTest, GrayComplementsNearTheLightGridFloor) {
   }
 }
 
+TEST(ExperimentsTest, ScreenPoseErrorsShowInTheNormals) {
+  // A screen believed off by 5 mm moves every light by 5 mm, a fraction of a
+  // degree of light direction at 300-500 mm; it adds to the light grid's own
+  // error (in random directions), so the mean grows by less than that, but
+  // it grows, and more for larger errors.
+  const ExperimentOptions o = Small();
+  ExperimentCase c{ModelType::kGrayComplements, 64, 64, RecoveryMethod::kCodify,
+                   false};
+  const double exact = RunExperiment("wall", c, o).metrics.mean_deg;
+  c.screen_error.translation() = Eigen::Vector3d(1, 0, 0);
+  const double one_mm = RunExperiment("wall", c, o).metrics.mean_deg;
+  c.screen_error.translation() = Eigen::Vector3d(5, 0, 0);
+  const double five_mm = RunExperiment("wall", c, o).metrics.mean_deg;
+  EXPECT_GT(one_mm, exact);
+  EXPECT_GT(five_mm, one_mm + 0.05);
+  EXPECT_LT(five_mm, exact + 1.0);
+}
+
 TEST(ExperimentsTest, GrayBeatsBinaryAtStripeEdges) {
   // Binary codes misread at stripe edges (0111 vs 1000) and land far away.
   const ExperimentOptions o = Small();
