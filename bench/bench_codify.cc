@@ -42,13 +42,13 @@ void SetBytes(benchmark::State& state,
 }
 
 void BM_PlainRead13(benchmark::State& state) {
-  const auto views = Views(Images());
+  const auto views = ViewsOf(Images());
   for (auto _ : state) benchmark::DoNotOptimize(PlainRead(views));
   SetBytes(state, Images());
 }
 
 void BM_Codify13(benchmark::State& state) {
-  const auto views = Views(Images());
+  const auto views = ViewsOf(Images());
   LightMap map;
   Codify(GrayModel(), views, {}, CodifyOptions(),
          &map);  // first touch of the output
@@ -61,7 +61,7 @@ void BM_Codify13(benchmark::State& state) {
 
 // Codification plus the normal of every pixel (the whole one-pass recovery).
 void BM_CodifyAndNormals13(benchmark::State& state) {
-  const auto views = Views(Images());
+  const auto views = ViewsOf(Images());
   TwoScreenOptions o;
   o.camera_width = kWidth;
   o.camera_height = kHeight;
@@ -79,13 +79,13 @@ void BM_CodifyAndNormals13(benchmark::State& state) {
 }
 
 void BM_PlainRead26(benchmark::State& state) {
-  const auto views = Views(ComplementImages());
+  const auto views = ViewsOf(ComplementImages());
   for (auto _ : state) benchmark::DoNotOptimize(PlainRead(views));
   SetBytes(state, ComplementImages());
 }
 
 void BM_Codify26Complements(benchmark::State& state) {
-  const auto views = Views(ComplementImages());
+  const auto views = ViewsOf(ComplementImages());
   LightMap map;
   Codify(GrayComplementsModel(), views, {}, CodifyOptions(), &map);
   for (auto _ : state) {

@@ -36,13 +36,6 @@ inline std::vector<Plane<uint16_t>> MakePatternImages(const Model& model,
   return images;
 }
 
-inline std::vector<PlaneView<const uint16_t>> Views(
-    const std::vector<Plane<uint16_t>>& images) {
-  std::vector<PlaneView<const uint16_t>> views;
-  for (const auto& image : images) views.push_back(image.View());
-  return views;
-}
-
 // The floor: every byte of the images read once, with the same threads.
 inline uint64_t PlainRead(const std::vector<PlaneView<const uint16_t>>& views) {
   std::vector<uint64_t> sums(views[0].height, 0);

@@ -78,11 +78,7 @@ int RunDemo(int argc, char** argv) {
                     setup.SampleFromCamera().cast<float>());
 
     const NormalMap truth = ReadNormalsNpy(capture / "truth" / "normals.npy");
-    const Plane<uint16_t> sees16 =
-        ReadIntensity(capture / "truth" / "sees_screen.png");
-    Plane<uint8_t> sees(sees16.width(), sees16.height());
-    for (std::size_t i = 0; i < sees.size(); ++i)
-      sees.data()[i] = sees16.data()[i] ? 255 : 0;
+    const Plane<uint8_t> sees = ReadMask(capture / "truth" / "sees_screen.png");
     const LightGrid grid(setup, lights, lights);
     const Metrics recovered = Evaluate(r.normals, truth, sees);
     const Metrics smoothed = Evaluate(filtered, truth, sees);

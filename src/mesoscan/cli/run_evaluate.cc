@@ -30,13 +30,8 @@ int RunEvaluate(int argc, char** argv) {
     if (const int rc = ParseArgs(app, argc, argv); rc >= 0) return rc;
     const NormalMap recovered = ReadNormalsNpy(normals);
     const NormalMap truth_map = ReadNormalsNpy(truth);
-    Plane<uint8_t> mask;
-    if (!sees.empty()) {
-      const Plane<uint16_t> m = ReadIntensity(sees);
-      mask = Plane<uint8_t>(m.width(), m.height());
-      for (std::size_t i = 0; i < m.size(); ++i)
-        mask.data()[i] = m.data()[i] > 0 ? 255 : 0;
-    }
+    const Plane<uint8_t> mask =
+        sees.empty() ? Plane<uint8_t>() : ReadMask(sees);
     const Metrics m = Evaluate(recovered, truth_map, mask, wrong_deg);
     std::printf("%s%s", MetricsHeader().c_str(),
                 MetricsRow(normals, m).c_str());

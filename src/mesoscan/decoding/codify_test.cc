@@ -32,13 +32,6 @@ std::vector<Plane<uint16_t>> Render(const Model& model,
   return out;
 }
 
-std::vector<PlaneView<const uint16_t>> Views(
-    const std::vector<Plane<uint16_t>>& planes) {
-  std::vector<PlaneView<const uint16_t>> v;
-  for (auto& p : planes) v.push_back(p.View());
-  return v;
-}
-
 class CodifyTest : public ::testing::TestWithParam<ModelType> {};
 
 TEST_P(CodifyTest, DecodesEveryLightOfSeededRandomScenes) {
@@ -53,7 +46,8 @@ TEST_P(CodifyTest, DecodesEveryLightOfSeededRandomScenes) {
     const Plane<uint16_t> black(w, h, static_cast<uint16_t>(0.05 * 65535));
     CodifyOptions options;
     options.threshold = 0.2;
-    const LightMap map = Codify(model, Views(patterns), black.View(), options);
+    const LightMap map =
+        Codify(model, ViewsOf(patterns), black.View(), options);
     for (int i = 0; i < w * h; ++i)
       ASSERT_EQ(map.light.data()[i], truth[i]) << i;
   }
@@ -73,7 +67,7 @@ TEST(CodifyThesisRuleTest, ThresholdAndRangeAsIn59) {
   CodifyOptions options;
   options.rule = CodifyOptions::Rule::kThesis;
   options.threshold = 0.1;
-  const LightMap map = Codify(model, Views(patterns), {}, options);
+  const LightMap map = Codify(model, ViewsOf(patterns), {}, options);
   EXPECT_EQ(map.light(0, 0), 1);
   EXPECT_EQ(map.light(1, 0), 3);
   EXPECT_EQ(map.light(2, 0), -1);
@@ -91,7 +85,7 @@ TEST(CodifyTest, ContrastCheckRejectsAmbiguousBits) {
   }
   CodifyOptions options;
   options.min_bit_contrast = 0.2;
-  EXPECT_EQ(Codify(model, Views(patterns), {}, options).light(0, 0), -1);
+  EXPECT_EQ(Codify(model, ViewsOf(patterns), {}, options).light(0, 0), -1);
 }
 
 TEST(CodifyTest, RejectsBadOptions) {
@@ -103,7 +97,7 @@ TEST(CodifyTest, RejectsBadOptions) {
   for (int j = 0; j < model.num_patterns(); ++j) patterns.emplace_back(1, 1, 0);
   CodifyOptions thesis;
   thesis.rule = CodifyOptions::Rule::kThesis;
-  EXPECT_THROW(Codify(model, Views(patterns), {}, thesis), InputError);
+  EXPECT_THROW(Codify(model, ViewsOf(patterns), {}, thesis), InputError);
 }
 
 }  // namespace

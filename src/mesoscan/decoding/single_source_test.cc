@@ -64,8 +64,7 @@ TEST(SingleSourceTest, DecodedEstimatesRecoverTheLights) {
     }
     patterns.push_back(std::move(p));
   }
-  std::vector<PlaneView<const uint16_t>> views;
-  for (auto& p : patterns) views.push_back(p.View());
+  const std::vector<PlaneView<const uint16_t>> views = ViewsOf(patterns);
   ThresholdOptions options;
   options.threshold = 0.1;
   const LightMap map = RecoverDecoded(model.demultiplex, views, options);

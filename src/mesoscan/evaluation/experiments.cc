@@ -23,13 +23,6 @@ Scene MakeScene(const std::string& name, const ExperimentOptions& o) {
   return s;
 }
 
-std::vector<PlaneView<const uint16_t>> Views(
-    const std::vector<Plane<uint16_t>>& images) {
-  std::vector<PlaneView<const uint16_t>> views;
-  for (const auto& image : images) views.push_back(image.View());
-  return views;
-}
-
 std::string Fmt(const char* format, double v) {
   char buffer[64];
   std::snprintf(buffer, sizeof(buffer), format, v);
@@ -60,9 +53,7 @@ ExperimentResult RunExperiment(const std::string& name, const ExperimentCase& c,
   LightMap lights;
   if (c.method == RecoveryMethod::kSingle) {
     // Streamed: render, expose and threshold one light at a time.
-    const double exposure = o.render.exposure > 0
-                                ? o.render.exposure
-                                : 0.9 / (o.render.specular + o.render.ambient);
+    const double exposure = renderer.SingleSourceExposure();
     SingleSourceAccumulator accumulator(w, h, o.threshold);
     for (int l = 0; l < grid.num_lights(); ++l)
       accumulator.Add(
@@ -73,21 +64,19 @@ ExperimentResult RunExperiment(const std::string& name, const ExperimentCase& c,
     const Model model = CreateModel(c.type, c.horizontal, c.vertical);
     const std::vector<Plane<float>> radiance =
         renderer.RenderPatterns(model.multiplex);
-    double exposure = 1e30;
-    for (const auto& r : radiance)
-      exposure = std::min(exposure, renderer.ChooseExposure(r));
+    const double exposure = renderer.PatternExposure(radiance);
     std::vector<Plane<uint16_t>> images;
     for (int j = 0; j < model.num_patterns(); ++j)
       images.push_back(renderer.Expose(radiance[j], exposure, j));
     result.images = model.num_patterns();
     if (c.method == RecoveryMethod::kDecode) {
-      lights = RecoverDecoded(model.demultiplex, Views(images), o.threshold);
+      lights = RecoverDecoded(model.demultiplex, ViewsOf(images), o.threshold);
     } else {
       Plane<uint16_t> black;
       if (!model.HasComplements())
         black = renderer.Expose(renderer.RenderUniform(0), exposure, 999);
       lights = Codify(
-          model, Views(images),
+          model, ViewsOf(images),
           black.empty() ? PlaneView<const uint16_t>() : black.View(), o.codify);
       if (c.reject_spill) {
         RejectSpill(grid, scene.setup, SurfacePoints(scene.setup),

@@ -66,6 +66,14 @@ Plane<uint16_t> ReadIntensity(const fs::path& path) {
   return out;
 }
 
+Plane<uint8_t> ReadMask(const fs::path& path) {
+  const Plane<uint16_t> intensity = ReadIntensity(path);
+  Plane<uint8_t> mask(intensity.width(), intensity.height());
+  for (std::size_t i = 0; i < mask.size(); ++i)
+    mask.data()[i] = intensity.data()[i] > 0 ? 255 : 0;
+  return mask;
+}
+
 void ReadImageSize(const fs::path& path, int* width, int* height) {
   const cv::Mat image = ReadUnchanged(path);
   *width = image.cols;

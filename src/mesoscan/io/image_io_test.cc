@@ -34,6 +34,18 @@ TEST(ImageIoTest, RgbIntensityIsChannelMean) {
   EXPECT_EQ(back(1, 0), 65535);
 }
 
+TEST(ImageIoTest, MaskIsNonZeroIntensity) {
+  const auto dir = FreshTempDir("imgmask");
+  Plane<uint8_t> image(3, 1, 0);
+  image(1, 0) = 1;
+  image(2, 0) = 255;
+  WriteGray8(dir / "m.png", image);
+  const Plane<uint8_t> mask = ReadMask(dir / "m.png");
+  EXPECT_EQ(mask(0, 0), 0);
+  EXPECT_EQ(mask(1, 0), 255);
+  EXPECT_EQ(mask(2, 0), 255);
+}
+
 TEST(ImageIoTest, TiffIsRead) {
   const auto dir = FreshTempDir("imgtif");
   Plane<uint16_t> image(3, 3, 1234);

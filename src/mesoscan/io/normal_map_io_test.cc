@@ -44,8 +44,9 @@ TEST(NormalMapIoTest, PngRoundTripWithinQuantisation) {
   const NormalMap back = ReadNormalsPng(dir / "n.png");
   for (std::size_t i = 0; i < n.size(); ++i) {
     ASSERT_EQ(HasNormal(back.data()[i]), HasNormal(n.data()[i]));
-    if (HasNormal(n.data()[i]))  // 16-bit steps are 3e-5 per component
+    if (HasNormal(n.data()[i])) {  // 16-bit steps are 3e-5 per component
       EXPECT_LT((back.data()[i] - n.data()[i]).norm(), 1e-4f);
+    }
   }
 }
 

@@ -133,8 +133,7 @@ Recovery RecoverCapture(const fs::path& dir, const RecoverOptions& options) {
     r.lights = accumulator.TakeResult();
   } else {
     std::vector<Plane<uint16_t>> images = ReadAll(manifest.images, r.setup);
-    std::vector<PlaneView<const uint16_t>> views;
-    for (auto& image : images) views.push_back(image.View());
+    const std::vector<PlaneView<const uint16_t>> views = ViewsOf(images);
     if (r.method == RecoveryMethod::kCodify) {
       r.lights =
           Codify(r.model, views,

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include "mesoscan/util/check.h"
@@ -238,6 +239,19 @@ double Renderer::ChooseExposure(const Plane<float>& brightest) const {
   std::nth_element(values.begin(), values.begin() + k, values.end());
   const double high = values[k];
   return high > 0 ? 0.9 / high : 1.0;
+}
+
+double Renderer::PatternExposure(
+    const std::vector<Plane<float>>& radiance) const {
+  double exposure = std::numeric_limits<double>::infinity();
+  for (const Plane<float>& r : radiance)
+    exposure = std::min(exposure, ChooseExposure(r));
+  return exposure;
+}
+
+double Renderer::SingleSourceExposure() const {
+  if (options_.exposure > 0) return options_.exposure;
+  return 0.9 / (options_.specular + options_.ambient);
 }
 
 Plane<uint16_t> Renderer::Expose(const Plane<float>& radiance, double exposure,

@@ -62,6 +62,12 @@ class Renderer {
   // The exposure that puts the 99.9th percentile of `radiance` at 90 % of
   // full scale (options.exposure if that is set).
   double ChooseExposure(const Plane<float>& brightest) const;
+  // The exposure for a set of pattern images: ChooseExposure of the
+  // brightest (options.exposure if that is set).
+  double PatternExposure(const std::vector<Plane<float>>& radiance) const;
+  // The exposure for single-source images, rendered one at a time: a full
+  // highlight at 90 % (options.exposure if that is set).
+  double SingleSourceExposure() const;
 
   // Ground truth: camera-frame normals (NaN off the sample), and 255 where the
   // mirror reflection of the view ray reaches a screen.

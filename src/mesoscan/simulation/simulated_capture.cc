@@ -53,13 +53,11 @@ int WriteSimulatedCapture(const fs::path& dir, const Setup& setup,
   WriteSetup(manifest.setup, setup);
   WriteModel(manifest.model, model);
   const int bits = options.render.bit_depth;
-  double exposure = options.render.exposure;
+  double exposure = 0;
   int count = 0;
   if (single) {
-    // Streamed: one light at a time. Auto exposure puts a full highlight at 90
-    // %.
-    if (exposure <= 0)
-      exposure = 0.9 / (options.render.specular + options.render.ambient);
+    // Streamed: one light at a time.
+    exposure = renderer.SingleSourceExposure();
     for (int l = 0; l < model.num_lights(); ++l) {
       const std::string name = Numbered("light", l);
       WriteCaptureImage(dir / name,
@@ -71,11 +69,7 @@ int WriteSimulatedCapture(const fs::path& dir, const Setup& setup,
   } else {
     const std::vector<Plane<float>> radiance =
         renderer.RenderPatterns(model.multiplex);
-    if (exposure <= 0) {
-      exposure = 1e30;
-      for (const auto& r : radiance)
-        exposure = std::min(exposure, renderer.ChooseExposure(r));
-    }
+    exposure = renderer.PatternExposure(radiance);
     for (int j = 0; j < model.num_patterns(); ++j) {
       const std::string name = Numbered("pattern", j);
       WriteCaptureImage(dir / name, renderer.Expose(radiance[j], exposure, j),

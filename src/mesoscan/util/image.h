@@ -129,4 +129,13 @@ class Plane {
   std::vector<T, DefaultInitAllocator<T>> data_;
 };
 
+// Read-only views of a set of planes (e.g. a capture's images), for kernels.
+template <typename T>
+std::vector<PlaneView<const T>> ViewsOf(const std::vector<Plane<T>>& planes) {
+  std::vector<PlaneView<const T>> views;
+  views.reserve(planes.size());
+  for (const Plane<T>& p : planes) views.push_back(p.View());
+  return views;
+}
+
 }  // namespace mesoscan
