@@ -6,6 +6,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "mesoscan/geometry/camera_cv.h"
 #include "mesoscan/geometry/setup.h"
 #include "mesoscan/util/error.h"
 #include "mesoscan/util/parallel.h"
@@ -211,10 +212,8 @@ SamplePoseResult EstimateSamplePlane(const Camera& camera,
   for (const Eigen::Vector3d& p : TargetPoints(target))
     object.emplace_back(static_cast<float>(p.x()), static_cast<float>(p.y()),
                         0.f);
-  cv::Mat k(3, 3, CV_64F), dist(1, 5, CV_64F), rvec, tvec;
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) k.at<double>(r, c) = camera.K(r, c);
-  for (int i = 0; i < 5; ++i) dist.at<double>(0, i) = camera.distortion[i];
+  const cv::Mat k = CvCameraMatrix(camera), dist = CvDistortion(camera);
+  cv::Mat rvec, tvec;
   cv::solvePnP(object, corners, k, dist, rvec, tvec, false,
                cv::SOLVEPNP_ITERATIVE);
   std::vector<cv::Point2f> projected;

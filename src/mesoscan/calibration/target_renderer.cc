@@ -5,6 +5,7 @@
 #include <opencv2/imgproc.hpp>
 #include <random>
 
+#include "mesoscan/geometry/camera_cv.h"
 #include "mesoscan/util/error.h"
 #include "mesoscan/util/parallel.h"
 
@@ -54,10 +55,7 @@ Plane<uint8_t> RenderTarget(const Camera& camera,
   const std::vector<Eigen::Vector3d> points = TargetPoints(target);
   const Eigen::Isometry3d target_from_camera = camera_from_target.inverse();
   const int n = o.supersample;
-  cv::Mat k(3, 3, CV_64F), dist(1, 5, CV_64F);
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) k.at<double>(r, c) = camera.K(r, c);
-  for (int i = 0; i < 5; ++i) dist.at<double>(0, i) = camera.distortion[i];
+  const cv::Mat k = CvCameraMatrix(camera), dist = CvDistortion(camera);
   cv::Mat shade(camera.height, camera.width, CV_64F);
   ParallelFor(0, camera.height, [&](long y0, long y1) {
     std::vector<cv::Point2d> in, out;

@@ -4,25 +4,10 @@
 #include <opencv2/core.hpp>
 #include <vector>
 
+#include "mesoscan/geometry/camera_cv.h"
 #include "mesoscan/util/parallel.h"
 
 namespace mesoscan {
-namespace {
-
-cv::Mat CvK(const Camera& c) {
-  cv::Mat k(3, 3, CV_64F);
-  for (int r = 0; r < 3; ++r)
-    for (int col = 0; col < 3; ++col) k.at<double>(r, col) = c.K(r, col);
-  return k;
-}
-
-cv::Mat CvDist(const Camera& c) {
-  cv::Mat d(1, 5, CV_64F);
-  for (int i = 0; i < 5; ++i) d.at<double>(0, i) = c.distortion[i];
-  return d;
-}
-
-}  // namespace
 
 bool Camera::HasDistortion() const {
   for (double d : distortion)
@@ -35,7 +20,7 @@ Eigen::Vector3d Camera::PixelRay(double u, double v) const {
   double y = (v - K(1, 2)) / K(1, 1);
   if (HasDistortion()) {
     std::vector<cv::Point2d> in{{u, v}}, out;
-    cv::undistortPoints(in, out, CvK(*this), CvDist(*this));
+    cv::undistortPoints(in, out, CvCameraMatrix(*this), CvDistortion(*this));
     x = out[0].x;
     y = out[0].y;
   }
@@ -54,7 +39,7 @@ Eigen::Vector2d Camera::Project(const Eigen::Vector3d& p) const {
 
 Plane<Eigen::Vector3f> ComputeRayMap(const Camera& camera) {
   Plane<Eigen::Vector3f> rays(camera.width, camera.height);
-  const cv::Mat k = CvK(camera), dist = CvDist(camera);
+  const cv::Mat k = CvCameraMatrix(camera), dist = CvDistortion(camera);
   const bool distorted = camera.HasDistortion();
   ParallelFor(0, camera.height, [&](long y0, long y1) {
     std::vector<cv::Point2d> in(camera.width), out;
