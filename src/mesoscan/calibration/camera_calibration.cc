@@ -73,6 +73,29 @@ bool FindTarget(const cv::Mat& gray, const TargetOptions& t,
   return false;
 }
 
+std::vector<cv::Point3f> CvTargetPoints(const TargetOptions& target) {
+  std::vector<cv::Point3f> object;
+  for (const Eigen::Vector3d& p : TargetPoints(target))
+    object.emplace_back(static_cast<float>(p.x()), static_cast<float>(p.y()),
+                        0.f);
+  return object;
+}
+
+// RMS distance between the detected points and the target projected at a pose.
+double ReprojectionRms(const std::vector<cv::Point3f>& object,
+                       const std::vector<cv::Point2f>& detected,
+                       const cv::Mat& rvec, const cv::Mat& tvec,
+                       const cv::Mat& k, const cv::Mat& dist) {
+  std::vector<cv::Point2f> projected;
+  cv::projectPoints(object, rvec, tvec, k, dist, projected);
+  double sum = 0;
+  for (std::size_t i = 0; i < projected.size(); ++i) {
+    const cv::Point2f d = projected[i] - detected[i];
+    sum += d.dot(d);
+  }
+  return std::sqrt(sum / projected.size());
+}
+
 }  // namespace
 
 CameraCalibration CalibrateCamera(const std::vector<fs::path>& photos,
@@ -99,10 +122,7 @@ CameraCalibration CalibrateCamera(const std::vector<fs::path>& photos,
     for (long i = b; i < e; ++i)
       found[i] = FindTarget(images[i], options.target, &corners[i]);
   });
-  std::vector<cv::Point3f> object;
-  for (const Eigen::Vector3d& p : TargetPoints(options.target))
-    object.emplace_back(static_cast<float>(p.x()), static_cast<float>(p.y()),
-                        0.f);
+  const std::vector<cv::Point3f> object = CvTargetPoints(options.target);
   std::vector<std::vector<cv::Point3f>> object_points;
   std::vector<std::vector<cv::Point2f>> image_points;
   std::vector<std::size_t> used;
@@ -135,14 +155,8 @@ CameraCalibration CalibrateCamera(const std::vector<fs::path>& photos,
   for (std::size_t i = 0; i < photos.size(); ++i)
     result.images.push_back({photos[i], found[i] != 0, 0.0});
   for (std::size_t u = 0; u < used.size(); ++u) {
-    std::vector<cv::Point2f> projected;
-    cv::projectPoints(object, rvecs[u], tvecs[u], k, dist, projected);
-    double sum = 0;
-    for (std::size_t p = 0; p < projected.size(); ++p) {
-      const cv::Point2f d = projected[p] - image_points[u][p];
-      sum += d.dot(d);
-    }
-    result.images[used[u]].rms_px = std::sqrt(sum / projected.size());
+    result.images[used[u]].rms_px =
+        ReprojectionRms(object, image_points[u], rvecs[u], tvecs[u], k, dist);
   }
   return result;
 }
@@ -208,21 +222,11 @@ SamplePoseResult EstimateSamplePlane(const Camera& camera,
       FindTarget(image, target, &corners), photo.string(),
       "target not found: check --target, --columns, --rows and that the whole "
       "target is sharp and in view");
-  std::vector<cv::Point3f> object;
-  for (const Eigen::Vector3d& p : TargetPoints(target))
-    object.emplace_back(static_cast<float>(p.x()), static_cast<float>(p.y()),
-                        0.f);
+  const std::vector<cv::Point3f> object = CvTargetPoints(target);
   const cv::Mat k = CvCameraMatrix(camera), dist = CvDistortion(camera);
   cv::Mat rvec, tvec;
   cv::solvePnP(object, corners, k, dist, rvec, tvec, false,
                cv::SOLVEPNP_ITERATIVE);
-  std::vector<cv::Point2f> projected;
-  cv::projectPoints(object, rvec, tvec, k, dist, projected);
-  double sum = 0;
-  for (std::size_t i = 0; i < projected.size(); ++i) {
-    const cv::Point2f d = projected[i] - corners[i];
-    sum += d.dot(d);
-  }
   cv::Mat rm;
   cv::Rodrigues(rvec, rm);
   Eigen::Matrix3d r;
@@ -231,7 +235,7 @@ SamplePoseResult EstimateSamplePlane(const Camera& camera,
   const Eigen::Vector3d t(tvec.at<double>(0), tvec.at<double>(1),
                           tvec.at<double>(2));
   SamplePoseResult result;
-  result.rms_px = std::sqrt(sum / projected.size());
+  result.rms_px = ReprojectionRms(object, corners, rvec, tvec, k, dist);
   result.normal = r.col(2);
   if (result.normal.dot(t) > 0)
     result.normal = -result.normal;  // toward the camera
