@@ -1,8 +1,9 @@
-add_library(mesoscan_calibration camera_calibration.cc target_renderer.cc)
+add_library(mesoscan_calibration
+  target.cc cv_helpers.cc camera_calibration.cc synthetic_photos.cc)
 target_link_libraries(mesoscan_calibration
-  PUBLIC mesoscan_geometry mesoscan_util Eigen3::Eigen
-  PRIVATE mesoscan_io nlohmann_json::nlohmann_json opencv_core opencv_imgproc
-          opencv_imgcodecs opencv_calib3d)
+  PUBLIC mesoscan_geometry mesoscan_util Eigen3::Eigen opencv_core
+  PRIVATE mesoscan_io nlohmann_json::nlohmann_json opencv_imgproc
+          opencv_imgcodecs opencv_calib3d opencv_aruco)
 
 mesoscan_add_test(calibration_test
   SOURCES camera_calibration_test.cc

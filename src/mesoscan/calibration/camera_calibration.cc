@@ -5,131 +5,47 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <optional>
 
+#include "mesoscan/calibration/cv_helpers.h"
 #include "mesoscan/geometry/camera_cv.h"
 #include "mesoscan/geometry/setup.h"
+#include "mesoscan/io/image_io.h"
 #include "mesoscan/util/error.h"
 #include "mesoscan/util/parallel.h"
 
 namespace mesoscan {
 namespace fs = std::filesystem;
 
-TargetType ParseTargetType(const std::string& name) {
-  if (name == "chessboard") return TargetType::kChessboard;
-  if (name == "circles") return TargetType::kCircles;
-  if (name == "asymmetric-circles") return TargetType::kAsymmetricCircles;
-  throw InputError("--target '" + name +
-                   "': use chessboard, circles or asymmetric-circles");
-}
-
-void TargetOptions::Check() const {
-  Require(columns >= 2 && rows >= 2, "target",
-          "columns and rows must be at least 2");
-  Require(spacing_mm > 0 && std::isfinite(spacing_mm), "target",
-          "spacing must be positive");
-}
-
 void CameraCalibrationOptions::Check() const {
   target.Check();
   Require(min_images >= 1, "calibration", "min images must be >= 1");
 }
 
-std::vector<Eigen::Vector3d> TargetPoints(const TargetOptions& t) {
-  std::vector<Eigen::Vector3d> points;
-  for (int i = 0; i < t.rows; ++i)
-    for (int j = 0; j < t.columns; ++j) {
-      const double x = t.type == TargetType::kAsymmetricCircles
-                           ? (2 * j + i % 2) * t.spacing_mm
-                           : j * t.spacing_mm;
-      points.emplace_back(x, i * t.spacing_mm, 0);
-    }
-  return points;
-}
-
-namespace {
-
-bool FindTarget(const cv::Mat& gray, const TargetOptions& t,
-                std::vector<cv::Point2f>* corners) {
-  const cv::Size size(t.columns, t.rows);
-  switch (t.type) {
-    case TargetType::kChessboard: {
-      if (!cv::findChessboardCorners(
-              gray, size, *corners,
-              cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE))
-        return false;
-      cv::cornerSubPix(
-          gray, *corners, cv::Size(5, 5), cv::Size(-1, -1),
-          cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 50,
-                           1e-3));
-      return true;
-    }
-    case TargetType::kCircles:
-      return cv::findCirclesGrid(gray, size, *corners,
-                                 cv::CALIB_CB_SYMMETRIC_GRID);
-    case TargetType::kAsymmetricCircles:
-      return cv::findCirclesGrid(gray, size, *corners,
-                                 cv::CALIB_CB_ASYMMETRIC_GRID);
-  }
-  return false;
-}
-
-std::vector<cv::Point3f> CvTargetPoints(const TargetOptions& target) {
-  std::vector<cv::Point3f> object;
-  for (const Eigen::Vector3d& p : TargetPoints(target))
-    object.emplace_back(static_cast<float>(p.x()), static_cast<float>(p.y()),
-                        0.f);
-  return object;
-}
-
-// RMS distance between the detected points and the target projected at a pose.
-double ReprojectionRms(const std::vector<cv::Point3f>& object,
-                       const std::vector<cv::Point2f>& detected,
-                       const cv::Mat& rvec, const cv::Mat& tvec,
-                       const cv::Mat& k, const cv::Mat& dist) {
-  std::vector<cv::Point2f> projected;
-  cv::projectPoints(object, rvec, tvec, k, dist, projected);
-  double sum = 0;
-  for (std::size_t i = 0; i < projected.size(); ++i) {
-    const cv::Point2f d = projected[i] - detected[i];
-    sum += d.dot(d);
-  }
-  return std::sqrt(sum / projected.size());
-}
-
-}  // namespace
-
 CameraCalibration CalibrateCamera(const std::vector<fs::path>& photos,
                                   const CameraCalibrationOptions& options) {
   options.Check();
   Require(!photos.empty(), "calibration", "no photos given");
-  std::vector<cv::Mat> images(photos.size());
-  std::vector<std::vector<cv::Point2f>> corners(photos.size());
-  std::vector<char> found(photos.size(), 0);
+  std::vector<Plane<uint8_t>> images(photos.size());
+  std::vector<std::optional<TargetDetection>> detections(photos.size());
   for (std::size_t i = 0; i < photos.size(); ++i) {
-    try {
-      images[i] = cv::imread(photos[i].string(), cv::IMREAD_GRAYSCALE);
-    } catch (const cv::Exception&) {
-    }
-    Require(!images[i].empty(), photos[i].string(), "cannot read image");
-    Require(images[i].size() == images[0].size(), photos[i].string(),
-            "photo is " + std::to_string(images[i].cols) + "x" +
-                std::to_string(images[i].rows) + ", the first is " +
-                std::to_string(images[0].cols) + "x" +
-                std::to_string(images[0].rows) +
-                "; calibrate photos of one camera setting together");
+    images[i] = ReadGray8(photos[i]);
+    RequireSameSize(images[i], images[0], photos[i], photos[0]);
   }
   ParallelFor(0, static_cast<long>(photos.size()), [&](long b, long e) {
     for (long i = b; i < e; ++i)
-      found[i] = FindTarget(images[i], options.target, &corners[i]);
+      detections[i] =
+          DetectTarget(images[i], options.target, DetectionOptions());
   });
-  const std::vector<cv::Point3f> object = CvTargetPoints(options.target);
+  const std::vector<Eigen::Vector3d> points = TargetPoints(options.target);
   std::vector<std::vector<cv::Point3f>> object_points;
   std::vector<std::vector<cv::Point2f>> image_points;
   std::vector<std::size_t> used;
   for (std::size_t i = 0; i < photos.size(); ++i)
-    if (found[i]) {
-      object_points.push_back(object);
-      image_points.push_back(corners[i]);
+    if (detections[i]) {
+      object_points.emplace_back();
+      image_points.emplace_back();
+      ToCv(*detections[i], points, &object_points.back(), &image_points.back());
       used.push_back(i);
     }
   Require(static_cast<int>(used.size()) >= options.min_images, "calibration",
@@ -142,22 +58,24 @@ CameraCalibration CalibrateCamera(const std::vector<fs::path>& photos,
   std::vector<cv::Mat> rvecs, tvecs;
   int flags = options.fix_k3 ? cv::CALIB_FIX_K3 : 0;
   CameraCalibration result;
-  result.rms_px =
-      cv::calibrateCamera(object_points, image_points, images[0].size(), k,
-                          dist, rvecs, tvecs, flags);
+  const cv::Size size(images[0].width(), images[0].height());
+  result.rms_px = cv::calibrateCamera(object_points, image_points, size, k,
+                                      dist, rvecs, tvecs, flags);
   Camera& c = result.camera;
-  c.width = images[0].cols;
-  c.height = images[0].rows;
+  c.width = size.width;
+  c.height = size.height;
   for (int r = 0; r < 3; ++r)
     for (int col = 0; col < 3; ++col) c.K(r, col) = k.at<double>(r, col);
   for (int i = 0; i < 5 && i < dist.cols * dist.rows; ++i)
     c.distortion[i] = dist.at<double>(i);
   for (std::size_t i = 0; i < photos.size(); ++i)
-    result.images.push_back({photos[i], found[i] != 0, 0.0});
-  for (std::size_t u = 0; u < used.size(); ++u) {
-    result.images[used[u]].rms_px =
-        ReprojectionRms(object, image_points[u], rvecs[u], tvecs[u], k, dist);
-  }
+    result.images.push_back(
+        {photos[i], detections[i].has_value(),
+         detections[i] ? static_cast<int>(detections[i]->index.size()) : 0,
+         0.0});
+  for (std::size_t u = 0; u < used.size(); ++u)
+    result.images[used[u]].rms_px = ReprojectionRms(
+        object_points[u], image_points[u], rvecs[u], tvecs[u], k, dist);
   return result;
 }
 
@@ -206,36 +124,22 @@ SamplePoseResult EstimateSamplePlane(const Camera& camera,
   target.Check();
   Require(thickness_mm >= 0 && std::isfinite(thickness_mm), "--thickness-mm",
           "must be >= 0");
-  cv::Mat image;
-  try {
-    image = cv::imread(photo.string(), cv::IMREAD_GRAYSCALE);
-  } catch (const cv::Exception&) {
-  }
-  Require(!image.empty(), photo.string(), "cannot read image");
+  const Plane<uint8_t> image = ReadGray8(photo);
+  RequireCameraSize(image, camera, photo);
+  const std::optional<TargetDetection> detection =
+      DetectTarget(image, target, DetectionOptions());
   Require(
-      image.cols == camera.width && image.rows == camera.height, photo.string(),
-      "photo is " + std::to_string(image.cols) + "x" +
-          std::to_string(image.rows) + " but the setup's camera is " +
-          std::to_string(camera.width) + "x" + std::to_string(camera.height));
-  std::vector<cv::Point2f> corners;
-  Require(
-      FindTarget(image, target, &corners), photo.string(),
+      detection.has_value(), photo.string(),
       "target not found: check --target, --columns, --rows and that the whole "
       "target is sharp and in view");
-  const std::vector<cv::Point3f> object = CvTargetPoints(target);
-  const cv::Mat k = CvCameraMatrix(camera), dist = CvDistortion(camera);
-  cv::Mat rvec, tvec;
-  cv::solvePnP(object, corners, k, dist, rvec, tvec, false,
-               cv::SOLVEPNP_ITERATIVE);
-  cv::Mat rm;
-  cv::Rodrigues(rvec, rm);
-  Eigen::Matrix3d r;
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) r(i, j) = rm.at<double>(i, j);
-  const Eigen::Vector3d t(tvec.at<double>(0), tvec.at<double>(1),
-                          tvec.at<double>(2));
+  std::vector<cv::Point3f> object;
+  std::vector<cv::Point2f> corners;
+  ToCv(*detection, TargetPoints(target), &object, &corners);
   SamplePoseResult result;
-  result.rms_px = ReprojectionRms(object, corners, rvec, tvec, k, dist);
+  const Eigen::Isometry3d camera_from_target =
+      SolvePnP(camera, object, corners, &result.rms_px);
+  const Eigen::Matrix3d r = camera_from_target.linear();
+  const Eigen::Vector3d t = camera_from_target.translation();
   result.normal = r.col(2);
   if (result.normal.dot(t) > 0)
     result.normal = -result.normal;  // toward the camera

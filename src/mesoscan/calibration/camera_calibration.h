@@ -1,35 +1,17 @@
 // Camera intrinsics from photos of a planar target (thesis 2.1, 5.5.1):
-// chessboards and symmetric or asymmetric circle grids (the thesis's dotted
-// pattern), OpenCV's detectors and calibrateCamera underneath. Also reading
-// an existing OpenCV calibration file.
+// chessboards, symmetric or asymmetric circle grids (the thesis's dotted
+// pattern) and ChArUco boards, OpenCV's detectors and calibrateCamera
+// underneath. Also reading an existing OpenCV calibration file.
 #pragma once
 
 #include <filesystem>
 #include <string>
 #include <vector>
 
+#include "mesoscan/calibration/target.h"
 #include "mesoscan/geometry/camera.h"
 
 namespace mesoscan {
-
-enum class TargetType { kChessboard, kCircles, kAsymmetricCircles };
-// "chessboard", "circles", "asymmetric-circles"; throws InputError otherwise.
-TargetType ParseTargetType(const std::string& name);
-
-struct TargetOptions {
-  TargetType type = TargetType::kAsymmetricCircles;
-  int columns = 4;         // points per row (OpenCV's pattern width): inner
-                           // corners of a chessboard, circles of a grid
-  int rows = 11;           // points per column
-  double spacing_mm = 20;  // chessboard square / circle spacing (OpenCV's
-                           // square_size; asymmetric grids: half the distance
-                           // between circles in a row)
-  void Check() const;      // throws InputError
-};
-
-// The target's points on its plane (z = 0), in OpenCV's order; asymmetric
-// grids: point (row i, column j) = ((2 j + i mod 2) s, i s, 0).
-std::vector<Eigen::Vector3d> TargetPoints(const TargetOptions& target);
 
 struct CameraCalibrationOptions {
   TargetOptions target;
@@ -41,6 +23,7 @@ struct CameraCalibrationOptions {
 struct CalibrationImage {
   std::filesystem::path path;
   bool found = false;
+  int points = 0;     // target points found
   double rms_px = 0;  // reprojection RMS of this photo (found ones)
 };
 

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <opencv2/core.hpp>
 
-#include "mesoscan/calibration/target_renderer.h"
+#include "mesoscan/calibration/synthetic_photos.h"
 #include "mesoscan/io/image_io.h"
 #include "mesoscan/util/error.h"
 #include "mesoscan/util/file.h"
@@ -45,7 +45,7 @@ std::vector<fs::path> RenderViews(const fs::path& dir,
     camera_from_target.translation() =
         Eigen::Vector3d(10 * std::sin(v), 8 * std::cos(v), 190) -
         camera_from_target.linear() * centre;
-    TargetRenderOptions o;
+    PhotoRenderOptions o;
     o.noise_sigma = noise;
     o.seed = v + 1;
     const fs::path path = dir / ("view" + std::to_string(v) + ".png");
@@ -60,7 +60,8 @@ std::vector<fs::path> RenderViews(const fs::path& dir,
 // (OpenCV's detectors reach ~0.05 px on sharp synthetic targets).
 TEST(CameraCalibrationTest, RecoversKnownIntrinsics) {
   for (TargetType type :
-       {TargetType::kChessboard, TargetType::kAsymmetricCircles}) {
+       {TargetType::kChessboard, TargetType::kAsymmetricCircles,
+        TargetType::kCharuco}) {
     const fs::path dir =
         FreshTempDir("calib_" + std::to_string(static_cast<int>(type)));
     CameraCalibrationOptions options;
@@ -69,6 +70,10 @@ TEST(CameraCalibrationTest, RecoversKnownIntrinsics) {
       options.target.columns = 9;
       options.target.rows = 6;
       options.target.spacing_mm = 10;
+    } else if (type == TargetType::kCharuco) {
+      options.target.columns = 10;
+      options.target.rows = 7;
+      options.target.spacing_mm = 11;
     } else {
       options.target.spacing_mm = 6;
     }
@@ -81,7 +86,7 @@ TEST(CameraCalibrationTest, RecoversKnownIntrinsics) {
     EXPECT_FALSE(c.images.back().found);
     int found = 0;
     for (const auto& image : c.images) found += image.found;
-    EXPECT_EQ(found, 8);
+    EXPECT_EQ(found, 8) << "target type " << static_cast<int>(type);
     EXPECT_LT(c.rms_px, 0.3);
     EXPECT_NEAR(c.camera.K(0, 0), truth.K(0, 0), 0.005 * truth.K(0, 0));
     EXPECT_NEAR(c.camera.K(1, 1), truth.K(1, 1), 0.005 * truth.K(1, 1));
@@ -145,7 +150,7 @@ TEST(SamplePlaneTest, RecoversAKnownBasePlane) {
           .toRotationMatrix() *
       Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitY()).toRotationMatrix();
   camera_from_target.translation() = Eigen::Vector3d(-50, 30, 250);
-  TargetRenderOptions o;
+  PhotoRenderOptions o;
   o.noise_sigma = 2;
   WriteGray8(dir / "t.png",
              RenderTarget(camera, camera_from_target, target, o));

@@ -74,6 +74,14 @@ Plane<uint8_t> ReadMask(const fs::path& path) {
   return mask;
 }
 
+Plane<uint8_t> ReadGray8(const fs::path& path) {
+  const Plane<uint16_t> intensity = ReadIntensity(path);
+  Plane<uint8_t> gray(intensity.width(), intensity.height());
+  for (std::size_t i = 0; i < gray.size(); ++i)
+    gray.data()[i] = static_cast<uint8_t>((intensity.data()[i] + 128) / 257);
+  return gray;
+}
+
 void ReadImageSize(const fs::path& path, int* width, int* height) {
   const cv::Mat image = ReadUnchanged(path);
   *width = image.cols;

@@ -14,6 +14,9 @@ namespace mesoscan {
 // Throws InputError naming `path` when unreadable or of another depth.
 Plane<uint16_t> ReadIntensity(const std::filesystem::path& path);
 
+// A photo as 8-bit grey (the intensity scaled down), for target detectors.
+Plane<uint8_t> ReadGray8(const std::filesystem::path& path);
+
 // A mask image (any depth or channels): 255 where the intensity is not zero.
 Plane<uint8_t> ReadMask(const std::filesystem::path& path);
 

@@ -1,0 +1,187 @@
+#include "mesoscan/calibration/synthetic_photos.h"
+
+#include <cmath>
+#include <opencv2/calib3d.hpp>
+#include <opencv2/imgproc.hpp>
+#include <random>
+
+#include "mesoscan/calibration/reflection.h"
+#include "mesoscan/geometry/camera_cv.h"
+#include "mesoscan/util/error.h"
+#include "mesoscan/util/parallel.h"
+
+namespace mesoscan {
+namespace {
+
+// Levels of the scene's materials, 8-bit.
+constexpr double kPaperBlack = 30, kPaperWhite = 230;  // lit target
+constexpr double kRoom = 40;        // what mirrors reflect off the screen
+constexpr double kCloth = 8;        // dark background under the ball
+constexpr double kBackground = 90;  // wall behind the mirror
+constexpr double kMirror = 0.9;     // reflectance of silver / chrome
+
+// Where a ray meets the plane z = 0 of a frame, in that frame.
+std::optional<Eigen::Vector3d> HitFramePlane(
+    const Eigen::Isometry3d& frame_from_camera, const Eigen::Vector3d& origin,
+    const Eigen::Vector3d& dir, double z = 0) {
+  const Eigen::Vector3d o = frame_from_camera * origin;
+  const Eigen::Vector3d d = frame_from_camera.linear() * dir;
+  if (std::abs(d.z()) < 1e-12) return std::nullopt;
+  const double t = (z - o.z()) / d.z();
+  if (t <= 0) return std::nullopt;
+  return o + t * d;
+}
+
+}  // namespace
+
+void PhotoRenderOptions::Check() const {
+  Require(supersample >= 1 && supersample <= 8, "photo render",
+          "supersample must be in [1, 8]");
+  Require(noise_sigma >= 0 && blur_sigma >= 0, "photo render",
+          "noise and blur must be >= 0");
+}
+
+std::optional<double> ScreenImage::Trace(const Eigen::Vector3d& origin,
+                                         const Eigen::Vector3d& dir) const {
+  if (dir.dot(screen.EmitDirection()) >= 0) return std::nullopt;  // its back
+  const std::optional<Eigen::Vector3d> p =
+      HitFramePlane(screen.camera_from_screen.inverse(), origin, dir);
+  if (!p) return std::nullopt;
+  const long c =
+      static_cast<long>(std::floor(p->x() / screen.pixel_pitch_mm.x()));
+  const long r =
+      static_cast<long>(std::floor(p->y() / screen.pixel_pitch_mm.y()));
+  if (c < 0 || r < 0 || c >= screen.width_px || r >= screen.height_px)
+    return std::nullopt;
+  return (*pixels)(c, r);
+}
+
+Plane<uint8_t> RenderPhoto(
+    const Camera& camera,
+    const std::function<double(const Eigen::Vector3d&)>& radiance,
+    const PhotoRenderOptions& o) {
+  o.Check();
+  const int n = o.supersample;
+  const cv::Mat k = CvCameraMatrix(camera), dist = CvDistortion(camera);
+  cv::Mat shade(camera.height, camera.width, CV_64F);
+  ParallelFor(0, camera.height, [&](long y0, long y1) {
+    std::vector<cv::Point2d> in, out;
+    for (long y = y0; y < y1; ++y) {
+      in.clear();
+      for (int x = 0; x < camera.width; ++x)
+        for (int sy = 0; sy < n; ++sy)
+          for (int sx = 0; sx < n; ++sx)
+            in.emplace_back(x - 0.5 + (sx + 0.5) / n, y - 0.5 + (sy + 0.5) / n);
+      cv::undistortPoints(in, out, k, dist);
+      for (int x = 0; x < camera.width; ++x) {
+        double sum = 0;
+        for (int s = 0; s < n * n; ++s) {
+          const cv::Point2d& u = out[x * n * n + s];
+          sum += radiance(Eigen::Vector3d(u.x, u.y, 1).normalized());
+        }
+        shade.at<double>(static_cast<int>(y), x) = sum / (n * n);
+      }
+    }
+  });
+  if (o.blur_sigma > 0)
+    cv::GaussianBlur(shade, shade, cv::Size(0, 0), o.blur_sigma);
+  Plane<uint8_t> image(camera.width, camera.height);
+  std::mt19937_64 rng(o.seed);
+  std::normal_distribution<double> noise(0, o.noise_sigma);
+  for (int y = 0; y < camera.height; ++y)
+    for (int x = 0; x < camera.width; ++x) {
+      const double v =
+          shade.at<double>(y, x) + (o.noise_sigma > 0 ? noise(rng) : 0);
+      image(x, y) = static_cast<uint8_t>(std::clamp(std::lround(v), 0L, 255L));
+    }
+  return image;
+}
+
+Plane<uint8_t> RenderTarget(const Camera& camera,
+                            const Eigen::Isometry3d& camera_from_target,
+                            const TargetOptions& target,
+                            const PhotoRenderOptions& o) {
+  const auto reflectance = TargetReflectance(target);
+  const Eigen::Isometry3d target_from_camera = camera_from_target.inverse();
+  return RenderPhoto(
+      camera,
+      [&](const Eigen::Vector3d& ray) {
+        const auto p =
+            HitFramePlane(target_from_camera, Eigen::Vector3d::Zero(), ray);
+        const double r = p ? reflectance(p->x(), p->y()) : 1.0;
+        return kPaperBlack + (kPaperWhite - kPaperBlack) * r;
+      },
+      o);
+}
+
+Plane<uint8_t> RenderMirrorPhoto(const Camera& camera, const MirrorScene& scene,
+                                 const PhotoRenderOptions& o) {
+  MESO_CHECK(scene.screen.pixels != nullptr);
+  std::function<double(double, double)> reflectance;
+  Eigen::Vector2d target_min(0, 0), target_max(-1, -1);
+  if (scene.target) {
+    reflectance = TargetReflectance(*scene.target);
+    const std::vector<Eigen::Vector3d> pts = TargetPoints(*scene.target);
+    const double s = scene.target->spacing_mm;
+    // The printed sheet: the board (ChArUco) or the points plus a margin.
+    Eigen::Vector2d lo(0, 0), hi(0, 0);
+    for (const auto& p : pts) hi = hi.cwiseMax(p.head<2>());
+    if (scene.target->type == TargetType::kCharuco) {
+      hi = Eigen::Vector2d(scene.target->columns * s, scene.target->rows * s);
+    } else {
+      lo -= Eigen::Vector2d(s, s);
+      hi += Eigen::Vector2d(s, s);
+    }
+    target_min = scene.target_origin_mm + lo;
+    target_max = scene.target_origin_mm + hi;
+  }
+  const Eigen::Isometry3d mirror_from_camera =
+      scene.camera_from_mirror.inverse();
+  const Eigen::Vector3d normal = scene.camera_from_mirror.linear().col(2);
+  return RenderPhoto(
+      camera,
+      [&](const Eigen::Vector3d& ray) {
+        const auto p =
+            HitFramePlane(mirror_from_camera, Eigen::Vector3d::Zero(), ray);
+        if (!p || p->x() < 0 || p->y() < 0 ||
+            p->x() > scene.mirror_size_mm.x() ||
+            p->y() > scene.mirror_size_mm.y())
+          return kBackground;
+        if (p->x() >= target_min.x() && p->y() >= target_min.y() &&
+            p->x() <= target_max.x() && p->y() <= target_max.y()) {
+          const double r = reflectance(p->x() - scene.target_origin_mm.x(),
+                                       p->y() - scene.target_origin_mm.y());
+          return kPaperBlack + (kPaperWhite - kPaperBlack) * r;
+        }
+        const auto q =
+            HitFramePlane(mirror_from_camera, Eigen::Vector3d::Zero(), ray,
+                          scene.mirror_offset_mm);
+        if (!q) return kBackground;
+        const Eigen::Vector3d hit = scene.camera_from_mirror * *q;
+        const std::optional<double> level =
+            scene.screen.Trace(hit, Reflect(ray, normal));
+        return kMirror * (level ? *level : kRoom);
+      },
+      o);
+}
+
+Plane<uint8_t> RenderBallPhoto(const Camera& camera, const BallScene& scene,
+                               const PhotoRenderOptions& o) {
+  MESO_CHECK(scene.screen.pixels != nullptr);
+  return RenderPhoto(
+      camera,
+      [&](const Eigen::Vector3d& ray) {
+        const std::optional<double> t =
+            RaySphere(Eigen::Vector3d::Zero(), ray, scene.centre_in_camera,
+                      scene.radius_mm);
+        if (!t) return kCloth;
+        const Eigen::Vector3d p = *t * ray;
+        const Eigen::Vector3d n = (p - scene.centre_in_camera).normalized();
+        const std::optional<double> level =
+            scene.screen.Trace(p, Reflect(ray, n));
+        return kMirror * (level ? *level : kRoom);
+      },
+      o);
+}
+
+}  // namespace mesoscan

@@ -1,0 +1,76 @@
+// Synthetic calibration photos with known ground truth: a small ray caster
+// through the camera model (distortion included), supersampled, with noise
+// and defocus. Scenes: a target on a plane; a planar mirror carrying a target
+// and reflecting a screen (thesis 2.2.1); a chrome ball reflecting a screen
+// (2.2.2).
+#pragma once
+
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <functional>
+
+#include "mesoscan/calibration/target.h"
+#include "mesoscan/geometry/camera.h"
+#include "mesoscan/geometry/setup.h"
+#include "mesoscan/util/image.h"
+
+namespace mesoscan {
+
+struct PhotoRenderOptions {
+  int supersample = 3;     // samples per pixel side
+  double noise_sigma = 0;  // Gaussian noise, 8-bit levels
+  double blur_sigma = 0;   // defocus, pixels (0 = sharp)
+  uint64_t seed = 1;
+  void Check() const;
+};
+
+// 8-bit grey photo whose pixel is the mean of `radiance` (8-bit levels) over
+// the unit camera-frame rays of its sub-samples.
+Plane<uint8_t> RenderPhoto(
+    const Camera& camera,
+    const std::function<double(const Eigen::Vector3d& ray)>& radiance,
+    const PhotoRenderOptions& options);
+
+// Black marks on white paper at camera_from_target, the target's points at
+// TargetPoints().
+Plane<uint8_t> RenderTarget(const Camera& camera,
+                            const Eigen::Isometry3d& camera_from_target,
+                            const TargetOptions& target,
+                            const PhotoRenderOptions& options);
+
+// What a screen shows: one grey level per screen pixel (255 = full white).
+struct ScreenImage {
+  Screen screen;
+  const Plane<uint8_t>* pixels = nullptr;  // screen.width_px x height_px
+  // Level seen along a ray (origin, dir) in the camera frame; nullopt when
+  // the ray misses the screen or hits its back.
+  std::optional<double> Trace(const Eigen::Vector3d& origin,
+                              const Eigen::Vector3d& dir) const;
+};
+
+// A planar front-surface mirror of mirror_size_mm (mirror frame: the mirror
+// spans [0, w] x [0, h] on z = 0, z pointing away from the camera) with a
+// target printed on it at target_origin_mm, reflecting `screen`. The
+// reflecting plane lies mirror_offset_mm behind the printed target (glass).
+struct MirrorScene {
+  Eigen::Isometry3d camera_from_mirror = Eigen::Isometry3d::Identity();
+  Eigen::Vector2d mirror_size_mm{200, 150};
+  std::optional<TargetOptions> target;  // none: a bare mirror
+  Eigen::Vector2d target_origin_mm{10, 10};
+  double mirror_offset_mm = 0;
+  ScreenImage screen;
+};
+Plane<uint8_t> RenderMirrorPhoto(const Camera& camera, const MirrorScene& scene,
+                                 const PhotoRenderOptions& options);
+
+// A chrome ball of radius_mm at centre_in_camera on a dark cloth, reflecting
+// the screen and a dim room.
+struct BallScene {
+  Eigen::Vector3d centre_in_camera{0, 0, 300};
+  double radius_mm = 25;
+  ScreenImage screen;
+};
+Plane<uint8_t> RenderBallPhoto(const Camera& camera, const BallScene& scene,
+                               const PhotoRenderOptions& options);
+
+}  // namespace mesoscan
