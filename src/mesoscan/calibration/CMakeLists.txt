@@ -1,5 +1,5 @@
 add_library(mesoscan_calibration
-  target.cc cv_helpers.cc camera_calibration.cc synthetic_photos.cc)
+  target.cc cv_helpers.cc camera_calibration.cc synthetic_photos.cc tclcalib.cc)
 target_link_libraries(mesoscan_calibration
   PUBLIC mesoscan_geometry mesoscan_util Eigen3::Eigen opencv_core
   PRIVATE mesoscan_io nlohmann_json::nlohmann_json opencv_imgproc
@@ -10,3 +10,5 @@ mesoscan_add_test(calibration_test
   LINKS mesoscan_calibration mesoscan_io opencv_core opencv_imgcodecs)
 target_compile_definitions(calibration_test PRIVATE
   MESOSCAN_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data")
+
+mesoscan_add_test(tclcalib_test SOURCES tclcalib_test.cc LINKS mesoscan_calibration)
