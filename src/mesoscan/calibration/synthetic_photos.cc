@@ -165,6 +165,134 @@ Plane<uint8_t> RenderMirrorPhoto(const Camera& camera, const MirrorScene& scene,
       o);
 }
 
+namespace {
+
+// A mirror centred at `centre` whose normal bisects the directions to the
+// camera and to `aim`, then tilted by (tilt_x, tilt_y) radians.
+Eigen::Isometry3d AimMirror(const Eigen::Vector3d& centre,
+                            const Eigen::Vector3d& aim,
+                            const Eigen::Vector2d& size, double tilt_x,
+                            double tilt_y) {
+  const Eigen::Vector3d toward =
+      ((-centre).normalized() + (aim - centre).normalized()).normalized();
+  const Eigen::Vector3d z =
+      Eigen::AngleAxisd(tilt_x, Eigen::Vector3d::UnitX()) *
+      (Eigen::AngleAxisd(tilt_y, Eigen::Vector3d::UnitY()) * -toward);
+  const Eigen::Vector3d x = (Eigen::Vector3d::UnitX() - z.x() * z).normalized();
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.linear().col(0) = x;
+  pose.linear().col(1) = z.cross(x);
+  pose.linear().col(2) = z;
+  pose.translation() =
+      centre - pose.linear() * Eigen::Vector3d(size.x() / 2, size.y() / 2, 0);
+  return pose;
+}
+
+bool InImage(const Camera& camera, const Eigen::Vector2d& p) {
+  return p.x() >= 0 && p.y() >= 0 && p.x() <= camera.width - 1 &&
+         p.y() <= camera.height - 1;
+}
+
+}  // namespace
+
+MirrorRig MakeMirrorRig(int poses, bool mirror_target) {
+  MESO_CHECK(poses >= 1 && poses <= 6);
+  MirrorRig rig;
+  Camera& c = rig.camera;
+  c.width = 640;
+  c.height = 480;
+  c.K << 600, 0, 321, 0, 601, 238, 0, 0, 1;
+  c.distortion = {-0.05, 0.01, 0, 0, 0};
+  Screen& s = rig.screen;
+  s.name = "left";
+  s.width_px = 1920;
+  s.height_px = 1080;
+  s.pixel_pitch_mm = {0.2745, 0.2745};
+  Eigen::Matrix3d facing;
+  facing << -1, 0, 0, 0, 1, 0, 0, 0, -1;
+  s.camera_from_screen.linear() =
+      (Eigen::AngleAxisd(0.05, Eigen::Vector3d::UnitY()) *
+       Eigen::AngleAxisd(-0.03, Eigen::Vector3d::UnitX()))
+          .toRotationMatrix() *
+      facing;
+  s.camera_from_screen.translation() = Eigen::Vector3d(567, -148, -12);
+  rig.board = MakeScreenBoard(s);
+  rig.screen_image = DrawScreenBoard(s, rig.board);
+  const Eigen::Vector3d aim = s.PointInCamera(960, 540);
+  const double tilts[][2] = {{0, 0},       {0.10, -0.06},  {-0.08, 0.09},
+                             {0.06, 0.11}, {-0.11, -0.07}, {0.03, -0.12}};
+  for (int i = 0; i < poses; ++i) {
+    MirrorScene m;
+    m.mirror_size_mm = {250, 180};
+    m.camera_from_mirror =
+        AimMirror(Eigen::Vector3d(60 + 5 * i, -4 * i, 300 + 6 * i), aim,
+                  m.mirror_size_mm, tilts[i][0], tilts[i][1]);
+    if (mirror_target) m.target = DefaultMirrorTarget();
+    m.target_origin_mm = {20, 120};
+    m.screen.screen = s;
+    rig.scenes.push_back(m);
+  }
+  for (MirrorScene& m : rig.scenes) m.screen.pixels = &rig.screen_image;
+  return rig;
+}
+
+std::vector<MirrorObservation> SimulateMirrorObservations(const MirrorRig& rig,
+                                                          double noise_px,
+                                                          uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> noise(0, noise_px);
+  auto noisy = [&](const Eigen::Vector2d& p) {
+    return noise_px > 0
+               ? Eigen::Vector2d(p.x() + noise(rng), p.y() + noise(rng))
+               : p;
+  };
+  const std::vector<Eigen::Vector3d> screen_pts =
+      ScreenBoardPoints(rig.screen, rig.board);
+  std::vector<MirrorObservation> out;
+  for (const MirrorScene& m : rig.scenes) {
+    MirrorObservation o;
+    Eigen::Vector2d sheet_lo(0, 0), sheet_hi(-1, -1);
+    if (m.target) {
+      o.mirror.emplace();
+      const std::vector<Eigen::Vector3d> pts = TargetPoints(*m.target);
+      for (std::size_t k = 0; k < pts.size(); ++k) {
+        const Eigen::Vector3d p =
+            pts[k] +
+            Eigen::Vector3d(m.target_origin_mm.x(), m.target_origin_mm.y(), 0);
+        const Eigen::Vector2d px = rig.camera.Project(m.camera_from_mirror * p);
+        if (!InImage(rig.camera, px)) continue;
+        o.mirror->image.push_back(noisy(px));
+        o.mirror->index.push_back(static_cast<int>(k));
+      }
+      sheet_lo = m.target_origin_mm;
+      sheet_hi = m.target_origin_mm +
+                 Eigen::Vector2d(m.target->columns, m.target->rows) *
+                     m.target->spacing_mm;
+    }
+    const Eigen::Affine3d h =
+        ReflectionAcrossFramePlane(m.camera_from_mirror, m.mirror_offset_mm);
+    const Eigen::Isometry3d mirror_from_camera = m.camera_from_mirror.inverse();
+    for (std::size_t k = 0; k < screen_pts.size(); ++k) {
+      const Eigen::Vector3d v =
+          h * (rig.screen.camera_from_screen * screen_pts[k]);
+      const auto hit = HitFramePlane(mirror_from_camera,
+                                     Eigen::Vector3d::Zero(), v.normalized());
+      if (!hit || hit->x() < 0 || hit->y() < 0 ||
+          hit->x() > m.mirror_size_mm.x() || hit->y() > m.mirror_size_mm.y())
+        continue;
+      if (hit->x() >= sheet_lo.x() && hit->y() >= sheet_lo.y() &&
+          hit->x() <= sheet_hi.x() && hit->y() <= sheet_hi.y())
+        continue;
+      const Eigen::Vector2d px = rig.camera.Project(v);
+      if (!InImage(rig.camera, px)) continue;
+      o.screen.image.push_back(noisy(px));
+      o.screen.index.push_back(static_cast<int>(k));
+    }
+    out.push_back(o);
+  }
+  return out;
+}
+
 Plane<uint8_t> RenderBallPhoto(const Camera& camera, const BallScene& scene,
                                const PhotoRenderOptions& o) {
   MESO_CHECK(scene.screen.pixels != nullptr);

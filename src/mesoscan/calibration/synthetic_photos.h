@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <functional>
 
+#include "mesoscan/calibration/mirror_calibration.h"
 #include "mesoscan/calibration/target.h"
 #include "mesoscan/geometry/camera.h"
 #include "mesoscan/geometry/setup.h"
@@ -62,6 +63,26 @@ struct MirrorScene {
 };
 Plane<uint8_t> RenderMirrorPhoto(const Camera& camera, const MirrorScene& scene,
                                  const PhotoRenderOptions& options);
+
+// A ready-made rig for tests and experiments: a 640x480 camera (f = 600 px,
+// mild distortion), a 24" 1920x1080 screen beside it facing the scene,
+// slightly turned, and `poses` mirror poses (up to 6) 300 mm away, each
+// tilted differently about two axes, reflecting the screen's centre.
+struct MirrorRig {
+  Camera camera;
+  Screen screen;
+  ScreenBoard board;
+  Plane<uint8_t> screen_image;  // the board, full screen
+  std::vector<MirrorScene> scenes;
+};
+MirrorRig MakeMirrorRig(int poses, bool mirror_target);
+
+// The boards' corners as a detector would return them from photos of the
+// rig: exact projections plus Gaussian noise of `noise_px` (seeded); screen
+// corners only where the camera sees them in the mirror, off its board.
+std::vector<MirrorObservation> SimulateMirrorObservations(const MirrorRig& rig,
+                                                          double noise_px,
+                                                          uint64_t seed);
 
 // A chrome ball of radius_mm at centre_in_camera on a dark cloth, reflecting
 // the screen and a dim room.

@@ -1,5 +1,6 @@
 #include "mesoscan/calibration/target.h"
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <numeric>
@@ -91,12 +92,58 @@ std::optional<TargetDetection> DetectCharuco(const cv::Mat& gray,
   cv::aruco::interpolateCornersCharuco(corners, ids, gray, board, points,
                                        point_ids);
   if (static_cast<int>(points.size()) < min_points) return std::nullopt;
+  // OpenCV 4.6 returns interpolated corners half a pixel off (measured on
+  // boards drawn by OpenCV itself: +0.497 px in x and y); a corner search
+  // sized to the squares in the photo removes it.
+  double side = 0;
+  for (const auto& c : corners)
+    side += (cv::norm(c[0] - c[1]) + cv::norm(c[1] - c[2])) / 2;
+  const double square_px = side / corners.size() / t.marker_ratio;
+  // The window stays inside the gap between the corner and the markers.
+  const int half =
+      std::clamp(static_cast<int>(square_px * (1 - t.marker_ratio) / 2), 2, 10);
+  cv::cornerSubPix(
+      gray, points, cv::Size(half, half), cv::Size(-1, -1),
+      cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 50,
+                       1e-4));
   TargetDetection d;
   for (std::size_t i = 0; i < points.size(); ++i) {
     d.image.emplace_back(points[i].x, points[i].y);
     d.index.push_back(point_ids[i]);
   }
   return d;
+}
+
+// The ChArUco board as OpenCV lays it out, exactly: square (i, j) is black
+// when i + j is even; white squares carry markers row by row, a black border
+// cell around the dictionary's bits (1 = white).
+std::function<double(double, double)> CharucoReflectance(
+    const TargetOptions& t) {
+  const cv::Ptr<cv::aruco::Dictionary> dictionary =
+      cv::aruco::getPredefinedDictionary(cv::aruco::DICT_5X5_1000);
+  const int bits = dictionary->markerSize;
+  auto marker_bits = std::make_shared<std::vector<cv::Mat>>();
+  for (int m = 0; m < CharucoMarkers(t); ++m)
+    marker_bits->push_back(cv::aruco::Dictionary::getBitsFromByteList(
+        dictionary->bytesList.rowRange(t.first_marker_id + m,
+                                       t.first_marker_id + m + 1),
+        bits));
+  const double s = t.spacing_mm, side = t.marker_ratio * s;
+  const int columns = t.columns, rows = t.rows;
+  return [marker_bits, bits, s, side, columns, rows](double x, double y) {
+    if (x < 0 || y < 0 || x >= columns * s || y >= rows * s) return 1.0;
+    const int i = static_cast<int>(x / s), j = static_cast<int>(y / s);
+    if ((i + j) % 2 == 0) return 0.0;
+    // White squares before this one: floor(columns / 2) in even rows,
+    // ceil(columns / 2) in odd rows.
+    const int index = (j / 2) * columns + (j % 2) * (columns / 2) + i / 2;
+    const double u = x - i * s - (s - side) / 2, v = y - j * s - (s - side) / 2;
+    if (u < 0 || v < 0 || u >= side || v >= side) return 1.0;
+    const double cell = side / (bits + 2);
+    const int cu = static_cast<int>(u / cell), cv = static_cast<int>(v / cell);
+    if (cu == 0 || cv == 0 || cu > bits || cv > bits) return 0.0;
+    return (*marker_bits)[index].at<uint8_t>(cv - 1, cu - 1) ? 1.0 : 0.0;
+  };
 }
 
 }  // namespace
@@ -168,32 +215,23 @@ std::optional<TargetDetection> DetectTarget(const Plane<uint8_t>& photo,
 Plane<uint8_t> DrawTarget(const TargetOptions& t, double pixels_per_mm) {
   t.Check();
   Require(pixels_per_mm > 0, "target", "pixels per mm must be positive");
-  if (t.type == TargetType::kCharuco) {
-    const int w = static_cast<int>(
-                  std::lround(t.columns * t.spacing_mm * pixels_per_mm)),
-              h = static_cast<int>(
-                  std::lround(t.rows * t.spacing_mm * pixels_per_mm));
-    cv::Mat image;
-    MakeCharucoBoard(t)->draw(cv::Size(w, h), image, 0, 1);
-    Plane<uint8_t> out(w, h);
-    for (int y = 0; y < h; ++y)
-      for (int x = 0; x < w; ++x) out(x, y) = image.at<uint8_t>(y, x);
-    return out;
-  }
   const auto reflectance = TargetReflectance(t);
   const double s = t.spacing_mm;
-  const double width =
-      (t.type == TargetType::kAsymmetricCircles ? 2 * t.columns : t.columns) *
-          s +
-      s;
-  const double height = t.rows * s + s;
+  // ChArUco: exactly the board; grids: the points plus a margin.
+  const double margin = t.type == TargetType::kCharuco ? 0 : s;
+  const double width = t.type == TargetType::kCharuco ? t.columns * s
+                       : t.type == TargetType::kAsymmetricCircles
+                           ? (2 * t.columns) * s + s
+                           : t.columns * s + s;
+  const double height =
+      t.type == TargetType::kCharuco ? t.rows * s : t.rows * s + s;
   const int w = static_cast<int>(std::lround(width * pixels_per_mm)),
             h = static_cast<int>(std::lround(height * pixels_per_mm));
   Plane<uint8_t> out(w, h);
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x)
-      out(x, y) = reflectance((x + 0.5) / pixels_per_mm - s,
-                              (y + 0.5) / pixels_per_mm - s) > 0.5
+      out(x, y) = reflectance((x + 0.5) / pixels_per_mm - margin,
+                              (y + 0.5) / pixels_per_mm - margin) > 0.5
                       ? 255
                       : 0;
   return out;
@@ -203,19 +241,7 @@ std::function<double(double, double)> TargetReflectance(
     const TargetOptions& t) {
   t.Check();
   const double s = t.spacing_mm;
-  if (t.type == TargetType::kCharuco) {
-    // The board as drawn by OpenCV, sampled at 8 texels per square side
-    // per marker bit at least; board (x, y) mm maps to texel (x, y) * scale.
-    const double scale = std::max(2.0, 60.0 / s);
-    auto texture = std::make_shared<Plane<uint8_t>>(DrawTarget(t, scale));
-    return [texture, scale, s](double x, double y) {
-      const long c = static_cast<long>(std::floor(x * scale)),
-                 r = static_cast<long>(std::floor(y * scale));
-      if (c < 0 || r < 0 || c >= texture->width() || r >= texture->height())
-        return 1.0;  // white paper around the board
-      return (*texture)(c, r) / 255.0;
-    };
-  }
+  if (t.type == TargetType::kCharuco) return CharucoReflectance(t);
   const std::vector<Eigen::Vector3d> points = TargetPoints(t);
   return [t, points, s](double x, double y) {
     const double width =

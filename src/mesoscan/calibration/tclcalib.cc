@@ -56,9 +56,9 @@ TclcalibCalibration ReadTclcalib(const std::filesystem::path& path,
     double value = 0;
     bool bad = false;
     if (!LineValue(line, &value, &bad)) continue;
-    Require(!bad, where,
-            "line " + std::to_string(number) + " is not a number: '" + line +
-                "'");
+    Require(
+        !bad, where,
+        "line " + std::to_string(number) + " is not a number: '" + line + "'");
     v.push_back(value);
   }
   Require(static_cast<int>(v.size()) >= kValues, where,
@@ -66,9 +66,9 @@ TclcalibCalibration ReadTclcalib(const std::filesystem::path& path,
               std::to_string(v.size()));
   const double ndx = v[0], ndy = v[1], sx = v[2], sy = v[3], asp = v[4],
                f = v[5];
-  Require(ndx >= 1 && ndy >= 1 && ndx == std::floor(ndx) &&
-              ndy == std::floor(ndy),
-          where, "NDX and NDY (values 1, 2) must be whole pixel counts");
+  Require(
+      ndx >= 1 && ndy >= 1 && ndx == std::floor(ndx) && ndy == std::floor(ndy),
+      where, "NDX and NDY (values 1, 2) must be whole pixel counts");
   Require(sx > 0 && sy > 0 && asp > 0 && f > 0, where,
           "Sx, Sy, Asp and the focal length (values 3-6) must be positive");
   TclcalibCalibration c;
@@ -96,25 +96,59 @@ void WriteTclcalib(const std::filesystem::path& path,
   const double rx = std::atan2(r(2, 1), r(2, 2));
   const double rz = std::atan2(r(1, 0), r(0, 0));
   const Eigen::Vector3d& t = c.camera_from_target.translation();
-  const double values[kValues] = {
-      static_cast<double>(cam.width),  static_cast<double>(cam.height),
-      sx,                              sy,
-      asp,                             f,
-      cam.K(0, 2),                     cam.K(1, 2),
-      cam.distortion[0] / (f * f),     cam.distortion[1] / (f * f * f * f),
-      cam.distortion[2] / f,           cam.distortion[3] / f,
-      0, 0, 0, 0, 0, 0, 0, 0,
-      t.x(),                           t.y(),
-      t.z(),                           rx * 180 / M_PI,
-      ry * 180 / M_PI,                 rz * 180 / M_PI};
+  const double values[kValues] = {static_cast<double>(cam.width),
+                                  static_cast<double>(cam.height),
+                                  sx,
+                                  sy,
+                                  asp,
+                                  f,
+                                  cam.K(0, 2),
+                                  cam.K(1, 2),
+                                  cam.distortion[0] / (f * f),
+                                  cam.distortion[1] / (f * f * f * f),
+                                  cam.distortion[2] / f,
+                                  cam.distortion[3] / f,
+                                  0,
+                                  0,
+                                  0,
+                                  0,
+                                  0,
+                                  0,
+                                  0,
+                                  0,
+                                  t.x(),
+                                  t.y(),
+                                  t.z(),
+                                  rx * 180 / M_PI,
+                                  ry * 180 / M_PI,
+                                  rz * 180 / M_PI};
   const char* names[kValues] = {
-      "NDX - [pix] number of pixels in x direction", "NDY",
-      "Sx - effective CCD chip size in horizontal direction", "Sy -",
-      "Asp - aspect ratio", "Effective focal length",
-      "Cx - [pix] principal point", "Cy", "Rad1 - lens distortion parameters",
-      "Rad2", "Tan1", "Tan2", "Inverse lens distortion parameters", "", "", "",
-      "", "", "", "", "Tx - [mm] Extrinsic parameters", "Ty", "Tz",
-      "Rx [deg]", "Ry", "Rz"};
+      "NDX - [pix] number of pixels in x direction",
+      "NDY",
+      "Sx - effective CCD chip size in horizontal direction",
+      "Sy -",
+      "Asp - aspect ratio",
+      "Effective focal length",
+      "Cx - [pix] principal point",
+      "Cy",
+      "Rad1 - lens distortion parameters",
+      "Rad2",
+      "Tan1",
+      "Tan2",
+      "Inverse lens distortion parameters",
+      "",
+      "",
+      "",
+      "",
+      "",
+      "",
+      "",
+      "Tx - [mm] Extrinsic parameters",
+      "Ty",
+      "Tz",
+      "Rx [deg]",
+      "Ry",
+      "Rz"};
   std::string text;
   char buffer[160];
   for (int i = 0; i < kValues; ++i) {

@@ -14,7 +14,8 @@ namespace {
 namespace fs = std::filesystem;
 
 // Thesis fig. 5.4, as printed (with its listing's line numbers).
-constexpr const char* kFigure54 = R"(01 | 640.000000 # NDX - [pix] number of pixels in x direction
+constexpr const char* kFigure54 =
+    R"(01 | 640.000000 # NDX - [pix] number of pixels in x direction
 02 | 480.000000 # NDY
 03 | 6.384000 # Sx - effective CCD chip size in horizontal direction
 04 | 4.804800 # Sy -
@@ -51,10 +52,10 @@ Eigen::Vector2d HeikkilaProject(const Eigen::Vector3d& x_in_camera) {
   const double u = f * x_in_camera.x() / x_in_camera.z(),
                v = f * x_in_camera.y() / x_in_camera.z();
   const double r2 = u * u + v * v;
-  const double du = u * (k1 * r2 + k2 * r2 * r2) + 2 * p1 * u * v +
-                    p2 * (r2 + 2 * u * u);
-  const double dv = v * (k1 * r2 + k2 * r2 * r2) + p1 * (r2 + 2 * v * v) +
-                    2 * p2 * u * v;
+  const double du =
+      u * (k1 * r2 + k2 * r2 * r2) + 2 * p1 * u * v + p2 * (r2 + 2 * u * u);
+  const double dv =
+      v * (k1 * r2 + k2 * r2 * r2) + p1 * (r2 + 2 * v * v) + 2 * p2 * u * v;
   return {ndx / sx * asp * (u + du) + cx, ndy / sy * (v + dv) + cy};
 }
 
@@ -84,8 +85,8 @@ TEST(TclcalibTest, ReadsTheThesisFigureWithCorrectedEquations) {
       const Eigen::Vector2d ours = c.camera.Project(p);
       const Eigen::Vector2d theirs = HeikkilaProject(p);
       EXPECT_LT((ours - theirs).norm(), 1e-6) << x << " " << y;
-      in_view += ours.x() >= 0 && ours.x() < 640 && ours.y() >= 0 &&
-                 ours.y() < 480;
+      in_view +=
+          ours.x() >= 0 && ours.x() < 640 && ours.y() >= 0 && ours.y() < 480;
     }
   EXPECT_GT(in_view, 50);  // degrees, not radians: the target is in view
 }
@@ -100,8 +101,9 @@ TEST(TclcalibTest, PrintedEquation52IsNotARotation) {
   printed << cz * cy, sz * cy, sy, cz * sy * sx + sz * cx,
       cz * cx - sz * sy * sx, -cy * sy, sz * sx - cz * sy * cx,
       sz * sy * cx + sx * cz, cy * cx;
-  EXPECT_GT((printed * printed.transpose() - Eigen::Matrix3d::Identity()).norm(),
-            0.05);
+  EXPECT_GT(
+      (printed * printed.transpose() - Eigen::Matrix3d::Identity()).norm(),
+      0.05);
   const Eigen::Matrix3d r = HeikkilaRotation(x, y, z);
   EXPECT_LT((r * r.transpose() - Eigen::Matrix3d::Identity()).norm(), 1e-12);
 }
