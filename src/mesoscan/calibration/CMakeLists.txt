@@ -1,6 +1,6 @@
 add_library(mesoscan_calibration
   target.cc cv_helpers.cc camera_calibration.cc synthetic_photos.cc tclcalib.cc
-  least_squares.cc mirror_calibration.cc)
+  least_squares.cc mirror_calibration.cc screen_code.cc ball_calibration.cc)
 target_link_libraries(mesoscan_calibration
   PUBLIC mesoscan_geometry mesoscan_util Eigen3::Eigen opencv_core
   PRIVATE mesoscan_io nlohmann_json::nlohmann_json opencv_imgproc
@@ -17,3 +17,7 @@ mesoscan_add_test(tclcalib_test SOURCES tclcalib_test.cc LINKS mesoscan_calibrat
 mesoscan_add_test(mirror_calibration_test
   SOURCES mirror_calibration_test.cc
   LINKS mesoscan_calibration mesoscan_io opencv_imgproc)
+
+mesoscan_add_test(ball_calibration_test
+  SOURCES ball_calibration_test.cc
+  LINKS mesoscan_calibration)

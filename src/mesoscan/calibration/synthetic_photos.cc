@@ -293,23 +293,91 @@ std::vector<MirrorObservation> SimulateMirrorObservations(const MirrorRig& rig,
   return out;
 }
 
-Plane<uint8_t> RenderBallPhoto(const Camera& camera, const BallScene& scene,
-                               const PhotoRenderOptions& o) {
-  MESO_CHECK(scene.screen.pixels != nullptr);
-  return RenderPhoto(
-      camera,
-      [&](const Eigen::Vector3d& ray) {
+std::vector<Plane<uint8_t>> RenderBallPhotos(
+    const Camera& camera, const BallScene& scene,
+    const std::vector<Plane<uint8_t>>& screen_images,
+    const PhotoRenderOptions& o) {
+  o.Check();
+  const int n = o.supersample;
+  // The ball's image, generously: centre +- 1.5 apparent radii + 4 px.
+  const Eigen::Vector2d c = camera.Project(scene.centre_in_camera);
+  const double r_px =
+      1.5 * camera.K(0, 0) * scene.radius_mm / scene.centre_in_camera.norm() +
+      4;
+  const int x0 = std::max(0, static_cast<int>(c.x() - r_px)),
+            x1 = std::min(camera.width, static_cast<int>(c.x() + r_px) + 1),
+            y0 = std::max(0, static_cast<int>(c.y() - r_px)),
+            y1 = std::min(camera.height, static_cast<int>(c.y() + r_px) + 1);
+  // Per sub-sample: the screen pixel seen (index), or -1 room, -2 cloth.
+  const int bw = std::max(0, x1 - x0), bh = std::max(0, y1 - y0);
+  std::vector<long> hits(static_cast<std::size_t>(bw) * bh * n * n, -2);
+  const cv::Mat k = CvCameraMatrix(camera), dist = CvDistortion(camera);
+  const Eigen::Isometry3d screen_from_camera =
+      scene.screen.camera_from_screen.inverse();
+  ParallelFor(y0, y1, [&](long ya, long yb) {
+    std::vector<cv::Point2d> in, out;
+    for (long y = ya; y < yb; ++y) {
+      in.clear();
+      for (int x = x0; x < x1; ++x)
+        for (int sy = 0; sy < n; ++sy)
+          for (int sx = 0; sx < n; ++sx)
+            in.emplace_back(x - 0.5 + (sx + 0.5) / n, y - 0.5 + (sy + 0.5) / n);
+      if (in.empty()) continue;
+      cv::undistortPoints(in, out, k, dist);
+      for (std::size_t i = 0; i < out.size(); ++i) {
+        const Eigen::Vector3d ray =
+            Eigen::Vector3d(out[i].x, out[i].y, 1).normalized();
+        long& hit = hits[(y - y0) * static_cast<std::size_t>(bw) * n * n + i];
         const std::optional<double> t =
             RaySphere(Eigen::Vector3d::Zero(), ray, scene.centre_in_camera,
                       scene.radius_mm);
-        if (!t) return kCloth;
+        if (!t) continue;
+        hit = -1;
         const Eigen::Vector3d p = *t * ray;
-        const Eigen::Vector3d n = (p - scene.centre_in_camera).normalized();
-        const std::optional<double> level =
-            scene.screen.Trace(p, Reflect(ray, n));
-        return kMirror * (level ? *level : kRoom);
-      },
-      o);
+        const Eigen::Vector3d d =
+            Reflect(ray, (p - scene.centre_in_camera).normalized());
+        if (d.dot(scene.screen.EmitDirection()) >= 0) continue;
+        const auto q = HitFramePlane(screen_from_camera, p, d);
+        if (!q) continue;
+        const long col = static_cast<long>(
+                       std::floor(q->x() / scene.screen.pixel_pitch_mm.x())),
+                   row = static_cast<long>(
+                       std::floor(q->y() / scene.screen.pixel_pitch_mm.y()));
+        if (col >= 0 && row >= 0 && col < scene.screen.width_px &&
+            row < scene.screen.height_px)
+          hit = row * scene.screen.width_px + col;
+      }
+    }
+  });
+  std::vector<Plane<uint8_t>> photos;
+  for (std::size_t image = 0; image < screen_images.size(); ++image) {
+    const Plane<uint8_t>& screen = screen_images[image];
+    MESO_CHECK(screen.width() == scene.screen.width_px &&
+               screen.height() == scene.screen.height_px);
+    Plane<uint8_t> photo(camera.width, camera.height);
+    std::mt19937_64 rng(o.seed + 7919 * image);
+    std::normal_distribution<double> noise(0, o.noise_sigma);
+    for (int y = 0; y < camera.height; ++y)
+      for (int x = 0; x < camera.width; ++x) {
+        double v = kCloth;
+        if (x >= x0 && x < x1 && y >= y0 && y < y1) {
+          double sum = 0;
+          const long* h =
+              &hits[((y - y0) * static_cast<std::size_t>(bw) + (x - x0)) * n *
+                    n];
+          for (int s = 0; s < n * n; ++s)
+            sum += h[s] == -2   ? kCloth
+                   : h[s] == -1 ? kMirror * kRoom
+                                : kMirror * screen.data()[h[s]];
+          v = sum / (n * n);
+        }
+        if (o.noise_sigma > 0) v += noise(rng);
+        photo(x, y) =
+            static_cast<uint8_t>(std::clamp(std::lround(v), 0L, 255L));
+      }
+    photos.push_back(std::move(photo));
+  }
+  return photos;
 }
 
 }  // namespace mesoscan

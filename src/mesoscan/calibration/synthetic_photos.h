@@ -85,13 +85,17 @@ std::vector<MirrorObservation> SimulateMirrorObservations(const MirrorRig& rig,
                                                           uint64_t seed);
 
 // A chrome ball of radius_mm at centre_in_camera on a dark cloth, reflecting
-// the screen and a dim room.
+// the screen (showing each of `screen_images` in turn) and a dim room. The
+// reflection geometry is traced once for all images; only the ball's
+// bounding box is traced.
 struct BallScene {
   Eigen::Vector3d centre_in_camera{0, 0, 300};
   double radius_mm = 25;
-  ScreenImage screen;
+  Screen screen;
 };
-Plane<uint8_t> RenderBallPhoto(const Camera& camera, const BallScene& scene,
-                               const PhotoRenderOptions& options);
+std::vector<Plane<uint8_t>> RenderBallPhotos(
+    const Camera& camera, const BallScene& scene,
+    const std::vector<Plane<uint8_t>>& screen_images,
+    const PhotoRenderOptions& options);
 
 }  // namespace mesoscan
