@@ -5,7 +5,10 @@
 #include <filesystem>
 #include <vector>
 
+#include "mesoscan/calibration/synthetic_photos.h"
 #include "mesoscan/cli/command.h"
+#include "mesoscan/geometry/setup.h"
+#include "mesoscan/io/image_io.h"
 #include "mesoscan/io/normal_map_io.h"
 #include "mesoscan/util/file.h"
 #include "mesoscan/util/test_util.h"
@@ -86,6 +89,54 @@ TEST(CliTest, CalibrateCameraMergesIntoSetup) {
             std::string::npos);  // the two-screen default focal length is gone
   EXPECT_NE(Mesoscan({"calibrate", "camera", "--setup", d + "/setup.json",
                       d + "/nothing.jpg"}),
+            0);
+}
+
+// The screen calibration as a user runs it: write the patterns, photograph
+// the mirror (rendered here), calibrate; a guessed screen pose in setup.json
+// is replaced by the calibrated one, and a bad photo changes nothing.
+TEST(CliTest, CalibrateScreenWithAMirror) {
+  const fs::path dir = FreshTempDir("cli_mirror");
+  const std::string d = dir.string();
+  const MirrorRig rig = MakeMirrorRig(3, true);
+  mesoscan::Setup guess;
+  guess.camera = rig.camera;
+  guess.screens = {rig.screen};
+  guess.screens[0].camera_from_screen.translation() += Eigen::Vector3d(20, -10, 15);
+  WriteSetup(dir / "setup.json", guess);
+  ASSERT_EQ(Mesoscan({"calibrate", "screen-pattern", "--setup",
+                      d + "/setup.json", "--screen", "left", "--out",
+                      d + "/patterns", "--print-dpi", "150"}),
+            0);
+  int w = 0, h = 0;
+  ReadImageSize(dir / "patterns" / "screen-board.png", &w, &h);
+  EXPECT_EQ(w, 1920);
+  EXPECT_EQ(h, 1080);
+  EXPECT_TRUE(fs::exists(dir / "patterns" / "code-43.png"));  // 2 x (11 + 11)
+  std::vector<std::string> args = {"calibrate", "screen-mirror", "--setup",
+                                   d + "/setup.json", "--screen", "left"};
+  for (std::size_t i = 0; i < rig.scenes.size(); ++i) {
+    PhotoRenderOptions o;
+    o.noise_sigma = 1;
+    o.seed = i + 1;
+    const std::string photo = d + "/mirror" + std::to_string(i) + ".png";
+    WriteGray8(photo, RenderMirrorPhoto(rig.camera, rig.scenes[i], o));
+    args.push_back(photo);
+  }
+  const std::string before = ReadTextFile(dir / "setup.json");
+  WriteGray8(dir / "blank.png", Plane<uint8_t>(640, 480, 90));
+  std::vector<std::string> bad = args;
+  bad.push_back(d + "/blank.png");
+  EXPECT_NE(Mesoscan(bad), 0);
+  EXPECT_EQ(ReadTextFile(dir / "setup.json"), before);
+  ASSERT_EQ(Mesoscan(args), 0);
+  const mesoscan::Setup calibrated = ReadSetup(dir / "setup.json");
+  EXPECT_LT((calibrated.screens[0].camera_from_screen.translation() -
+             rig.screen.camera_from_screen.translation())
+                .norm(),
+            2.0);
+  EXPECT_NE(Mesoscan({"calibrate", "screen-mirror", "--setup",
+                      d + "/setup.json", "--screen", "nope", args.back()}),
             0);
 }
 
