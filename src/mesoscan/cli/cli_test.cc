@@ -102,7 +102,8 @@ TEST(CliTest, CalibrateScreenWithAMirror) {
   mesoscan::Setup guess;
   guess.camera = rig.camera;
   guess.screens = {rig.screen};
-  guess.screens[0].camera_from_screen.translation() += Eigen::Vector3d(20, -10, 15);
+  guess.screens[0].camera_from_screen.translation() +=
+      Eigen::Vector3d(20, -10, 15);
   WriteSetup(dir / "setup.json", guess);
   ASSERT_EQ(Mesoscan({"calibrate", "screen-pattern", "--setup",
                       d + "/setup.json", "--screen", "left", "--out",
@@ -113,8 +114,9 @@ TEST(CliTest, CalibrateScreenWithAMirror) {
   EXPECT_EQ(w, 1920);
   EXPECT_EQ(h, 1080);
   EXPECT_TRUE(fs::exists(dir / "patterns" / "code-43.png"));  // 2 x (11 + 11)
-  std::vector<std::string> args = {"calibrate", "screen-mirror", "--setup",
-                                   d + "/setup.json", "--screen", "left"};
+  std::vector<std::string> args = {"calibrate", "screen-mirror",
+                                   "--setup",   d + "/setup.json",
+                                   "--screen",  "left"};
   for (std::size_t i = 0; i < rig.scenes.size(); ++i) {
     PhotoRenderOptions o;
     o.noise_sigma = 1;

@@ -1,7 +1,6 @@
 #include <CLI/CLI.hpp>
-#include <cstdio>
-
 #include <algorithm>
+#include <cstdio>
 #include <filesystem>
 
 #include "mesoscan/calibration/ball_calibration.h"
@@ -9,12 +8,12 @@
 #include "mesoscan/calibration/mirror_calibration.h"
 #include "mesoscan/calibration/screen_code.h"
 #include "mesoscan/calibration/tclcalib.h"
-#include "mesoscan/io/image_io.h"
-#include "mesoscan/util/file.h"
 #include "mesoscan/cli/command.h"
 #include "mesoscan/cli/options.h"
 #include "mesoscan/geometry/setup.h"
+#include "mesoscan/io/image_io.h"
 #include "mesoscan/util/error.h"
+#include "mesoscan/util/file.h"
 
 namespace mesoscan {
 namespace {
@@ -34,8 +33,8 @@ int FindScreen(const Setup& setup, const std::string& name,
     if (setup.screens[i].name == name) return static_cast<int>(i);
   std::string names;
   for (const Screen& s : setup.screens) names += " " + s.name;
-  throw InputError(where + ": no screen named '" + name + "' (it has:" +
-                   names + ")");
+  throw InputError(where + ": no screen named '" + name + "' (it has:" + names +
+                   ")");
 }
 
 void PrintPose(const char* what, const Eigen::Isometry3d& pose) {
@@ -56,9 +55,9 @@ std::vector<std::filesystem::path> SortedImages(
   for (const auto& e : std::filesystem::directory_iterator(dir)) {
     std::string ext = e.path().extension().string();
     std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
-    if (e.is_regular_file() && (ext == ".png" || ext == ".jpg" ||
-                                ext == ".jpeg" || ext == ".tif" ||
-                                ext == ".tiff"))
+    if (e.is_regular_file() &&
+        (ext == ".png" || ext == ".jpg" || ext == ".jpeg" || ext == ".tif" ||
+         ext == ".tiff"))
       files.push_back(e.path());
   }
   std::sort(files.begin(), files.end());
@@ -72,7 +71,7 @@ int RunCalibrate(int argc, char** argv) {
     CLI::App app(
         "Calibrate the camera, the sample plane and the screens; results "
         "merge into setup.json.",
-                 "mesoscan calibrate");
+        "mesoscan calibrate");
     app.require_subcommand(1);
     CLI::App* camera = app.add_subcommand(
         "camera",
@@ -280,12 +279,13 @@ int RunCalibrate(int argc, char** argv) {
         std::printf(
             "  %-40s %3d screen + %3d mirror corners, rms %.3f px, mirror "
             "normal [%.4f, %.4f, %.4f] at %.2f mm\n",
-            p.path.string().c_str(), p.screen_points, p.mirror_points,
-            p.rms_px, p.mirror_normal.x(), p.mirror_normal.y(),
-            p.mirror_normal.z(), p.mirror_distance_mm);
-      std::printf("%zu photos, rms %.3f px, spread between poses %.3f deg / "
-                  "%.2f mm\n",
-                  c.photos.size(), c.rms_px, c.spread_deg, c.spread_mm);
+            p.path.string().c_str(), p.screen_points, p.mirror_points, p.rms_px,
+            p.mirror_normal.x(), p.mirror_normal.y(), p.mirror_normal.z(),
+            p.mirror_distance_mm);
+      std::printf(
+          "%zu photos, rms %.3f px, spread between poses %.3f deg / "
+          "%.2f mm\n",
+          c.photos.size(), c.rms_px, c.spread_deg, c.spread_mm);
       PrintPose("camera_from_screen", c.camera_from_screen);
       screen.camera_from_screen = c.camera_from_screen;
       s.Check(mirror_setup);

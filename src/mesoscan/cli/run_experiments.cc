@@ -4,6 +4,7 @@
 
 #include "mesoscan/cli/command.h"
 #include "mesoscan/cli/options.h"
+#include "mesoscan/evaluation/calibration_experiments.h"
 #include "mesoscan/evaluation/experiments.h"
 #include "mesoscan/util/file.h"
 
@@ -19,7 +20,7 @@ int RunExperiments(int argc, char** argv) {
     std::string size = "640x480", samples = "wall,bumps", out;
     ExperimentOptions o;
     bool quick = false;
-    bool pose = false;
+    bool pose = false, calibration = false;
     app.add_option("--size", size, "camera size")->capture_default_str();
     app.add_option("--samples", samples, "comma-separated built-in samples")
         ->capture_default_str();
@@ -27,6 +28,9 @@ int RunExperiments(int argc, char** argv) {
     app.add_flag(
         "--screen-pose-sensitivity", pose,
         "instead: the normal error a screen-pose error causes (first sample)");
+    app.add_flag("--calibration-noise", calibration,
+                 "instead: screen-pose error of the mirror and ball "
+                 "calibrations against noise");
     app.add_flag("--quick", quick,
                  "skip the decoded table and the 4096 single-source images");
     AddRenderOptions(&app, &o.render);
@@ -38,6 +42,17 @@ int RunExperiments(int argc, char** argv) {
     if (quick) {
       o.run_decoded = false;
       o.run_single_large = false;
+    }
+    if (calibration) {
+      CalibrationNoiseOptions co;
+      if (quick) {
+        co.trials = 3;
+        co.ball_trials = 1;
+      }
+      const std::string report = RunCalibrationNoiseExperiments(co);
+      std::printf("%s", report.c_str());
+      if (!out.empty()) WriteTextFile(out, report);
+      return 0;
     }
     const std::string report = pose
                                    ? ScreenPoseSensitivity(o.samples.front(), o)

@@ -1,7 +1,9 @@
-add_library(mesoscan_evaluation metrics.cc experiments.cc visualize.cc)
+add_library(mesoscan_evaluation metrics.cc experiments.cc visualize.cc
+  calibration_experiments.cc)
 target_link_libraries(mesoscan_evaluation
-  PUBLIC mesoscan_recovery mesoscan_simulation mesoscan_decoding mesoscan_geometry mesoscan_io mesoscan_util)
+  PUBLIC mesoscan_recovery mesoscan_simulation mesoscan_decoding mesoscan_geometry mesoscan_io mesoscan_util
+  PRIVATE mesoscan_calibration)
 
 mesoscan_add_test(evaluation_test
-  SOURCES metrics_test.cc experiments_test.cc
+  SOURCES metrics_test.cc experiments_test.cc calibration_experiments_test.cc
   LINKS mesoscan_evaluation)
