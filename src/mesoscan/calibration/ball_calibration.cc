@@ -13,10 +13,6 @@
 namespace mesoscan {
 namespace {
 
-cv::Mat ToMat(const Plane<uint8_t>& p) {
-  return cv::Mat(p.height(), p.width(), CV_8U, const_cast<uint8_t*>(p.data()));
-}
-
 double Bilinear(const cv::Mat& m, double x, double y) {
   const int ix = std::clamp(static_cast<int>(std::floor(x)), 0, m.cols - 2),
             iy = std::clamp(static_cast<int>(std::floor(y)), 0, m.rows - 2);
@@ -142,7 +138,7 @@ BallFit FindBall(const Camera& camera, const Plane<uint8_t>& photo,
                  double radius_mm, const BallFitOptions& o,
                  const std::string& where) {
   o.Check();
-  const std::vector<Eigen::Vector2d> edges = SubPixelEdges(ToMat(photo));
+  const std::vector<Eigen::Vector2d> edges = SubPixelEdges(CvView(photo));
   Require(edges.size() >= 20, where,
           "no ball outline found (no edges): put the ball on a dark cloth, in "
           "focus, fully in view");

@@ -21,6 +21,10 @@ void ToCv(const TargetDetection& d, const std::vector<Eigen::Vector3d>& points,
   }
 }
 
+cv::Mat CvView(const Plane<uint8_t>& p) {
+  return cv::Mat(p.height(), p.width(), CV_8U, const_cast<uint8_t*>(p.data()));
+}
+
 Eigen::Isometry3d PoseFromCv(const cv::Mat& rvec, const cv::Mat& tvec) {
   cv::Mat rm;
   cv::Rodrigues(rvec, rm);

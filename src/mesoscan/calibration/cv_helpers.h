@@ -20,6 +20,9 @@ void ToCv(const TargetDetection& detection,
           const std::vector<Eigen::Vector3d>& points,
           std::vector<cv::Point3f>* object, std::vector<cv::Point2f>* image);
 
+// A non-owning OpenCV header over an 8-bit plane (read-only use).
+cv::Mat CvView(const Plane<uint8_t>& plane);
+
 Eigen::Isometry3d PoseFromCv(const cv::Mat& rvec, const cv::Mat& tvec);
 
 // camera_from_object by PnP (OpenCV's iterative solver) with the camera's

@@ -8,6 +8,7 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "mesoscan/calibration/cv_helpers.h"
 #include "mesoscan/util/check.h"
 #include "mesoscan/util/error.h"
 
@@ -30,10 +31,6 @@ cv::Ptr<cv::aruco::CharucoBoard> MakeCharucoBoard(const TargetOptions& t) {
   std::iota(ids.begin(), ids.end(), t.first_marker_id);
   board->setIds(ids);
   return board;
-}
-
-cv::Mat ToMat(const Plane<uint8_t>& p) {
-  return cv::Mat(p.height(), p.width(), CV_8U, const_cast<uint8_t*>(p.data()));
 }
 
 std::optional<TargetDetection> DetectGrid(const cv::Mat& gray,
@@ -197,7 +194,7 @@ std::optional<TargetDetection> DetectTarget(const Plane<uint8_t>& photo,
                                             const TargetOptions& target,
                                             const DetectionOptions& options) {
   target.Check();
-  cv::Mat gray = ToMat(photo);
+  cv::Mat gray = CvView(photo);
   if (options.mirrored) {
     cv::Mat flipped;
     cv::flip(gray, flipped, 1);
