@@ -195,13 +195,15 @@ bool InImage(const Camera& camera, const Eigen::Vector2d& p) {
 
 }  // namespace
 
-MirrorRig MakeMirrorRig(int poses, bool mirror_target) {
+MirrorRig MakeMirrorRig(int poses, bool mirror_target, int camera_scale) {
+  MESO_CHECK(camera_scale >= 1);
   MESO_CHECK(poses >= 1 && poses <= 6);
   MirrorRig rig;
   Camera& c = rig.camera;
-  c.width = 640;
-  c.height = 480;
-  c.K << 600, 0, 321, 0, 601, 238, 0, 0, 1;
+  c.width = 640 * camera_scale;
+  c.height = 480 * camera_scale;
+  c.K << 600 * camera_scale, 0, 321 * camera_scale, 0, 601 * camera_scale,
+      238 * camera_scale, 0, 0, 1;
   c.distortion = {-0.05, 0.01, 0, 0, 0};
   Screen& s = rig.screen;
   s.name = "left";

@@ -68,6 +68,8 @@ Plane<uint8_t> RenderMirrorPhoto(const Camera& camera, const MirrorScene& scene,
 // mild distortion), a 24" 1920x1080 screen beside it facing the scene,
 // slightly turned, and `poses` mirror poses (up to 6) 300 mm away, each
 // tilted differently about two axes, reflecting the screen's centre.
+// camera_scale multiplies the camera's size and focal length (3: a
+// 1920x1440 camera with the same field of view).
 struct MirrorRig {
   Camera camera;
   Screen screen;
@@ -75,7 +77,7 @@ struct MirrorRig {
   Plane<uint8_t> screen_image;  // the board, full screen
   std::vector<MirrorScene> scenes;
 };
-MirrorRig MakeMirrorRig(int poses, bool mirror_target);
+MirrorRig MakeMirrorRig(int poses, bool mirror_target, int camera_scale = 1);
 
 // The boards' corners as a detector would return them from photos of the
 // rig: exact projections plus Gaussian noise of `noise_px` (seeded); screen

@@ -44,20 +44,24 @@ std::string RunCalibrationNoiseExperiments(const CalibrationNoiseOptions& o) {
   o.Check();
   std::string out =
       "### Planar mirror: screen pose error against corner noise\n\n"
-      "Rig of `MakeMirrorRig`: 640x480 camera (f = 600 px), 24\" 1920x1080 "
+      "Rig of `MakeMirrorRig`: 640x480 camera (f = 600 px; 1920x1440 with "
+      "f = 1800 px in the last rows), 24\" 1920x1080 "
       "screen beside it, mirror about 300 mm away (virtual screen about "
       "600 mm), tilts up to 7 deg about two axes; ChArUco 9x4 squares of "
       "14 mm on the mirror, 16x9 on the screen. " +
       std::to_string(o.trials) +
       " seeds per row; exact corner projections plus Gaussian noise.\n\n"
-      "| mode | poses | noise px | mean deg | max deg | mean mm | max mm |\n"
-      "|---|---|---|---|---|---|---|\n";
+      "| mode | camera | poses | noise px | mean deg | max deg | mean mm | "
+      "max mm |\n"
+      "|---|---|---|---|---|---|---|---|\n";
   const struct {
     bool board;
     int poses;
-  } configs[] = {{true, 1}, {true, 3}, {true, 5}, {false, 3}, {false, 5}};
+    int scale;
+  } configs[] = {{true, 1, 1},  {true, 3, 1}, {true, 5, 1}, {false, 3, 1},
+                 {false, 5, 1}, {true, 3, 3}, {false, 3, 3}};
   for (const auto& c : configs) {
-    const MirrorRig rig = MakeMirrorRig(c.poses, c.board);
+    const MirrorRig rig = MakeMirrorRig(c.poses, c.board, c.scale);
     MirrorCalibrationOptions mo;
     mo.mirror_target = c.board;
     std::vector<std::filesystem::path> names;
@@ -71,10 +75,10 @@ std::string RunCalibrationNoiseExperiments(const CalibrationNoiseOptions& o) {
             SimulateMirrorObservations(rig, noise, 1000 + t), names, mo);
         e.Add(r.camera_from_screen, rig.screen.camera_from_screen);
       }
-      char row[64];
-      std::snprintf(row, sizeof(row), "| %s | %d | %.1f | ",
-                    c.board ? "board on mirror" : "bare mirror", c.poses,
-                    noise);
+      char row[96];
+      std::snprintf(row, sizeof(row), "| %s | %s | %d | %.1f | ",
+                    c.board ? "board on mirror" : "bare mirror",
+                    c.scale == 1 ? "640x480" : "1920x1440", c.poses, noise);
       out += row + e.Cells() + " |\n";
     }
   }

@@ -8,7 +8,7 @@ namespace mesoscan {
 namespace {
 
 // A small run: noise-free corners give a zero error in every mirror row, so
-// the table's first noise column must read 0.000 deg for all five modes.
+// the table's first noise column must read 0.000 deg for all seven rows.
 TEST(CalibrationExperimentsTest, NoiseFreeRowsAreExact) {
   CalibrationNoiseOptions o;
   o.corner_noise_px = {0.0};
@@ -20,7 +20,7 @@ TEST(CalibrationExperimentsTest, NoiseFreeRowsAreExact) {
        at != std::string::npos;
        at = table.find("| 0.0 | 0.000 | 0.000 | 0.00 | 0.00 |", at + 1))
     ++rows;
-  EXPECT_EQ(rows, 5) << table;
+  EXPECT_EQ(rows, 7) << table;
   o.trials = 0;
   EXPECT_THROW(RunCalibrationNoiseExperiments(o), InputError);
 }
