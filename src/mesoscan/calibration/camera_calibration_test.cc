@@ -193,6 +193,25 @@ TEST(CameraCalibrationTest, BadPhotoSets) {
   EXPECT_THROW(CalibrateCamera({dir / "missing.png"}, options), InputError);
   EXPECT_THROW(CalibrateCamera({}, options), InputError);
   EXPECT_THROW(ParseTargetType("dots"), InputError);
+  // Blurred beyond detection: listed as not found, then too few to calibrate.
+  options.target.spacing_mm = 6;
+  std::vector<fs::path> blurred;
+  for (int v = 0; v < 3; ++v) {
+    Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+    pose.translation() = Eigen::Vector3d(-20, -35, 190 + 5 * v);
+    PhotoRenderOptions o;
+    o.blur_sigma = 12;
+    blurred.push_back(dir / ("blur" + std::to_string(v) + ".png"));
+    WriteGray8(blurred.back(),
+               RenderTarget(TrueCamera(), pose, options.target, o));
+  }
+  try {
+    CalibrateCamera(blurred, options);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("found in 0 of 3"), std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(CameraCalibrationTest, ReadsOpenCvCalibrationFiles) {
