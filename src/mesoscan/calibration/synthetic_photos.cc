@@ -43,17 +43,9 @@ void PhotoRenderOptions::Check() const {
 
 std::optional<double> ScreenImage::Trace(const Eigen::Vector3d& origin,
                                          const Eigen::Vector3d& dir) const {
-  if (dir.dot(screen.EmitDirection()) >= 0) return std::nullopt;  // its back
-  const std::optional<Eigen::Vector3d> p =
-      HitFramePlane(screen.camera_from_screen.inverse(), origin, dir);
+  const std::optional<Eigen::Vector2d> p = screen.Trace(origin, dir);
   if (!p) return std::nullopt;
-  const long c =
-      static_cast<long>(std::floor(p->x() / screen.pixel_pitch_mm.x()));
-  const long r =
-      static_cast<long>(std::floor(p->y() / screen.pixel_pitch_mm.y()));
-  if (c < 0 || r < 0 || c >= screen.width_px || r >= screen.height_px)
-    return std::nullopt;
-  return (*pixels)(c, r);
+  return (*pixels)(static_cast<int>(p->x()), static_cast<int>(p->y()));
 }
 
 Plane<uint8_t> RenderPhoto(
@@ -314,8 +306,6 @@ std::vector<Plane<uint8_t>> RenderBallPhotos(
   const int bw = std::max(0, x1 - x0), bh = std::max(0, y1 - y0);
   std::vector<long> hits(static_cast<std::size_t>(bw) * bh * n * n, -2);
   const cv::Mat k = CvCameraMatrix(camera), dist = CvDistortion(camera);
-  const Eigen::Isometry3d screen_from_camera =
-      scene.screen.camera_from_screen.inverse();
   ParallelFor(y0, y1, [&](long ya, long yb) {
     std::vector<cv::Point2d> in, out;
     for (long y = ya; y < yb; ++y) {
@@ -336,18 +326,11 @@ std::vector<Plane<uint8_t>> RenderBallPhotos(
         if (!t) continue;
         hit = -1;
         const Eigen::Vector3d p = *t * ray;
-        const Eigen::Vector3d d =
-            Reflect(ray, (p - scene.centre_in_camera).normalized());
-        if (d.dot(scene.screen.EmitDirection()) >= 0) continue;
-        const auto q = HitFramePlane(screen_from_camera, p, d);
-        if (!q) continue;
-        const long col = static_cast<long>(
-                       std::floor(q->x() / scene.screen.pixel_pitch_mm.x())),
-                   row = static_cast<long>(
-                       std::floor(q->y() / scene.screen.pixel_pitch_mm.y()));
-        if (col >= 0 && row >= 0 && col < scene.screen.width_px &&
-            row < scene.screen.height_px)
-          hit = row * scene.screen.width_px + col;
+        const std::optional<Eigen::Vector2d> q = scene.screen.Trace(
+            p, Reflect(ray, (p - scene.centre_in_camera).normalized()));
+        if (q)
+          hit = static_cast<long>(q->y()) * scene.screen.width_px +
+                static_cast<long>(q->x());
       }
     }
   });

@@ -103,25 +103,34 @@ std::optional<double> Setup::RayToSample(const Eigen::Vector3d& ray) const {
   return t;
 }
 
+std::optional<Eigen::Vector2d> Screen::Trace(const Eigen::Vector3d& origin,
+                                             const Eigen::Vector3d& dir,
+                                             double* t) const {
+  const Eigen::Isometry3d screen_from_camera = camera_from_screen.inverse();
+  const Eigen::Vector3d o = screen_from_camera * origin;
+  const Eigen::Vector3d d = screen_from_camera.linear() * dir;
+  // Light leaves toward -z, so a ray that reaches the emitting side moves +z.
+  if (d.z() <= 1e-12 || o.z() >= 0) return std::nullopt;
+  const double distance = -o.z() / d.z();
+  const Eigen::Vector3d p = o + distance * d;
+  const double sx = p.x() / pixel_pitch_mm.x();
+  const double sy = p.y() / pixel_pitch_mm.y();
+  if (sx < 0 || sy < 0 || sx >= width_px || sy >= height_px)
+    return std::nullopt;
+  if (t) *t = distance;
+  return Eigen::Vector2d(sx, sy);
+}
+
 std::optional<ScreenHit> Setup::TraceToScreens(
     const Eigen::Vector3d& origin, const Eigen::Vector3d& dir) const {
   std::optional<ScreenHit> best;
   double best_t = std::numeric_limits<double>::infinity();
   for (int i = 0; i < static_cast<int>(screens.size()); ++i) {
-    const Screen& s = screens[i];
-    const Eigen::Isometry3d screen_from_camera = s.camera_from_screen.inverse();
-    const Eigen::Vector3d o = screen_from_camera * origin;
-    const Eigen::Vector3d d = screen_from_camera.linear() * dir;
-    // Light leaves toward -z, so a ray that reaches the emitting side moves +z.
-    if (d.z() <= 1e-12 || o.z() >= 0) continue;
-    const double t = -o.z() / d.z();
-    const Eigen::Vector3d p = o + t * d;
-    const double sx = p.x() / s.pixel_pitch_mm.x();
-    const double sy = p.y() / s.pixel_pitch_mm.y();
-    if (sx < 0 || sy < 0 || sx >= s.width_px || sy >= s.height_px) continue;
-    if (t < best_t) {
+    double t = 0;
+    const std::optional<Eigen::Vector2d> p = screens[i].Trace(origin, dir, &t);
+    if (p && t < best_t) {
       best_t = t;
-      best = ScreenHit{i, sx, sy};
+      best = ScreenHit{i, p->x(), p->y()};
     }
   }
   return best;

@@ -32,6 +32,12 @@ struct Screen {
   Eigen::Vector3d EmitDirection() const {
     return -camera_from_screen.linear().col(2);
   }
+  // Where a ray from `origin` along `dir` (camera frame) meets the screen's
+  // lit side inside its area, in continuous screen pixels; `t` gets the
+  // distance along `dir` when not null. nullopt for a miss or the back.
+  std::optional<Eigen::Vector2d> Trace(const Eigen::Vector3d& origin,
+                                       const Eigen::Vector3d& dir,
+                                       double* t = nullptr) const;
 };
 
 // The base plane of the relief; `normal` is unit and faces the camera.
