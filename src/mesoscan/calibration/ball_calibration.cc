@@ -218,7 +218,7 @@ BallCalibration CalibrateScreenWithBall(const Camera& camera,
                 "screen-pattern --code), got " +
                 std::to_string(place.photos.size()));
     for (const Plane<uint8_t>& photo : place.photos)
-      RequireCameraSize(photo, camera, place.name);
+      RequireCameraSize(camera, photo.width(), photo.height(), place.name);
     // The ball lit by the whole screen: the brighter of the first pattern
     // and its complement.
     Plane<uint8_t> lit(camera.width, camera.height);

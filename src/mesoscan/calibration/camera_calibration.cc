@@ -125,7 +125,7 @@ SamplePoseResult EstimateSamplePlane(const Camera& camera,
   Require(thickness_mm >= 0 && std::isfinite(thickness_mm), "--thickness-mm",
           "must be >= 0");
   const Plane<uint8_t> image = ReadGray8(photo);
-  RequireCameraSize(image, camera, photo);
+  RequireCameraSize(camera, image.width(), image.height(), photo.string());
   const std::optional<TargetDetection> detection =
       DetectTarget(image, target, DetectionOptions());
   Require(

@@ -74,15 +74,4 @@ void RequireSameSize(const Plane<uint8_t>& image, const Plane<uint8_t>& first,
               "; use photos of one camera setting together");
 }
 
-void RequireCameraSize(const Plane<uint8_t>& image, const Camera& camera,
-                       const std::filesystem::path& path) {
-  Require(image.width() == camera.width && image.height() == camera.height,
-          path.string(),
-          "photo is " + std::to_string(image.width()) + "x" +
-              std::to_string(image.height()) + " but the setup's camera is " +
-              std::to_string(camera.width) + "x" +
-              std::to_string(camera.height) +
-              "; calibrate the camera at this resolution first");
-}
-
 }  // namespace mesoscan

@@ -42,8 +42,5 @@ double ReprojectionRms(const std::vector<cv::Point3f>& object,
 void RequireSameSize(const Plane<uint8_t>& image, const Plane<uint8_t>& first,
                      const std::filesystem::path& path,
                      const std::filesystem::path& first_path);
-// Throws InputError naming `path` when `image` is not the camera's size.
-void RequireCameraSize(const Plane<uint8_t>& image, const Camera& camera,
-                       const std::filesystem::path& path);
 
 }  // namespace mesoscan

@@ -355,7 +355,8 @@ std::vector<MirrorObservation> DetectMirrorBoards(
       "the screen's and the mirror's boards must use different marker ids");
   std::vector<MirrorObservation> obs(photos.size());
   for (std::size_t i = 0; i < photos.size(); ++i) {
-    RequireCameraSize(photos[i], camera, names[i]);
+    RequireCameraSize(camera, photos[i].width(), photos[i].height(),
+                      names[i].string());
     DetectionOptions reflected;
     reflected.mirrored = true;
     reflected.min_points = o.min_screen_points;

@@ -5,9 +5,20 @@
 #include <vector>
 
 #include "mesoscan/geometry/camera_cv.h"
+#include "mesoscan/util/error.h"
 #include "mesoscan/util/parallel.h"
 
 namespace mesoscan {
+
+void RequireCameraSize(const Camera& camera, int width, int height,
+                       const std::string& where) {
+  Require(width == camera.width && height == camera.height, where,
+          "photo is " + std::to_string(width) + "x" + std::to_string(height) +
+              " but the setup's camera is " + std::to_string(camera.width) +
+              "x" + std::to_string(camera.height) +
+              " (photos of different sizes, or a camera calibrated at another "
+              "resolution?)");
+}
 
 bool Camera::HasDistortion() const {
   for (double d : distortion)

@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <string>
 
 #include "mesoscan/util/image.h"
 
@@ -21,6 +22,11 @@ struct Camera {
   // Pixel of a point in front of the camera, distortion applied.
   Eigen::Vector2d Project(const Eigen::Vector3d& x_in_camera) const;
 };
+
+// Throws InputError("<where>: photo is WxH but the setup's camera is ...")
+// when a photo of width x height does not fit the camera.
+void RequireCameraSize(const Camera& camera, int width, int height,
+                       const std::string& where);
 
 // Unit rays of every pixel, computed once: undistortion is iterative, so
 // kernels read rays from this map rather than undistort per pixel.

@@ -16,18 +16,6 @@ namespace mesoscan {
 namespace fs = std::filesystem;
 namespace {
 
-void RequireCameraSize(const Plane<uint16_t>& image, const fs::path& path,
-                       const Setup& setup) {
-  Require(image.width() == setup.camera.width &&
-              image.height() == setup.camera.height,
-          path.string(),
-          "image is " + std::to_string(image.width()) + "x" +
-              std::to_string(image.height()) + " but the setup's camera is " +
-              std::to_string(setup.camera.width) + "x" +
-              std::to_string(setup.camera.height) +
-              " (images of different sizes?)");
-}
-
 // Reads `paths` with all threads; every image must have the camera's size.
 std::vector<Plane<uint16_t>> ReadAll(const std::vector<fs::path>& paths,
                                      const Setup& setup) {
@@ -35,7 +23,8 @@ std::vector<Plane<uint16_t>> ReadAll(const std::vector<fs::path>& paths,
   ParallelFor(0, static_cast<long>(paths.size()), [&](long b, long e) {
     for (long i = b; i < e; ++i) {
       images[i] = ReadIntensity(paths[i]);
-      RequireCameraSize(images[i], paths[i], setup);
+      RequireCameraSize(setup.camera, images[i].width(), images[i].height(),
+                        paths[i].string());
     }
   });
   return images;
@@ -113,7 +102,8 @@ Recovery RecoverCapture(const fs::path& dir, const RecoverOptions& options) {
   Plane<uint16_t> black;
   if (!manifest.black.empty() && options.subtract_black) {
     black = ReadIntensity(manifest.black);
-    RequireCameraSize(black, manifest.black, r.setup);
+    RequireCameraSize(r.setup.camera, black.width(), black.height(),
+                      manifest.black.string());
   }
   const int w = r.setup.camera.width, h = r.setup.camera.height;
   if (r.method == RecoveryMethod::kSingle) {
@@ -152,7 +142,8 @@ Recovery RecoverCapture(const fs::path& dir, const RecoverOptions& options) {
                 &r.lights);
   } else if (!manifest.white.empty()) {
     const Plane<uint16_t> image = ReadIntensity(manifest.white);
-    RequireCameraSize(image, manifest.white, r.setup);
+    RequireCameraSize(r.setup.camera, image.width(), image.height(),
+                      manifest.white.string());
     Plane<float> white(w, h);
     for (std::size_t i = 0; i < white.size(); ++i)
       white.data()[i] =
