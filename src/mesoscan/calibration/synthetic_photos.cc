@@ -106,41 +106,37 @@ Plane<uint8_t> RenderTarget(const Camera& camera,
       o);
 }
 
+std::optional<Eigen::Vector2d> MirrorScene::MirrorPoint(
+    const Eigen::Vector3d& ray) const {
+  const auto p =
+      HitFramePlane(camera_from_mirror.inverse(), Eigen::Vector3d::Zero(), ray);
+  if (!p || p->x() < 0 || p->y() < 0 || p->x() > mirror_size_mm.x() ||
+      p->y() > mirror_size_mm.y())
+    return std::nullopt;
+  return p->head<2>();
+}
+
+Eigen::AlignedBox2d MirrorScene::Sheet() const {
+  if (!target) return Eigen::AlignedBox2d();  // empty
+  const Eigen::AlignedBox2d sheet = TargetSheet(*target);
+  return {sheet.min() + target_origin_mm, sheet.max() + target_origin_mm};
+}
+
 Plane<uint8_t> RenderMirrorPhoto(const Camera& camera, const MirrorScene& scene,
                                  const PhotoRenderOptions& o) {
   MESO_CHECK(scene.screen.pixels != nullptr);
-  std::function<double(double, double)> reflectance;
-  Eigen::Vector2d target_min(0, 0), target_max(-1, -1);
-  if (scene.target) {
-    reflectance = TargetReflectance(*scene.target);
-    const std::vector<Eigen::Vector3d> pts = TargetPoints(*scene.target);
-    const double s = scene.target->spacing_mm;
-    // The printed sheet: the board (ChArUco) or the points plus a margin.
-    Eigen::Vector2d lo(0, 0), hi(0, 0);
-    for (const auto& p : pts) hi = hi.cwiseMax(p.head<2>());
-    if (scene.target->type == TargetType::kCharuco) {
-      hi = Eigen::Vector2d(scene.target->columns * s, scene.target->rows * s);
-    } else {
-      lo -= Eigen::Vector2d(s, s);
-      hi += Eigen::Vector2d(s, s);
-    }
-    target_min = scene.target_origin_mm + lo;
-    target_max = scene.target_origin_mm + hi;
-  }
+  const std::function<double(double, double)> reflectance =
+      scene.target ? TargetReflectance(*scene.target) : nullptr;
+  const Eigen::AlignedBox2d sheet = scene.Sheet();
   const Eigen::Isometry3d mirror_from_camera =
       scene.camera_from_mirror.inverse();
   const Eigen::Vector3d normal = scene.camera_from_mirror.linear().col(2);
   return RenderPhoto(
       camera,
       [&](const Eigen::Vector3d& ray) {
-        const auto p =
-            HitFramePlane(mirror_from_camera, Eigen::Vector3d::Zero(), ray);
-        if (!p || p->x() < 0 || p->y() < 0 ||
-            p->x() > scene.mirror_size_mm.x() ||
-            p->y() > scene.mirror_size_mm.y())
-          return kBackground;
-        if (p->x() >= target_min.x() && p->y() >= target_min.y() &&
-            p->x() <= target_max.x() && p->y() <= target_max.y()) {
+        const std::optional<Eigen::Vector2d> p = scene.MirrorPoint(ray);
+        if (!p) return kBackground;
+        if (sheet.contains(*p)) {
           const double r = reflectance(p->x() - scene.target_origin_mm.x(),
                                        p->y() - scene.target_origin_mm.y());
           return kPaperBlack + (kPaperWhite - kPaperBlack) * r;
@@ -245,7 +241,7 @@ std::vector<MirrorObservation> SimulateMirrorObservations(const MirrorRig& rig,
   std::vector<MirrorObservation> out;
   for (const MirrorScene& m : rig.scenes) {
     MirrorObservation o;
-    Eigen::Vector2d sheet_lo(0, 0), sheet_hi(-1, -1);
+    const Eigen::AlignedBox2d sheet = m.Sheet();
     if (m.target) {
       o.mirror.emplace();
       const std::vector<Eigen::Vector3d> pts = TargetPoints(*m.target);
@@ -258,25 +254,14 @@ std::vector<MirrorObservation> SimulateMirrorObservations(const MirrorRig& rig,
         o.mirror->image.push_back(noisy(px));
         o.mirror->index.push_back(static_cast<int>(k));
       }
-      sheet_lo = m.target_origin_mm;
-      sheet_hi = m.target_origin_mm +
-                 Eigen::Vector2d(m.target->columns, m.target->rows) *
-                     m.target->spacing_mm;
     }
     const Eigen::Affine3d h =
         ReflectionAcrossFramePlane(m.camera_from_mirror, m.mirror_offset_mm);
-    const Eigen::Isometry3d mirror_from_camera = m.camera_from_mirror.inverse();
     for (std::size_t k = 0; k < screen_pts.size(); ++k) {
       const Eigen::Vector3d v =
           h * (rig.screen.camera_from_screen * screen_pts[k]);
-      const auto hit = HitFramePlane(mirror_from_camera,
-                                     Eigen::Vector3d::Zero(), v.normalized());
-      if (!hit || hit->x() < 0 || hit->y() < 0 ||
-          hit->x() > m.mirror_size_mm.x() || hit->y() > m.mirror_size_mm.y())
-        continue;
-      if (hit->x() >= sheet_lo.x() && hit->y() >= sheet_lo.y() &&
-          hit->x() <= sheet_hi.x() && hit->y() <= sheet_hi.y())
-        continue;
+      const std::optional<Eigen::Vector2d> hit = m.MirrorPoint(v.normalized());
+      if (!hit || sheet.contains(*hit)) continue;
       const Eigen::Vector2d px = rig.camera.Project(v);
       if (!InImage(rig.camera, px)) continue;
       o.screen.image.push_back(noisy(px));

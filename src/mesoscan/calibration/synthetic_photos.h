@@ -60,6 +60,12 @@ struct MirrorScene {
   Eigen::Vector2d target_origin_mm{10, 10};
   double mirror_offset_mm = 0;
   ScreenImage screen;
+
+  // Where a camera ray meets the mirror's front plane inside its area, in
+  // mirror-frame mm.
+  std::optional<Eigen::Vector2d> MirrorPoint(const Eigen::Vector3d& ray) const;
+  // The printed sheet in mirror-frame mm (empty for a bare mirror).
+  Eigen::AlignedBox2d Sheet() const;
 };
 Plane<uint8_t> RenderMirrorPhoto(const Camera& camera, const MirrorScene& scene,
                                  const PhotoRenderOptions& options);

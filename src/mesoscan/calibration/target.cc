@@ -209,26 +209,29 @@ std::optional<TargetDetection> DetectTarget(const Plane<uint8_t>& photo,
   return d;
 }
 
+Eigen::AlignedBox2d TargetSheet(const TargetOptions& t) {
+  const double s = t.spacing_mm;
+  if (t.type == TargetType::kCharuco)
+    return {Eigen::Vector2d(0, 0), Eigen::Vector2d(t.columns * s, t.rows * s)};
+  const double width =
+      (t.type == TargetType::kAsymmetricCircles ? 2 * t.columns : t.columns) *
+      s;
+  return {Eigen::Vector2d(-s, -s), Eigen::Vector2d(width, t.rows * s)};
+}
+
 Plane<uint8_t> DrawTarget(const TargetOptions& t, double pixels_per_mm) {
   t.Check();
   Require(pixels_per_mm > 0, "target", "pixels per mm must be positive");
   const auto reflectance = TargetReflectance(t);
-  const double s = t.spacing_mm;
-  // ChArUco: exactly the board; grids: the points plus a margin.
-  const double margin = t.type == TargetType::kCharuco ? 0 : s;
-  const double width = t.type == TargetType::kCharuco ? t.columns * s
-                       : t.type == TargetType::kAsymmetricCircles
-                           ? (2 * t.columns) * s + s
-                           : t.columns * s + s;
-  const double height =
-      t.type == TargetType::kCharuco ? t.rows * s : t.rows * s + s;
-  const int w = static_cast<int>(std::lround(width * pixels_per_mm)),
-            h = static_cast<int>(std::lround(height * pixels_per_mm));
+  const Eigen::AlignedBox2d sheet = TargetSheet(t);
+  const Eigen::Vector2d size = sheet.sizes() * pixels_per_mm;
+  const int w = static_cast<int>(std::lround(size.x())),
+            h = static_cast<int>(std::lround(size.y()));
   Plane<uint8_t> out(w, h);
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x)
-      out(x, y) = reflectance((x + 0.5) / pixels_per_mm - margin,
-                              (y + 0.5) / pixels_per_mm - margin) > 0.5
+      out(x, y) = reflectance((x + 0.5) / pixels_per_mm + sheet.min().x(),
+                              (y + 0.5) / pixels_per_mm + sheet.min().y()) > 0.5
                       ? 255
                       : 0;
   return out;
@@ -237,15 +240,12 @@ Plane<uint8_t> DrawTarget(const TargetOptions& t, double pixels_per_mm) {
 std::function<double(double, double)> TargetReflectance(
     const TargetOptions& t) {
   t.Check();
-  const double s = t.spacing_mm;
   if (t.type == TargetType::kCharuco) return CharucoReflectance(t);
+  const double s = t.spacing_mm;
   const std::vector<Eigen::Vector3d> points = TargetPoints(t);
-  return [t, points, s](double x, double y) {
-    const double width =
-        (t.type == TargetType::kAsymmetricCircles ? 2 * t.columns : t.columns) *
-        s;
-    const double height = t.rows * s;
-    if (x < -s || y < -s || x > width || y > height) return 1.0;
+  const Eigen::AlignedBox2d sheet = TargetSheet(t);
+  return [t, points, s, sheet](double x, double y) {
+    if (!sheet.contains(Eigen::Vector2d(x, y))) return 1.0;
     if (t.type == TargetType::kChessboard) {
       if (x >= t.columns * s || y >= t.rows * s) return 1.0;
       const long i = static_cast<long>(std::floor(x / s)),

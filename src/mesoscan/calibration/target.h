@@ -5,6 +5,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <functional>
 #include <optional>
 #include <string>
@@ -58,13 +59,17 @@ std::optional<TargetDetection> DetectTarget(const Plane<uint8_t>& photo,
                                             const TargetOptions& target,
                                             const DetectionOptions& options);
 
+// The printed sheet on the target's plane, mm: ChArUco exactly the board,
+// grids their points plus a margin of one spacing.
+Eigen::AlignedBox2d TargetSheet(const TargetOptions& target);
+
 // Reflectance (0 black, 1 white) of the printed target at (x, y) mm on its
-// plane, white paper with a margin of one spacing around the points.
+// plane, white paper outside the marks (and outside the sheet).
 std::function<double(double, double)> TargetReflectance(
     const TargetOptions& target);
 
-// The target drawn at `pixels_per_mm` (white margin of one spacing for
-// grids; ChArUco: exactly the board), for printing or showing on a screen.
+// The target's sheet drawn at `pixels_per_mm`, for printing or showing on a
+// screen.
 Plane<uint8_t> DrawTarget(const TargetOptions& target, double pixels_per_mm);
 
 }  // namespace mesoscan
