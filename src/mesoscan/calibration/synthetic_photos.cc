@@ -48,6 +48,44 @@ std::optional<double> ScreenImage::Trace(const Eigen::Vector3d& origin,
   return (*pixels)(static_cast<int>(p->x()), static_cast<int>(p->y()));
 }
 
+namespace {
+
+// Unit camera rays of the n x n sub-samples of pixels [x0, x1) of row y, in
+// pixel order.
+void SubsampleRays(const cv::Mat& k, const cv::Mat& dist, long y, int x0,
+                   int x1, int n, std::vector<Eigen::Vector3d>* rays) {
+  std::vector<cv::Point2d> in, out;
+  for (int x = x0; x < x1; ++x)
+    for (int sy = 0; sy < n; ++sy)
+      for (int sx = 0; sx < n; ++sx)
+        in.emplace_back(x - 0.5 + (sx + 0.5) / n, y - 0.5 + (sy + 0.5) / n);
+  rays->clear();
+  if (in.empty()) return;
+  cv::undistortPoints(in, out, k, dist);
+  for (const cv::Point2d& u : out)
+    rays->push_back(Eigen::Vector3d(u.x, u.y, 1).normalized());
+}
+
+// A photo from its shade (8-bit levels, CV_64F): defocused, seeded noise,
+// rounded and clamped.
+Plane<uint8_t> ToPhoto(cv::Mat shade, const PhotoRenderOptions& o,
+                       uint64_t seed) {
+  if (o.blur_sigma > 0)
+    cv::GaussianBlur(shade, shade, cv::Size(0, 0), o.blur_sigma);
+  Plane<uint8_t> image(shade.cols, shade.rows);
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> noise(0, o.noise_sigma);
+  for (int y = 0; y < shade.rows; ++y)
+    for (int x = 0; x < shade.cols; ++x) {
+      const double v =
+          shade.at<double>(y, x) + (o.noise_sigma > 0 ? noise(rng) : 0);
+      image(x, y) = static_cast<uint8_t>(std::clamp(std::lround(v), 0L, 255L));
+    }
+  return image;
+}
+
+}  // namespace
+
 Plane<uint8_t> RenderPhoto(
     const Camera& camera,
     const std::function<double(const Eigen::Vector3d&)>& radiance,
@@ -57,36 +95,17 @@ Plane<uint8_t> RenderPhoto(
   const cv::Mat k = CvCameraMatrix(camera), dist = CvDistortion(camera);
   cv::Mat shade(camera.height, camera.width, CV_64F);
   ParallelFor(0, camera.height, [&](long y0, long y1) {
-    std::vector<cv::Point2d> in, out;
+    std::vector<Eigen::Vector3d> rays;
     for (long y = y0; y < y1; ++y) {
-      in.clear();
-      for (int x = 0; x < camera.width; ++x)
-        for (int sy = 0; sy < n; ++sy)
-          for (int sx = 0; sx < n; ++sx)
-            in.emplace_back(x - 0.5 + (sx + 0.5) / n, y - 0.5 + (sy + 0.5) / n);
-      cv::undistortPoints(in, out, k, dist);
+      SubsampleRays(k, dist, y, 0, camera.width, n, &rays);
       for (int x = 0; x < camera.width; ++x) {
         double sum = 0;
-        for (int s = 0; s < n * n; ++s) {
-          const cv::Point2d& u = out[x * n * n + s];
-          sum += radiance(Eigen::Vector3d(u.x, u.y, 1).normalized());
-        }
+        for (int s = 0; s < n * n; ++s) sum += radiance(rays[x * n * n + s]);
         shade.at<double>(static_cast<int>(y), x) = sum / (n * n);
       }
     }
   });
-  if (o.blur_sigma > 0)
-    cv::GaussianBlur(shade, shade, cv::Size(0, 0), o.blur_sigma);
-  Plane<uint8_t> image(camera.width, camera.height);
-  std::mt19937_64 rng(o.seed);
-  std::normal_distribution<double> noise(0, o.noise_sigma);
-  for (int y = 0; y < camera.height; ++y)
-    for (int x = 0; x < camera.width; ++x) {
-      const double v =
-          shade.at<double>(y, x) + (o.noise_sigma > 0 ? noise(rng) : 0);
-      image(x, y) = static_cast<uint8_t>(std::clamp(std::lround(v), 0L, 255L));
-    }
-  return image;
+  return ToPhoto(shade, o, o.seed);
 }
 
 Plane<uint8_t> RenderTarget(const Camera& camera,
@@ -292,18 +311,11 @@ std::vector<Plane<uint8_t>> RenderBallPhotos(
   std::vector<long> hits(static_cast<std::size_t>(bw) * bh * n * n, -2);
   const cv::Mat k = CvCameraMatrix(camera), dist = CvDistortion(camera);
   ParallelFor(y0, y1, [&](long ya, long yb) {
-    std::vector<cv::Point2d> in, out;
+    std::vector<Eigen::Vector3d> rays;
     for (long y = ya; y < yb; ++y) {
-      in.clear();
-      for (int x = x0; x < x1; ++x)
-        for (int sy = 0; sy < n; ++sy)
-          for (int sx = 0; sx < n; ++sx)
-            in.emplace_back(x - 0.5 + (sx + 0.5) / n, y - 0.5 + (sy + 0.5) / n);
-      if (in.empty()) continue;
-      cv::undistortPoints(in, out, k, dist);
-      for (std::size_t i = 0; i < out.size(); ++i) {
-        const Eigen::Vector3d ray =
-            Eigen::Vector3d(out[i].x, out[i].y, 1).normalized();
+      SubsampleRays(k, dist, y, x0, x1, n, &rays);
+      for (std::size_t i = 0; i < rays.size(); ++i) {
+        const Eigen::Vector3d& ray = rays[i];
         long& hit = hits[(y - y0) * static_cast<std::size_t>(bw) * n * n + i];
         const std::optional<double> t =
             RaySphere(Eigen::Vector3d::Zero(), ray, scene.centre_in_camera,
@@ -324,27 +336,19 @@ std::vector<Plane<uint8_t>> RenderBallPhotos(
     const Plane<uint8_t>& screen = screen_images[image];
     MESO_CHECK(screen.width() == scene.screen.width_px &&
                screen.height() == scene.screen.height_px);
-    Plane<uint8_t> photo(camera.width, camera.height);
-    std::mt19937_64 rng(o.seed + 7919 * image);
-    std::normal_distribution<double> noise(0, o.noise_sigma);
-    for (int y = 0; y < camera.height; ++y)
-      for (int x = 0; x < camera.width; ++x) {
-        double v = kCloth;
-        if (x >= x0 && x < x1 && y >= y0 && y < y1) {
-          double sum = 0;
-          const long* h =
-              &hits[((y - y0) * static_cast<std::size_t>(bw) + (x - x0)) * n *
-                    n];
-          for (int s = 0; s < n * n; ++s)
-            sum += h[s] == -2   ? kCloth
-                   : h[s] == -1 ? kMirror * kRoom
-                                : kMirror * screen.data()[h[s]];
-          v = sum / (n * n);
-        }
-        if (o.noise_sigma > 0) v += noise(rng);
-        photo(x, y) =
-            static_cast<uint8_t>(std::clamp(std::lround(v), 0L, 255L));
+    cv::Mat shade(camera.height, camera.width, CV_64F, cv::Scalar(kCloth));
+    for (int y = y0; y < y1; ++y)
+      for (int x = x0; x < x1; ++x) {
+        double sum = 0;
+        const long* h =
+            &hits[((y - y0) * static_cast<std::size_t>(bw) + (x - x0)) * n * n];
+        for (int s = 0; s < n * n; ++s)
+          sum += h[s] == -2   ? kCloth
+                 : h[s] == -1 ? kMirror * kRoom
+                              : kMirror * screen.data()[h[s]];
+        shade.at<double>(y, x) = sum / (n * n);
       }
+    Plane<uint8_t> photo = ToPhoto(shade, o, o.seed + 7919 * image);
     photos.push_back(std::move(photo));
   }
   return photos;
