@@ -54,15 +54,25 @@ std::vector<Eigen::Vector2d> SubPixelEdges(const cv::Mat& gray) {
   return points;
 }
 
-// Normalised distance of p from an ellipse, in pixels (approximately).
+// p in units of the ellipse (centre, semi-axes, angle): 1 on the outline.
+double NormalizedRadius(const Eigen::Vector2d& centre,
+                        const Eigen::Vector2d& semi_axes, double angle_deg,
+                        const Eigen::Vector2d& p) {
+  const double angle = angle_deg * M_PI / 180;
+  const Eigen::Vector2d d = p - centre;
+  const double u = std::cos(angle) * d.x() + std::sin(angle) * d.y(),
+               v = -std::sin(angle) * d.x() + std::cos(angle) * d.y();
+  return std::sqrt((u * u) / (semi_axes.x() * semi_axes.x()) +
+                   (v * v) / (semi_axes.y() * semi_axes.y()));
+}
+
+// Distance of p from an ellipse, in pixels (approximately).
 double EllipseDistance(const cv::RotatedRect& e, const Eigen::Vector2d& p) {
-  const double a = e.size.width / 2, b = e.size.height / 2;
-  const double angle = e.angle * M_PI / 180;
-  const double dx = p.x() - e.center.x, dy = p.y() - e.center.y;
-  const double u = std::cos(angle) * dx + std::sin(angle) * dy,
-               v = -std::sin(angle) * dx + std::cos(angle) * dy;
-  const double rho = std::sqrt((u * u) / (a * a) + (v * v) / (b * b));
-  return std::abs(rho - 1) * std::sqrt(a * b);
+  const Eigen::Vector2d semi_axes(e.size.width / 2, e.size.height / 2);
+  return std::abs(NormalizedRadius(Eigen::Vector2d(e.center.x, e.center.y),
+                                   semi_axes, e.angle, p) -
+                  1) *
+         std::sqrt(semi_axes.x() * semi_axes.y());
 }
 
 // The cone axis and cos(half-angle) of unit rays on a circle.
@@ -92,8 +102,7 @@ double RayDistance(const Eigen::Isometry3d& camera_from_screen, const Ray& r) {
 
 // Each screen point X = sx a1 + sy a2 + t lies on its ray: the components
 // perpendicular to the ray vanish, linear in (a1, a2, t).
-Eigen::Isometry3d LinearScreenPose(const std::vector<Ray>& rays,
-                                   const Screen& screen) {
+Eigen::Isometry3d LinearScreenPose(const std::vector<Ray>& rays) {
   Eigen::MatrixXd a(3 * rays.size(), 9);
   Eigen::VectorXd b(3 * rays.size());
   for (std::size_t k = 0; k < rays.size(); ++k) {
@@ -112,7 +121,6 @@ Eigen::Isometry3d LinearScreenPose(const std::vector<Ray>& rays,
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
   pose.linear() = NearestRotation(r);
   pose.translation() = s.segment<3>(6);
-  (void)screen;
   return pose;
 }
 
@@ -232,21 +240,16 @@ BallCalibration CalibrateScreenWithBall(const Camera& camera,
         DecodeScreenCode(place.photos, screen, o.code);
     // Pixels well inside the outline that decode.
     std::vector<Ray> here;
-    const double inner =
-        std::min(r.fit.axes_px.x(), r.fit.axes_px.y()) - o.outline_margin_px;
-    const double angle = r.fit.angle_deg * M_PI / 180;
+    // The outline shrunk by the margin, in units of the ellipse.
+    const double inside = 1 - o.outline_margin_px / std::min(r.fit.axes_px.x(),
+                                                             r.fit.axes_px.y());
     for (int y = 0; y < camera.height; ++y)
       for (int x = 0; x < camera.width; ++x) {
         const float sx = map.sx(x, y), sy = map.sy(x, y);
-        if (!std::isfinite(sx)) continue;
-        const double dx = x - r.fit.centre_px.x(), dy = y - r.fit.centre_px.y();
-        const double u = std::cos(angle) * dx + std::sin(angle) * dy,
-                     v = -std::sin(angle) * dx + std::cos(angle) * dy;
-        const double a = r.fit.axes_px.x() * inner /
-                         std::min(r.fit.axes_px.x(), r.fit.axes_px.y()),
-                     b = r.fit.axes_px.y() * inner /
-                         std::min(r.fit.axes_px.x(), r.fit.axes_px.y());
-        if (u * u / (a * a) + v * v / (b * b) > 1) continue;
+        if (!std::isfinite(sx) ||
+            NormalizedRadius(r.fit.centre_px, r.fit.axes_px, r.fit.angle_deg,
+                             Eigen::Vector2d(x, y)) > inside)
+          continue;
         const Eigen::Vector3d d = camera.PixelRay(x, y);
         const std::optional<double> t = RaySphere(
             Eigen::Vector3d::Zero(), d, r.fit.centre_in_camera, o.radius_mm);
@@ -271,7 +274,7 @@ BallCalibration CalibrateScreenWithBall(const Camera& camera,
     }
     result.places.push_back(r);
   }
-  Eigen::Isometry3d start = LinearScreenPose(rays, screen);
+  Eigen::Isometry3d start = LinearScreenPose(rays);
   auto refine = [&](const Eigen::Isometry3d& from,
                     const std::vector<char>& use) {
     Eigen::VectorXd params = Eigen::VectorXd::Zero(6);
