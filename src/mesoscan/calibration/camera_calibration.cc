@@ -138,14 +138,22 @@ SamplePoseResult EstimateSamplePlane(const Camera& camera,
   SamplePoseResult result;
   const Eigen::Isometry3d camera_from_target =
       SolvePnP(camera, object, corners, &result.rms_px);
-  const Eigen::Matrix3d r = camera_from_target.linear();
-  const Eigen::Vector3d t = camera_from_target.translation();
-  result.normal = r.col(2);
-  if (result.normal.dot(t) > 0)
-    result.normal = -result.normal;  // toward the camera
-  // The target's points lie on its top face; the base plane is below it.
-  result.point = t - thickness_mm * result.normal;
+  const SamplePlane plane =
+      SamplePlaneFromTargetPose(camera_from_target, thickness_mm);
+  result.point = plane.point;
+  result.normal = plane.normal;
   return result;
+}
+
+SamplePlane SamplePlaneFromTargetPose(
+    const Eigen::Isometry3d& camera_from_target, double thickness_mm) {
+  const Eigen::Vector3d t = camera_from_target.translation();
+  SamplePlane plane;
+  plane.normal = camera_from_target.linear().col(2);
+  if (plane.normal.dot(t) > 0) plane.normal = -plane.normal;  // toward camera
+  // The target's points lie on its top face; the base plane is below it.
+  plane.point = t - thickness_mm * plane.normal;
+  return plane;
 }
 
 void MergeCameraIntoSetup(const fs::path& setup_path, const Camera& camera) {

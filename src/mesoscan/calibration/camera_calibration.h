@@ -4,12 +4,14 @@
 // underneath. Also reading an existing OpenCV calibration file.
 #pragma once
 
+#include <Eigen/Geometry>
 #include <filesystem>
 #include <string>
 #include <vector>
 
 #include "mesoscan/calibration/target.h"
 #include "mesoscan/geometry/camera.h"
+#include "mesoscan/geometry/setup.h"
 
 namespace mesoscan {
 
@@ -43,6 +45,11 @@ CameraCalibration CalibrateCamera(
 // A FileStorage file (XML/YAML) from OpenCV's calibration sample:
 // camera_matrix, distortion_coefficients, image_width, image_height.
 Camera ReadOpenCvCalibration(const std::filesystem::path& path);
+
+// The base plane under a target at camera_from_target whose printed face is
+// thickness_mm above it; the normal faces the camera.
+SamplePlane SamplePlaneFromTargetPose(
+    const Eigen::Isometry3d& camera_from_target, double thickness_mm);
 
 // The sample's base plane from one photo of a target laid where the sample
 // will be (thesis 5.5): the target's pose by PnP with the calibrated camera,

@@ -47,6 +47,19 @@ void PrintPose(const char* what, const Eigen::Isometry3d& pose) {
       aa.axis().y(), aa.axis().z());
 }
 
+// Checks and writes the updated setup over `path` (atomically) and says so.
+void WriteMergedSetup(const std::string& path, const Setup& setup) {
+  setup.Check(path);
+  WriteSetup(path, setup);
+  std::printf("merged into %s\n", path.c_str());
+}
+
+// --setup and --screen of the screen calibrations.
+void AddScreenOptions(CLI::App* app, std::string* setup, std::string* screen) {
+  app->add_option("--setup", *setup, "setup.json to update")->required();
+  app->add_option("--screen", *screen, "screen name")->required();
+}
+
 std::vector<std::filesystem::path> SortedImages(
     const std::filesystem::path& dir) {
   Require(std::filesystem::is_directory(dir), dir.string(),
@@ -189,9 +202,7 @@ int RunCalibrate(int argc, char** argv) {
     MirrorCalibrationOptions mirror_options;
     bool bare = false;
     mirror->add_option("photos", mirror_photos, "mirror photos")->required();
-    mirror->add_option("--setup", mirror_setup, "setup.json to update")
-        ->required();
-    mirror->add_option("--screen", mirror_screen, "screen name")->required();
+    AddScreenOptions(mirror, &mirror_setup, &mirror_screen);
     mirror->add_flag("--bare-mirror", bare,
                      "no board on the mirror (3 or more tilts needed)");
     mirror
@@ -208,8 +219,7 @@ int RunCalibrate(int argc, char** argv) {
     BallCalibrationOptions ball_options;
     ball->add_option("places", ball_dirs, "one folder of photos per place")
         ->required();
-    ball->add_option("--setup", ball_setup, "setup.json to update")->required();
-    ball->add_option("--screen", ball_screen, "screen name")->required();
+    AddScreenOptions(ball, &ball_setup, &ball_screen);
     ball->add_option("--radius-mm", ball_options.radius_mm, "ball radius")
         ->required();
 
@@ -223,15 +233,10 @@ int RunCalibrate(int argc, char** argv) {
       s.camera = c.camera;
       PrintCamera(c.camera);
       PrintPose("target pose (camera_from_target)", c.camera_from_target);
-      if (tcl_sample) {
-        Eigen::Vector3d n = c.camera_from_target.linear().col(2);
-        if (n.dot(c.camera_from_target.translation()) > 0) n = -n;
-        s.sample.normal = n;
-        s.sample.point = c.camera_from_target.translation() - tcl_thickness * n;
-      }
-      s.Check(tcl_setup);
-      WriteSetup(tcl_setup, s);
-      std::printf("merged into %s\n", tcl_setup.c_str());
+      if (tcl_sample)
+        s.sample =
+            SamplePlaneFromTargetPose(c.camera_from_target, tcl_thickness);
+      WriteMergedSetup(tcl_setup, s);
       return 0;
     }
     if (*pattern) {
@@ -288,9 +293,7 @@ int RunCalibrate(int argc, char** argv) {
           c.photos.size(), c.rms_px, c.spread_deg, c.spread_mm);
       PrintPose("camera_from_screen", c.camera_from_screen);
       screen.camera_from_screen = c.camera_from_screen;
-      s.Check(mirror_setup);
-      WriteSetup(mirror_setup, s);
-      std::printf("merged into %s\n", mirror_setup.c_str());
+      WriteMergedSetup(mirror_setup, s);
       return 0;
     }
     if (*ball) {
@@ -318,9 +321,7 @@ int RunCalibrate(int argc, char** argv) {
                   c.rms_mm, c.rms_deg);
       PrintPose("camera_from_screen", c.camera_from_screen);
       screen.camera_from_screen = c.camera_from_screen;
-      s.Check(ball_setup);
-      WriteSetup(ball_setup, s);
-      std::printf("merged into %s\n", ball_setup.c_str());
+      WriteMergedSetup(ball_setup, s);
       return 0;
     }
     if (*sample) {
@@ -330,13 +331,12 @@ int RunCalibrate(int argc, char** argv) {
                                                      sample_options, thickness);
       s.sample.point = r.point;
       s.sample.normal = r.normal;
-      WriteSetup(sample_setup, s);
       std::printf(
           "base plane: point [%.3f, %.3f, %.3f] mm, normal [%.5f, %.5f, %.5f], "
           "rms %.3f px\n",
           r.point.x(), r.point.y(), r.point.z(), r.normal.x(), r.normal.y(),
           r.normal.z(), r.rms_px);
-      std::printf("merged into %s\n", sample_setup.c_str());
+      WriteMergedSetup(sample_setup, s);
       return 0;
     }
     if (*import) {
