@@ -30,10 +30,19 @@ void AddRenderOptions(CLI::App* app, RenderOptions* o) {
       ->capture_default_str();
   app->add_option("--bits", o->bit_depth, "8 or 16")->capture_default_str();
   app->add_option("--seed", o->seed, "noise seed")->capture_default_str();
+  app->add_option("--footprint-samples", o->footprint_samples,
+                  "screen images: sub-pixel rays per axis of a camera pixel")
+      ->capture_default_str();
+  app->add_option("--lobe-samples", o->lobe_samples,
+                  "screen images: lobe directions per axis and sub-pixel ray")
+      ->capture_default_str();
+  app->add_flag("--perfect-mirror", o->perfect_mirror,
+                "screen images: a lobe of width 0 (ignores --phong)");
 }
 
 void AddRecoverOptions(CLI::App* app, RecoverOptions* o, RecoverFlags* f) {
-  app->add_option("--method", f->method, "auto, single, decode or codify")
+  app->add_option("--method", f->method,
+                  "auto, single, decode, codify or phase")
       ->capture_default_str();
   app->add_option("--threshold", o->threshold.threshold,
                   "t for single/decode: lowest highlight intensity, fraction "
@@ -62,6 +71,25 @@ void AddRecoverOptions(CLI::App* app, RecoverOptions* o, RecoverFlags* f) {
   app->add_flag("--no-black", f->no_black,
                 "do not subtract the capture's black frame");
   app->add_flag("--filter", o->filter, "bilateral-filter the normal map");
+  app->add_option("--min-modulation", o->phase.min_modulation,
+                  "phase: a period counts when its contrast is at least this "
+                  "share of the white level's")
+      ->capture_default_str();
+  app->add_option("--trusted-modulation", o->phase.trusted_modulation,
+                  "phase: a period this contrasty that disagrees rejects the "
+                  "pixel; a fainter one is left out")
+      ->capture_default_str();
+  app->add_option("--max-disagreement", o->phase.max_disagreement,
+                  "phase: largest disagreement between periods, in periods")
+      ->capture_default_str();
+  app->add_option("--lobe-tolerance", o->phase.lobe_tolerance,
+                  "phase: largest contrast deviation from one lobe's "
+                  "prediction (a crease fits none)")
+      ->capture_default_str();
+  app->add_option("--edge-margin", o->phase.edge_margin,
+                  "phase: reject positions within 1/2 px + this many lobe "
+                  "sigmas of a screen edge")
+      ->capture_default_str();
   app->add_option("--sigma-spatial", o->bilateral.sigma_spatial,
                   "filter: pixels")
       ->capture_default_str();

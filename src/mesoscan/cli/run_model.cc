@@ -22,12 +22,15 @@ int RunModel(int argc, char** argv) {
     std::string type = "CODEDILLUMINATION_GRAY_COMPLEMENTS", out, name;
     int horizontal = 64, vertical = 64;
     bool least_squares = false;
+    std::vector<double> periods{1024, 128, 16};
+    int steps = 4;
+    double gamma = 2.2;
     create
         ->add_option(
             "--type", type,
             "SINGLE, CODEDILLUMINATION, CODEDILLUMINATION_COMPLEMENTS, "
             "CODEDILLUMINATION_GRAY, CODEDILLUMINATION_GRAY_COMPLEMENTS, "
-            "HADAMARD")
+            "CODEDILLUMINATION_XOR_COMPLEMENTS, HADAMARD, PHASESHIFT")
         ->capture_default_str();
     create
         ->add_option("--horizontal", horizontal, "lights across (all screens)")
@@ -35,13 +38,35 @@ int RunModel(int argc, char** argv) {
     create->add_option("--vertical", vertical, "lights down")
         ->capture_default_str();
     create->add_option("--name", name, "model name (default: type and size)");
+    create
+        ->add_option("--periods", periods,
+                     "PHASESHIFT: sinusoid periods in screen pixels, coarse "
+                     "to fine (a coarsest one at least the screens' width "
+                     "and height decodes directly; otherwise all are searched)")
+        ->delimiter(',')
+        ->capture_default_str();
+    create->add_option("--steps", steps, "PHASESHIFT: shifts per period")
+        ->capture_default_str();
+    create
+        ->add_option("--gamma", gamma,
+                     "PHASESHIFT: display gamma that the pattern values "
+                     "pre-compensate")
+        ->capture_default_str();
     create->add_option("--out", out, "model XML file to write")->required();
     create->add_flag("--least-squares", least_squares,
                      "demultiplex by the thesis's per-row constrained least "
                      "squares (eq. 4.13) "
                      "instead of the closed form");
     if (const int rc = ParseArgs(app, argc, argv); rc >= 0) return rc;
-    Model model = CreateModel(ParseModelType(type), horizontal, vertical, name);
+    const ModelType model_type = ParseModelType(type);
+    if (model_type == ModelType::kPhaseShift) {
+      const Model model = CreatePhaseShiftModel(periods, steps, gamma, name);
+      WriteModel(out, model);
+      std::printf("wrote %s: PHASESHIFT, %zu periods x %d steps, %d patterns\n",
+                  out.c_str(), periods.size(), steps, model.num_patterns());
+      return 0;
+    }
+    Model model = CreateModel(model_type, horizontal, vertical, name);
     if (least_squares && model.IsCoded())
       model.demultiplex =
           DemultiplexConstrainedLeastSquares(model.multiplex.cast<double>())

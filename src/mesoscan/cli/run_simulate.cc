@@ -39,6 +39,9 @@ int RunSimulate(int argc, char** argv) {
         ->capture_default_str();
     app.add_flag("--single", options.single_sources,
                  "one image per light (the original technique)");
+    app.add_flag("--screen-images", options.screen_images,
+                 "render the pattern images as the screens show them (area "
+                 "emitter); always for PHASESHIFT models");
     app.add_flag("--no-black-white", no_black_white,
                  "skip black.png and white.png");
     AddRenderOptions(&app, &options.render);

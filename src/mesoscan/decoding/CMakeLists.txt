@@ -1,4 +1,5 @@
-add_library(mesoscan_decoding threshold.cc single_source.cc codify.cc)
+add_library(mesoscan_decoding threshold.cc single_source.cc codify.cc
+  phase_shift_decode.cc)
 target_link_libraries(mesoscan_decoding
   PUBLIC mesoscan_illumination mesoscan_util Eigen3::Eigen)
 

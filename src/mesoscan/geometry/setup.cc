@@ -1,5 +1,6 @@
 #include "mesoscan/geometry/setup.h"
 
+#include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
 
@@ -107,15 +108,11 @@ std::optional<Eigen::Vector2d> Screen::Trace(const Eigen::Vector3d& origin,
                                              const Eigen::Vector3d& dir,
                                              double* t) const {
   const Eigen::Isometry3d screen_from_camera = camera_from_screen.inverse();
-  const Eigen::Vector3d o = screen_from_camera * origin;
-  const Eigen::Vector3d d = screen_from_camera.linear() * dir;
-  // Light leaves toward -z, so a ray that reaches the emitting side moves +z.
-  if (d.z() <= 1e-12 || o.z() >= 0) return std::nullopt;
-  const double distance = -o.z() / d.z();
-  const Eigen::Vector3d p = o + distance * d;
-  const double sx = p.x() / pixel_pitch_mm.x();
-  const double sy = p.y() / pixel_pitch_mm.y();
-  if (sx < 0 || sy < 0 || sx >= width_px || sy >= height_px)
+  double sx = 0, sy = 0, distance = 0;
+  if (!HitScreenFrame<double>(screen_from_camera * origin,
+                              screen_from_camera.linear() * dir,
+                              pixel_pitch_mm.x(), pixel_pitch_mm.y(), width_px,
+                              height_px, &sx, &sy, &distance))
     return std::nullopt;
   if (t) *t = distance;
   return Eigen::Vector2d(sx, sy);
@@ -230,6 +227,18 @@ void WriteSetup(const fs::path& path, const Setup& setup) {
   j["sample"]["normal"] = {setup.sample.normal.x(), setup.sample.normal.y(),
                            setup.sample.normal.z()};
   WriteTextFile(path, j.dump(2) + "\n");
+}
+
+int Setup::DesktopOffset(int screen) const {
+  int offset = 0;
+  for (int s = 0; s < screen; ++s) offset += screens[s].width_px;
+  return offset;
+}
+
+int Setup::DesktopHeight() const {
+  int height = 0;
+  for (const Screen& s : screens) height = std::max(height, s.height_px);
+  return height;
 }
 
 }  // namespace mesoscan

@@ -40,6 +40,21 @@ struct Screen {
                                        double* t = nullptr) const;
 };
 
+// Where a ray given in a screen's frame meets that screen's lit side inside
+// its area: continuous screen pixels (sx, sy) and the distance t along `d`.
+// Shared by the double-precision Screen::Trace and the renderer's float path.
+template <typename T>
+bool HitScreenFrame(const Eigen::Matrix<T, 3, 1>& o,
+                    const Eigen::Matrix<T, 3, 1>& d, T pitch_x, T pitch_y,
+                    int width_px, int height_px, T* sx, T* sy, T* t) {
+  // Light leaves toward -z, so a ray that reaches the emitting side moves +z.
+  if (d.z() <= T(1e-12) || o.z() >= 0) return false;
+  *t = -o.z() / d.z();
+  *sx = (o.x() + *t * d.x()) / pitch_x;
+  *sy = (o.y() + *t * d.y()) / pitch_y;
+  return *sx >= 0 && *sy >= 0 && *sx < width_px && *sy < height_px;
+}
+
 // The base plane of the relief; `normal` is unit and faces the camera.
 struct SamplePlane {
   Eigen::Vector3d point{0, 0, 250};
@@ -72,6 +87,12 @@ struct Setup {
   // camera's x projected on the plane, z = plane normal toward the camera,
   // y = z × x, i.e. "up"): the frame of normal-map PNGs.
   Eigen::Matrix3d SampleFromCamera() const;
+
+  // The screens as one extended desktop, side by side in setup order:
+  // column offset of a screen, total width, greatest height (pixels).
+  int DesktopOffset(int screen) const;
+  int DesktopWidth() const { return DesktopOffset(int(screens.size())); }
+  int DesktopHeight() const;
 };
 
 // setup.json (see README "File formats"). Throws InputError naming `path`.

@@ -58,6 +58,10 @@ std::string ModelTypeName(ModelType type) {
       return "CODEDILLUMINATION_GRAY_COMPLEMENTS";
     case ModelType::kHadamard:
       return "HADAMARD";
+    case ModelType::kXorComplements:
+      return "CODEDILLUMINATION_XOR_COMPLEMENTS";
+    case ModelType::kPhaseShift:
+      return "PHASESHIFT";
   }
   MESO_CHECK(false);
   return "";
@@ -66,30 +70,52 @@ std::string ModelTypeName(ModelType type) {
 ModelType ParseModelType(const std::string& name) {
   for (ModelType t :
        {ModelType::kSingle, ModelType::kCoded, ModelType::kCodedComplements,
-        ModelType::kGray, ModelType::kGrayComplements, ModelType::kHadamard})
+        ModelType::kGray, ModelType::kGrayComplements, ModelType::kHadamard,
+        ModelType::kXorComplements, ModelType::kPhaseShift})
     if (ModelTypeName(t) == name) return t;
   throw InputError("model type '" + name +
                    "': unknown; use SINGLE, CODEDILLUMINATION, "
                    "CODEDILLUMINATION_COMPLEMENTS, CODEDILLUMINATION_GRAY, "
-                   "CODEDILLUMINATION_GRAY_COMPLEMENTS or HADAMARD");
+                   "CODEDILLUMINATION_GRAY_COMPLEMENTS, "
+                   "CODEDILLUMINATION_XOR_COMPLEMENTS, HADAMARD or PHASESHIFT");
 }
 
 bool Model::IsCoded() const {
   return type == ModelType::kCoded || type == ModelType::kCodedComplements ||
-         type == ModelType::kGray || type == ModelType::kGrayComplements;
+         type == ModelType::kGray || type == ModelType::kGrayComplements ||
+         type == ModelType::kXorComplements;
 }
 
+namespace {
+
+bool PerAxis(ModelType type) {
+  return type == ModelType::kGray || type == ModelType::kGrayComplements ||
+         type == ModelType::kXorComplements;
+}
+
+// XOR of every bit but the last of a `bits`-bit word with its last bit; its
+// own inverse.
+uint64_t XorWithLast(uint64_t word, int bits) {
+  return (word & 1) ? word ^ (((uint64_t{1} << bits) - 1) & ~uint64_t{1})
+                    : word;
+}
+
+}  // namespace
+
 int CodedBitCount(ModelType type, int h, int v) {
-  if (type == ModelType::kGray || type == ModelType::kGrayComplements)
-    return 1 + CeilLog2(h) + CeilLog2(v);
+  if (PerAxis(type)) return 1 + CeilLog2(h) + CeilLog2(v);
   return 1 + CeilLog2(h * v);
 }
 
 uint64_t CodeOfLight(ModelType type, int h, int v, int light) {
   const int m = CodedBitCount(type, h, v);
-  if (type == ModelType::kGray || type == ModelType::kGrayComplements) {
-    const int row_bits = CeilLog2(v);
-    const uint64_t col = GrayEncode(light % h), row = GrayEncode(light / h);
+  if (PerAxis(type)) {
+    const int col_bits = CeilLog2(h), row_bits = CeilLog2(v);
+    uint64_t col = GrayEncode(light % h), row = GrayEncode(light / h);
+    if (type == ModelType::kXorComplements) {
+      col = XorWithLast(col, col_bits);
+      row = XorWithLast(row, row_bits);
+    }
     return (uint64_t{1} << (m - 1)) | (col << row_bits) | row;
   }
   return (uint64_t{1} << m) - static_cast<uint64_t>(light + 1);
@@ -98,11 +124,16 @@ uint64_t CodeOfLight(ModelType type, int h, int v, int light) {
 int LightOfCode(ModelType type, int h, int v, uint64_t code) {
   const int m = CodedBitCount(type, h, v);
   if (code >= (uint64_t{1} << m) || !(code >> (m - 1))) return -1;
-  if (type == ModelType::kGray || type == ModelType::kGrayComplements) {
-    const int row_bits = CeilLog2(v);
+  if (PerAxis(type)) {
+    const int col_bits = CeilLog2(h), row_bits = CeilLog2(v);
     const uint64_t lower = code & ((uint64_t{1} << (m - 1)) - 1);
-    const uint64_t col = GrayDecode(lower >> row_bits);
-    const uint64_t row = GrayDecode(lower & ((uint64_t{1} << row_bits) - 1));
+    uint64_t col_word = lower >> row_bits,
+             row_word = lower & ((uint64_t{1} << row_bits) - 1);
+    if (type == ModelType::kXorComplements) {
+      col_word = XorWithLast(col_word, col_bits);
+      row_word = XorWithLast(row_word, row_bits);
+    }
+    const uint64_t col = GrayDecode(col_word), row = GrayDecode(row_word);
     if (col >= static_cast<uint64_t>(h) || row >= static_cast<uint64_t>(v))
       return -1;
     return static_cast<int>(row * h + col);
@@ -114,6 +145,19 @@ int LightOfCode(ModelType type, int h, int v, uint64_t code) {
 }
 
 void Model::Check(const std::string& where) const {
+  if (type == ModelType::kPhaseShift) {
+    Require(!phase.periods.empty(), where, "a PHASESHIFT model needs periods");
+    for (double p : phase.periods)
+      Require(std::isfinite(p) && p > 2, where,
+              "phase-shift periods must be longer than 2 screen pixels");
+    Require(phase.steps >= 3 && phase.steps <= 64, where,
+            "phase-shift steps must be 3 to 64");
+    Require(std::isfinite(phase.gamma) && phase.gamma > 0, where,
+            "display gamma must be positive");
+    Require(multiplex.size() == 0 && demultiplex.size() == 0, where,
+            "PHASESHIFT models have no multiplex matrix");
+    return;
+  }
   Require(horizontal_lights > 0 && vertical_lights > 0, where,
           "horizontallights and verticallights must be positive");
   if (type == ModelType::kSingle) {
@@ -154,7 +198,26 @@ void Model::Check(const std::string& where) const {
   }
 }
 
+Model CreatePhaseShiftModel(const std::vector<double>& periods, int steps,
+                            double gamma, const std::string& name) {
+  Model model;
+  model.type = ModelType::kPhaseShift;
+  model.phase.periods = periods;
+  model.phase.steps = steps;
+  model.phase.gamma = gamma;
+  model.name = name;
+  if (name.empty()) {
+    model.name = "PHASESHIFT";
+    for (double p : periods) model.name += "_" + std::to_string(std::lround(p));
+    model.name += "x" + std::to_string(steps);
+  }
+  model.Check();
+  return model;
+}
+
 Model CreateModel(ModelType type, int h, int v, const std::string& name) {
+  Require(type != ModelType::kPhaseShift, "model",
+          "PHASESHIFT models are made from periods, not light counts");
   Require(h > 0 && v > 0, "model", "light counts must be positive");
   Model model;
   model.type = type;

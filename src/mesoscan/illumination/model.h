@@ -17,10 +17,30 @@ enum class ModelType {
   kGray,              // reflected Gray code per axis + always-on MSB
   kGrayComplements,   // kGray followed by the complement of each row
   kHadamard,          // Schechner et al. 2003 S-matrix, W^-1 decoding
+  // Gray code per axis whose bits (but the finest) are XOR-ed with the
+  // finest, followed by the complements (Gupta et al. 2011): every pattern
+  // but the all-on one is high-frequency, so a diffuse reflection of the lit
+  // screen is the same under a pattern and its complement.
+  kXorComplements,
+  // Phase-shifted sinusoids along x and y of the screens (no light grid):
+  // sub-pixel screen positions instead of light blocks.
+  kPhaseShift,
+};
+
+// Phase-shift patterns: for each axis (x across the screens, then y), each
+// period (screen pixels), `steps` shifts: weight = 1/2 + 1/2 cos(2 pi u / P -
+// 2 pi k / steps) at the pixel centre u. Periods from coarse to fine; when the
+// coarsest does not cover the screens, positions are found by a search over
+// all periods (micro phase shifting, Gupta and Nayar 2012).
+struct PhaseShiftCode {
+  std::vector<double> periods;
+  int steps = 4;
+  double gamma = 2.2;  // display gamma the 8-bit pattern values pre-compensate
 };
 
 // XML names: SINGLE, CODEDILLUMINATION, CODEDILLUMINATION_COMPLEMENTS,
-// CODEDILLUMINATION_GRAY, CODEDILLUMINATION_GRAY_COMPLEMENTS, HADAMARD.
+// CODEDILLUMINATION_GRAY, CODEDILLUMINATION_GRAY_COMPLEMENTS, HADAMARD,
+// CODEDILLUMINATION_XOR_COMPLEMENTS, PHASESHIFT.
 std::string ModelTypeName(ModelType type);
 // Throws InputError for an unknown name.
 ModelType ParseModelType(const std::string& name);
@@ -28,8 +48,9 @@ ModelType ParseModelType(const std::string& name);
 struct Model {
   std::string name;
   ModelType type = ModelType::kCoded;
-  int horizontal_lights = 0;
+  int horizontal_lights = 0;  // 0 for PHASESHIFT
   int vertical_lights = 0;
+  PhaseShiftCode phase;  // PHASESHIFT only
   // S: num_patterns x num_lights, weights in [0, 1]. Empty for SINGLE, whose
   // S = T = I stay implicit so that memory does not grow as N^2.
   Eigen::MatrixXf multiplex;
@@ -37,18 +58,22 @@ struct Model {
 
   int num_lights() const { return horizontal_lights * vertical_lights; }
   int num_patterns() const {
+    if (type == ModelType::kPhaseShift)
+      return 2 * static_cast<int>(phase.periods.size()) * phase.steps;
     return type == ModelType::kSingle ? num_lights()
                                       : static_cast<int>(multiplex.rows());
   }
+  bool IsPhaseShift() const { return type == ModelType::kPhaseShift; }
   // S(pattern, light), also for SINGLE.
   float Weight(int pattern, int light) const {
     return type == ModelType::kSingle ? (pattern == light ? 1.f : 0.f)
                                       : multiplex(pattern, light);
   }
-  bool IsCoded() const;  // one of the four coded types
+  bool IsCoded() const;  // one of the five coded types
   bool HasComplements() const {
     return type == ModelType::kCodedComplements ||
-           type == ModelType::kGrayComplements;
+           type == ModelType::kGrayComplements ||
+           type == ModelType::kXorComplements;
   }
   // Rows that carry code bits (the first half with complements), MSB first.
   int num_code_bits() const {
@@ -58,6 +83,11 @@ struct Model {
   // outside [0, 1] or NaN, or a coded model whose codes are not unique.
   void Check(const std::string& where = "model") const;
 };
+
+// A PHASESHIFT model; throws InputError for periods <= 2 pixels, fewer than
+// 3 steps or a gamma that is not positive.
+Model CreatePhaseShiftModel(const std::vector<double>& periods, int steps,
+                            double gamma = 2.2, const std::string& name = "");
 
 // Builds S (and T: closed form for coded models, S^-1 for square ones).
 // Hadamard needs an S-matrix order: 2^k - 1, or a prime p = 3 (mod 4).
@@ -71,7 +101,8 @@ int CodedBitCount(ModelType type, int horizontal_lights, int vertical_lights);
 
 // Code word of a light (bit num_code_bits-1 = first pattern = MSB).
 // Binary: 2^m - (light + 1), as in the thesis's example (light 1 = 111).
-// Gray: MSB, then gray(column) bits, then gray(row) bits.
+// Gray: MSB, then gray(column) bits, then gray(row) bits. XOR: the Gray
+// code with each axis's bits but its last XOR-ed with its last.
 uint64_t CodeOfLight(ModelType type, int horizontal_lights, int vertical_lights,
                      int light);
 // Inverse of CodeOfLight: eq. 4.30 (light = 2^m - code, 1-based) for binary,

@@ -91,6 +91,33 @@ Model ReadModel(const fs::path& path) {
   } catch (const InputError& e) {
     throw InputError(where + ": " + e.what());
   }
+  if (model.type == ModelType::kPhaseShift) {
+    std::istringstream periods(text_of("periods", true));
+    std::string token;
+    while (periods >> token) {
+      char* end = nullptr;
+      const double p = std::strtod(token.c_str(), &end);
+      Require(end && *end == '\0', where,
+              "<periods>: '" + token + "' is not a number");
+      model.phase.periods.push_back(p);
+    }
+    model.phase.steps = int_of("steps");
+    const std::string gamma = text_of("gamma", false);
+    if (!gamma.empty()) {
+      char* end = nullptr;
+      model.phase.gamma = std::strtod(gamma.c_str(), &end);
+      Require(end && *end == '\0', where,
+              "<gamma> must be a number, not '" + gamma + "'");
+    }
+    model.Check(where);
+    const int patterns = int_of("numpatterns");
+    Require(patterns == model.num_patterns(), where,
+            "<numpatterns> is " + std::to_string(patterns) + " but " +
+                std::to_string(model.phase.periods.size()) + " periods x " +
+                std::to_string(model.phase.steps) + " steps x 2 axes make " +
+                std::to_string(model.num_patterns()));
+    return model;
+  }
   model.horizontal_lights = int_of("horizontallights");
   model.vertical_lights = int_of("verticallights");
   const int patterns = int_of("numpatterns");
@@ -149,6 +176,32 @@ void WriteIdentityText(const fs::path& path, int n) {
 
 void WriteModel(const fs::path& path, const Model& model) {
   model.Check(path.string());
+  if (model.type == ModelType::kPhaseShift) {
+    pugi::xml_document doc;
+    pugi::xml_node decl = doc.append_child(pugi::node_declaration);
+    decl.append_attribute("version") = "1.0";
+    pugi::xml_node root = doc.append_child("multiplexedilluminaton");
+    auto add = [&](const char* tag, const std::string& value) {
+      root.append_child(tag).text().set(value.c_str());
+    };
+    std::ostringstream periods;
+    periods.precision(10);
+    for (std::size_t i = 0; i < model.phase.periods.size(); ++i)
+      periods << (i ? " " : "") << model.phase.periods[i];
+    std::ostringstream gamma;
+    gamma.precision(10);
+    gamma << model.phase.gamma;
+    add("name", model.name);
+    add("type", ModelTypeName(model.type));
+    add("periods", periods.str());
+    add("steps", std::to_string(model.phase.steps));
+    add("gamma", gamma.str());
+    add("numpatterns", std::to_string(model.num_patterns()));
+    std::ostringstream out;
+    doc.save(out, "  ");
+    WriteTextFile(path, out.str());
+    return;
+  }
   const std::string stem = path.stem().string();
   const std::string s_name = stem + ".multiplex.txt";
   const std::string t_name = stem + ".demultiplex.txt";

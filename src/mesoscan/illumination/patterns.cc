@@ -3,7 +3,9 @@
 #include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
+#include <optional>
 
+#include "mesoscan/illumination/phase_shift.h"
 #include "mesoscan/io/image_io.h"
 #include "mesoscan/util/check.h"
 #include "mesoscan/util/file.h"
@@ -12,16 +14,31 @@
 namespace mesoscan {
 namespace fs = std::filesystem;
 
-Plane<uint8_t> RenderPatternImage(const Model& model, const LightGrid& grid,
+Plane<uint8_t> RenderPatternImage(const Model& model, const LightGrid* grid,
                                   const Setup& setup, int pattern, int screen) {
   MESO_CHECK(pattern >= 0 && pattern < model.num_patterns());
+  MESO_CHECK(model.IsPhaseShift() || grid != nullptr);
   const Screen& s = setup.screens[screen];
   Plane<uint8_t> image(s.width_px, s.height_px);
+  if (model.IsPhaseShift()) {
+    // Separable: one row or one column of values, repeated.
+    const PhasePattern p = PhasePatternOf(model, pattern);
+    const int offset = p.axis == 0 ? setup.DesktopOffset(screen) : 0;
+    const int n = p.axis == 0 ? s.width_px : s.height_px;
+    std::vector<uint8_t> line(n);
+    for (int i = 0; i < n; ++i)
+      line[i] = DisplayValue(PhaseWeight(model, pattern, offset + i + 0.5),
+                             model.phase.gamma);
+    for (int y = 0; y < s.height_px; ++y)
+      for (int x = 0; x < s.width_px; ++x)
+        image(x, y) = line[p.axis == 0 ? x : y];
+    return image;
+  }
   ParallelFor(0, s.height_px, [&](long y0, long y1) {
     for (long y = y0; y < y1; ++y) {
       uint8_t* row = image.Row(static_cast<int>(y));
       for (int x = 0; x < s.width_px; ++x) {
-        const int light = grid.LightAtPixel(screen, x, static_cast<int>(y));
+        const int light = grid->LightAtPixel(screen, x, static_cast<int>(y));
         row[x] = static_cast<uint8_t>(
             std::lround(255.f * model.Weight(pattern, light)));
       }
@@ -30,9 +47,24 @@ Plane<uint8_t> RenderPatternImage(const Model& model, const LightGrid& grid,
   return image;
 }
 
+std::vector<std::vector<Plane<uint8_t>>> RenderPatternImages(
+    const Model& model, const Setup& setup) {
+  std::optional<LightGrid> grid;
+  if (!model.IsPhaseShift())
+    grid.emplace(setup, model.horizontal_lights, model.vertical_lights);
+  std::vector<std::vector<Plane<uint8_t>>> images(model.num_patterns());
+  for (int p = 0; p < model.num_patterns(); ++p)
+    for (int s = 0; s < static_cast<int>(setup.screens.size()); ++s)
+      images[p].push_back(
+          RenderPatternImage(model, grid ? &*grid : nullptr, setup, p, s));
+  return images;
+}
+
 void WritePatterns(const fs::path& dir, const Model& model,
                    const Setup& setup) {
-  const LightGrid grid(setup, model.horizontal_lights, model.vertical_lights);
+  std::optional<LightGrid> grid;
+  if (!model.IsPhaseShift())
+    grid.emplace(setup, model.horizontal_lights, model.vertical_lights);
   EnsureDirectory(dir);
   nlohmann::json j;
   j["format"] = "mesoscan-patterns";
@@ -52,7 +84,8 @@ void WritePatterns(const fs::path& dir, const Model& model,
       char name[256];
       std::snprintf(name, sizeof(name), "pattern_%03d_%s.png", p,
                     setup.screens[s].name.c_str());
-      WriteGray8(dir / name, RenderPatternImage(model, grid, setup, p, s));
+      WriteGray8(dir / name, RenderPatternImage(model, grid ? &*grid : nullptr,
+                                                setup, p, s));
       entry["files"][setup.screens[s].name] = name;
     }
     j["patterns"].push_back(entry);

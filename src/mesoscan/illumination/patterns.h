@@ -1,9 +1,11 @@
 // Pattern images (thesis 5.4): row j of S drawn on each screen at its native
-// resolution, one 8-bit grey image per screen, value 255 * weight.
+// resolution, one 8-bit grey image per screen, value 255 * weight; for
+// PHASESHIFT models the sinusoid at each pixel centre, gamma pre-compensated.
 #pragma once
 
 #include <cstdint>
 #include <filesystem>
+#include <vector>
 
 #include "mesoscan/geometry/light_grid.h"
 #include "mesoscan/illumination/model.h"
@@ -11,8 +13,12 @@
 
 namespace mesoscan {
 
-Plane<uint8_t> RenderPatternImage(const Model& model, const LightGrid& grid,
+// `grid` is the model's light grid; null for PHASESHIFT models.
+Plane<uint8_t> RenderPatternImage(const Model& model, const LightGrid* grid,
                                   const Setup& setup, int pattern, int screen);
+// Every pattern on every screen: [pattern][screen].
+std::vector<std::vector<Plane<uint8_t>>> RenderPatternImages(
+    const Model& model, const Setup& setup);
 
 // Writes DIR/pattern_<jjj>_<screen>.png for every pattern (MSB first) and
 // screen, and DIR/manifest.json listing them in display order.

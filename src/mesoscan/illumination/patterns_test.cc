@@ -26,7 +26,7 @@ TEST(PatternsTest, PixelsShowTheirLightsWeight) {
   const LightGrid grid(setup, 8, 4);
   for (int p = 0; p < m.num_patterns(); ++p)
     for (int s = 0; s < 2; ++s) {
-      const Plane<uint8_t> image = RenderPatternImage(m, grid, setup, p, s);
+      const Plane<uint8_t> image = RenderPatternImage(m, &grid, setup, p, s);
       ASSERT_EQ(image.width(), 64);
       for (int y = 0; y < 36; y += 5)
         for (int x = 0; x < 64; x += 3)

@@ -1,12 +1,15 @@
 #include "mesoscan/recovery/capture_recovery.h"
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 
 #include "mesoscan/decoding/single_source.h"
 #include "mesoscan/geometry/light_grid.h"
 #include "mesoscan/illumination/model_io.h"
 #include "mesoscan/io/capture_manifest.h"
 #include "mesoscan/io/image_io.h"
+#include "mesoscan/io/npy.h"
 #include "mesoscan/recovery/normals.h"
 #include "mesoscan/util/error.h"
 #include "mesoscan/util/file.h"
@@ -36,6 +39,70 @@ void SubtractBlack(Plane<uint16_t>* image, const Plane<uint16_t>& black) {
         std::max(0, int(image->data()[i]) - int(black.data()[i])));
 }
 
+// Reads an optional frame of the camera's size; empty when not listed.
+Plane<uint16_t> ReadOptionalFrame(const fs::path& path, const Setup& setup) {
+  if (path.empty()) return {};
+  Plane<uint16_t> image = ReadIntensity(path);
+  RequireCameraSize(setup.camera, image.width(), image.height(), path.string());
+  return image;
+}
+
+// Phong exponent of a lobe of `sigma_px` on the screen seen from `p`: cos^n a
+// ~ exp(-n a^2 / 2), so n = (distance / sigma)^2.
+float GlossFromBlur(const Setup& setup, const Eigen::Vector3f& p, double dx,
+                    double dy, double sigma_px) {
+  double sx = 0;
+  const int s = ScreenAtDesktopX(setup, dx, &sx);
+  if (s < 0 || !(sigma_px > 0)) return std::numeric_limits<float>::quiet_NaN();
+  const Screen& sc = setup.screens[s];
+  const double d = (sc.PointInCamera(sx, dy) - p.cast<double>()).norm();
+  const double sigma_mm = sigma_px * sc.pixel_pitch_mm.mean();
+  return static_cast<float>(std::min(1e6, (d / sigma_mm) * (d / sigma_mm)));
+}
+
+// Decodes a PHASESHIFT capture into `r` (setup and model read).
+void RecoverPhaseShift(const CaptureManifest& manifest,
+                       const RecoverOptions& options, Recovery* out) {
+  Recovery& r = *out;
+  const std::string where =
+      (manifest.setup.parent_path() / "manifest.json").string();
+  Require(static_cast<int>(manifest.images.size()) == r.model.num_patterns(),
+          where,
+          "lists " + std::to_string(manifest.images.size()) +
+              " images but model '" + r.model.name + "' needs " +
+              std::to_string(r.model.num_patterns()) + " (one per pattern)");
+  r.method = options.method == RecoveryMethod::kAuto ? RecoveryMethod::kPhase
+                                                     : options.method;
+  Require(r.method == RecoveryMethod::kPhase, where,
+          "method '" + RecoveryMethodName(r.method) +
+              "' does not fit a PHASESHIFT model; use phase");
+  const Plane<uint16_t> black = options.subtract_black
+                                    ? ReadOptionalFrame(manifest.black, r.setup)
+                                    : Plane<uint16_t>();
+  const Plane<uint16_t> white = ReadOptionalFrame(manifest.white, r.setup);
+  const std::vector<Plane<uint16_t>> images = ReadAll(manifest.images, r.setup);
+  r.positions = DecodePhaseShift(
+      r.model, r.setup, ViewsOf(images),
+      black.empty() ? PlaneView<const uint16_t>() : black.View(),
+      white.empty() ? PlaneView<const uint16_t>() : white.View(),
+      options.phase);
+  const SurfacePoints points(r.setup);
+  r.normals = NormalsFromScreenPositions(r.setup, points, r.positions);
+  if (options.filter)
+    r.normals = BilateralFilterNormals(r.normals, options.bilateral);
+  const int w = r.setup.camera.width, h = r.setup.camera.height;
+  r.confidence = Plane<float>(w, h, 0.f);
+  r.gloss = Plane<float>(w, h, std::numeric_limits<float>::quiet_NaN());
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      if (!HasNormal(r.normals(x, y))) continue;
+      r.confidence(x, y) = std::clamp(r.positions.modulation(x, y), 0.f, 1.f);
+      r.gloss(x, y) =
+          GlossFromBlur(r.setup, points(x, y), r.positions.x(x, y),
+                        r.positions.y(x, y), r.positions.blur(x, y));
+    }
+}
+
 }  // namespace
 
 std::string RecoveryMethodName(RecoveryMethod method) {
@@ -48,21 +115,25 @@ std::string RecoveryMethodName(RecoveryMethod method) {
       return "decode";
     case RecoveryMethod::kCodify:
       return "codify";
+    case RecoveryMethod::kPhase:
+      return "phase";
   }
   return "";
 }
 
 RecoveryMethod ParseRecoveryMethod(const std::string& name) {
-  for (RecoveryMethod m : {RecoveryMethod::kAuto, RecoveryMethod::kSingle,
-                           RecoveryMethod::kDecode, RecoveryMethod::kCodify})
+  for (RecoveryMethod m :
+       {RecoveryMethod::kAuto, RecoveryMethod::kSingle, RecoveryMethod::kDecode,
+        RecoveryMethod::kCodify, RecoveryMethod::kPhase})
     if (RecoveryMethodName(m) == name) return m;
   throw InputError("--method '" + name +
-                   "': use auto, single, decode or codify");
+                   "': use auto, single, decode, codify or phase");
 }
 
 void RecoverOptions::Check() const {
   threshold.Check();
   codify.Check();
+  phase.Check();
   spill.Check();
   bilateral.Check();
 }
@@ -73,9 +144,13 @@ Recovery RecoverCapture(const fs::path& dir, const RecoverOptions& options) {
   Recovery r;
   r.setup = ReadSetup(manifest.setup);
   r.model = ReadModel(manifest.model);
+  const std::string where = (dir / "manifest.json").string();
+  if (r.model.IsPhaseShift()) {
+    RecoverPhaseShift(manifest, options, &r);
+    return r;
+  }
   const LightGrid grid(r.setup, r.model.horizontal_lights,
                        r.model.vertical_lights);
-  const std::string where = (dir / "manifest.json").string();
   // A SINGLE model's patterns are single-source images whatever the kind.
   const bool single_kind =
       manifest.kind == "single" || r.model.type == ModelType::kSingle;
@@ -153,6 +228,9 @@ Recovery RecoverCapture(const fs::path& dir, const RecoverOptions& options) {
   r.normals = NormalsFromLights(grid, points, r.lights);
   if (options.filter)
     r.normals = BilateralFilterNormals(r.normals, options.bilateral);
+  r.confidence = Plane<float>(w, h, 0.f);
+  for (std::size_t i = 0; i < r.confidence.size(); ++i)
+    r.confidence.data()[i] = HasNormal(r.normals.data()[i]) ? 1.f : 0.f;
   return r;
 }
 
@@ -162,6 +240,17 @@ void WriteRecovery(const fs::path& out_dir, const Recovery& r) {
   WriteNormalsPng(out_dir / "normals.png", r.normals,
                   r.setup.SampleFromCamera().cast<float>());
   WriteMaskPng(out_dir / "mask.png", r.normals);
+  if (!r.confidence.empty()) {
+    Plane<uint8_t> c(r.confidence.width(), r.confidence.height());
+    for (std::size_t i = 0; i < c.size(); ++i)
+      c.data()[i] = static_cast<uint8_t>(
+          std::lround(255 * std::clamp(r.confidence.data()[i], 0.f, 1.f)));
+    WriteGray8(out_dir / "confidence.png", c);
+  }
+  if (!r.gloss.empty())
+    WriteNpy(out_dir / "gloss.npy",
+             {std::size_t(r.gloss.height()), std::size_t(r.gloss.width())},
+             r.gloss.data());
 }
 
 }  // namespace mesoscan

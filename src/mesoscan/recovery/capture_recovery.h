@@ -7,6 +7,7 @@
 
 #include "mesoscan/decoding/codify.h"
 #include "mesoscan/decoding/light_map.h"
+#include "mesoscan/decoding/phase_shift_decode.h"
 #include "mesoscan/decoding/threshold.h"
 #include "mesoscan/geometry/setup.h"
 #include "mesoscan/illumination/model.h"
@@ -22,6 +23,7 @@ enum class RecoveryMethod {
   kSingle,  // one image per light (thesis 5.8)
   kDecode,  // single-source estimates T a, then 5.8 (thesis 5.6)
   kCodify,  // one-pass pixel codification (thesis 5.9)
+  kPhase,   // phase-shift decoding to sub-pixel screen positions
 };
 std::string RecoveryMethodName(RecoveryMethod method);
 RecoveryMethod ParseRecoveryMethod(
@@ -31,6 +33,7 @@ struct RecoverOptions {
   RecoveryMethod method = RecoveryMethod::kAuto;
   ThresholdOptions threshold;  // kSingle and kDecode
   CodifyOptions codify;        // kCodify
+  PhaseDecodeOptions phase;    // kPhase
   bool subtract_black = true;  // subtract the capture's black frame, if any
   SpillOptions spill;          // glossy-spill rejection; needs a white level:
                                // codify has it, other methods use white.png
@@ -43,8 +46,15 @@ struct Recovery {
   Setup setup;
   Model model;
   RecoveryMethod method = RecoveryMethod::kAuto;
-  LightMap lights;
-  NormalMap normals;  // camera frame, NaN where none
+  LightMap lights;     // light-grid methods
+  PhaseMap positions;  // kPhase
+  NormalMap normals;   // camera frame, NaN where none
+  // Per pixel, 0..1: how much the normal can be trusted (kPhase: the finest
+  // period's relative contrast; others: 1 where there is a normal).
+  Plane<float> confidence;
+  // Per pixel Phong exponent of the lobe, from its width on the screen
+  // (kPhase; NaN where the periods could not tell, e.g. a mirror).
+  Plane<float> gloss;
 };
 
 // Throws InputError naming the file for a wrong image count, images of
@@ -53,8 +63,9 @@ struct Recovery {
 Recovery RecoverCapture(const std::filesystem::path& capture_dir,
                         const RecoverOptions& options);
 
-// Writes normals.npy, normals.png (sample frame, eq. 5.7) and mask.png into
-// `out_dir`, each through a temporary file.
+// Writes normals.npy, normals.png (sample frame, eq. 5.7), mask.png and
+// confidence.png (and gloss.npy for kPhase) into `out_dir`, each through a
+// temporary file.
 void WriteRecovery(const std::filesystem::path& out_dir,
                    const Recovery& recovery);
 

@@ -57,6 +57,31 @@ Eigen::Vector3f NormalFrom(const Eigen::Vector3f& light_position,
 
 }  // namespace
 
+NormalMap NormalsFromScreenPositions(const Setup& setup,
+                                     const SurfacePoints& points,
+                                     const PhaseMap& map) {
+  MESO_CHECK(map.x.width() == points.width() &&
+             map.x.height() == points.height());
+  NormalMap normals(points.width(), points.height(), NoNormal());
+  ParallelFor(0, points.height(), [&](long y0, long y1) {
+    for (long yl = y0; yl < y1; ++yl) {
+      const int y = static_cast<int>(yl);
+      for (int x = 0; x < points.width(); ++x) {
+        const float dx = map.x(x, y);
+        if (!std::isfinite(dx)) continue;
+        double sx = 0;
+        const int s = ScreenAtDesktopX(setup, dx, &sx);
+        const Eigen::Vector3f p = points(x, y);
+        if (s < 0 || !p.allFinite()) continue;
+        const Eigen::Vector3f light =
+            setup.screens[s].PointInCamera(sx, map.y(x, y)).cast<float>();
+        normals(x, y) = NormalFrom(light, p);
+      }
+    }
+  });
+  return normals;
+}
+
 NormalMap NormalsFromLights(const LightGrid& grid, const SurfacePoints& points,
                             const LightMap& map) {
   NormalMap normals = NormalsFromLights(grid, points, map.light.View());

@@ -6,6 +6,7 @@
 #include <cstdint>
 
 #include "mesoscan/decoding/light_map.h"
+#include "mesoscan/decoding/phase_shift_decode.h"
 #include "mesoscan/geometry/light_grid.h"
 #include "mesoscan/geometry/setup.h"
 #include "mesoscan/io/normal_map_io.h"
@@ -45,6 +46,11 @@ class SurfacePoints {
 // `light` holds light indices, -1 for none.
 NormalMap NormalsFromLights(const LightGrid& grid, const SurfacePoints& points,
                             PlaneView<const int32_t> light);
+// Normals from decoded desktop positions (PHASESHIFT): L points to that
+// screen point. NaN where the map has none.
+NormalMap NormalsFromScreenPositions(const Setup& setup,
+                                     const SurfacePoints& points,
+                                     const PhaseMap& map);
 // The same, using the map's continuous positions where it has them.
 NormalMap NormalsFromLights(const LightGrid& grid, const SurfacePoints& points,
                             const LightMap& map);

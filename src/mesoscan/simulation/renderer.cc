@@ -1,6 +1,7 @@
 #include "mesoscan/simulation/renderer.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -27,12 +28,33 @@ void RenderOptions::Check() const {
   Require(bit_depth == 8 || bit_depth == 16, w, "bit depth must be 8 or 16");
   Require(cutoff > 0 && cutoff < 1, w, "cutoff must be in (0, 1)");
   Require(diffuse_step >= 1, w, "diffuse step must be >= 1");
+  Require(footprint_samples >= 1 && footprint_samples <= 16, w,
+          "footprint samples must be 1 to 16");
+  Require(lobe_samples >= 1 && lobe_samples <= 4096, w,
+          "lobe samples must be 1 to 4096");
+  Require(diffuse_cell_px >= 1, w, "diffuse cell size must be >= 1 pixel");
 }
 
 Renderer::Renderer(const Setup& setup, const LightGrid& grid,
                    const Sample& sample, const RenderOptions& options)
+    : Renderer(setup, sample, options) {
+  grid_ = &grid;
+  const int n = grid.num_lights();
+  for (int l = 0; l < n; ++l) {
+    const Eigen::Vector3d p = grid.Position(l);
+    const Screen& s = setup.screens[grid.ScreenOf(l)];
+    const double block_w =
+        s.width_px * s.pixel_pitch_mm.x() / grid.columns_per_screen();
+    const double block_h = s.height_px * s.pixel_pitch_mm.y() / grid.vertical();
+    lights_.Add(p, s.EmitDirection(), block_w * block_h);
+  }
+}
+
+Renderer::Renderer(const Setup& setup, const Sample& sample,
+                   const RenderOptions& options)
     : setup_(setup),
-      grid_(grid),
+      grid_(nullptr),
+      sample_(sample),
       options_(options),
       width_(setup.camera.width),
       height_(setup.camera.height) {
@@ -67,22 +89,17 @@ Renderer::Renderer(const Setup& setup, const LightGrid& grid,
         if (setup.TraceToScreens(p, r)) sees_screen_.data()[i] = 255;
       }
   });
-  const int n = grid.num_lights();
-  for (int l = 0; l < n; ++l) {
-    const Eigen::Vector3d p = grid.Position(l);
-    const Screen& s = setup.screens[grid.ScreenOf(l)];
-    const Eigen::Vector3d e = s.EmitDirection();
-    const double block_w =
-        s.width_px * s.pixel_pitch_mm.x() / grid.columns_per_screen();
-    const double block_h = s.height_px * s.pixel_pitch_mm.y() / grid.vertical();
-    lx_.push_back(p.x());
-    ly_.push_back(p.y());
-    lz_.push_back(p.z());
-    ex_.push_back(e.x());
-    ey_.push_back(e.y());
-    ez_.push_back(e.z());
-    area_.push_back(block_w * block_h);
-  }
+}
+
+void Renderer::Emitters::Add(const Eigen::Vector3d& p, const Eigen::Vector3d& e,
+                             double a) {
+  x.push_back(p.x());
+  y.push_back(p.y());
+  z.push_back(p.z());
+  ex.push_back(e.x());
+  ey.push_back(e.y());
+  ez.push_back(e.z());
+  area.push_back(a);
 }
 
 float Renderer::Specular(int l, float cos_rl, float dx, float dy, float dz,
@@ -90,7 +107,8 @@ float Renderer::Specular(int l, float cos_rl, float dx, float dy, float dz,
   float c = static_cast<float>(options_.specular *
                                std::pow(cos_rl, options_.phong_exponent));
   if (options_.lcd_falloff > 0) {
-    const float ce = -(ex_[l] * dx + ey_[l] * dy + ez_[l] * dz) / d;
+    const float ce =
+        -(lights_.ex[l] * dx + lights_.ey[l] * dy + lights_.ez[l] * dz) / d;
     c *= ce > 0 ? std::pow(ce, static_cast<float>(options_.lcd_falloff)) : 0.f;
   }
   if (options_.inverse_distance) c /= d;
@@ -106,8 +124,8 @@ double Renderer::Emission(double weight) const {
 
 std::vector<Plane<float>> Renderer::RenderPatterns(
     const Eigen::MatrixXf& s) const {
-  MESO_CHECK(s.cols() == grid_.num_lights());
-  const int m = static_cast<int>(s.rows()), n = grid_.num_lights();
+  MESO_CHECK(grid_ && s.cols() == grid_->num_lights());
+  const int m = static_cast<int>(s.rows()), n = grid_->num_lights();
   std::vector<Plane<float>> out;
   for (int j = 0; j < m; ++j) out.emplace_back(width_, height_, 0.f);
   // Emission of every (pattern, light), light-major for the inner loop.
@@ -116,7 +134,6 @@ std::vector<Plane<float>> Renderer::RenderPatterns(
     for (int j = 0; j < m; ++j)
       emission[l * m + j] = static_cast<float>(Emission(s(j, l)));
   const float cos_cut2 = static_cast<float>(cos_cutoff_ * cos_cutoff_);
-  const float falloff = static_cast<float>(options_.lcd_falloff);
   ParallelFor(0, height_, [&](long y0, long y1) {
     std::vector<float> sums(m);
     for (long y = y0; y < y1; ++y)
@@ -128,8 +145,8 @@ std::vector<Plane<float>> Renderer::RenderPatterns(
         const Eigen::Vector3f& r = mirror_[i];
         std::fill(sums.begin(), sums.end(), 0.f);
         for (int l = 0; l < n; ++l) {
-          const float dx = lx_[l] - p.x(), dy = ly_[l] - p.y(),
-                      dz = lz_[l] - p.z();
+          const float dx = lights_.x[l] - p.x(), dy = lights_.y[l] - p.y(),
+                      dz = lights_.z[l] - p.z();
           const float dot = r.x() * dx + r.y() * dy + r.z() * dz;
           const float d2 = dx * dx + dy * dy + dz * dz;
           if (dot <= 0 || dot * dot < cos_cut2 * d2) continue;
@@ -143,76 +160,86 @@ std::vector<Plane<float>> Renderer::RenderPatterns(
         for (int j = 0; j < m; ++j) out[j].data()[i] = sums[j];
       }
   });
-  if (options_.diffuse_albedo > 0) {
-    // D_j(P) = sum_l E_jl albedo/pi * Omega_l * falloff * L_l, on a coarse
-    // pixel grid (it varies slowly over the sample), interpolated, dotted
-    // with N. The per-light clamp of N.L is dropped: the screens lie in front
-    // of the sample, so N.L < 0 only happens at very steep normals.
-    const int step = options_.diffuse_step;
-    const int gw = (width_ - 1) / step + 2, gh = (height_ - 1) / step + 2;
-    const Plane<Eigen::Vector3f> rays = ComputeRayMap(setup_.camera);
-    std::vector<Eigen::Vector3f> grid(static_cast<std::size_t>(gw) * gh * m,
-                                      Eigen::Vector3f::Zero());
-    ParallelFor(0, gh, [&](long g0, long g1) {
-      for (long gy = g0; gy < g1; ++gy)
-        for (int gx = 0; gx < gw; ++gx) {
-          const int px = std::min(gx * step, width_ - 1),
-                    py = std::min(static_cast<int>(gy) * step, height_ - 1);
-          const auto t = setup_.RayToSample(rays(px, py).cast<double>());
-          if (!t) continue;
-          const Eigen::Vector3f p =
-              (*t * rays(px, py).cast<double>()).cast<float>();
-          Eigen::Vector3f* d_out = &grid[(gy * gw + gx) * m];
-          for (int l = 0; l < n; ++l) {
-            Eigen::Vector3f d(lx_[l] - p.x(), ly_[l] - p.y(), lz_[l] - p.z());
-            const float dist = d.norm();
-            d /= dist;
-            const float ce =
-                -(ex_[l] * d.x() + ey_[l] * d.y() + ez_[l] * d.z());
-            if (ce <= 0) continue;
-            const float omega = area_[l] * ce / (dist * dist);
-            float w =
-                static_cast<float>(options_.diffuse_albedo / M_PI) * omega;
-            if (falloff > 0) w *= std::pow(ce, falloff);
-            for (int j = 0; j < m; ++j)
-              d_out[j] +=
-                  (w * emission[static_cast<std::size_t>(l) * m + j]) * d;
-          }
-        }
-    });
-    ForEachSurfacePixel([&](int x, int y, std::size_t i) {
-      const Eigen::Vector3f& n_px = normals_.data()[i];
-      const int gx = x / step, gy = y / step;
-      const float fx = float(x - gx * step) / step,
-                  fy = float(y - gy * step) / step;
-      for (int j = 0; j < m; ++j) {
-        auto at = [&](int ax, int ay) -> const Eigen::Vector3f& {
-          return grid[(static_cast<std::size_t>(ay) * gw + ax) * m + j];
-        };
-        const Eigen::Vector3f d =
-            (1 - fy) * ((1 - fx) * at(gx, gy) + fx * at(gx + 1, gy)) +
-            fy * ((1 - fx) * at(gx, gy + 1) + fx * at(gx + 1, gy + 1));
-        out[j].data()[i] += std::max(0.f, n_px.dot(d));
-      }
-    });
-  }
-  if (options_.ambient > 0)
-    for (auto& image : out)
-      for (std::size_t i = 0; i < image.size(); ++i)
-        image.data()[i] += static_cast<float>(options_.ambient);
+  AddDiffuse(lights_, emission, &out);
+  AddAmbient(&out);
   return out;
 }
 
+void Renderer::AddDiffuse(const Emitters& e, const std::vector<float>& emission,
+                          std::vector<Plane<float>>* out) const {
+  if (options_.diffuse_albedo <= 0) return;
+  const int m = static_cast<int>(out->size()), n = e.size();
+  MESO_CHECK(emission.size() == static_cast<std::size_t>(n) * m);
+  const float falloff = static_cast<float>(options_.lcd_falloff);
+  // D_j(P) = sum_l E_jl albedo/pi * Omega_l * falloff * L_l, on a coarse
+  // pixel grid (it varies slowly over the sample), interpolated, dotted
+  // with N. The per-light clamp of N.L is dropped: the screens lie in front
+  // of the sample, so N.L < 0 only happens at very steep normals.
+  const int step = options_.diffuse_step;
+  const int gw = (width_ - 1) / step + 2, gh = (height_ - 1) / step + 2;
+  const Plane<Eigen::Vector3f> rays = ComputeRayMap(setup_.camera);
+  std::vector<Eigen::Vector3f> grid(static_cast<std::size_t>(gw) * gh * m,
+                                    Eigen::Vector3f::Zero());
+  ParallelFor(0, gh, [&](long g0, long g1) {
+    for (long gy = g0; gy < g1; ++gy)
+      for (int gx = 0; gx < gw; ++gx) {
+        const int px = std::min(gx * step, width_ - 1),
+                  py = std::min(static_cast<int>(gy) * step, height_ - 1);
+        const auto t = setup_.RayToSample(rays(px, py).cast<double>());
+        if (!t) continue;
+        const Eigen::Vector3f p =
+            (*t * rays(px, py).cast<double>()).cast<float>();
+        Eigen::Vector3f* d_out = &grid[(gy * gw + gx) * m];
+        for (int l = 0; l < n; ++l) {
+          Eigen::Vector3f d(e.x[l] - p.x(), e.y[l] - p.y(), e.z[l] - p.z());
+          const float dist = d.norm();
+          d /= dist;
+          const float ce =
+              -(e.ex[l] * d.x() + e.ey[l] * d.y() + e.ez[l] * d.z());
+          if (ce <= 0) continue;
+          const float omega = e.area[l] * ce / (dist * dist);
+          float w = static_cast<float>(options_.diffuse_albedo / M_PI) * omega;
+          if (falloff > 0) w *= std::pow(ce, falloff);
+          for (int j = 0; j < m; ++j)
+            d_out[j] += (w * emission[static_cast<std::size_t>(l) * m + j]) * d;
+        }
+      }
+  });
+  ForEachSurfacePixel([&](int x, int y, std::size_t i) {
+    const Eigen::Vector3f& n_px = normals_.data()[i];
+    const int gx = x / step, gy = y / step;
+    const float fx = float(x - gx * step) / step,
+                fy = float(y - gy * step) / step;
+    for (int j = 0; j < m; ++j) {
+      auto at = [&](int ax, int ay) -> const Eigen::Vector3f& {
+        return grid[(static_cast<std::size_t>(ay) * gw + ax) * m + j];
+      };
+      const Eigen::Vector3f d =
+          (1 - fy) * ((1 - fx) * at(gx, gy) + fx * at(gx + 1, gy)) +
+          fy * ((1 - fx) * at(gx, gy + 1) + fx * at(gx + 1, gy + 1));
+      (*out)[j].data()[i] += std::max(0.f, n_px.dot(d));
+    }
+  });
+}
+
+void Renderer::AddAmbient(std::vector<Plane<float>>* out) const {
+  if (options_.ambient > 0)
+    for (auto& image : *out)
+      for (std::size_t i = 0; i < image.size(); ++i)
+        image.data()[i] += static_cast<float>(options_.ambient);
+}
+
 Plane<float> Renderer::RenderSingle(int light) const {
-  MESO_CHECK(light >= 0 && light < grid_.num_lights());
-  Eigen::MatrixXf s = Eigen::MatrixXf::Zero(1, grid_.num_lights());
+  MESO_CHECK(grid_ && light >= 0 && light < grid_->num_lights());
+  Eigen::MatrixXf s = Eigen::MatrixXf::Zero(1, grid_->num_lights());
   s(0, light) = 1;
   if (options_.black_level > 0 || options_.diffuse_albedo > 0) {
     return std::move(RenderPatterns(s)[0]);
   }
   // Fast path: one light, no light from the others.
   Plane<float> out(width_, height_, static_cast<float>(options_.ambient));
-  const Eigen::Vector3f pos(lx_[light], ly_[light], lz_[light]);
+  const Eigen::Vector3f pos(lights_.x[light], lights_.y[light],
+                            lights_.z[light]);
   ForEachSurfacePixel([&](int, int, std::size_t i) {
     const Eigen::Vector3f& n_px = normals_.data()[i];
     const Eigen::Vector3f d = pos - point_[i];
@@ -225,9 +252,181 @@ Plane<float> Renderer::RenderSingle(int light) const {
 }
 
 Plane<float> Renderer::RenderUniform(double weight) const {
-  Eigen::MatrixXf s = Eigen::MatrixXf::Constant(1, grid_.num_lights(),
+  Eigen::MatrixXf s = Eigen::MatrixXf::Constant(1, grid_->num_lights(),
                                                 static_cast<float>(weight));
   return std::move(RenderPatterns(s)[0]);
+}
+
+namespace {
+
+uint64_t SplitMix64(uint64_t x) {
+  x += 0x9E3779B97F4A7C15ull;
+  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
+  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
+  return x ^ (x >> 31);
+}
+
+double UnitFromBits(uint64_t bits) { return (bits >> 11) * 0x1.0p-53; }
+
+// A screen in float, for tracing many rays.
+struct ScreenFrame {
+  Eigen::Matrix3f rotation;  // screen_from_camera
+  Eigen::Vector3f translation;
+  float pitch_x, pitch_y;
+  int width, height;
+};
+
+}  // namespace
+
+std::vector<Plane<float>> Renderer::RenderScreenImages(
+    const std::vector<std::vector<Plane<uint8_t>>>& images) const {
+  const int m = static_cast<int>(images.size());
+  const int num_screens = static_cast<int>(setup_.screens.size());
+  std::vector<ScreenFrame> frames;
+  for (const Screen& s : setup_.screens) {
+    const Eigen::Isometry3d screen_from_camera = s.camera_from_screen.inverse();
+    frames.push_back({screen_from_camera.linear().cast<float>(),
+                      screen_from_camera.translation().cast<float>(),
+                      static_cast<float>(s.pixel_pitch_mm.x()),
+                      static_cast<float>(s.pixel_pitch_mm.y()), s.width_px,
+                      s.height_px});
+  }
+  for (const auto& per_screen : images) {
+    MESO_CHECK(static_cast<int>(per_screen.size()) == num_screens);
+    for (int s = 0; s < num_screens; ++s)
+      MESO_CHECK(per_screen[s].width() == frames[s].width &&
+                 per_screen[s].height() == frames[s].height);
+  }
+  std::array<float, 256> lut;
+  for (int v = 0; v < 256; ++v)
+    lut[v] = static_cast<float>(Emission(v / 255.0));
+  std::vector<Plane<float>> out;
+  for (int j = 0; j < m; ++j) out.emplace_back(width_, height_, 0.f);
+  const int f = options_.footprint_samples;
+  const int q = options_.perfect_mirror ? 1 : options_.lobe_samples;
+  const float weight =
+      static_cast<float>(options_.specular) / static_cast<float>(f * f * q * q);
+  const float falloff = static_cast<float>(options_.lcd_falloff);
+  const double exponent = 1.0 / (options_.phong_exponent + 1);
+  const Eigen::Matrix3d sample_from_camera = setup_.SampleFromCamera();
+  const Eigen::Matrix3d camera_from_sample = sample_from_camera.transpose();
+  if (options_.specular > 0)
+    ParallelFor(0, height_, [&](long y0, long y1) {
+      std::vector<float> sums(m);
+      std::vector<const uint8_t*> values(m);
+      for (long y = y0; y < y1; ++y)
+        for (int x = 0; x < width_; ++x) {
+          const std::size_t i = y * width_ + x;
+          if (!HasNormal(normals_.data()[i])) continue;
+          std::fill(sums.begin(), sums.end(), 0.f);
+          for (int a = 0; a < f * f; ++a) {
+            const Eigen::Vector3d ray = setup_.camera.PixelRay(
+                x - 0.5 + (a % f + 0.5) / f, y - 0.5 + (a / f + 0.5) / f);
+            const auto t = setup_.RayToSample(ray);
+            if (!t) continue;
+            const Eigen::Vector3d p = *t * ray;
+            const Eigen::Vector3d uv =
+                sample_from_camera * (p - setup_.sample.point);
+            const Eigen::Vector3d n =
+                camera_from_sample * sample_.NormalAt(uv.x(), uv.y());
+            const double nv = -n.dot(ray);
+            if (nv <= 0) continue;
+            const Eigen::Vector3d r = 2 * nv * n + ray;
+            // Orthonormal frame around r for the lobe.
+            const Eigen::Vector3d t1 =
+                (std::abs(r.x()) < 0.9 ? Eigen::Vector3d::UnitX()
+                                       : Eigen::Vector3d::UnitY())
+                    .cross(r)
+                    .normalized();
+            const Eigen::Vector3d t2 = r.cross(t1);
+            const uint64_t h =
+                SplitMix64(options_.seed ^ SplitMix64(i * 64 + a));
+            const double o1 = UnitFromBits(h), o2 = UnitFromBits(SplitMix64(h));
+            const Eigen::Vector3f pf = p.cast<float>();
+            for (int k = 0; k < q * q; ++k) {
+              Eigen::Vector3d dir = r;
+              if (!options_.perfect_mirror) {
+                // Phong importance sampling on a rotated q x q grid.
+                const double u1 = std::fmod((k % q + 0.5) / q + o1, 1.0);
+                const double u2 = std::fmod((k / q + 0.5) / q + o2, 1.0);
+                const double cos_a = std::pow(u1, exponent);
+                const double sin_a =
+                    std::sqrt(std::max(0.0, 1 - cos_a * cos_a));
+                const double phi = 2 * M_PI * u2;
+                dir = cos_a * r +
+                      sin_a * (std::cos(phi) * t1 + std::sin(phi) * t2);
+                if (dir.dot(n) <= 0) continue;  // below the surface
+              }
+              const Eigen::Vector3f df = dir.cast<float>();
+              // Nearest screen along dir.
+              int best = -1;
+              float best_t = std::numeric_limits<float>::infinity(), bx = 0,
+                    by = 0, bz = 0;
+              for (int s = 0; s < num_screens; ++s) {
+                const ScreenFrame& fr = frames[s];
+                const Eigen::Vector3f o = fr.rotation * pf + fr.translation;
+                const Eigen::Vector3f d = fr.rotation * df;
+                float sx, sy, tt;
+                if (HitScreenFrame<float>(o, d, fr.pitch_x, fr.pitch_y,
+                                          fr.width, fr.height, &sx, &sy, &tt) &&
+                    tt < best_t) {
+                  best = s;
+                  best_t = tt;
+                  bx = sx;
+                  by = sy;
+                  bz = d.z();
+                }
+              }
+              if (best < 0) continue;
+              float c = weight;
+              if (falloff > 0) c *= std::pow(bz, falloff);
+              const int col =
+                  std::min(static_cast<int>(bx), frames[best].width - 1);
+              const int row =
+                  std::min(static_cast<int>(by), frames[best].height - 1);
+              for (int j = 0; j < m; ++j)
+                sums[j] += c * lut[images[j][best](col, row)];
+            }
+          }
+          for (int j = 0; j < m; ++j) out[j].data()[i] = sums[j];
+        }
+    });
+  if (options_.diffuse_albedo > 0) {
+    // Screen cells as small emitters with their average emission.
+    Emitters cells;
+    std::vector<std::array<int, 5>> extents;  // screen, x0, y0, x1, y1
+    const int c = options_.diffuse_cell_px;
+    for (int s = 0; s < num_screens; ++s) {
+      const Screen& sc = setup_.screens[s];
+      for (int y0 = 0; y0 < sc.height_px; y0 += c)
+        for (int x0 = 0; x0 < sc.width_px; x0 += c) {
+          const int x1 = std::min(x0 + c, sc.width_px),
+                    y1 = std::min(y0 + c, sc.height_px);
+          cells.Add(sc.PointInCamera(0.5 * (x0 + x1), 0.5 * (y0 + y1)),
+                    sc.EmitDirection(),
+                    (x1 - x0) * (y1 - y0) * sc.pixel_pitch_mm.x() *
+                        sc.pixel_pitch_mm.y());
+          extents.push_back({s, x0, y0, x1, y1});
+        }
+    }
+    std::vector<float> emission(static_cast<std::size_t>(cells.size()) * m);
+    ParallelFor(0, cells.size(), [&](long l0, long l1) {
+      for (long l = l0; l < l1; ++l) {
+        const auto& e = extents[l];
+        for (int j = 0; j < m; ++j) {
+          double sum = 0;
+          for (int yy = e[2]; yy < e[4]; ++yy)
+            for (int xx = e[1]; xx < e[3]; ++xx)
+              sum += lut[images[j][e[0]](xx, yy)];
+          emission[l * m + j] =
+              static_cast<float>(sum / ((e[3] - e[1]) * (e[4] - e[2])));
+        }
+      }
+    });
+    AddDiffuse(cells, emission, &out);
+  }
+  AddAmbient(&out);
+  return out;
 }
 
 double Renderer::ChooseExposure(const Plane<float>& brightest) const {

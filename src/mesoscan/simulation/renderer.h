@@ -1,6 +1,9 @@
 // Synthetic captures (thesis 5.10): each light is a point at its block centre;
 // a pixel's radiance under pattern j is the superposition (eq. 4.3) of the
 // lights' Phong terms (eq. 5.8), k_s (V.R)^n plus diffuse and ambient light.
+// A second path renders pattern images as the screens show them (pixel by
+// pixel, an area emitter): each camera pixel integrates its footprint and its
+// normalised Phong lobe over what the screens show.
 #pragma once
 
 #include <Eigen/Core>
@@ -35,6 +38,11 @@ struct RenderOptions {
   uint64_t seed = 1;         // noise seed (per image: seed and image index)
   double cutoff = 1e-7;      // a light whose (V.R)^n is below this is skipped
   int diffuse_step = 8;      // pixel spacing of the diffuse-light grid
+  // Screen-image path only:
+  int footprint_samples = 3;    // sub-pixel rays per axis of a camera pixel
+  int lobe_samples = 16;        // lobe directions per sub-pixel ray (a square)
+  bool perfect_mirror = false;  // lobe of width 0 (k_s times what R sees)
+  int diffuse_cell_px = 32;     // screen cells (pixels a side) for diffuse
   void Check() const;
 };
 
@@ -42,6 +50,9 @@ class Renderer {
  public:
   // Throws InputError for bad options.
   Renderer(const Setup& setup, const LightGrid& grid, const Sample& sample,
+           const RenderOptions& options);
+  // Without a light grid: only RenderScreenImages (PHASESHIFT models).
+  Renderer(const Setup& setup, const Sample& sample,
            const RenderOptions& options);
 
   int width() const { return width_; }
@@ -54,6 +65,14 @@ class Renderer {
   Plane<float> RenderSingle(int light) const;
   // Radiance with everything on or off.
   Plane<float> RenderUniform(double weight) const;
+
+  // Radiance of images shown on the screens ([image][screen], 8-bit values
+  // on each screen's pixels): emission = black + (1 - black) (v/255)^gamma
+  // times the LCD falloff; specular = k_s times the lobe's average emission
+  // (a white screen filling the lobe gives k_s); diffuse = albedo/pi times
+  // the irradiance of screen cells. Needs the sample (sub-pixel normals).
+  std::vector<Plane<float>> RenderScreenImages(
+      const std::vector<std::vector<Plane<uint8_t>>>& images) const;
 
   // Radiance -> 16-bit-scale intensity: exposure, noise, saturation and
   // quantisation to bit_depth (8-bit values are stored times 257).
@@ -76,6 +95,17 @@ class Renderer {
 
  private:
   double Emission(double weight) const;
+  // Small emitters (lights or screen cells), structure of arrays.
+  struct Emitters {
+    std::vector<float> x, y, z, ex, ey, ez, area;
+    void Add(const Eigen::Vector3d& p, const Eigen::Vector3d& e, double a);
+    int size() const { return static_cast<int>(x.size()); }
+  };
+  // Adds the diffuse reflection of `e` (emission[l * m + j] of emitter l in
+  // image j) to the m images of `out`.
+  void AddDiffuse(const Emitters& e, const std::vector<float>& emission,
+                  std::vector<Plane<float>>* out) const;
+  void AddAmbient(std::vector<Plane<float>>* out) const;
   // fn(x, y, pixel index) for every pixel on the sample, from all threads.
   template <typename F>
   void ForEachSurfacePixel(F&& fn) const {
@@ -94,7 +124,8 @@ class Renderer {
                  float d) const;
 
   const Setup& setup_;
-  const LightGrid& grid_;
+  const LightGrid* grid_;  // null: screen images only
+  const Sample& sample_;
   RenderOptions options_;
   int width_, height_;
   double cos_cutoff_;
@@ -102,8 +133,8 @@ class Renderer {
   std::vector<Eigen::Vector3f> point_, mirror_;
   NormalMap normals_;
   Plane<uint8_t> sees_screen_;
-  // Per light (structure of arrays): position, emit direction, block area.
-  std::vector<float> lx_, ly_, lz_, ex_, ey_, ez_, area_;
+  // Per light: position, emit direction, block area.
+  Emitters lights_;
 };
 
 }  // namespace mesoscan

@@ -1,12 +1,15 @@
 #include "mesoscan/simulation/simulated_capture.h"
 
 #include <cstdio>
+#include <optional>
 
 #include "mesoscan/geometry/light_grid.h"
 #include "mesoscan/illumination/model_io.h"
+#include "mesoscan/illumination/patterns.h"
 #include "mesoscan/io/capture_manifest.h"
 #include "mesoscan/io/image_io.h"
 #include "mesoscan/io/normal_map_io.h"
+#include "mesoscan/util/error.h"
 #include "mesoscan/util/file.h"
 
 namespace mesoscan {
@@ -39,8 +42,17 @@ int WriteSimulatedCapture(const fs::path& dir, const Setup& setup,
   options.Check();
   model.Check();
   setup.Check();
-  const LightGrid grid(setup, model.horizontal_lights, model.vertical_lights);
-  const Renderer renderer(setup, grid, sample, options.render);
+  const bool screen_images = options.screen_images || model.IsPhaseShift();
+  Require(!screen_images ||
+              !(options.single_sources || model.type == ModelType::kSingle),
+          "simulate",
+          "screen images are for pattern models, not single lights");
+  std::optional<LightGrid> grid;
+  if (!model.IsPhaseShift())
+    grid.emplace(setup, model.horizontal_lights, model.vertical_lights);
+  const Renderer renderer = grid
+                                ? Renderer(setup, *grid, sample, options.render)
+                                : Renderer(setup, sample, options.render);
   EnsureDirectory(dir);
   EnsureDirectory(dir / "truth");
   CaptureManifest manifest;
@@ -66,6 +78,34 @@ int WriteSimulatedCapture(const fs::path& dir, const Setup& setup,
       manifest.images.push_back(dir / name);
     }
     count = model.num_lights();
+  } else if (screen_images) {
+    // Patterns, then black and white, in one pass; white sets the exposure.
+    std::vector<std::vector<Plane<uint8_t>>> images =
+        RenderPatternImages(model, setup);
+    for (uint8_t v : {uint8_t{0}, uint8_t{255}}) {
+      images.emplace_back();
+      for (const Screen& sc : setup.screens)
+        images.back().emplace_back(sc.width_px, sc.height_px, v);
+    }
+    std::vector<Plane<float>> radiance = renderer.RenderScreenImages(images);
+    exposure = renderer.PatternExposure(radiance);
+    const int n = model.num_patterns();
+    for (int j = 0; j < n; ++j) {
+      const std::string name = Numbered("pattern", j);
+      WriteCaptureImage(dir / name, renderer.Expose(radiance[j], exposure, j),
+                        bits);
+      manifest.images.push_back(dir / name);
+    }
+    count = n;
+    if (options.black_white) {
+      manifest.black = dir / "black.png";
+      manifest.white = dir / "white.png";
+      WriteCaptureImage(manifest.black,
+                        renderer.Expose(radiance[n], exposure, 1u << 30), bits);
+      WriteCaptureImage(
+          manifest.white,
+          renderer.Expose(radiance[n + 1], exposure, (1u << 30) + 1), bits);
+    }
   } else {
     const std::vector<Plane<float>> radiance =
         renderer.RenderPatterns(model.multiplex);
@@ -78,7 +118,7 @@ int WriteSimulatedCapture(const fs::path& dir, const Setup& setup,
     }
     count = model.num_patterns();
   }
-  if (options.black_white) {
+  if (options.black_white && !screen_images) {
     manifest.black = dir / "black.png";
     manifest.white = dir / "white.png";
     WriteCaptureImage(

@@ -17,6 +17,10 @@ struct SimulateOptions {
   RenderOptions render;
   bool single_sources = false;  // one image per light instead of the patterns
   bool black_white = true;      // also write black.png and white.png
+  // Render the pattern images as the screens show them (area emitter,
+  // pixel-exact) instead of one point light per block; always on for
+  // PHASESHIFT models, which have no lights.
+  bool screen_images = false;
   void Check() const { render.Check(); }
 };
 

@@ -1,0 +1,235 @@
+#include "mesoscan/decoding/phase_shift_decode.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "mesoscan/illumination/phase_shift.h"
+#include "mesoscan/util/check.h"
+#include "mesoscan/util/error.h"
+#include "mesoscan/util/parallel.h"
+
+namespace mesoscan {
+namespace {
+
+constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+constexpr double kMinLobePx = 2.0;  // narrower lobes need no edge margin
+
+struct AxisResult {
+  double position = kNaN;  // desktop pixels
+  double modulation = 0;   // finest used, relative
+  double blur = kNaN;      // lobe sigma, pixels
+};
+
+// One axis of one pixel: wrapped positions w[f] and relative amplitudes
+// r[f] of every period.
+AxisResult DecodeAxis(const std::vector<double>& periods, const double* w,
+                      const double* r, double extent,
+                      const PhaseDecodeOptions& options) {
+  AxisResult out;
+  const int nf = static_cast<int>(periods.size());
+  // Levels with contrast, coarse to fine.
+  std::vector<int> order;
+  for (int f = 0; f < nf; ++f)
+    if (r[f] >= options.min_modulation) order.push_back(f);
+  if (order.empty()) return out;
+  std::sort(order.begin(), order.end(),
+            [&](int a, int b) { return periods[a] > periods[b]; });
+  const int coarse = order[0];
+  const double pc = periods[coarse];
+  const int candidates =
+      pc >= extent ? 1 : static_cast<int>(std::ceil(extent / pc)) + 1;
+  std::vector<double> consistent;  // distinct consistent positions
+  double best_cost = std::numeric_limits<double>::infinity(), best = kNaN;
+  int best_fine = coarse;
+  std::vector<double> unwrapped(nf);
+  for (int k = candidates == 1 ? 0 : -1; k < candidates; ++k) {
+    double x = w[coarse] + k * pc;
+    if (x < -0.5 || x > extent + 0.5) continue;
+    // Successive unwrapping; the running estimate weighs each level by its
+    // precision (amplitude / period)^2. A faint level that disagrees is too
+    // fine for this pixel's footprint or lobe: it and finer ones are left
+    // out. A contrasty one that disagrees rules the candidate out.
+    double sum_w = 0, sum_wx = 0, cost = 0;
+    bool ok = true;
+    int used = 0, fine = coarse;
+    for (int f : order) {
+      const double p = periods[f];
+      const double xf = w[f] + std::round((x - w[f]) / p) * p;
+      if (sum_w > 0 && std::abs(xf - x) > options.max_disagreement * p) {
+        if (r[f] < options.trusted_modulation) break;
+        ok = false;
+        break;
+      }
+      unwrapped[used++] = xf;
+      const double wf = (r[f] / p) * (r[f] / p);
+      sum_w += wf;
+      sum_wx += wf * xf;
+      x = sum_wx / sum_w;
+      fine = f;
+    }
+    if (!ok) continue;
+    // In search mode a lone coarse level says nothing about which candidate.
+    if (candidates > 1 && used < 2) continue;
+    for (int u = 0; u < used; ++u) {
+      const int f = order[u];
+      const double d = (unwrapped[u] - x) / periods[f];
+      cost += r[f] * r[f] * d * d;
+    }
+    if (std::none_of(consistent.begin(), consistent.end(),
+                     [&](double c) { return std::abs(c - x) < 1; }))
+      consistent.push_back(x);
+    if (cost < best_cost) {
+      best_cost = cost;
+      best = x;
+      best_fine = fine;
+    }
+  }
+  if (consistent.size() != 1 || best < 0 || best >= extent) return out;
+  out.position = best;
+  out.modulation = r[best_fine];
+  // Lobe width from how the contrast fades: r = r_c exp(-2 pi^2 sigma^2 (1/P^2
+  // - 1/P_c^2)) for a Gaussian lobe, sigma from the finest level (the most
+  // sensitive). One lobe must explain every level's contrast; a footprint
+  // that straddles two distant screen positions (a crease, an edge) gives
+  // contrasts none does, and the midpoint it decodes to is no normal.
+  if (order.size() >= 2) {
+    const int finest = order.back();
+    auto fade = [&](int f) {
+      return 2 * M_PI * M_PI * (1 / (periods[f] * periods[f]) - 1 / (pc * pc));
+    };
+    const double sigma2 =
+        std::log(std::max(1.0, r[coarse] / r[finest])) / fade(finest);
+    for (std::size_t u = 1; u + 1 < order.size(); ++u) {
+      const int f = order[u];
+      if (std::abs(r[f] - r[coarse] * std::exp(-sigma2 * fade(f))) >
+          options.lobe_tolerance)
+        return AxisResult{};
+    }
+    out.blur = std::sqrt(sigma2);
+  }
+  return out;
+}
+
+}  // namespace
+
+void PhaseDecodeOptions::Check() const {
+  const std::string w = "phase decode options";
+  Require(min_white >= 0 && min_white < 1, w, "min white must be in [0, 1)");
+  Require(min_modulation > 0 && min_modulation <= 1, w,
+          "min modulation must be in (0, 1]");
+  Require(trusted_modulation >= min_modulation && trusted_modulation <= 1, w,
+          "trusted modulation must be in [min modulation, 1]");
+  Require(max_disagreement > 0 && max_disagreement < 0.5, w,
+          "max disagreement must be in (0, 0.5)");
+  Require(edge_margin >= 0, w, "edge margin must be >= 0");
+  Require(lobe_tolerance > 0, w, "lobe tolerance must be positive");
+}
+
+PhaseMap::PhaseMap(int width, int height)
+    : x(width, height, kNaN),
+      y(width, height, kNaN),
+      modulation(width, height, 0.f),
+      blur(width, height, kNaN),
+      white(width, height, 0.f) {}
+
+int ScreenAtDesktopX(const Setup& setup, double x, double* sx) {
+  for (int s = 0; s < static_cast<int>(setup.screens.size()); ++s) {
+    const double local = x - setup.DesktopOffset(s);
+    if (local >= 0 && local < setup.screens[s].width_px) {
+      *sx = local;
+      return s;
+    }
+  }
+  return -1;
+}
+
+PhaseMap DecodePhaseShift(
+    const Model& model, const Setup& setup,
+    const std::vector<PlaneView<const uint16_t>>& patterns,
+    PlaneView<const uint16_t> black, PlaneView<const uint16_t> white,
+    const PhaseDecodeOptions& options) {
+  options.Check();
+  MESO_CHECK(model.IsPhaseShift());
+  MESO_CHECK(static_cast<int>(patterns.size()) == model.num_patterns());
+  const int width = patterns[0].width, height = patterns[0].height;
+  for (const auto& p : patterns)
+    MESO_CHECK(p.width == width && p.height == height);
+  MESO_CHECK(black.empty() || (black.width == width && black.height == height));
+  MESO_CHECK(white.empty() || (white.width == width && white.height == height));
+  const std::vector<double>& periods = model.phase.periods;
+  const int nf = static_cast<int>(periods.size());
+  const int steps = model.phase.steps;
+  std::vector<double> cos_d(steps), sin_d(steps);
+  for (int k = 0; k < steps; ++k) {
+    cos_d[k] = std::cos(2 * M_PI * k / steps);
+    sin_d[k] = std::sin(2 * M_PI * k / steps);
+  }
+  const double extent[2] = {double(setup.DesktopWidth()),
+                            double(setup.DesktopHeight())};
+  int coarsest = 0;
+  for (int f = 1; f < nf; ++f)
+    if (periods[f] > periods[coarsest]) coarsest = f;
+  PhaseMap map(width, height);
+  constexpr double kScale = 1.0 / 65535.0;
+  ParallelFor(0, height, [&](long y0, long y1) {
+    std::vector<double> w(2 * nf), r(2 * nf);
+    for (long yl = y0; yl < y1; ++yl) {
+      const int y = static_cast<int>(yl);
+      for (int x = 0; x < width; ++x) {
+        const double b = black.empty() ? 0.0 : black(x, y) * kScale;
+        // Per axis and period: N-step least squares phase and amplitude.
+        double mean_coarse = 0;
+        for (int a = 0; a < 2; ++a)
+          for (int f = 0; f < nf; ++f) {
+            double c = 0, s = 0, sum = 0;
+            for (int k = 0; k < steps; ++k) {
+              const double v =
+                  patterns[PhasePatternIndex(model, a, f, k)](x, y) * kScale;
+              c += v * cos_d[k];
+              s += v * sin_d[k];
+              sum += v;
+            }
+            const double phase = std::atan2(s, c);
+            const double p = periods[f];
+            w[a * nf + f] = std::fmod(phase / (2 * M_PI) * p + p, p);
+            r[a * nf + f] = 2.0 / steps * std::hypot(c, s);
+            if (f == coarsest) mean_coarse += 0.5 * (sum / steps - b);
+          }
+        const double level =
+            white.empty() ? 2 * mean_coarse : white(x, y) * kScale - b;
+        map.white(x, y) = static_cast<float>(std::max(0.0, level));
+        if (level < options.min_white) continue;
+        for (double& v : r) v /= 0.5 * level;
+        const AxisResult ax =
+            DecodeAxis(periods, w.data(), r.data(), extent[0], options);
+        const AxisResult ay = DecodeAxis(periods, w.data() + nf, r.data() + nf,
+                                         extent[1], options);
+        if (!std::isfinite(ax.position) || !std::isfinite(ay.position))
+          continue;
+        // Edge test on the screen the x position falls on.
+        double sx = 0;
+        const int screen = ScreenAtDesktopX(setup, ax.position, &sx);
+        if (screen < 0) continue;
+        const Screen& sc = setup.screens[screen];
+        const double sigma = std::max(std::isfinite(ax.blur) ? ax.blur : 0.0,
+                                      std::isfinite(ay.blur) ? ay.blur : 0.0);
+        // A lobe of a few pixels (or noise in its estimate) cannot bias much.
+        const double margin =
+            0.5 + (sigma > kMinLobePx ? options.edge_margin * sigma : 0.0);
+        if (sx < margin || sx > sc.width_px - margin || ay.position < margin ||
+            ay.position > sc.height_px - margin)
+          continue;
+        map.x(x, y) = static_cast<float>(ax.position);
+        map.y(x, y) = static_cast<float>(ay.position);
+        map.modulation(x, y) =
+            static_cast<float>(std::min(ax.modulation, ay.modulation));
+        if (std::isfinite(ax.blur) || std::isfinite(ay.blur))
+          map.blur(x, y) = static_cast<float>(sigma);
+      }
+    }
+  });
+  return map;
+}
+
+}  // namespace mesoscan

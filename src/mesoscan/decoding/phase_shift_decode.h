@@ -1,0 +1,60 @@
+// Decoding of phase-shift captures (PHASESHIFT models): per pixel and axis,
+// the phase and amplitude of every period (N-step least squares), unwrapped
+// from coarse to fine for each candidate position the coarsest period
+// allows; exactly one candidate must be consistent with every period. The
+// result is a sub-pixel desktop position, the centroid of what the pixel's
+// lobe saw, and how much each period's contrast faded (the lobe's width).
+#pragma once
+
+#include <vector>
+
+#include "mesoscan/geometry/setup.h"
+#include "mesoscan/illumination/model.h"
+#include "mesoscan/util/image.h"
+
+namespace mesoscan {
+
+struct PhaseDecodeOptions {
+  double min_white = 0.01;      // white - black below this (fraction of full
+                                // scale): no highlight
+  double min_modulation = 0.2;  // a period counts when its amplitude is at
+                                // least this share of (white - black) / 2
+  double trusted_modulation = 0.5;  // a period this contrasty that
+                                    // disagrees rejects the position; a
+                                    // fainter one is only left out
+  double max_disagreement = 0.15;   // every used period must place the pixel
+                                    // within this many of its periods of the
+                                    // joint position; no second candidate may
+  // Every period's relative contrast must lie within this of what one
+  // Gaussian lobe (fitted to the coarsest and finest) predicts; else the
+  // footprint saw two places (a crease, an edge): rejected.
+  double lobe_tolerance = 1.0;  // 1: off
+  double edge_margin = 2.0;     // reject positions closer to a screen edge than
+                                // 1/2 pixel + this many lobe sigmas: a lobe cut
+                                // by the edge has a biased centroid
+  void Check() const;           // throws InputError
+};
+
+struct PhaseMap {
+  Plane<float> x, y;        // desktop position (pixels; NaN: none)
+  Plane<float> modulation;  // finest used amplitude / ((white - black) / 2)
+  Plane<float> blur;        // lobe sigma on the screen (pixels), from how the
+                            // contrast fades from coarse to fine periods
+  Plane<float> white;       // white - black (fraction of full scale)
+  PhaseMap() = default;
+  PhaseMap(int width, int height);
+};
+
+// `patterns` in the model's order (16-bit scale). `black` and `white` may be
+// empty views: then 0 and twice the mean of the coarsest period's images.
+PhaseMap DecodePhaseShift(
+    const Model& model, const Setup& setup,
+    const std::vector<PlaneView<const uint16_t>>& patterns,
+    PlaneView<const uint16_t> black, PlaneView<const uint16_t> white,
+    const PhaseDecodeOptions& options);
+
+// Desktop x (pixels) -> screen index and that screen's column coordinate; -1
+// off the desktop.
+int ScreenAtDesktopX(const Setup& setup, double x, double* sx);
+
+}  // namespace mesoscan
