@@ -5,4 +5,5 @@ target_link_libraries(mesoscan_decoding
 
 mesoscan_add_test(decoding_test
   SOURCES threshold_test.cc single_source_test.cc codify_test.cc
+    phase_shift_decode_test.cc
   LINKS mesoscan_decoding)

@@ -39,7 +39,8 @@ AxisResult DecodeAxis(const std::vector<double>& periods, const double* w,
   const double pc = periods[coarse];
   const int candidates =
       pc >= extent ? 1 : static_cast<int>(std::ceil(extent / pc)) + 1;
-  std::vector<double> consistent;  // distinct consistent positions
+  // Consistent candidates: position and worst disagreement (in periods).
+  std::vector<std::pair<double, double>> consistent;
   double best_cost = std::numeric_limits<double>::infinity(), best = kNaN;
   int best_fine = coarse;
   std::vector<double> unwrapped(nf);
@@ -71,21 +72,30 @@ AxisResult DecodeAxis(const std::vector<double>& periods, const double* w,
     if (!ok) continue;
     // In search mode a lone coarse level says nothing about which candidate.
     if (candidates > 1 && used < 2) continue;
+    double worst = 0;
     for (int u = 0; u < used; ++u) {
       const int f = order[u];
       const double d = (unwrapped[u] - x) / periods[f];
       cost += r[f] * r[f] * d * d;
+      worst = std::max(worst, std::abs(d));
     }
-    if (std::none_of(consistent.begin(), consistent.end(),
-                     [&](double c) { return std::abs(c - x) < 1; }))
-      consistent.push_back(x);
+    consistent.push_back({x, worst});
     if (cost < best_cost) {
       best_cost = cost;
       best = x;
       best_fine = fine;
     }
   }
-  if (consistent.size() != 1 || best < 0 || best >= extent) return out;
+  if (consistent.empty() || best < 0 || best >= extent) return out;
+  // Unique: no other place agrees nearly as well (twice the best's worst
+  // disagreement, at least a third of the allowed one).
+  double best_worst = 1;
+  for (const auto& c : consistent)
+    if (std::abs(c.first - best) < 1) best_worst = std::min(best_worst, c.second);
+  const double rival =
+      std::max(2 * best_worst, options.max_disagreement / 3);
+  for (const auto& c : consistent)
+    if (std::abs(c.first - best) >= 1 && c.second < rival) return out;
   out.position = best;
   out.modulation = r[best_fine];
   // Lobe width from how the contrast fades: r = r_c exp(-2 pi^2 sigma^2 (1/P^2

@@ -6,4 +6,5 @@ target_link_libraries(mesoscan_illumination
 
 mesoscan_add_test(illumination_test
   SOURCES model_test.cc demultiplex_test.cc model_io_test.cc patterns_test.cc
+    phase_shift_test.cc
   LINKS mesoscan_illumination mesoscan_io)

@@ -125,3 +125,109 @@ TEST(CaptureRecoveryTest, FailedRecoveryWritesNothing) {
 
 }  // namespace
 }  // namespace mesoscan
+
+namespace mesoscan {
+namespace {
+
+// A PHASESHIFT capture of `sample` at 96x72, rendered from the pattern images.
+fs::path SimulatePhase(const std::string& name, const std::string& sample,
+                       bool mirror, double phong, int footprint = 3) {
+  const fs::path dir = FreshTempDir(name);
+  TwoScreenOptions o;
+  o.camera_width = 96;
+  o.camera_height = 72;
+  SimulateOptions options;
+  options.render.perfect_mirror = mirror;
+  options.render.footprint_samples = footprint;
+  options.render.phong_exponent = phong;
+  options.render.noise_sigma = 0.002;
+  WriteSimulatedCapture(dir, MakeTwoScreenSetup(o),
+                        CreatePhaseShiftModel({4096, 256, 32}, 4),
+                        *MakeBuiltInSample(sample), options);
+  return dir;
+}
+
+// Mean angular error and coverage of the pixels whose mirror ray sees a
+// screen.
+void Score(const fs::path& dir, const Recovery& r, double* mean,
+           double* coverage) {
+  const NormalMap truth = ReadNormalsNpy(dir / "truth" / "normals.npy");
+  const Plane<uint8_t> sees = ReadGray8(dir / "truth" / "sees_screen.png");
+  long count = 0, seen = 0, decoded = 0;
+  *mean = MeanDegrees(r.normals, truth, &count);
+  for (std::size_t i = 0; i < sees.size(); ++i)
+    if (sees.data()[i]) {
+      ++seen;
+      decoded += HasNormal(r.normals.data()[i]);
+    }
+  *coverage = seen ? double(decoded) / seen : 0;
+}
+
+TEST(PhaseRecoveryTest, MirrorNormalsAreNotQuantised) {
+  // 24 patterns + black + white. One screen pixel (0.27 mm) at ~500 mm of
+  // mirror path moves a normal by ~0.016 degrees; the decoder resolves a
+  // small fraction of that: the bound is the 0.03 degrees. Truth is
+  // the normal at the pixel centre, so the footprint is point-sampled here:
+  // a 96x72 pixel spans 0.5 mm of a curved bump, whose mean reflection is
+  // not its centre's (the 320x240 runs in docs/ measure that).
+  for (const char* sample : {"flat", "bumps"}) {
+    const fs::path dir = SimulatePhase(std::string("phase_") + sample, sample,
+                                       true, 200, 1);
+    const Recovery r = RecoverCapture(dir, RecoverOptions());
+    EXPECT_EQ(r.method, RecoveryMethod::kPhase);
+    double mean, coverage;
+    Score(dir, r, &mean, &coverage);
+    EXPECT_LT(mean, 0.03) << sample;
+    EXPECT_GT(coverage, 0.85) << sample;
+    // Confidence is the fine period's contrast: near 1 on a mirror.
+    long confident = 0, with_normal = 0;
+    for (std::size_t i = 0; i < r.normals.size(); ++i)
+      if (HasNormal(r.normals.data()[i])) {
+        ++with_normal;
+        confident += r.confidence.data()[i] > 0.5;
+      }
+    EXPECT_GT(confident, 0.8 * with_normal) << sample;
+  }
+}
+
+TEST(PhaseRecoveryTest, GlossyLobeCentreAndGloss) {
+  // Phong n = 200: the lobe (sigma ~ 1/sqrt(n) = 4 degrees of light
+  // direction, ~70 screen pixels) wipes out the 32 px period; the lobe's
+  // centre from the coarser ones is within the 0.5 degrees on
+  // average, and its width gives back a Phong exponent of the right order.
+  const fs::path dir = SimulatePhase("phase_glossy", "bumps", false, 200);
+  const Recovery r = RecoverCapture(dir, RecoverOptions());
+  double mean, coverage;
+  Score(dir, r, &mean, &coverage);
+  EXPECT_LT(mean, 0.5);
+  EXPECT_GT(coverage, 0.3);  // lobes cut by an edge or the gap are rejected
+  std::vector<float> gloss;
+  for (std::size_t i = 0; i < r.gloss.size(); ++i)
+    if (std::isfinite(r.gloss.data()[i])) gloss.push_back(r.gloss.data()[i]);
+  ASSERT_GT(gloss.size(), 100u);
+  std::nth_element(gloss.begin(), gloss.begin() + gloss.size() / 2,
+                   gloss.end());
+  const float median = gloss[gloss.size() / 2];
+  EXPECT_GT(median, 100);
+  EXPECT_LT(median, 400);
+}
+
+TEST(PhaseRecoveryTest, WrongImageCountAndMethodAreInputErrors) {
+  const fs::path dir = SimulatePhase("phase_bad", "flat", true, 200);
+  RecoverOptions o;
+  o.method = RecoveryMethod::kCodify;
+  EXPECT_THROW(RecoverCapture(dir, o), InputError);
+  nlohmann::json j = nlohmann::json::parse(ReadTextFile(dir / "manifest.json"));
+  j["images"].erase(j["images"].size() - 1);
+  WriteTextFile(dir / "manifest.json", j.dump());
+  try {
+    RecoverCapture(dir, RecoverOptions());
+    ADD_FAILURE() << "accepted 23 images";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("needs 24"), std::string::npos)
+        << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace mesoscan

@@ -1,0 +1,180 @@
+#include "mesoscan/decoding/phase_shift_decode.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "mesoscan/geometry/default_setups.h"
+#include "mesoscan/illumination/phase_shift.h"
+#include "mesoscan/util/error.h"
+
+namespace mesoscan {
+namespace {
+
+// Images of pixels that each see one desktop point (x, y) with a Gaussian
+// lobe of `sigma` pixels (contrast exp(-2 pi^2 sigma^2 / P^2)) plus noise.
+struct Scene {
+  std::vector<Plane<uint16_t>> images;
+  Plane<uint16_t> black, white;
+  std::vector<double> x, y;
+};
+
+Scene MakeScene(const Model& m, const mesoscan::Setup& setup, int w, int h,
+                double sigma, double noise, uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> ux(0, setup.DesktopWidth()),
+      uy(0, setup.DesktopHeight());
+  std::normal_distribution<double> n(0, noise);
+  Scene s;
+  for (int i = 0; i < w * h; ++i) {
+    s.x.push_back(ux(rng));
+    s.y.push_back(uy(rng));
+  }
+  const double level = 0.8, base = 0.05;  // white - black, black
+  auto put = [&](double v) {
+    return static_cast<uint16_t>(
+        std::lround(65535 * std::clamp(v + n(rng), 0.0, 1.0)));
+  };
+  for (int p = 0; p < m.num_patterns(); ++p) {
+    const PhasePattern pp = PhasePatternOf(m, p);
+    const double period = m.phase.periods[pp.period];
+    const double fade =
+        std::exp(-2 * M_PI * M_PI * sigma * sigma / (period * period));
+    Plane<uint16_t> image(w, h);
+    for (int i = 0; i < w * h; ++i) {
+      const double u = pp.axis == 0 ? s.x[i] : s.y[i];
+      const double c = std::cos(2 * M_PI * (u / period -
+                                            double(pp.step) / m.phase.steps));
+      image.data()[i] = put(base + level * (0.5 + 0.5 * fade * c));
+    }
+    s.images.push_back(std::move(image));
+  }
+  s.black = Plane<uint16_t>(w, h);
+  s.white = Plane<uint16_t>(w, h);
+  for (int i = 0; i < w * h; ++i) {
+    s.black.data()[i] = put(base);
+    s.white.data()[i] = put(base + level);
+  }
+  return s;
+}
+
+mesoscan::Setup SmallDesktop() {
+  TwoScreenOptions o;
+  o.screen_width_px = 1024;
+  o.screen_height_px = 600;
+  return MakeTwoScreenSetup(o);
+}
+
+// Share of pixels decoded and their worst error (pixels), counted where the
+// true position is farther than `margin` from every screen edge.
+void Measure(const Scene& s, const PhaseMap& map, const mesoscan::Setup& setup,
+             double margin, double* coverage, double* worst, double* mean) {
+  long counted = 0, decoded = 0;
+  double sum = 0;
+  *worst = 0;
+  for (std::size_t i = 0; i < s.x.size(); ++i) {
+    double sx = 0;
+    const int screen = ScreenAtDesktopX(setup, s.x[i], &sx);
+    if (screen < 0 || sx < margin || sx > 1024 - margin || s.y[i] < margin ||
+        s.y[i] > 600 - margin)
+      continue;
+    ++counted;
+    const float x = map.x.data()[i], y = map.y.data()[i];
+    if (!std::isfinite(x)) continue;
+    ++decoded;
+    const double e = std::hypot(x - s.x[i], y - s.y[i]);
+    *worst = std::max(*worst, e);
+    sum += e;
+  }
+  *coverage = counted ? double(decoded) / counted : 0;
+  *mean = decoded ? sum / decoded : 1e9;
+}
+
+TEST(PhaseShiftDecodeTest, HierarchicalPeriodsGiveSubPixelPositions) {
+  const mesoscan::Setup setup = SmallDesktop();
+  const Model m = CreatePhaseShiftModel({2048, 256, 32}, 4);
+  // Noise 0.2 % of full scale on an amplitude of 0.4: phase noise ~0.005
+  // rad, i.e. 0.03 px at the 32 px period; 0.1 px leaves room for the tails.
+  const Scene s = MakeScene(m, setup, 60, 50, 0.0, 0.002, 7);
+  const PhaseMap map =
+      DecodePhaseShift(m, setup, ViewsOf(s.images), s.black.View(),
+                       s.white.View(), PhaseDecodeOptions());
+  double coverage, worst, mean;
+  Measure(s, map, setup, 1.0, &coverage, &worst, &mean);
+  EXPECT_GT(coverage, 0.99);
+  EXPECT_LT(mean, 0.05);
+  EXPECT_LT(worst, 0.2);
+}
+
+TEST(PhaseShiftDecodeTest, MicroPeriodsAloneAreSearched) {
+  // No period covers the 2048 px desktop: the candidate search over the
+  // coarsest (61 px) finds the one position every period agrees with.
+  const mesoscan::Setup setup = SmallDesktop();
+  const Model m = CreatePhaseShiftModel({61, 53, 47, 43}, 4);
+  const Scene s = MakeScene(m, setup, 60, 50, 0.0, 0.001, 11);
+  const PhaseMap map =
+      DecodePhaseShift(m, setup, ViewsOf(s.images), s.black.View(),
+                       s.white.View(), PhaseDecodeOptions());
+  double coverage, worst, mean;
+  Measure(s, map, setup, 1.0, &coverage, &worst, &mean);
+  EXPECT_GT(coverage, 0.95);
+  EXPECT_LT(worst, 0.5);
+}
+
+TEST(PhaseShiftDecodeTest, GlossyLobeWidthIsMeasuredAndEdgesRejected) {
+  const mesoscan::Setup setup = SmallDesktop();
+  const Model m = CreatePhaseShiftModel({2048, 256, 64}, 4);
+  const double sigma = 12;  // contrast 0.99, 0.69 and 0.0 at P = 64: unused
+  const Scene s = MakeScene(m, setup, 60, 50, sigma, 0.001, 3);
+  const PhaseMap map =
+      DecodePhaseShift(m, setup, ViewsOf(s.images), s.black.View(),
+                       s.white.View(), PhaseDecodeOptions());
+  double coverage, worst, mean;
+  Measure(s, map, setup, 0.5 + 2 * sigma + 2, &coverage, &worst, &mean);
+  EXPECT_GT(coverage, 0.98);
+  EXPECT_LT(worst, 0.5);
+  // Nothing within 2 sigma of an edge, and the lobe width within 10 %.
+  for (std::size_t i = 0; i < s.x.size(); ++i) {
+    if (!std::isfinite(map.x.data()[i])) continue;
+    double sx = 0;
+    ScreenAtDesktopX(setup, map.x.data()[i], &sx);
+    EXPECT_GT(std::min(sx, 1024 - sx), 2 * sigma * 0.9);
+    EXPECT_NEAR(map.blur.data()[i], sigma, 0.1 * sigma);
+  }
+}
+
+TEST(PhaseShiftDecodeTest, DarkPixelsAndDisagreeingPeriodsGetNoPosition) {
+  const mesoscan::Setup setup = SmallDesktop();
+  const Model m = CreatePhaseShiftModel({2048, 256, 32}, 4);
+  Scene s = MakeScene(m, setup, 20, 10, 0.0, 0.0, 5);
+  // Pixel 0: dark (white = black). Pixel 1: the 256 px period says a place
+  // 100 px from what the others say (two surfaces in one footprint).
+  s.white.data()[0] = s.black.data()[0];
+  const double moved = s.x[1] + 100;
+  for (int k = 0; k < 4; ++k) {
+    const int p = PhasePatternIndex(m, 0, 1, k);
+    const double c = std::cos(2 * M_PI * (moved / 256 - k / 4.0));
+    s.images[p].data()[1] = static_cast<uint16_t>(
+        std::lround(65535 * (0.05 + 0.8 * (0.5 + 0.5 * c))));
+  }
+  const PhaseMap map =
+      DecodePhaseShift(m, setup, ViewsOf(s.images), s.black.View(),
+                       s.white.View(), PhaseDecodeOptions());
+  EXPECT_FALSE(std::isfinite(map.x.data()[0]));
+  EXPECT_FALSE(std::isfinite(map.x.data()[1]));
+  EXPECT_TRUE(std::isfinite(map.x.data()[2]) ||
+              std::min(s.x[2], 2048 - s.x[2]) < 2);
+}
+
+TEST(PhaseShiftDecodeTest, BadOptionsAreInputErrors) {
+  PhaseDecodeOptions o;
+  o.max_disagreement = 0.6;
+  EXPECT_THROW(o.Check(), InputError);
+  o = PhaseDecodeOptions();
+  o.trusted_modulation = 0.05;  // below min_modulation
+  EXPECT_THROW(o.Check(), InputError);
+}
+
+}  // namespace
+}  // namespace mesoscan

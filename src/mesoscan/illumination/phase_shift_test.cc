@@ -1,0 +1,122 @@
+#include "mesoscan/illumination/phase_shift.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "mesoscan/geometry/default_setups.h"
+#include "mesoscan/illumination/model_io.h"
+#include "mesoscan/illumination/patterns.h"
+#include "mesoscan/util/error.h"
+#include "mesoscan/util/file.h"
+#include "mesoscan/util/test_util.h"
+
+namespace mesoscan {
+namespace {
+namespace fs = std::filesystem;
+
+TEST(PhaseShiftModelTest, PatternOrderIsAxisPeriodStep) {
+  const Model m = CreatePhaseShiftModel({512, 64, 8}, 5);
+  EXPECT_EQ(m.num_patterns(), 2 * 3 * 5);
+  for (int p = 0; p < m.num_patterns(); ++p) {
+    const PhasePattern pp = PhasePatternOf(m, p);
+    EXPECT_EQ(PhasePatternIndex(m, pp.axis, pp.period, pp.step), p);
+  }
+  EXPECT_EQ(PhasePatternOf(m, 16).axis, 1);
+  EXPECT_EQ(PhasePatternOf(m, 16).period, 0);
+  EXPECT_EQ(PhasePatternOf(m, 16).step, 1);
+}
+
+TEST(PhaseShiftModelTest, BadParametersAreInputErrors) {
+  EXPECT_THROW(CreatePhaseShiftModel({}, 4), InputError);
+  EXPECT_THROW(CreatePhaseShiftModel({64, 2}, 4), InputError);
+  EXPECT_THROW(CreatePhaseShiftModel({64}, 2), InputError);
+  EXPECT_THROW(CreatePhaseShiftModel({64}, 4, 0.0), InputError);
+  EXPECT_THROW(CreatePhaseShiftModel({NAN}, 4), InputError);
+  EXPECT_THROW(CreateModel(ModelType::kPhaseShift, 4, 4), InputError);
+}
+
+TEST(PhaseShiftModelTest, XmlRoundTripAndBadFiles) {
+  const fs::path dir = FreshTempDir("phase_model");
+  const Model m = CreatePhaseShiftModel({4096, 250.5, 31}, 6, 2.4, "ps");
+  WriteModel(dir / "ps.xml", m);
+  const Model back = ReadModel(dir / "ps.xml");
+  EXPECT_EQ(back.type, ModelType::kPhaseShift);
+  EXPECT_EQ(back.name, "ps");
+  EXPECT_EQ(back.phase.periods, m.phase.periods);
+  EXPECT_EQ(back.phase.steps, 6);
+  EXPECT_DOUBLE_EQ(back.phase.gamma, 2.4);
+  auto xml = [](const std::string& periods, int steps, int patterns) {
+    return "<multiplexedilluminaton><type>PHASESHIFT</type><periods>" +
+           periods + "</periods><steps>" + std::to_string(steps) +
+           "</steps><numpatterns>" + std::to_string(patterns) +
+           "</numpatterns></multiplexedilluminaton>";
+  };
+  auto rejected = [&](const std::string& text, const std::string& fragment) {
+    WriteTextFile(dir / "bad.xml", text);
+    try {
+      ReadModel(dir / "bad.xml");
+      ADD_FAILURE() << "accepted " << text;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos)
+          << e.what();
+      EXPECT_NE(std::string(e.what()).find("bad.xml"), std::string::npos);
+    }
+  };
+  rejected(xml("64 8", 4, 15), "numpatterns");
+  rejected(xml("64 eight", 4, 16), "eight");
+  rejected(xml("64 1", 4, 16), "periods");
+  rejected(xml("64", 2, 4), "steps");
+  rejected("<multiplexedilluminaton><type>PHASESHIFT</type><steps>4</steps>"
+           "<numpatterns>8</numpatterns></multiplexedilluminaton>",
+           "periods");
+}
+
+TEST(PhaseShiftModelTest, PatternImagesAreGammaCompensatedSinusoids) {
+  TwoScreenOptions o;
+  o.screen_width_px = 200;
+  o.screen_height_px = 120;
+  const mesoscan::Setup setup = MakeTwoScreenSetup(o);
+  const Model m = CreatePhaseShiftModel({400, 37}, 4, 2.2);
+  for (int p : {0, 5, 9, 14}) {
+    const PhasePattern pp = PhasePatternOf(m, p);
+    for (int s = 0; s < 2; ++s) {
+      const Plane<uint8_t> image = RenderPatternImage(m, nullptr, setup, p, s);
+      for (int y = 0; y < image.height(); y += 7)
+        for (int x = 0; x < image.width(); x += 5) {
+          const double u = pp.axis == 0 ? setup.DesktopOffset(s) + x + 0.5
+                                        : y + 0.5;
+          const double w =
+              0.5 + 0.5 * std::cos(2 * M_PI * (u / m.phase.periods[pp.period] -
+                                               pp.step / 4.0));
+          // The display emits (v/255)^gamma: within 8-bit quantisation of w.
+          const double emitted = std::pow(image(x, y) / 255.0, 2.2);
+          const double slope =
+              2.2 * std::pow(std::max(w, 1e-3), 1 - 1 / 2.2) / 255;
+          EXPECT_NEAR(emitted, w, 0.6 * slope + 1e-3) << x << "," << y;
+        }
+    }
+  }
+}
+
+TEST(XorCodeTest, CodesRoundTripAndEveryPatternIsFine) {
+  for (auto [h, v] : {std::pair{64, 64}, std::pair{32, 8}, std::pair{5, 3}}) {
+    const Model m = CreateModel(ModelType::kXorComplements, h, v);
+    for (int l = 0; l < m.num_lights(); ++l)
+      EXPECT_EQ(LightOfCode(m.type, h, v, CodeOfLight(m.type, h, v, l)), l);
+    if (h != 64) continue;
+    // Along a row of lights, every column bit but the always-on one changes
+    // at least h/4 times: no pattern is a coarse half-screen stripe.
+    const int bits = m.num_code_bits();
+    for (int j = 1; j < bits - 6; ++j) {
+      int changes = 0;
+      for (int c = 1; c < h; ++c)
+        changes += m.multiplex(j, c) != m.multiplex(j, c - 1);
+      EXPECT_GE(changes, h / 4) << "pattern " << j;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace mesoscan
