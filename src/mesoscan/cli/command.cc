@@ -50,6 +50,8 @@ int RunMain(int argc, char** argv) {
        "render a capture folder of a sample (built-in, normal or height map)"},
       {"recover", RunRecover, "decode a capture folder into a normal map"},
       {"filter", RunFilter, "bilateral-filter a normal map"},
+      {"integrate", RunIntegrate,
+       "normal map -> height map, mesh, relit picture and scan figure"},
       {"evaluate", RunEvaluate, "compare a normal map with ground truth"},
       {"experiments", RunExperiments,
        "reproduce the thesis's chapter-6 tables on the simulator"},

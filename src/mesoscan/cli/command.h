@@ -18,6 +18,7 @@ int RunEvaluate(int argc, char** argv);
 int RunExperiments(int argc, char** argv);
 int RunSetup(int argc, char** argv);
 int RunCalibrate(int argc, char** argv);
+int RunIntegrate(int argc, char** argv);
 
 // Dispatches argv[1] to its RunX; prints usage for none or an unknown one.
 int RunMain(int argc, char** argv);

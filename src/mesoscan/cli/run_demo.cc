@@ -11,6 +11,9 @@
 #include "mesoscan/io/image_io.h"
 #include "mesoscan/recovery/capture_recovery.h"
 #include "mesoscan/simulation/simulated_capture.h"
+#include "mesoscan/surface/integrate.h"
+#include "mesoscan/surface/mesh.h"
+#include "mesoscan/surface/relight.h"
 #include "mesoscan/util/error.h"
 #include "mesoscan/util/file.h"
 
@@ -57,14 +60,17 @@ int RunDemo(int argc, char** argv) {
       ParseSize(size, "--size", &above.camera_width, &above.camera_height);
       setup = MakeCameraAboveScreenSetup(above);
     }
-    const Model model = CreateModel(ParseModelType(type), lights, lights);
+    const ModelType model_type = ParseModelType(type);
+    // PHASESHIFT: 3 periods x 4 steps per axis, coarsest over the desktop.
+    const Model model = model_type == ModelType::kPhaseShift
+                            ? CreatePhaseShiftModel({4096, 256, 32}, 4)
+                            : CreateModel(model_type, lights, lights);
     const auto sample_relief = MakeBuiltInSample(sample);
     const fs::path root = out, capture = root / "capture",
                    result = root / "result";
     EnsureDirectory(root);
-    std::printf("simulating %s under %d patterns (%s, %d lights) at %s...\n",
-                sample.c_str(), model.num_patterns(),
-                ModelTypeName(model.type).c_str(), model.num_lights(),
+    std::printf("simulating %s under %d patterns (%s) at %s...\n",
+                sample.c_str(), model.num_patterns(), model.name.c_str(),
                 size.c_str());
     WriteSimulatedCapture(capture, setup, model, *sample_relief, sim);
     std::printf("recovering...\n");
@@ -79,31 +85,42 @@ int RunDemo(int argc, char** argv) {
 
     const NormalMap truth = ReadNormalsNpy(capture / "truth" / "normals.npy");
     const Plane<uint8_t> sees = ReadMask(capture / "truth" / "sees_screen.png");
-    const LightGrid grid(setup, lights, lights);
     const Metrics recovered = Evaluate(r.normals, truth, sees);
     const Metrics smoothed = Evaluate(filtered, truth, sees);
-    const Metrics floor =
-        Evaluate(LightGridFloor(setup, grid, truth), truth, sees);
     const int w = setup.camera.width, h = setup.camera.height;
     WriteRgb8(result / "error.png", w, h,
               ErrorMapRgb(r.normals, truth, 2.0).data());
-    const Eigen::Vector3f to_light(-0.5f, -0.5f,
-                                   -1.f);  // upper left, toward the camera
-    auto shade = [&](const fs::path& path, const NormalMap& n) {
-      Plane<uint8_t> g(w, h);
-      const std::vector<uint8_t> v = ShadeGray(n, to_light);
-      std::copy(v.begin(), v.end(), g.data());
-      WriteGray8(path, g);
-    };
-    shade(result / "relit.png", filtered);
-    shade(result / "truth_relit.png", truth);
-    std::string table =
-        "# mesoscan demo: " + sample + ", " + ModelTypeName(model.type) + ", " +
-        std::to_string(model.num_lights()) + " lights, " +
-        std::to_string(model.num_patterns()) + " images, " + size + "\n\n" +
-        MetricsHeader() + MetricsRow("recovered", recovered) +
-        MetricsRow("recovered, bilateral filtered", smoothed) +
-        MetricsRow("light-grid floor", floor);
+    // Height, mesh and relit picture of the filtered normals; truth relit
+    // beside them; the one-page figure.
+    const Eigen::Matrix3f sample_from_camera =
+        setup.SampleFromCamera().cast<float>();
+    const SurfaceResult surface = ReconstructSurface(
+        filtered, setup, IntegrateOptions(), RelightOptions());
+    WriteSurfaceResult(result, surface, true);
+    WriteGray8(
+        result / "truth_relit.png",
+        Relight(NormalsInSample(truth, sample_from_camera), RelightOptions()));
+    ScanFigure figure;
+    figure.input = ToGray8(ReadIntensity(capture / "white.png"));
+    figure.confidence = ReadGray8(result / "confidence.png");
+    figure.normals_in_sample = surface.normals_in_sample.Clone();
+    figure.height = surface.height.Clone();
+    figure.relit = surface.relit.Clone();
+    figure.title = "mesoscan demo: " + sample + ", " + model.name;
+    const auto page = MakeScanFigure(figure);
+    WriteRgb8(result / "figure.png", page.width(), page.height(),
+              page.data()->data());
+    std::string table = "# mesoscan demo: " + sample + ", " + model.name +
+                        ", " + std::to_string(model.num_patterns()) +
+                        " images, " + size + "\n\n" + MetricsHeader() +
+                        MetricsRow("recovered", recovered) +
+                        MetricsRow("recovered, bilateral filtered", smoothed);
+    if (!model.IsPhaseShift()) {
+      const LightGrid grid(setup, lights, lights);
+      table +=
+          MetricsRow("light-grid floor",
+                     Evaluate(LightGridFloor(setup, grid, truth), truth, sees));
+    }
     WriteTextFile(root / "metrics.md", table);
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
@@ -117,7 +134,9 @@ int RunDemo(int argc, char** argv) {
         "normals:  %s/normals.png (and .npy, mask.png, normals_filtered.*)\n",
         result.c_str());
     std::printf(
-        "pictures: %s/error.png (0-2 deg), relit.png, truth_relit.png\n",
+        "pictures: %s/figure.png, error.png (0-2 deg), relit.png, "
+        "truth_relit.png\n"
+        "surface:  height.npy/.png/.exr, mesh.ply, mesh.obj\n",
         result.c_str());
     std::printf("metrics:  %s/metrics.md   (%.1f s)\n", root.c_str(), seconds);
     return 0;

@@ -3,6 +3,8 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
 
 namespace mesoscan {
 
@@ -31,16 +33,94 @@ std::vector<uint8_t> ErrorMapRgb(const NormalMap& recovered,
   return rgb;
 }
 
-std::vector<uint8_t> ShadeGray(const NormalMap& normals,
-                               const Eigen::Vector3f& to_light) {
-  const Eigen::Vector3f l = to_light.normalized();
-  std::vector<uint8_t> out(normals.size(), 0);
-  for (std::size_t i = 0; i < normals.size(); ++i) {
-    const Eigen::Vector3f& n = normals.data()[i];
-    if (!HasNormal(n)) continue;
-    out[i] = static_cast<uint8_t>(std::lround(
-        255 * std::clamp(0.15f + 0.85f * std::max(0.f, n.dot(l)), 0.f, 1.f)));
+namespace {
+
+using Rgb = Eigen::Matrix<uint8_t, 3, 1>;
+
+// Nearest-neighbour resize of fn(x, y) (source w x h) into a panel.
+template <typename F>
+void Blit(int w, int h, F&& fn, int px, int py, int pw, int ph,
+          Plane<Rgb>* out) {
+  if (w == 0 || h == 0) return;
+  const double s = std::min(double(pw) / w, double(ph) / h);
+  const int ox = px + (pw - int(w * s)) / 2, oy = py + (ph - int(h * s)) / 2;
+  for (int y = 0; y < int(h * s); ++y)
+    for (int x = 0; x < int(w * s); ++x)
+      (*out)(ox + x, oy + y) =
+          fn(std::min(w - 1, int(x / s)), std::min(h - 1, int(y / s)));
+}
+
+}  // namespace
+
+Plane<Rgb> MakeScanFigure(const ScanFigure& f) {
+  constexpr int kPanel = 400, kLabel = 28, kCols = 3, kRows = 2;
+  Plane<Rgb> out(kCols * kPanel, kRows * (kPanel + kLabel) + kLabel,
+                 Rgb(40, 40, 40));
+  auto grey = [](const Plane<uint8_t>& g) {
+    return [&g](int x, int y) { return Rgb(g(x, y), g(x, y), g(x, y)); };
+  };
+  float lo = INFINITY, hi = -INFINITY;
+  for (std::size_t i = 0; i < f.height.size(); ++i)
+    if (std::isfinite(f.height.data()[i])) {
+      lo = std::min(lo, f.height.data()[i]);
+      hi = std::max(hi, f.height.data()[i]);
+    }
+  const std::string names[] = {
+      "input (white frame)", "normals", "confidence",
+      hi >= lo ? cv::format("height %.3f mm range", hi - lo) : "height",
+      "relit"};
+  for (int k = 0; k < 5; ++k) {
+    const int px = (k % kCols) * kPanel,
+              py = kLabel + (k / kCols) * (kPanel + kLabel) + kLabel;
+    switch (k) {
+      case 0:
+        Blit(f.input.width(), f.input.height(), grey(f.input), px, py, kPanel,
+             kPanel, &out);
+        break;
+      case 1:
+        Blit(
+            f.normals_in_sample.width(), f.normals_in_sample.height(),
+            [&](int x, int y) {
+              const Eigen::Vector3f n = f.normals_in_sample(x, y);
+              if (!HasNormal(n)) return Rgb(0, 0, 0);
+              const Eigen::Vector3f c = 127.5f * (n + Eigen::Vector3f::Ones());
+              return Rgb(c.x(), c.y(), c.z());
+            },
+            px, py, kPanel, kPanel, &out);
+        break;
+      case 2:
+        Blit(f.confidence.width(), f.confidence.height(), grey(f.confidence),
+             px, py, kPanel, kPanel, &out);
+        break;
+      case 3:
+        Blit(
+            f.height.width(), f.height.height(),
+            [&](int x, int y) {
+              const float v = f.height(x, y);
+              if (!std::isfinite(v)) return Rgb(0, 0, 0);
+              const float t = hi > lo ? (v - lo) / (hi - lo) : 0.5f;
+              // Blue (low) to yellow (high) through magenta.
+              return Rgb(255 * std::min(1.f, 2 * t),
+                         255 * std::max(0.f, 2 * t - 1), 255 * (1 - t));
+            },
+            px, py, kPanel, kPanel, &out);
+        break;
+      case 4:
+        Blit(f.relit.width(), f.relit.height(), grey(f.relit), px, py, kPanel,
+             kPanel, &out);
+        break;
+    }
   }
+  // Labels with OpenCV's Hershey font, drawn on a BGR view of the buffer.
+  cv::Mat view(out.height(), out.width(), CV_8UC3, out.data());
+  cv::putText(view, f.title, cv::Point(8, 20), cv::FONT_HERSHEY_SIMPLEX, 0.6,
+              cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
+  for (int k = 0; k < 5; ++k)
+    cv::putText(view, names[k],
+                cv::Point((k % kCols) * kPanel + 8,
+                          kLabel + (k / kCols) * (kPanel + kLabel) + 20),
+                cv::FONT_HERSHEY_SIMPLEX, 0.55, cv::Scalar(230, 230, 230), 1,
+                cv::LINE_AA);
   return out;
 }
 

@@ -3,9 +3,11 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "mesoscan/io/normal_map_io.h"
+#include "mesoscan/util/image.h"
 
 namespace mesoscan {
 
@@ -14,10 +16,15 @@ namespace mesoscan {
 std::vector<uint8_t> ErrorMapRgb(const NormalMap& recovered,
                                  const NormalMap& truth, double max_deg);
 
-// Grey8: the normal map lit by a distant light along `to_light` (camera
-// frame), Lambertian plus a little ambient, as the thesis's bump-mapped
-// figures; black where there is no normal.
-std::vector<uint8_t> ShadeGray(const NormalMap& normals,
-                               const Eigen::Vector3f& to_light);
+// The one-page figure of a scan: input (white frame), normals (sample-frame
+// colours), confidence, height (colour ramp, with its range), relit; each
+// panel labelled. Any input may be empty (its panel stays grey). RGB8.
+struct ScanFigure {
+  Plane<uint8_t> input, confidence, relit;
+  NormalMap normals_in_sample;
+  Plane<float> height;  // mm
+  std::string title;
+};
+Plane<Eigen::Matrix<uint8_t, 3, 1>> MakeScanFigure(const ScanFigure& figure);
 
 }  // namespace mesoscan

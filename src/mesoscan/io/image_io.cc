@@ -131,4 +131,11 @@ void WriteRgb8(const fs::path& path, int width, int height,
   WriteMat(path, bgr);
 }
 
+Plane<uint8_t> ToGray8(const Plane<uint16_t>& image) {
+  Plane<uint8_t> out(image.width(), image.height());
+  for (std::size_t i = 0; i < image.size(); ++i)
+    out.data()[i] = static_cast<uint8_t>((image.data()[i] + 128) / 257);
+  return out;
+}
+
 }  // namespace mesoscan

@@ -30,6 +30,9 @@ void WriteGray8(const std::filesystem::path& path, const Plane<uint8_t>& image);
 // Interleaved RGB, 3 values per pixel, row-major, width*height*3 elements.
 void WriteRgb16(const std::filesystem::path& path, int width, int height,
                 const uint16_t* rgb);
+// 16-bit scale to 8 bits (value / 257, rounded).
+Plane<uint8_t> ToGray8(const Plane<uint16_t>& image);
+
 void WriteRgb8(const std::filesystem::path& path, int width, int height,
                const uint8_t* rgb);
 // Reads an interleaved RGB image as 16-bit (8-bit inputs are scaled by 257).

@@ -7,6 +7,8 @@
 #include <opencv2/core.hpp>
 #include <vector>
 
+#include "mesoscan/surface/mesh.h"
+#include "mesoscan/surface/relight.h"
 #include "mesoscan/util/check.h"
 #include "mesoscan/util/error.h"
 #include "mesoscan/util/parallel.h"
@@ -21,7 +23,8 @@ Plane<float> FrankotChellappa(const Gradients& g) {
   // periodic, so the FFT solution has no wrap-around error at the borders.
   const int w = g.dx.width(), h = g.dx.height();
   const int fw = 2 * w, fh = 2 * h;
-  cv::Mat p = cv::Mat::zeros(fh, fw, CV_32F), q = cv::Mat::zeros(fh, fw, CV_32F);
+  cv::Mat p = cv::Mat::zeros(fh, fw, CV_32F),
+          q = cv::Mat::zeros(fh, fw, CV_32F);
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
       float a = g.dx(x, y), b = g.dy(x, y);
@@ -89,11 +92,11 @@ Plane<float> LeastSquares(const Gradients& g, const IntegrateOptions& o) {
       const int a = index[y * w + x];
       if (a < 0) continue;
       if (x + 1 < w && index[y * w + x + 1] >= 0)
-        edges.push_back({a, index[y * w + x + 1],
-                         0.5f * (g.dx(x, y) + g.dx(x + 1, y))});
+        edges.push_back(
+            {a, index[y * w + x + 1], 0.5f * (g.dx(x, y) + g.dx(x + 1, y))});
       if (y + 1 < h && index[(y + 1) * w + x] >= 0)
-        edges.push_back({a, index[(y + 1) * w + x],
-                         0.5f * (g.dy(x, y) + g.dy(x, y + 1))});
+        edges.push_back(
+            {a, index[(y + 1) * w + x], 0.5f * (g.dy(x, y) + g.dy(x, y + 1))});
     }
   std::vector<float> weight(edges.size(), 1.f);
   // Frankot-Chellappa's solution starts the iterations: it already has the
@@ -222,9 +225,9 @@ std::string IntegrationMethodName(IntegrateOptions::Method method) {
 }
 
 IntegrateOptions::Method ParseIntegrationMethod(const std::string& name) {
-  for (auto m : {IntegrateOptions::Method::kFrankotChellappa,
-                 IntegrateOptions::Method::kPoisson,
-                 IntegrateOptions::Method::kRobust})
+  for (auto m :
+       {IntegrateOptions::Method::kFrankotChellappa,
+        IntegrateOptions::Method::kPoisson, IntegrateOptions::Method::kRobust})
     if (IntegrationMethodName(m) == name) return m;
   throw InputError("--method '" + name + "': use fc, poisson or robust");
 }
@@ -238,6 +241,19 @@ Plane<float> IntegrateGradients(const Gradients& g,
                        : LeastSquares(g, options);
   CentreRegions(&z);
   return z;
+}
+
+SurfaceResult ReconstructSurface(const NormalMap& normals, const Setup& setup,
+                                 const IntegrateOptions& integrate,
+                                 const RelightOptions& relight) {
+  SurfaceResult r;
+  const Gradients g = GradientsFromNormals(normals, setup);
+  r.mm_per_pixel = g.mm_per_pixel;
+  r.height = IntegrateGradients(g, integrate);
+  r.normals_in_sample =
+      NormalsInSample(normals, setup.SampleFromCamera().cast<float>());
+  r.relit = Relight(r.normals_in_sample, relight);
+  return r;
 }
 
 }  // namespace mesoscan

@@ -33,9 +33,9 @@ struct IntegrateOptions {
     kRobust,            // kPoisson with discontinuity-preserving weights
   };
   Method method = Method::kPoisson;
-  int max_iterations = 2000;   // conjugate-gradient iterations per solve
-  double tolerance = 1e-6;     // relative residual
-  int reweight_passes = 4;     // kRobust: solves with re-estimated weights
+  int max_iterations = 2000;       // conjugate-gradient iterations per solve
+  double tolerance = 1e-6;         // relative residual
+  int reweight_passes = 4;         // kRobust: solves with re-estimated weights
   double discontinuity_mm = 0.02;  // kRobust: residual (mm) at which an
                                    // edge's weight has halved
   void Check() const;
@@ -48,5 +48,13 @@ IntegrateOptions::Method ParseIntegrationMethod(const std::string& name);
 // region has mean height 0.
 Plane<float> IntegrateGradients(const Gradients& g,
                                 const IntegrateOptions& options);
+
+// Gradients, integration and relighting of a recovered normal map.
+struct SurfaceResult;
+struct RelightOptions;
+SurfaceResult ReconstructSurface(const NormalMap& normals_in_camera,
+                                 const Setup& setup,
+                                 const IntegrateOptions& integrate,
+                                 const RelightOptions& relight);
 
 }  // namespace mesoscan

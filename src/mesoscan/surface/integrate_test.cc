@@ -154,9 +154,9 @@ TEST(MeshTest, FilesHoldTheHeightsAndTriangles) {
   EXPECT_EQ(mesh.triangles.size(), 10u);
   // Triangles face +z (counter-clockwise seen from the camera).
   for (const auto& t : mesh.triangles) {
-    const Eigen::Vector3f n = (mesh.vertices[t[1]] - mesh.vertices[t[0]])
-                                  .cross(mesh.vertices[t[2]] -
-                                         mesh.vertices[t[0]]);
+    const Eigen::Vector3f n =
+        (mesh.vertices[t[1]] - mesh.vertices[t[0]])
+            .cross(mesh.vertices[t[2]] - mesh.vertices[t[0]]);
     EXPECT_GT(n.z(), 0);
   }
   WriteMeshObj(dir / "m.obj", mesh);
@@ -171,8 +171,7 @@ TEST(MeshTest, FilesHoldTheHeightsAndTriangles) {
   EXPECT_EQ(ply.size() - header, 11u * 12 + 10u * 13);
 
   WriteHeightPng16(dir / "h.png", z);
-  const auto j =
-      nlohmann::json::parse(ReadTextFile(dir / "h.png.json"));
+  const auto j = nlohmann::json::parse(ReadTextFile(dir / "h.png.json"));
   const Plane<uint16_t> png = ReadIntensity(dir / "h.png");
   EXPECT_EQ(png(3, 2), 0);
   for (int y = 0; y < 3; ++y)

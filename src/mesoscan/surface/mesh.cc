@@ -9,6 +9,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <vector>
 
+#include "mesoscan/io/image_io.h"
 #include "mesoscan/io/npy.h"
 #include "mesoscan/util/error.h"
 #include "mesoscan/util/file.h"
@@ -17,8 +18,7 @@ namespace mesoscan {
 namespace fs = std::filesystem;
 
 void WriteHeightNpy(const fs::path& path, const Plane<float>& height) {
-  WriteNpy(path,
-           {std::size_t(height.height()), std::size_t(height.width())},
+  WriteNpy(path, {std::size_t(height.height()), std::size_t(height.width())},
            height.data());
 }
 
@@ -36,9 +36,9 @@ void WriteHeightPng16(const fs::path& path, const Plane<float>& height) {
     for (int x = 0; x < height.width(); ++x) {
       const float v = height(x, y);
       m.at<uint16_t>(y, x) =
-          std::isfinite(v) ? static_cast<uint16_t>(
-                                 1 + std::lround((v - lo) / unit))
-                           : 0;
+          std::isfinite(v)
+              ? static_cast<uint16_t>(1 + std::lround((v - lo) / unit))
+              : 0;
     }
   WriteAtomically(path, [&](const fs::path& temp) {
     std::vector<uchar> bytes;
@@ -49,8 +49,9 @@ void WriteHeightPng16(const fs::path& path, const Plane<float>& height) {
   });
   nlohmann::json j{{"mm_per_unit", unit},
                    {"offset_mm", lo},
-                   {"formula", "height_mm = offset_mm + (value - 1) * "
-                               "mm_per_unit; value 0 = no height"}};
+                   {"formula",
+                    "height_mm = offset_mm + (value - 1) * "
+                    "mm_per_unit; value 0 = no height"}};
   WriteTextFile(path.string() + ".json", j.dump(2) + "\n");
 }
 
@@ -96,6 +97,30 @@ Mesh MeshFromHeight(const Plane<float>& height, double mm_per_pixel,
       mesh.triangles.emplace_back(b, c, d);
     }
   return mesh;
+}
+
+void WriteSurfaceResult(const fs::path& dir, const SurfaceResult& r,
+                        bool mesh) {
+  EnsureDirectory(dir);
+  WriteHeightNpy(dir / "height.npy", r.height);
+  WriteHeightPng16(dir / "height.png", r.height);
+  WriteHeightExr(dir / "height.exr", r.height);
+  WriteGray8(dir / "relit.png", r.relit);
+  if (mesh) {
+    const Mesh m =
+        MeshFromHeight(r.height, r.mm_per_pixel, r.normals_in_sample);
+    WriteMeshPly(dir / "mesh.ply", m);
+    WriteMeshObj(dir / "mesh.obj", m);
+  }
+}
+
+NormalMap NormalsInSample(const NormalMap& normals,
+                          const Eigen::Matrix3f& sample_from_camera) {
+  NormalMap out(normals.width(), normals.height(), NoNormal());
+  for (std::size_t i = 0; i < normals.size(); ++i)
+    if (HasNormal(normals.data()[i]))
+      out.data()[i] = sample_from_camera * normals.data()[i];
+  return out;
 }
 
 void WriteMeshPly(const fs::path& path, const Mesh& mesh) {

@@ -31,4 +31,20 @@ Mesh MeshFromHeight(const Plane<float>& height, double mm_per_pixel,
 void WriteMeshPly(const std::filesystem::path& path, const Mesh& mesh);
 void WriteMeshObj(const std::filesystem::path& path, const Mesh& mesh);
 
+// What `mesoscan integrate` writes: height.npy, height.png (+ .json),
+// height.exr, relit.png and, with `mesh`, mesh.ply and mesh.obj.
+struct SurfaceResult {
+  Plane<float> height;  // mm, NaN outside
+  NormalMap normals_in_sample;
+  Plane<uint8_t> relit;
+  double mm_per_pixel = 0;
+};
+void WriteSurfaceResult(const std::filesystem::path& dir,
+                        const SurfaceResult& result, bool mesh);
+
+// Normals (camera frame) to sample-frame normals: the frame of meshes,
+// normal-map PNGs and relighting.
+NormalMap NormalsInSample(const NormalMap& normals_in_camera,
+                          const Eigen::Matrix3f& sample_from_camera);
+
 }  // namespace mesoscan

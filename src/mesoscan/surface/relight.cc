@@ -27,9 +27,9 @@ Plane<uint8_t> Relight(const NormalMap& normals, const RelightOptions& o) {
       for (int x = 0; x < normals.width(); ++x) {
         const Eigen::Vector3f n = normals(x, static_cast<int>(y));
         if (!HasNormal(n)) continue;
-        const double v = o.ambient + o.diffuse * std::max(0.f, n.dot(l)) +
-                         o.specular * std::pow(std::max(0.f, n.dot(h)),
-                                               o.shininess);
+        const double v =
+            o.ambient + o.diffuse * std::max(0.f, n.dot(l)) +
+            o.specular * std::pow(std::max(0.f, n.dot(h)), o.shininess);
         out(x, static_cast<int>(y)) =
             static_cast<uint8_t>(std::lround(255 * std::clamp(v, 0.0, 1.0)));
       }
