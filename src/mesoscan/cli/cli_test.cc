@@ -69,6 +69,9 @@ TEST(CliTest, DemoRunsSmallWithItsDefaultRelativeFolder) {
   EXPECT_TRUE(fs::exists(dir / "mesoscan-demo" / "metrics.md"));
   EXPECT_TRUE(fs::exists(dir / "mesoscan-demo" / "result" / "error.png"));
   EXPECT_TRUE(fs::exists(dir / "mesoscan-demo" / "result" / "relit.png"));
+  EXPECT_TRUE(fs::exists(dir / "mesoscan-demo" / "result" / "figure.png"));
+  EXPECT_TRUE(fs::exists(dir / "mesoscan-demo" / "result" / "mesh.ply"));
+  EXPECT_TRUE(fs::exists(dir / "mesoscan-demo" / "result" / "height.npy"));
 }
 
 TEST(CliTest, CalibrateCameraMergesIntoSetup) {
