@@ -24,14 +24,18 @@ struct AxisResult {
 // One axis of one pixel: wrapped positions w[f] and relative amplitudes
 // r[f] of every period.
 AxisResult DecodeAxis(const std::vector<double>& periods, const double* w,
-                      const double* r, double extent,
+                      const double* r, double level, double extent,
                       const PhaseDecodeOptions& options) {
   AxisResult out;
   const int nf = static_cast<int>(periods.size());
-  // Levels with contrast, coarse to fine.
+  // Levels with contrast, coarse to fine. Contrast counts relative to the
+  // best period's: a dielectric's white level is mostly diffuse light.
+  const double best_r = *std::max_element(r, r + nf);
+  const double min_r = std::max(options.min_modulation * best_r,
+                                options.min_amplitude / (0.5 * level));
   std::vector<int> order;
   for (int f = 0; f < nf; ++f)
-    if (r[f] >= options.min_modulation) order.push_back(f);
+    if (r[f] >= min_r) order.push_back(f);
   if (order.empty()) return out;
   std::sort(order.begin(), order.end(),
             [&](int a, int b) { return periods[a] > periods[b]; });
@@ -58,7 +62,7 @@ AxisResult DecodeAxis(const std::vector<double>& periods, const double* w,
       const double p = periods[f];
       const double xf = w[f] + std::round((x - w[f]) / p) * p;
       if (sum_w > 0 && std::abs(xf - x) > options.max_disagreement * p) {
-        if (r[f] < options.trusted_modulation) break;
+        if (r[f] < options.trusted_modulation * best_r) break;
         ok = false;
         break;
       }
@@ -113,7 +117,7 @@ AxisResult DecodeAxis(const std::vector<double>& periods, const double* w,
     for (std::size_t u = 1; u + 1 < order.size(); ++u) {
       const int f = order[u];
       if (std::abs(r[f] - r[coarse] * std::exp(-sigma2 * fade(f))) >
-          options.lobe_tolerance)
+          options.lobe_tolerance * best_r)
         return AxisResult{};
     }
     out.blur = std::sqrt(sigma2);
@@ -126,6 +130,8 @@ AxisResult DecodeAxis(const std::vector<double>& periods, const double* w,
 void PhaseDecodeOptions::Check() const {
   const std::string w = "phase decode options";
   Require(min_white >= 0 && min_white < 1, w, "min white must be in [0, 1)");
+  Require(min_amplitude >= 0 && min_amplitude < 1, w,
+          "min amplitude must be in [0, 1)");
   Require(min_modulation > 0 && min_modulation <= 1, w,
           "min modulation must be in (0, 1]");
   Require(trusted_modulation >= min_modulation && trusted_modulation <= 1, w,
@@ -212,9 +218,9 @@ PhaseMap DecodePhaseShift(
         if (level < options.min_white) continue;
         for (double& v : r) v /= 0.5 * level;
         const AxisResult ax =
-            DecodeAxis(periods, w.data(), r.data(), extent[0], options);
+            DecodeAxis(periods, w.data(), r.data(), level, extent[0], options);
         const AxisResult ay = DecodeAxis(periods, w.data() + nf, r.data() + nf,
-                                         extent[1], options);
+                                         level, extent[1], options);
         if (!std::isfinite(ax.position) || !std::isfinite(ay.position))
           continue;
         // Edge test on the screen the x position falls on.

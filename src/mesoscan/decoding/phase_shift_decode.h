@@ -17,9 +17,12 @@ namespace mesoscan {
 struct PhaseDecodeOptions {
   double min_white = 0.01;      // white - black below this (fraction of full
                                 // scale): no highlight
-  double min_modulation = 0.2;  // a period counts when its amplitude is at
-                                // least this share of (white - black) / 2
-  double trusted_modulation = 0.5;  // a period this contrasty that
+  double min_modulation = 0.2;  // a period counts when its contrast is at
+                                // least this share of the best period's
+  double min_amplitude = 0.003;  // ... and its amplitude at least this
+                                 // (fraction of full scale: above noise)
+  double trusted_modulation = 0.5;  // a period this contrasty (share of
+                                    // the best period's) that
                                     // disagrees rejects the position; a
                                     // fainter one is only left out
   double max_disagreement = 0.15;   // every used period must place the pixel
@@ -28,7 +31,7 @@ struct PhaseDecodeOptions {
   // Every period's relative contrast must lie within this of what one
   // Gaussian lobe (fitted to the coarsest and finest) predicts; else the
   // footprint saw two places (a crease, an edge): rejected.
-  double lobe_tolerance = 1.0;  // 1: off
+  double lobe_tolerance = 0.15;  // share of the best contrast; 1: off
   double edge_margin = 2.0;     // reject positions closer to a screen edge than
                                 // 1/2 pixel + this many lobe sigmas: a lobe cut
                                 // by the edge has a biased centroid

@@ -93,11 +93,18 @@ bool PerAxis(ModelType type) {
          type == ModelType::kXorComplements;
 }
 
-// XOR of every bit but the last of a `bits`-bit word with its last bit; its
-// own inverse.
-uint64_t XorWithLast(uint64_t word, int bits) {
-  return (word & 1) ? word ^ (((uint64_t{1} << bits) - 1) & ~uint64_t{1})
-                    : word;
+// XOR codes: the Gray bit whose stripes are 4 lights wide is the base; every
+// coarser bit is XOR-ed with it, finer ones are left alone (they are fine
+// already). A base of single-light stripes would be finer than a glossy lobe
+// (n = 200 spans ~4 lights at 64 x 64) and wash out every bit with it.
+constexpr int kXorBaseBit = 2;
+
+// Self-inverse: the base bit itself is unchanged.
+uint64_t XorWithBase(uint64_t word, int bits) {
+  if (bits <= kXorBaseBit + 1 || !((word >> kXorBaseBit) & 1)) return word;
+  const uint64_t coarser =
+      ((uint64_t{1} << bits) - 1) & ~((uint64_t{1} << (kXorBaseBit + 1)) - 1);
+  return word ^ coarser;
 }
 
 }  // namespace
@@ -113,8 +120,8 @@ uint64_t CodeOfLight(ModelType type, int h, int v, int light) {
     const int col_bits = CeilLog2(h), row_bits = CeilLog2(v);
     uint64_t col = GrayEncode(light % h), row = GrayEncode(light / h);
     if (type == ModelType::kXorComplements) {
-      col = XorWithLast(col, col_bits);
-      row = XorWithLast(row, row_bits);
+      col = XorWithBase(col, col_bits);
+      row = XorWithBase(row, row_bits);
     }
     return (uint64_t{1} << (m - 1)) | (col << row_bits) | row;
   }
@@ -130,8 +137,8 @@ int LightOfCode(ModelType type, int h, int v, uint64_t code) {
     uint64_t col_word = lower >> row_bits,
              row_word = lower & ((uint64_t{1} << row_bits) - 1);
     if (type == ModelType::kXorComplements) {
-      col_word = XorWithLast(col_word, col_bits);
-      row_word = XorWithLast(row_word, row_bits);
+      col_word = XorWithBase(col_word, col_bits);
+      row_word = XorWithBase(row_word, row_bits);
     }
     const uint64_t col = GrayDecode(col_word), row = GrayDecode(row_word);
     if (col >= static_cast<uint64_t>(h) || row >= static_cast<uint64_t>(v))

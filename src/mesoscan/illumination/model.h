@@ -17,10 +17,10 @@ enum class ModelType {
   kGray,              // reflected Gray code per axis + always-on MSB
   kGrayComplements,   // kGray followed by the complement of each row
   kHadamard,          // Schechner et al. 2003 S-matrix, W^-1 decoding
-  // Gray code per axis whose bits (but the finest) are XOR-ed with the
-  // finest, followed by the complements (Gupta et al. 2011): every pattern
-  // but the all-on one is high-frequency, so a diffuse reflection of the lit
-  // screen is the same under a pattern and its complement.
+  // Gray code per axis whose bits coarser than the one with 4-light stripes
+  // are XOR-ed with it, followed by the complements (Gupta et al. 2011): no
+  // pattern but the all-on one is a coarse stripe, so a diffuse reflection
+  // of the lit screen is about the same under a pattern and its complement.
   kXorComplements,
   // Phase-shifted sinusoids along x and y of the screens (no light grid):
   // sub-pixel screen positions instead of light blocks.
@@ -102,7 +102,7 @@ int CodedBitCount(ModelType type, int horizontal_lights, int vertical_lights);
 // Code word of a light (bit num_code_bits-1 = first pattern = MSB).
 // Binary: 2^m - (light + 1), as in the thesis's example (light 1 = 111).
 // Gray: MSB, then gray(column) bits, then gray(row) bits. XOR: the Gray
-// code with each axis's bits but its last XOR-ed with its last.
+// code with each axis's coarse bits XOR-ed with its 4-light-stripe bit.
 uint64_t CodeOfLight(ModelType type, int horizontal_lights, int vertical_lights,
                      int light);
 // Inverse of CodeOfLight: eq. 4.30 (light = 2^m - code, 1-based) for binary,
