@@ -6,6 +6,7 @@
 #include "mesoscan/cli/options.h"
 #include "mesoscan/evaluation/calibration_experiments.h"
 #include "mesoscan/evaluation/experiments.h"
+#include "mesoscan/evaluation/model_comparison.h"
 #include "mesoscan/util/file.h"
 
 namespace mesoscan {
@@ -20,7 +21,7 @@ int RunExperiments(int argc, char** argv) {
     std::string size = "640x480", samples = "wall,bumps", out;
     ExperimentOptions o;
     bool quick = false;
-    bool pose = false, calibration = false;
+    bool pose = false, calibration = false, models = false;
     app.add_option("--size", size, "camera size")->capture_default_str();
     app.add_option("--samples", samples, "comma-separated built-in samples")
         ->capture_default_str();
@@ -31,6 +32,10 @@ int RunExperiments(int argc, char** argv) {
     app.add_flag("--calibration-noise", calibration,
                  "instead: screen-pose error of the mirror and ball "
                  "calibrations against noise");
+    app.add_flag("--models", models,
+                 "instead: binary, Gray, Gray + complements and phase-shift "
+                 "models at equal image counts on mirror, glossy and plastic "
+                 "samples (screen-image renderer; --size defaults to 320x240)");
     app.add_flag("--quick", quick,
                  "skip the decoded table and the 4096 single-source images");
     AddRenderOptions(&app, &o.render);
@@ -42,6 +47,20 @@ int RunExperiments(int argc, char** argv) {
     if (quick) {
       o.run_decoded = false;
       o.run_single_large = false;
+    }
+    if (models) {
+      ModelComparisonOptions mo;
+      if (app.count("--size"))
+        ParseSize(size, "--size", &mo.setup.camera_width,
+                  &mo.setup.camera_height);
+      if (quick) {
+        mo.mirror_samples = {"bumps"};
+        mo.plastic_samples.clear();
+      }
+      const std::string report = RunModelComparison(mo, stderr);
+      std::printf("%s", report.c_str());
+      if (!out.empty()) WriteTextFile(out, report);
+      return 0;
     }
     if (calibration) {
       CalibrationNoiseOptions co;

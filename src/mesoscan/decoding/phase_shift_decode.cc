@@ -95,9 +95,9 @@ AxisResult DecodeAxis(const std::vector<double>& periods, const double* w,
   // disagreement, at least a third of the allowed one).
   double best_worst = 1;
   for (const auto& c : consistent)
-    if (std::abs(c.first - best) < 1) best_worst = std::min(best_worst, c.second);
-  const double rival =
-      std::max(2 * best_worst, options.max_disagreement / 3);
+    if (std::abs(c.first - best) < 1)
+      best_worst = std::min(best_worst, c.second);
+  const double rival = std::max(2 * best_worst, options.max_disagreement / 3);
   for (const auto& c : consistent)
     if (std::abs(c.first - best) >= 1 && c.second < rival) return out;
   out.position = best;

@@ -1,4 +1,5 @@
 add_library(mesoscan_evaluation metrics.cc experiments.cc visualize.cc
+  model_comparison.cc
   calibration_experiments.cc)
 target_link_libraries(mesoscan_evaluation
   PUBLIC mesoscan_surface mesoscan_recovery mesoscan_simulation mesoscan_decoding mesoscan_geometry mesoscan_io mesoscan_util

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "mesoscan/evaluation/model_comparison.h"
+
 namespace mesoscan {
 namespace {
 
@@ -77,6 +79,39 @@ TEST(ExperimentsTest, CodedMatchesTheOriginalTechnique) {
   EXPECT_GE(coded.metrics.coverage_percent,
             single.metrics.coverage_percent - 2.0);
   EXPECT_LE(coded.metrics.mean_deg, 1.3 * single.metrics.mean_deg);
+}
+
+}  // namespace
+}  // namespace mesoscan
+
+namespace mesoscan {
+namespace {
+
+TEST(ModelComparisonTest, PhaseShiftBeatsBlockCodesOnAMirror) {
+  // 96x72 mirror bumps: block codes are limited by their blocks (Gray +
+  // complements at 128 x 64 lights: ~0.5 degrees per block); phase shifting
+  // is not quantised. A point footprint: a 96x72 pixel spans 0.5 mm of a
+  // bump, and its mean reflection is not the centre's normal (docs/beyond.md).
+  ModelComparisonOptions o;
+  o.render.footprint_samples = 1;
+  o.setup.camera_width = 96;
+  o.setup.camera_height = 72;
+  o.mirror_samples = {"bumps"};
+  o.glossy_samples.clear();
+  o.plastic_samples.clear();
+  const std::string table = RunModelComparison(o);
+  auto mean_of = [&](const std::string& label) {
+    const std::size_t at = table.find(label);
+    EXPECT_NE(at, std::string::npos) << label;
+    // | sample | model | images | mean deg | ...
+    std::size_t bar = table.find('|', at);
+    bar = table.find('|', bar + 1);
+    return std::stod(table.substr(bar + 1));
+  };
+  const double gray = mean_of("Gray + complements, 128 x 64 lights");
+  const double phase = mean_of("phase shift 4096/256/32 px x 4");
+  EXPECT_LT(phase, 0.25 * gray);
+  EXPECT_LT(phase, 0.1);
 }
 
 }  // namespace

@@ -1,0 +1,156 @@
+#include "mesoscan/evaluation/model_comparison.h"
+
+#include <chrono>
+#include <optional>
+
+#include "mesoscan/decoding/codify.h"
+#include "mesoscan/decoding/phase_shift_decode.h"
+#include "mesoscan/evaluation/metrics.h"
+#include "mesoscan/illumination/patterns.h"
+#include "mesoscan/recovery/normals.h"
+#include "mesoscan/recovery/spill_rejection.h"
+#include "mesoscan/simulation/samples.h"
+#include "mesoscan/util/error.h"
+
+namespace mesoscan {
+namespace {
+
+struct Entry {
+  std::string label;
+  Model model;
+};
+
+// Images of every pattern plus black and white, rendered from the screens.
+std::vector<Plane<uint16_t>> Capture(const Renderer& renderer,
+                                     const Model& model, const Setup& setup) {
+  std::vector<std::vector<Plane<uint8_t>>> shown =
+      RenderPatternImages(model, setup);
+  for (uint8_t v : {uint8_t{0}, uint8_t{255}}) {
+    shown.emplace_back();
+    for (const Screen& s : setup.screens)
+      shown.back().emplace_back(s.width_px, s.height_px, v);
+  }
+  const std::vector<Plane<float>> radiance = renderer.RenderScreenImages(shown);
+  const double exposure = renderer.PatternExposure(radiance);
+  std::vector<Plane<uint16_t>> images;
+  for (std::size_t j = 0; j < radiance.size(); ++j)
+    images.push_back(renderer.Expose(radiance[j], exposure, j));
+  return images;
+}
+
+NormalMap Recover(const Model& model, const Setup& setup,
+                  const std::vector<Plane<uint16_t>>& images,
+                  const RecoverOptions& o) {
+  const int n = model.num_patterns();
+  std::vector<PlaneView<const uint16_t>> views;
+  for (int j = 0; j < n; ++j) views.push_back(images[j].View());
+  const PlaneView<const uint16_t> black = images[n].View(),
+                                  white = images[n + 1].View();
+  const SurfacePoints points(setup);
+  if (model.IsPhaseShift()) {
+    return NormalsFromScreenPositions(
+        setup, points,
+        DecodePhaseShift(model, setup, views, black, white, o.phase));
+  }
+  const LightGrid grid(setup, model.horizontal_lights, model.vertical_lights);
+  LightMap lights = Codify(
+      model, views,
+      model.HasComplements() ? PlaneView<const uint16_t>() : black, o.codify);
+  RejectSpill(grid, setup, points, lights.strength.View(), o.spill, &lights);
+  return NormalsFromLights(grid, points, lights);
+}
+
+std::string Fmt(const char* format, double v) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof(buffer), format, v);
+  return buffer;
+}
+
+}  // namespace
+
+ModelComparisonOptions::ModelComparisonOptions() {
+  setup.camera_width = 320;
+  setup.camera_height = 240;
+  render.noise_sigma = 0.002;
+}
+
+void ModelComparisonOptions::Check() const {
+  setup.Check();
+  render.Check();
+  recover.Check();
+  for (const auto* list : {&mirror_samples, &glossy_samples, &plastic_samples})
+    for (const auto& s : *list) MakeBuiltInSample(s);
+  Require(glossy_phong >= 1, "model comparison", "Phong exponent must be >= 1");
+}
+
+std::string RunModelComparison(const ModelComparisonOptions& o,
+                               std::FILE* progress) {
+  o.Check();
+  const Setup setup = MakeTwoScreenSetup(o.setup);
+  // About 22-28 images each (black and white included).
+  std::vector<Entry> models;
+  models.push_back({"binary, 1024 x 1024 lights",
+                    CreateModel(ModelType::kCoded, 1024, 1024)});
+  models.push_back(
+      {"Gray, 1024 x 1024 lights", CreateModel(ModelType::kGray, 1024, 1024)});
+  models.push_back({"Gray + complements, 128 x 64 lights",
+                    CreateModel(ModelType::kGrayComplements, 128, 64)});
+  models.push_back({"phase shift 4096/256/32 px x 4",
+                    CreatePhaseShiftModel({4096, 256, 32}, 4)});
+  models.push_back({"micro phase shift 97/89/83/79 px x 3",
+                    CreatePhaseShiftModel({97, 89, 83, 79}, 3)});
+  models.push_back({"wide micro phase shift 523/457/389 px x 4",
+                    CreatePhaseShiftModel({523, 457, 389}, 4)});
+  struct Material {
+    std::string name;
+    RenderOptions render;
+    const std::vector<std::string>* samples;
+  };
+  std::vector<Material> materials;
+  RenderOptions mirror = o.render, glossy = o.render, plastic = o.render;
+  mirror.perfect_mirror = true;
+  glossy.phong_exponent = o.glossy_phong;
+  plastic.phong_exponent = o.glossy_phong;
+  plastic.specular = 0.04;
+  plastic.diffuse_albedo = 0.25;
+  materials.push_back({"mirror", mirror, &o.mirror_samples});
+  materials.push_back(
+      {"glossy n=" + Fmt("%.0f", o.glossy_phong), glossy, &o.glossy_samples});
+  materials.push_back({"plastic", plastic, &o.plastic_samples});
+  std::string table =
+      "| sample | model | images | mean deg | median deg | <=1 deg % | "
+      "coverage % | wrong (>5 deg) | seconds |\n|---|---|---|---|---|---|---|"
+      "---|---|\n";
+  for (const Material& m : materials)
+    for (const std::string& name : *m.samples) {
+      const auto sample = MakeBuiltInSample(name);
+      const Renderer renderer(setup, *sample, m.render);
+      for (const Entry& e : models) {
+        const auto start = std::chrono::steady_clock::now();
+        const std::vector<Plane<uint16_t>> images =
+            Capture(renderer, e.model, setup);
+        const NormalMap normals = Recover(e.model, setup, images, o.recover);
+        const Metrics r =
+            Evaluate(normals, renderer.truth_normals(), renderer.sees_screen());
+        const double seconds = std::chrono::duration<double>(
+                                   std::chrono::steady_clock::now() - start)
+                                   .count();
+        // Images a scan takes: patterns, black and white (with complements
+        // the MSB's complement is the black frame).
+        const int count =
+            e.model.num_patterns() + (e.model.HasComplements() ? 1 : 2);
+        const std::string row =
+            "| " + name + " (" + m.name + ") | " + e.label + " | " +
+            std::to_string(count) + " | " + Fmt("%.3f", r.mean_deg) + " | " +
+            Fmt("%.3f", r.median_deg) + " | " +
+            Fmt("%.1f", r.within_1deg_percent) + " | " +
+            Fmt("%.1f", r.coverage_percent) + " | " + std::to_string(r.wrong) +
+            " | " + Fmt("%.1f", seconds) + " |\n";
+        table += row;
+        if (progress) std::fprintf(progress, "%s", row.c_str());
+      }
+    }
+  return table;
+}
+
+}  // namespace mesoscan
