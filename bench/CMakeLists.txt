@@ -14,3 +14,6 @@ target_link_libraries(bench_recover PRIVATE mesoscan_recovery mesoscan_io benchm
 
 add_executable(bench_simulate bench_simulate.cc)
 target_link_libraries(bench_simulate PRIVATE mesoscan_simulation benchmark::benchmark)
+
+add_executable(bench_integrate bench_integrate.cc)
+target_link_libraries(bench_integrate PRIVATE mesoscan_surface benchmark::benchmark)

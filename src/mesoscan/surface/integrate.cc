@@ -1,7 +1,6 @@
 #include "mesoscan/surface/integrate.h"
 
-#include <Eigen/IterativeLinearSolvers>
-#include <Eigen/SparseCore>
+#include <Eigen/Core>
 #include <cmath>
 #include <limits>
 #include <opencv2/core.hpp>
@@ -66,13 +65,77 @@ Plane<float> FrankotChellappa(const Gradients& g) {
   return out;
 }
 
-// Edges between 4-neighbours that both have gradients: z_b - z_a should be
-// the mean of their gradients along the edge.
-struct Edge {
-  int a, b;
-  float target;
-};
+// L z = f for the 4-neighbour graph Laplacian L of the full (even-sized)
+// grid, by cosine transforms; the constant part of z is 0.
+cv::Mat SolveNeumann(const cv::Mat& f) {
+  MESO_CHECK(f.type() == CV_32F || f.type() == CV_64F);
+  const int pw = f.cols, ph = f.rows;
+  cv::Mat F;
+  cv::dct(f, F);
+  std::vector<double> lx(pw), ly(ph);
+  for (int u = 0; u < pw; ++u) lx[u] = 2 - 2 * std::cos(M_PI * u / pw);
+  for (int v = 0; v < ph; ++v) ly[v] = 2 - 2 * std::cos(M_PI * v / ph);
+  auto divide = [&](auto* row, int v) {
+    for (int u = 0; u < pw; ++u) {
+      const double lambda = lx[u] + ly[v];  // eigenvalues of L
+      row[u] = lambda > 0 ? row[u] / lambda : 0;
+    }
+  };
+  ParallelFor(0, ph, [&](long v0, long v1) {
+    for (long v = v0; v < v1; ++v) {
+      if (F.type() == CV_32F)
+        divide(F.ptr<float>(v), static_cast<int>(v));
+      else
+        divide(F.ptr<double>(v), static_cast<int>(v));
+    }
+  });
+  cv::Mat z;
+  cv::idct(F, z);
+  return z;
+}
 
+// Least squares over the full grid (missing gradients as 0) with Neumann
+// borders: the discrete Poisson equation solved by cosine transforms
+// (Simchony, Chellappa and Shao 1990). Two DCTs of the image size.
+Plane<float> DctPoisson(const Gradients& g) {
+  const int w = g.dx.width(), h = g.dx.height();
+  const int pw = w + (w & 1), ph = h + (h & 1);  // cv::dct needs even sizes
+  auto at = [&](const Plane<float>& p, int x, int y) {
+    if (x < 0 || y < 0 || x >= w || y >= h) return 0.f;
+    const float v = p(x, y);
+    return std::isfinite(v) && std::isfinite(g.dx(x, y)) &&
+                   std::isfinite(g.dy(x, y))
+               ? v
+               : 0.f;
+  };
+  // Divergence of the edge targets (mean gradients of the two pixels), the
+  // right-hand side of the normal equations; edges leaving the grid count 0.
+  cv::Mat f = cv::Mat::zeros(ph, pw, CV_64F);
+  ParallelFor(0, h, [&](long y0, long y1) {
+    for (long yl = y0; yl < y1; ++yl) {
+      const int y = static_cast<int>(yl);
+      for (int x = 0; x < w; ++x) {
+        double d = 0;
+        if (x + 1 < w) d -= 0.5 * (at(g.dx, x, y) + at(g.dx, x + 1, y));
+        if (x > 0) d += 0.5 * (at(g.dx, x - 1, y) + at(g.dx, x, y));
+        if (y + 1 < h) d -= 0.5 * (at(g.dy, x, y) + at(g.dy, x, y + 1));
+        if (y > 0) d += 0.5 * (at(g.dy, x, y - 1) + at(g.dy, x, y));
+        f.at<double>(y, x) = d;
+      }
+    }
+  });
+  const cv::Mat z = SolveNeumann(f);
+  Plane<float> out(w, h, kNaN);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      if (std::isfinite(g.dx(x, y)) && std::isfinite(g.dy(x, y)))
+        out(x, y) = static_cast<float>(z.at<double>(y, x));
+  return out;
+}
+
+// Masked least squares: sum over 4-neighbour edges between pixels with
+// gradients of w (z_j - z_i - t_ij)^2, t the mean of the two pixels'
+// gradients along the edge. Matrix-free: per pixel its right and down edges.
 Plane<float> LeastSquares(const Gradients& g, const IntegrateOptions& o) {
   const int w = g.dx.width(), h = g.dx.height();
   std::vector<int> index(static_cast<std::size_t>(w) * h, -1);
@@ -86,57 +149,104 @@ Plane<float> LeastSquares(const Gradients& g, const IntegrateOptions& o) {
   const int n = static_cast<int>(pixels.size());
   Plane<float> out(w, h, kNaN);
   if (n == 0) return out;
-  std::vector<Edge> edges;
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) {
-      const int a = index[y * w + x];
-      if (a < 0) continue;
-      if (x + 1 < w && index[y * w + x + 1] >= 0)
-        edges.push_back(
-            {a, index[y * w + x + 1], 0.5f * (g.dx(x, y) + g.dx(x + 1, y))});
-      if (y + 1 < h && index[(y + 1) * w + x] >= 0)
-        edges.push_back(
-            {a, index[(y + 1) * w + x], 0.5f * (g.dy(x, y) + g.dy(x, y + 1))});
+  // Right and down neighbours (-1: none), their targets and weights.
+  std::vector<int> right(n, -1), down(n, -1), left(n, -1), up(n, -1);
+  std::vector<float> t_right(n, 0.f), t_down(n, 0.f);
+  std::vector<float> w_right(n, 0.f), w_down(n, 0.f);
+  ParallelFor(0, n, [&](long i0, long i1) {
+    for (long i = i0; i < i1; ++i) {
+      const int x = pixels[i] % w, y = pixels[i] / w;
+      if (x + 1 < w && index[pixels[i] + 1] >= 0) {
+        right[i] = index[pixels[i] + 1];
+        t_right[i] = 0.5f * (g.dx(x, y) + g.dx(x + 1, y));
+        w_right[i] = 1;
+      }
+      if (y + 1 < h && index[pixels[i] + w] >= 0) {
+        down[i] = index[pixels[i] + w];
+        t_down[i] = 0.5f * (g.dy(x, y) + g.dy(x, y + 1));
+        w_down[i] = 1;
+      }
+      if (x > 0) left[i] = index[pixels[i] - 1];
+      if (y > 0) up[i] = index[pixels[i] - w];
     }
-  std::vector<float> weight(edges.size(), 1.f);
-  // Frankot-Chellappa's solution starts the iterations: it already has the
-  // long wavelengths that conjugate gradients are slow to build up.
-  const Plane<float> start = FrankotChellappa(g);
-  Eigen::VectorXd z(n);
+  });
+  // (A z)_i = sum_j w_ij (z_i - z_j) + eps z_i; the tiny eps fixes each
+  // region's free offset.
+  constexpr double kEps = 1e-9;
+  auto apply = [&](const Eigen::VectorXd& z, Eigen::VectorXd* az) {
+    ParallelFor(0, n, [&](long i0, long i1) {
+      for (long i = i0; i < i1; ++i) {
+        double s = kEps * z[i];
+        if (right[i] >= 0) s += w_right[i] * (z[i] - z[right[i]]);
+        if (down[i] >= 0) s += w_down[i] * (z[i] - z[down[i]]);
+        if (left[i] >= 0) s += w_right[left[i]] * (z[i] - z[left[i]]);
+        if (up[i] >= 0) s += w_down[up[i]] * (z[i] - z[up[i]]);
+        (*az)[i] = s;
+      }
+    });
+  };
+  const int pw = w + (w & 1), ph = h + (h & 1);
+  // Preconditioner: the full grid's Laplacian, inverted by cosine
+  // transforms; what is left to iterate on is the holes and the outline.
+  auto precondition = [&](const Eigen::VectorXd& r, Eigen::VectorXd* zr) {
+    // Single precision: a preconditioner need not be exact, and it halves
+    // the cost of the transforms that dominate each iteration.
+    cv::Mat f = cv::Mat::zeros(ph, pw, CV_32F);
+    float* fd = f.ptr<float>(0);
+    for (int i = 0; i < n; ++i)
+      fd[(pixels[i] / w) * pw + pixels[i] % w] = static_cast<float>(r[i]);
+    const cv::Mat zf = SolveNeumann(f);
+    const float* zd = zf.ptr<float>(0);
+    for (int i = 0; i < n; ++i)
+      (*zr)[i] = zd[(pixels[i] / w) * pw + pixels[i] % w];
+  };
+  // The full-grid solution starts the iterations.
+  const Plane<float> start = DctPoisson(g);
+  Eigen::VectorXd z(n), rhs(n), r(n), zr(n), p(n), ap(n);
   for (int i = 0; i < n; ++i) z[i] = start.data()[pixels[i]];
   const int passes =
       o.method == IntegrateOptions::Method::kRobust ? o.reweight_passes : 1;
   for (int pass = 0; pass < passes; ++pass) {
-    // Normal equations of sum w (z_b - z_a - t)^2 plus a tiny pull to 0
-    // that fixes each region's free offset.
-    std::vector<Eigen::Triplet<double>> t;
-    t.reserve(edges.size() * 4 + n);
-    Eigen::VectorXd rhs = Eigen::VectorXd::Zero(n);
-    for (std::size_t e = 0; e < edges.size(); ++e) {
-      const Edge& ed = edges[e];
-      const double ww = weight[e];
-      t.emplace_back(ed.a, ed.a, ww);
-      t.emplace_back(ed.b, ed.b, ww);
-      t.emplace_back(ed.a, ed.b, -ww);
-      t.emplace_back(ed.b, ed.a, -ww);
-      rhs[ed.b] += ww * ed.target;
-      rhs[ed.a] -= ww * ed.target;
+    // rhs_i = -sum_j w_ij t_ij (t_ji = -t_ij).
+    ParallelFor(0, n, [&](long i0, long i1) {
+      for (long i = i0; i < i1; ++i) {
+        double s = 0;
+        if (right[i] >= 0) s -= w_right[i] * t_right[i];
+        if (down[i] >= 0) s -= w_down[i] * t_down[i];
+        if (left[i] >= 0) s += w_right[left[i]] * t_right[left[i]];
+        if (up[i] >= 0) s += w_down[up[i]] * t_down[up[i]];
+        rhs[i] = s;
+      }
+    });
+    apply(z, &ap);
+    r = rhs - ap;
+    precondition(r, &zr);
+    p = zr;
+    double rz = r.dot(zr);
+    const double stop = o.tolerance * rhs.norm();
+    for (int it = 0; it < o.max_iterations && r.norm() > stop; ++it) {
+      apply(p, &ap);
+      const double pap = p.dot(ap);
+      if (!(pap > 0)) break;
+      const double alpha = rz / pap;
+      z += alpha * p;
+      r -= alpha * ap;
+      precondition(r, &zr);
+      const double rz_new = r.dot(zr);
+      p = zr + (rz_new / rz) * p;
+      rz = rz_new;
     }
-    for (int i = 0; i < n; ++i) t.emplace_back(i, i, 1e-9);
-    Eigen::SparseMatrix<double> a(n, n);
-    a.setFromTriplets(t.begin(), t.end());
-    Eigen::ConjugateGradient<Eigen::SparseMatrix<double>,
-                             Eigen::Lower | Eigen::Upper>
-        cg;
-    cg.setMaxIterations(o.max_iterations);
-    cg.setTolerance(o.tolerance);
-    cg.compute(a);
-    z = cg.solveWithGuess(rhs, z);
     if (pass + 1 < passes) {
       const double s2 = o.discontinuity_mm * o.discontinuity_mm;
-      for (std::size_t e = 0; e < edges.size(); ++e) {
-        const double r = z[edges[e].b] - z[edges[e].a] - edges[e].target;
-        weight[e] = static_cast<float>(1 / (1 + r * r / s2));
+      for (int i = 0; i < n; ++i) {
+        if (right[i] >= 0) {
+          const double e = z[right[i]] - z[i] - t_right[i];
+          w_right[i] = static_cast<float>(1 / (1 + e * e / s2));
+        }
+        if (down[i] >= 0) {
+          const double e = z[down[i]] - z[i] - t_down[i];
+          w_down[i] = static_cast<float>(1 / (1 + e * e / s2));
+        }
       }
     }
   }
@@ -216,6 +326,8 @@ std::string IntegrationMethodName(IntegrateOptions::Method method) {
   switch (method) {
     case IntegrateOptions::Method::kFrankotChellappa:
       return "fc";
+    case IntegrateOptions::Method::kDct:
+      return "dct";
     case IntegrateOptions::Method::kPoisson:
       return "poisson";
     case IntegrateOptions::Method::kRobust:
@@ -229,7 +341,7 @@ IntegrateOptions::Method ParseIntegrationMethod(const std::string& name) {
        {IntegrateOptions::Method::kFrankotChellappa,
         IntegrateOptions::Method::kPoisson, IntegrateOptions::Method::kRobust})
     if (IntegrationMethodName(m) == name) return m;
-  throw InputError("--method '" + name + "': use fc, poisson or robust");
+  throw InputError("--method '" + name + "': use fc, dct, poisson or robust");
 }
 
 Plane<float> IntegrateGradients(const Gradients& g,
@@ -238,7 +350,9 @@ Plane<float> IntegrateGradients(const Gradients& g,
   MESO_CHECK(g.dx.width() == g.dy.width() && g.dx.height() == g.dy.height());
   Plane<float> z = options.method == IntegrateOptions::Method::kFrankotChellappa
                        ? FrankotChellappa(g)
-                       : LeastSquares(g, options);
+                       : (options.method == IntegrateOptions::Method::kDct
+                              ? DctPoisson(g)
+                              : LeastSquares(g, options));
   CentreRegions(&z);
   return z;
 }

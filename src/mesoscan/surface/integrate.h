@@ -29,7 +29,10 @@ Gradients GradientsFromNormals(const NormalMap& normals, const Setup& setup,
 struct IntegrateOptions {
   enum class Method {
     kFrankotChellappa,  // FFT, missing gradients as 0, whole image
+    kDct,               // discrete Poisson, whole image, cosine transforms
+                        // (missing gradients as 0): the fast one
     kPoisson,           // masked least squares, conjugate gradients
+                        // preconditioned by the full-grid (DCT) solve
     kRobust,            // kPoisson with discontinuity-preserving weights
   };
   Method method = Method::kPoisson;
@@ -41,7 +44,7 @@ struct IntegrateOptions {
   void Check() const;
 };
 std::string IntegrationMethodName(IntegrateOptions::Method method);
-// "fc", "poisson" or "robust"; throws InputError.
+// "fc", "dct", "poisson" or "robust"; throws InputError.
 IntegrateOptions::Method ParseIntegrationMethod(const std::string& name);
 
 // Height (mm, toward the camera), NaN outside the mask; each connected

@@ -74,8 +74,9 @@ TEST(IntegrateTest, EveryMethodRecoversAFullRectangle) {
   // error is ~ h^2 z''' / 12 per step: well under 1 um here.
   const Relief r;
   const Gradients g = MakeGradients(r, 80, 60, [](int, int) { return true; });
-  for (auto m : {IntegrateOptions::Method::kPoisson,
-                 IntegrateOptions::Method::kRobust}) {
+  for (auto m :
+       {IntegrateOptions::Method::kDct, IntegrateOptions::Method::kPoisson,
+        IntegrateOptions::Method::kRobust}) {
     IntegrateOptions o;
     o.method = m;
     EXPECT_LT(RmsError(IntegrateGradients(g, o), r), 0.002)
