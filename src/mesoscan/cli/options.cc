@@ -71,9 +71,16 @@ void AddRecoverOptions(CLI::App* app, RecoverOptions* o, RecoverFlags* f) {
   app->add_flag("--no-black", f->no_black,
                 "do not subtract the capture's black frame");
   app->add_flag("--filter", o->filter, "bilateral-filter the normal map");
+  app->add_flag("--diffuse-fallback", o->diffuse_fallback,
+                "photometric-stereo normals for pixels without a highlight "
+                "(mask.png 128)");
+  app->add_option("--min-amplitude", o->phase.min_amplitude,
+                  "phase: smallest amplitude a period needs, fraction of full "
+                  "scale")
+      ->capture_default_str();
   app->add_option("--min-modulation", o->phase.min_modulation,
                   "phase: a period counts when its contrast is at least this "
-                  "share of the white level's")
+                  "share of the best period's")
       ->capture_default_str();
   app->add_option("--trusted-modulation", o->phase.trusted_modulation,
                   "phase: a period this contrasty that disagrees rejects the "

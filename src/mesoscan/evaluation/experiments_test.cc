@@ -89,7 +89,7 @@ namespace {
 
 TEST(ModelComparisonTest, PhaseShiftBeatsBlockCodesOnAMirror) {
   // 96x72 mirror bumps: block codes are limited by their blocks (Gray +
-  // complements at 128 x 64 lights: ~0.5 degrees per block); phase shifting
+  // complements at 64 x 64 lights: ~1 degree per block); phase shifting
   // is not quantised. A point footprint: a 96x72 pixel spans 0.5 mm of a
   // bump, and its mean reflection is not the centre's normal (docs/beyond.md).
   ModelComparisonOptions o;
@@ -108,7 +108,7 @@ TEST(ModelComparisonTest, PhaseShiftBeatsBlockCodesOnAMirror) {
     bar = table.find('|', bar + 1);
     return std::stod(table.substr(bar + 1));
   };
-  const double gray = mean_of("Gray + complements, 128 x 64 lights");
+  const double gray = mean_of("Gray + complements, 64 x 64 lights");
   const double phase = mean_of("phase shift 4096/256/32 px x 4");
   EXPECT_LT(phase, 0.25 * gray);
   EXPECT_LT(phase, 0.1);

@@ -87,14 +87,14 @@ std::string RunModelComparison(const ModelComparisonOptions& o,
                                std::FILE* progress) {
   o.Check();
   const Setup setup = MakeTwoScreenSetup(o.setup);
-  // About 22-28 images each (black and white included).
+  // 23-27 images each (black and white included).
   std::vector<Entry> models;
   models.push_back({"binary, 1024 x 1024 lights",
                     CreateModel(ModelType::kCoded, 1024, 1024)});
   models.push_back(
       {"Gray, 1024 x 1024 lights", CreateModel(ModelType::kGray, 1024, 1024)});
-  models.push_back({"Gray + complements, 128 x 64 lights",
-                    CreateModel(ModelType::kGrayComplements, 128, 64)});
+  models.push_back({"Gray + complements, 64 x 64 lights",
+                    CreateModel(ModelType::kGrayComplements, 64, 64)});
   models.push_back({"phase shift 4096/256/32 px x 4",
                     CreatePhaseShiftModel({4096, 256, 32}, 4)});
   models.push_back({"micro phase shift 97/89/83/79 px x 3",

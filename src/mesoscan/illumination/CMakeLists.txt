@@ -1,5 +1,5 @@
 add_library(mesoscan_illumination model.cc demultiplex.cc model_io.cc patterns.cc
-  phase_shift.cc)
+  phase_shift.cc screen_light.cc)
 target_link_libraries(mesoscan_illumination
   PUBLIC mesoscan_geometry mesoscan_util Eigen3::Eigen
   PRIVATE mesoscan_io pugixml::pugixml nlohmann_json::nlohmann_json)

@@ -88,6 +88,10 @@ void RecoverPhaseShift(const CaptureManifest& manifest,
       options.phase);
   const SurfacePoints points(r.setup);
   r.normals = NormalsFromScreenPositions(r.setup, points, r.positions);
+  if (options.diffuse_fallback)
+    DiffuseFallback(r.model, r.setup, ViewsOf(images),
+                    black.empty() ? PlaneView<const uint16_t>() : black.View(),
+                    options.diffuse, &r.normals, &r.diffuse);
   if (options.filter)
     r.normals = BilateralFilterNormals(r.normals, options.bilateral);
   const int w = r.setup.camera.width, h = r.setup.camera.height;
@@ -96,6 +100,7 @@ void RecoverPhaseShift(const CaptureManifest& manifest,
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
       if (!HasNormal(r.normals(x, y))) continue;
+      if (!r.diffuse.empty() && r.diffuse(x, y)) continue;
       r.confidence(x, y) = std::clamp(r.positions.modulation(x, y), 0.f, 1.f);
       r.gloss(x, y) =
           GlossFromBlur(r.setup, points(x, y), r.positions.x(x, y),
@@ -134,6 +139,7 @@ void RecoverOptions::Check() const {
   threshold.Check();
   codify.Check();
   phase.Check();
+  diffuse.Check();
   spill.Check();
   bilateral.Check();
 }
@@ -196,8 +202,10 @@ Recovery RecoverCapture(const fs::path& dir, const RecoverOptions& options) {
       }
     }
     r.lights = accumulator.TakeResult();
-  } else {
-    std::vector<Plane<uint16_t>> images = ReadAll(manifest.images, r.setup);
+  }
+  std::vector<Plane<uint16_t>> images;  // the patterns, kept for the fallback
+  if (r.method != RecoveryMethod::kSingle) {
+    images = ReadAll(manifest.images, r.setup);
     const std::vector<PlaneView<const uint16_t>> views = ViewsOf(images);
     if (r.method == RecoveryMethod::kCodify) {
       r.lights =
@@ -226,11 +234,21 @@ Recovery RecoverCapture(const fs::path& dir, const RecoverOptions& options) {
     RejectSpill(grid, r.setup, points, white.View(), options.spill, &r.lights);
   }
   r.normals = NormalsFromLights(grid, points, r.lights);
-  if (options.filter)
-    r.normals = BilateralFilterNormals(r.normals, options.bilateral);
   r.confidence = Plane<float>(w, h, 0.f);
   for (std::size_t i = 0; i < r.confidence.size(); ++i)
     r.confidence.data()[i] = HasNormal(r.normals.data()[i]) ? 1.f : 0.f;
+  if (options.diffuse_fallback) {
+    Require(!images.empty(), where,
+            "the diffuse fallback needs pattern images, not single lights");
+    // Decoding subtracted black in place; codify read the raw images.
+    const bool subtracted = r.method == RecoveryMethod::kDecode;
+    DiffuseFallback(r.model, r.setup, ViewsOf(images),
+                    black.empty() || subtracted ? PlaneView<const uint16_t>()
+                                                : black.View(),
+                    options.diffuse, &r.normals, &r.diffuse);
+  }
+  if (options.filter)
+    r.normals = BilateralFilterNormals(r.normals, options.bilateral);
   return r;
 }
 
@@ -239,7 +257,15 @@ void WriteRecovery(const fs::path& out_dir, const Recovery& r) {
   WriteNormalsNpy(out_dir / "normals.npy", r.normals);
   WriteNormalsPng(out_dir / "normals.png", r.normals,
                   r.setup.SampleFromCamera().cast<float>());
-  WriteMaskPng(out_dir / "mask.png", r.normals);
+  if (r.diffuse.empty()) {
+    WriteMaskPng(out_dir / "mask.png", r.normals);
+  } else {
+    Plane<uint8_t> mask(r.normals.width(), r.normals.height(), 0);
+    for (std::size_t i = 0; i < mask.size(); ++i)
+      if (HasNormal(r.normals.data()[i]))
+        mask.data()[i] = r.diffuse.data()[i] ? 128 : 255;
+    WriteGray8(out_dir / "mask.png", mask);
+  }
   if (!r.confidence.empty()) {
     Plane<uint8_t> c(r.confidence.width(), r.confidence.height());
     for (std::size_t i = 0; i < c.size(); ++i)

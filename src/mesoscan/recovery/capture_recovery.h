@@ -13,6 +13,7 @@
 #include "mesoscan/illumination/model.h"
 #include "mesoscan/io/normal_map_io.h"
 #include "mesoscan/recovery/bilateral_filter.h"
+#include "mesoscan/recovery/diffuse_fallback.h"
 #include "mesoscan/recovery/spill_rejection.h"
 
 namespace mesoscan {
@@ -37,7 +38,9 @@ struct RecoverOptions {
   bool subtract_black = true;  // subtract the capture's black frame, if any
   SpillOptions spill;          // glossy-spill rejection; needs a white level:
                                // codify has it, other methods use white.png
-  bool filter = false;         // bilateral-filter the normal map
+  bool diffuse_fallback = false;  // photometric stereo where no highlight
+  DiffuseFallbackOptions diffuse;
+  bool filter = false;  // bilateral-filter the normal map
   BilateralOptions bilateral;
   void Check() const;
 };
@@ -55,6 +58,8 @@ struct Recovery {
   // Per pixel Phong exponent of the lobe, from its width on the screen
   // (kPhase; NaN where the periods could not tell, e.g. a mirror).
   Plane<float> gloss;
+  // 255 where the normal came from the diffuse fallback (empty: not run).
+  Plane<uint8_t> diffuse;
 };
 
 // Throws InputError naming the file for a wrong image count, images of
@@ -63,7 +68,8 @@ struct Recovery {
 Recovery RecoverCapture(const std::filesystem::path& capture_dir,
                         const RecoverOptions& options);
 
-// Writes normals.npy, normals.png (sample frame, eq. 5.7), mask.png and
+// Writes normals.npy, normals.png (sample frame, eq. 5.7), mask.png (255:
+// from a highlight, 128: from the diffuse fallback) and
 // confidence.png (and gloss.npy for kPhase) into `out_dir`, each through a
 // temporary file.
 void WriteRecovery(const std::filesystem::path& out_dir,

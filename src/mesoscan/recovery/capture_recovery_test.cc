@@ -5,6 +5,8 @@
 #include <nlohmann/json.hpp>
 
 #include "mesoscan/geometry/default_setups.h"
+#include "mesoscan/illumination/model_io.h"
+#include "mesoscan/io/capture_manifest.h"
 #include "mesoscan/io/image_io.h"
 #include "mesoscan/io/normal_map_io.h"
 #include "mesoscan/simulation/simulated_capture.h"
@@ -171,8 +173,8 @@ TEST(PhaseRecoveryTest, MirrorNormalsAreNotQuantised) {
   // a 96x72 pixel spans 0.5 mm of a curved bump, whose mean reflection is
   // not its centre's (the 320x240 runs in docs/ measure that).
   for (const char* sample : {"flat", "bumps"}) {
-    const fs::path dir = SimulatePhase(std::string("phase_") + sample, sample,
-                                       true, 200, 1);
+    const fs::path dir =
+        SimulatePhase(std::string("phase_") + sample, sample, true, 200, 1);
     const Recovery r = RecoverCapture(dir, RecoverOptions());
     EXPECT_EQ(r.method, RecoveryMethod::kPhase);
     double mean, coverage;
@@ -227,6 +229,63 @@ TEST(PhaseRecoveryTest, WrongImageCountAndMethodAreInputErrors) {
     EXPECT_NE(std::string(e.what()).find("needs 24"), std::string::npos)
         << e.what();
   }
+}
+
+}  // namespace
+}  // namespace mesoscan
+
+namespace mesoscan {
+namespace {
+
+TEST(DiffuseFallbackTest, MatteBumpsGetPhotometricStereoNormals) {
+  // No highlight at all (k_s = 0, albedo 0.5): codification finds nothing;
+  // the fallback fits a N . D_j to the 26 diffuse responses. The renderer's
+  // point lights (64 x 64 block centres) and the fallback's 32 px screen
+  // cells describe the same light to well under a degree; the bound leaves
+  // room for the bumps' slopes near the image edge, where D_j is
+  // interpolated from a coarse grid.
+  const fs::path dir = FreshTempDir("diffuse_fallback");
+  TwoScreenOptions o;
+  o.camera_width = 96;
+  o.camera_height = 72;
+  SimulateOptions options;
+  options.render.specular = 0;
+  options.render.diffuse_albedo = 0.5;
+  options.render.noise_sigma = 0.001;
+  WriteSimulatedCapture(dir, MakeTwoScreenSetup(o),
+                        CreateModel(ModelType::kGrayComplements, 64, 64),
+                        *MakeBuiltInSample("bumps"), options);
+  // Directly on the images: every pixel is a candidate.
+  const CaptureManifest manifest = ReadCaptureManifest(dir);
+  std::vector<Plane<uint16_t>> images;
+  for (const auto& p : manifest.images) images.push_back(ReadIntensity(p));
+  const Plane<uint16_t> black = ReadIntensity(manifest.black);
+  const mesoscan::Setup setup = ReadSetup(manifest.setup);
+  NormalMap normals(96, 72, NoNormal());
+  Plane<uint8_t> flags;
+  const long filled =
+      DiffuseFallback(ReadModel(manifest.model), setup, ViewsOf(images),
+                      black.View(), DiffuseFallbackOptions(), &normals, &flags);
+  const NormalMap truth = ReadNormalsNpy(dir / "truth" / "normals.npy");
+  long count = 0;
+  const double mean = MeanDegrees(normals, truth, &count);
+  EXPECT_GT(filled, 0.9 * 96 * 72);
+  EXPECT_EQ(count, filled);
+  EXPECT_LT(mean, 2.0);
+  // Through recover: matte pixels that codification left empty are filled
+  // and marked 128 in mask.png.
+  RecoverOptions ro;
+  ro.diffuse_fallback = true;
+  const Recovery r = RecoverCapture(dir, ro);
+  WriteRecovery(dir / "out", r);
+  const Plane<uint8_t> mask = ReadGray8(dir / "out" / "mask.png");
+  long marked = 0;
+  for (std::size_t i = 0; i < mask.size(); ++i) marked += mask.data()[i] == 128;
+  long diffuse = 0;
+  for (std::size_t i = 0; i < r.diffuse.size(); ++i)
+    diffuse += r.diffuse.data()[i] == 255;
+  EXPECT_GT(marked, 0);
+  EXPECT_EQ(marked, diffuse);
 }
 
 }  // namespace

@@ -91,17 +91,6 @@ Renderer::Renderer(const Setup& setup, const Sample& sample,
   });
 }
 
-void Renderer::Emitters::Add(const Eigen::Vector3d& p, const Eigen::Vector3d& e,
-                             double a) {
-  x.push_back(p.x());
-  y.push_back(p.y());
-  z.push_back(p.z());
-  ex.push_back(e.x());
-  ey.push_back(e.y());
-  ez.push_back(e.z());
-  area.push_back(a);
-}
-
 float Renderer::Specular(int l, float cos_rl, float dx, float dy, float dz,
                          float d) const {
   float c = static_cast<float>(options_.specular *
@@ -168,57 +157,17 @@ std::vector<Plane<float>> Renderer::RenderPatterns(
 void Renderer::AddDiffuse(const Emitters& e, const std::vector<float>& emission,
                           std::vector<Plane<float>>* out) const {
   if (options_.diffuse_albedo <= 0) return;
-  const int m = static_cast<int>(out->size()), n = e.size();
-  MESO_CHECK(emission.size() == static_cast<std::size_t>(n) * m);
-  const float falloff = static_cast<float>(options_.lcd_falloff);
-  // D_j(P) = sum_l E_jl albedo/pi * Omega_l * falloff * L_l, on a coarse
-  // pixel grid (it varies slowly over the sample), interpolated, dotted
-  // with N. The per-light clamp of N.L is dropped: the screens lie in front
-  // of the sample, so N.L < 0 only happens at very steep normals.
-  const int step = options_.diffuse_step;
-  const int gw = (width_ - 1) / step + 2, gh = (height_ - 1) / step + 2;
-  const Plane<Eigen::Vector3f> rays = ComputeRayMap(setup_.camera);
-  std::vector<Eigen::Vector3f> grid(static_cast<std::size_t>(gw) * gh * m,
-                                    Eigen::Vector3f::Zero());
-  ParallelFor(0, gh, [&](long g0, long g1) {
-    for (long gy = g0; gy < g1; ++gy)
-      for (int gx = 0; gx < gw; ++gx) {
-        const int px = std::min(gx * step, width_ - 1),
-                  py = std::min(static_cast<int>(gy) * step, height_ - 1);
-        const auto t = setup_.RayToSample(rays(px, py).cast<double>());
-        if (!t) continue;
-        const Eigen::Vector3f p =
-            (*t * rays(px, py).cast<double>()).cast<float>();
-        Eigen::Vector3f* d_out = &grid[(gy * gw + gx) * m];
-        for (int l = 0; l < n; ++l) {
-          Eigen::Vector3f d(e.x[l] - p.x(), e.y[l] - p.y(), e.z[l] - p.z());
-          const float dist = d.norm();
-          d /= dist;
-          const float ce =
-              -(e.ex[l] * d.x() + e.ey[l] * d.y() + e.ez[l] * d.z());
-          if (ce <= 0) continue;
-          const float omega = e.area[l] * ce / (dist * dist);
-          float w = static_cast<float>(options_.diffuse_albedo / M_PI) * omega;
-          if (falloff > 0) w *= std::pow(ce, falloff);
-          for (int j = 0; j < m; ++j)
-            d_out[j] += (w * emission[static_cast<std::size_t>(l) * m + j]) * d;
-        }
-      }
-  });
+  // The per-light clamp of N.L is dropped: the screens lie in front of the
+  // sample, so N.L < 0 only happens at very steep normals.
+  const int m = static_cast<int>(out->size());
+  const DiffuseBasis basis(setup_, e, emission, m, options_.diffuse_step,
+                           options_.lcd_falloff);
+  const float albedo = static_cast<float>(options_.diffuse_albedo);
   ForEachSurfacePixel([&](int x, int y, std::size_t i) {
     const Eigen::Vector3f& n_px = normals_.data()[i];
-    const int gx = x / step, gy = y / step;
-    const float fx = float(x - gx * step) / step,
-                fy = float(y - gy * step) / step;
-    for (int j = 0; j < m; ++j) {
-      auto at = [&](int ax, int ay) -> const Eigen::Vector3f& {
-        return grid[(static_cast<std::size_t>(ay) * gw + ax) * m + j];
-      };
-      const Eigen::Vector3f d =
-          (1 - fy) * ((1 - fx) * at(gx, gy) + fx * at(gx + 1, gy)) +
-          fy * ((1 - fx) * at(gx, gy + 1) + fx * at(gx + 1, gy + 1));
-      (*out)[j].data()[i] += std::max(0.f, n_px.dot(d));
-    }
+    for (int j = 0; j < m; ++j)
+      (*out)[j].data()[i] +=
+          albedo * std::max(0.f, n_px.dot(basis.At(x, y, j)));
   });
 }
 
@@ -393,36 +342,10 @@ std::vector<Plane<float>> Renderer::RenderScreenImages(
     });
   if (options_.diffuse_albedo > 0) {
     // Screen cells as small emitters with their average emission.
-    Emitters cells;
-    std::vector<std::array<int, 5>> extents;  // screen, x0, y0, x1, y1
-    const int c = options_.diffuse_cell_px;
-    for (int s = 0; s < num_screens; ++s) {
-      const Screen& sc = setup_.screens[s];
-      for (int y0 = 0; y0 < sc.height_px; y0 += c)
-        for (int x0 = 0; x0 < sc.width_px; x0 += c) {
-          const int x1 = std::min(x0 + c, sc.width_px),
-                    y1 = std::min(y0 + c, sc.height_px);
-          cells.Add(sc.PointInCamera(0.5 * (x0 + x1), 0.5 * (y0 + y1)),
-                    sc.EmitDirection(),
-                    (x1 - x0) * (y1 - y0) * sc.pixel_pitch_mm.x() *
-                        sc.pixel_pitch_mm.y());
-          extents.push_back({s, x0, y0, x1, y1});
-        }
-    }
-    std::vector<float> emission(static_cast<std::size_t>(cells.size()) * m);
-    ParallelFor(0, cells.size(), [&](long l0, long l1) {
-      for (long l = l0; l < l1; ++l) {
-        const auto& e = extents[l];
-        for (int j = 0; j < m; ++j) {
-          double sum = 0;
-          for (int yy = e[2]; yy < e[4]; ++yy)
-            for (int xx = e[1]; xx < e[3]; ++xx)
-              sum += lut[images[j][e[0]](xx, yy)];
-          emission[l * m + j] =
-              static_cast<float>(sum / ((e[3] - e[1]) * (e[4] - e[2])));
-        }
-      }
-    });
+    std::vector<std::array<int, 5>> extents;
+    const Emitters cells =
+        ScreenCells(setup_, options_.diffuse_cell_px, &extents);
+    const std::vector<float> emission = CellEmission(extents, images, lut);
     AddDiffuse(cells, emission, &out);
   }
   AddAmbient(&out);

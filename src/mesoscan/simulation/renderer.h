@@ -13,6 +13,7 @@
 #include "mesoscan/geometry/light_grid.h"
 #include "mesoscan/geometry/setup.h"
 #include "mesoscan/illumination/model.h"
+#include "mesoscan/illumination/screen_light.h"
 #include "mesoscan/io/normal_map_io.h"
 #include "mesoscan/simulation/samples.h"
 #include "mesoscan/util/image.h"
@@ -95,12 +96,6 @@ class Renderer {
 
  private:
   double Emission(double weight) const;
-  // Small emitters (lights or screen cells), structure of arrays.
-  struct Emitters {
-    std::vector<float> x, y, z, ex, ey, ez, area;
-    void Add(const Eigen::Vector3d& p, const Eigen::Vector3d& e, double a);
-    int size() const { return static_cast<int>(x.size()); }
-  };
   // Adds the diffuse reflection of `e` (emission[l * m + j] of emitter l in
   // image j) to the m images of `out`.
   void AddDiffuse(const Emitters& e, const std::vector<float>& emission,

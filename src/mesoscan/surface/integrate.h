@@ -37,7 +37,7 @@ struct IntegrateOptions {
   };
   Method method = Method::kPoisson;
   int max_iterations = 2000;       // conjugate-gradient iterations per solve
-  double tolerance = 1e-6;         // relative residual
+  double tolerance = 1e-5;         // relative residual
   int reweight_passes = 4;         // kRobust: solves with re-estimated weights
   double discontinuity_mm = 0.02;  // kRobust: residual (mm) at which an
                                    // edge's weight has halved
