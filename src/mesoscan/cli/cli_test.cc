@@ -59,6 +59,49 @@ TEST(CliTest, ModelPatternsSimulateRecoverEvaluate) {
   EXPECT_TRUE(fs::exists(dir / "filtered" / "normals.png"));
 }
 
+TEST(CliTest, PhaseShiftScanIntegratesIntoHeightMeshAndFigure) {
+  const fs::path dir = FreshTempDir("cli_phase");
+  const std::string d = dir.string();
+  ASSERT_EQ(Mesoscan({"setup", "two-screen", "--out", d + "/setup.json",
+                      "--camera-px", "64x48"}),
+            0);
+  ASSERT_EQ(Mesoscan({"model", "create", "--type", "PHASESHIFT", "--periods",
+                      "4096,256,32", "--steps", "4", "--out", d + "/ps.xml"}),
+            0);
+  ASSERT_EQ(Mesoscan({"simulate", "--model", d + "/ps.xml", "--setup",
+                      d + "/setup.json", "--out", d + "/capture", "--sample",
+                      "bumps", "--perfect-mirror"}),
+            0);
+  ASSERT_EQ(Mesoscan({"recover", "--captures", d + "/capture", "--out",
+                      d + "/result", "--diffuse-fallback"}),
+            0);
+  EXPECT_TRUE(fs::exists(dir / "result" / "confidence.png"));
+  EXPECT_TRUE(fs::exists(dir / "result" / "gloss.npy"));
+  ASSERT_EQ(Mesoscan({"integrate", "--normals", d + "/result/normals.npy",
+                      "--capture", d + "/capture", "--out", d + "/surface"}),
+            0);
+  for (const char* f :
+       {"height.npy", "height.png", "height.png.json", "height.exr", "mesh.ply",
+        "mesh.obj", "relit.png", "figure.png"})
+    EXPECT_TRUE(fs::exists(dir / "surface" / f)) << f;
+  // Bad input: one line, exit 1, nothing written.
+  EXPECT_EQ(Mesoscan({"integrate", "--normals", d + "/result/normals.npy",
+                      "--out", d + "/none"}),
+            1);
+  EXPECT_EQ(
+      Mesoscan({"integrate", "--normals", d + "/result/normals.npy", "--setup",
+                d + "/setup.json", "--method", "magic", "--out", d + "/none"}),
+      1);
+  EXPECT_EQ(Mesoscan({"integrate", "--normals", d + "/setup.json", "--setup",
+                      d + "/setup.json", "--out", d + "/none"}),
+            1);
+  EXPECT_FALSE(fs::exists(dir / "none"));
+  EXPECT_EQ(Mesoscan({"model", "create", "--type", "PHASESHIFT", "--periods",
+                      "64,1", "--out", d + "/bad.xml"}),
+            1);
+  EXPECT_FALSE(fs::exists(dir / "bad.xml"));
+}
+
 TEST(CliTest, DemoRunsSmallWithItsDefaultRelativeFolder) {
   const fs::path dir = FreshTempDir("cli_demo");
   const fs::path cwd = fs::current_path();

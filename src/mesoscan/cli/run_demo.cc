@@ -107,9 +107,7 @@ int RunDemo(int argc, char** argv) {
     figure.height = surface.height.Clone();
     figure.relit = surface.relit.Clone();
     figure.title = "mesoscan demo: " + sample + ", " + model.name;
-    const auto page = MakeScanFigure(figure);
-    WriteRgb8(result / "figure.png", page.width(), page.height(),
-              page.data()->data());
+    WriteScanFigure(result / "figure.png", figure);
     std::string table = "# mesoscan demo: " + sample + ", " + model.name +
                         ", " + std::to_string(model.num_patterns()) +
                         " images, " + size + "\n\n" + MetricsHeader() +

@@ -74,9 +74,7 @@ int RunIntegrate(int argc, char** argv) {
       f.height = result.height.Clone();
       f.relit = result.relit.Clone();
       f.title = "mesoscan: " + fs::path(capture).filename().string();
-      const auto figure = MakeScanFigure(f);
-      WriteRgb8(fs::path(out) / "figure.png", figure.width(), figure.height(),
-                figure.data()->data());
+      WriteScanFigure(fs::path(out) / "figure.png", f);
       std::printf("wrote %s/figure.png\n", out.c_str());
     }
     return 0;

@@ -13,8 +13,8 @@ int RunRecover(int argc, char** argv) {
     CLI::App app(
         "Decode a capture folder into normals.npy (HxWx3 float32, camera "
         "frame, NaN "
-        "where none), normals.png (16-bit, sample frame, eq. 5.7) and "
-        "mask.png.",
+        "where none), normals.png (16-bit, sample frame, eq. 5.7), mask.png, "
+        "confidence.png and, for phase shifting, gloss.npy.",
         "mesoscan recover");
     std::string captures, out;
     int threads = 0;
@@ -31,14 +31,18 @@ int RunRecover(int argc, char** argv) {
     SetNumThreads(threads);
     const Recovery r = RecoverCapture(captures, options);
     WriteRecovery(out, r);
-    long found = 0;
-    for (std::size_t i = 0; i < r.normals.size(); ++i)
+    long found = 0, diffuse = 0;
+    for (std::size_t i = 0; i < r.normals.size(); ++i) {
       found += HasNormal(r.normals.data()[i]);
+      diffuse += !r.diffuse.empty() && r.diffuse.data()[i];
+    }
     std::printf(
-        "%s: %ld of %zu pixels have a normal (%.1f %%); wrote %s/normals.npy, "
-        "normals.png, mask.png\n",
+        "%s: %ld of %zu pixels have a normal (%.1f %%, %ld from the diffuse "
+        "fallback); wrote %s/normals.npy, normals.png, mask.png, "
+        "confidence.png%s\n",
         RecoveryMethodName(r.method).c_str(), found, r.normals.size(),
-        100.0 * found / r.normals.size(), out.c_str());
+        100.0 * found / r.normals.size(), diffuse, out.c_str(),
+        r.gloss.empty() ? "" : ", gloss.npy");
     return 0;
   });
 }

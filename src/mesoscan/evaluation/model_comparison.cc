@@ -6,10 +6,10 @@
 #include "mesoscan/decoding/codify.h"
 #include "mesoscan/decoding/phase_shift_decode.h"
 #include "mesoscan/evaluation/metrics.h"
-#include "mesoscan/illumination/patterns.h"
 #include "mesoscan/recovery/normals.h"
 #include "mesoscan/recovery/spill_rejection.h"
 #include "mesoscan/simulation/samples.h"
+#include "mesoscan/simulation/simulated_capture.h"
 #include "mesoscan/util/error.h"
 
 namespace mesoscan {
@@ -23,14 +23,8 @@ struct Entry {
 // Images of every pattern plus black and white, rendered from the screens.
 std::vector<Plane<uint16_t>> Capture(const Renderer& renderer,
                                      const Model& model, const Setup& setup) {
-  std::vector<std::vector<Plane<uint8_t>>> shown =
-      RenderPatternImages(model, setup);
-  for (uint8_t v : {uint8_t{0}, uint8_t{255}}) {
-    shown.emplace_back();
-    for (const Screen& s : setup.screens)
-      shown.back().emplace_back(s.width_px, s.height_px, v);
-  }
-  const std::vector<Plane<float>> radiance = renderer.RenderScreenImages(shown);
+  const std::vector<Plane<float>> radiance =
+      RenderShownPatterns(renderer, model, setup);
   const double exposure = renderer.PatternExposure(radiance);
   std::vector<Plane<uint16_t>> images;
   for (std::size_t j = 0; j < radiance.size(); ++j)

@@ -6,6 +6,8 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "mesoscan/io/image_io.h"
+
 namespace mesoscan {
 
 std::vector<uint8_t> ErrorMapRgb(const NormalMap& recovered,
@@ -122,6 +124,12 @@ Plane<Rgb> MakeScanFigure(const ScanFigure& f) {
                 cv::FONT_HERSHEY_SIMPLEX, 0.55, cv::Scalar(230, 230, 230), 1,
                 cv::LINE_AA);
   return out;
+}
+
+void WriteScanFigure(const std::filesystem::path& path,
+                     const ScanFigure& figure) {
+  const Plane<Rgb> page = MakeScanFigure(figure);
+  WriteRgb8(path, page.width(), page.height(), page.data()->data());
 }
 
 }  // namespace mesoscan

@@ -3,6 +3,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -26,5 +27,8 @@ struct ScanFigure {
   std::string title;
 };
 Plane<Eigen::Matrix<uint8_t, 3, 1>> MakeScanFigure(const ScanFigure& figure);
+// MakeScanFigure written as an RGB PNG.
+void WriteScanFigure(const std::filesystem::path& path,
+                     const ScanFigure& figure);
 
 }  // namespace mesoscan

@@ -176,14 +176,14 @@ void WriteIdentityText(const fs::path& path, int n) {
 
 void WriteModel(const fs::path& path, const Model& model) {
   model.Check(path.string());
+  pugi::xml_document doc;
+  pugi::xml_node decl = doc.append_child(pugi::node_declaration);
+  decl.append_attribute("version") = "1.0";
+  pugi::xml_node root = doc.append_child("multiplexedilluminaton");
+  auto add = [&](const char* tag, const std::string& value) {
+    root.append_child(tag).text().set(value.c_str());
+  };
   if (model.type == ModelType::kPhaseShift) {
-    pugi::xml_document doc;
-    pugi::xml_node decl = doc.append_child(pugi::node_declaration);
-    decl.append_attribute("version") = "1.0";
-    pugi::xml_node root = doc.append_child("multiplexedilluminaton");
-    auto add = [&](const char* tag, const std::string& value) {
-      root.append_child(tag).text().set(value.c_str());
-    };
     std::ostringstream periods;
     periods.precision(10);
     for (std::size_t i = 0; i < model.phase.periods.size(); ++i)
@@ -213,13 +213,6 @@ void WriteModel(const fs::path& path, const Model& model) {
   }
   if (model.type != ModelType::kSingle && model.demultiplex.size() > 0)
     WriteMatrixText(path.parent_path() / t_name, model.demultiplex);
-  pugi::xml_document doc;
-  pugi::xml_node decl = doc.append_child(pugi::node_declaration);
-  decl.append_attribute("version") = "1.0";
-  pugi::xml_node root = doc.append_child("multiplexedilluminaton");
-  auto add = [&](const char* tag, const std::string& value) {
-    root.append_child(tag).text().set(value.c_str());
-  };
   add("name", model.name);
   add("type", ModelTypeName(model.type));
   add("horizontallights", std::to_string(model.horizontal_lights));

@@ -36,6 +36,19 @@ std::string Numbered(const char* stem, int i) {
 
 }  // namespace
 
+std::vector<Plane<float>> RenderShownPatterns(const Renderer& renderer,
+                                              const Model& model,
+                                              const Setup& setup) {
+  std::vector<std::vector<Plane<uint8_t>>> images =
+      RenderPatternImages(model, setup);
+  for (uint8_t v : {uint8_t{0}, uint8_t{255}}) {
+    images.emplace_back();
+    for (const Screen& sc : setup.screens)
+      images.back().emplace_back(sc.width_px, sc.height_px, v);
+  }
+  return renderer.RenderScreenImages(images);
+}
+
 int WriteSimulatedCapture(const fs::path& dir, const Setup& setup,
                           const Model& model, const Sample& sample,
                           const SimulateOptions& options) {
@@ -80,14 +93,8 @@ int WriteSimulatedCapture(const fs::path& dir, const Setup& setup,
     count = model.num_lights();
   } else if (screen_images) {
     // Patterns, then black and white, in one pass; white sets the exposure.
-    std::vector<std::vector<Plane<uint8_t>>> images =
-        RenderPatternImages(model, setup);
-    for (uint8_t v : {uint8_t{0}, uint8_t{255}}) {
-      images.emplace_back();
-      for (const Screen& sc : setup.screens)
-        images.back().emplace_back(sc.width_px, sc.height_px, v);
-    }
-    std::vector<Plane<float>> radiance = renderer.RenderScreenImages(images);
+    const std::vector<Plane<float>> radiance =
+        RenderShownPatterns(renderer, model, setup);
     exposure = renderer.PatternExposure(radiance);
     const int n = model.num_patterns();
     for (int j = 0; j < n; ++j) {

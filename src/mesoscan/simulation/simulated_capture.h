@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "mesoscan/geometry/setup.h"
 #include "mesoscan/illumination/model.h"
@@ -23,6 +24,12 @@ struct SimulateOptions {
   bool screen_images = false;
   void Check() const { render.Check(); }
 };
+
+// Radiance of every pattern of `model` as the screens show it, then of an
+// all-black and an all-white screen (screen-image renderer).
+std::vector<Plane<float>> RenderShownPatterns(const Renderer& renderer,
+                                              const Model& model,
+                                              const Setup& setup);
 
 // Writes the capture into `dir` (created if needed). Returns the number of
 // images written (patterns or lights).

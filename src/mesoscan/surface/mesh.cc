@@ -16,6 +16,22 @@
 
 namespace mesoscan {
 namespace fs = std::filesystem;
+namespace {
+
+// `image` encoded by OpenCV as `ext` (".png", ".exr") into `path`, atomically.
+void WriteEncoded(const fs::path& path, const std::string& ext,
+                  const cv::Mat& image) {
+  WriteAtomically(path, [&](const fs::path& temp) {
+    std::vector<uchar> bytes;
+    Require(cv::imencode(ext, image, bytes), path.string(),
+            ext + " encoding failed");
+    std::ofstream out(temp, std::ios::binary);
+    out.write(reinterpret_cast<const char*>(bytes.data()), bytes.size());
+    Require(static_cast<bool>(out), path.string(), "write failed");
+  });
+}
+
+}  // namespace
 
 void WriteHeightNpy(const fs::path& path, const Plane<float>& height) {
   WriteNpy(path, {std::size_t(height.height()), std::size_t(height.width())},
@@ -40,13 +56,7 @@ void WriteHeightPng16(const fs::path& path, const Plane<float>& height) {
               ? static_cast<uint16_t>(1 + std::lround((v - lo) / unit))
               : 0;
     }
-  WriteAtomically(path, [&](const fs::path& temp) {
-    std::vector<uchar> bytes;
-    Require(cv::imencode(".png", m, bytes), path.string(), "PNG encode failed");
-    std::ofstream out(temp, std::ios::binary);
-    out.write(reinterpret_cast<const char*>(bytes.data()), bytes.size());
-    Require(static_cast<bool>(out), path.string(), "write failed");
-  });
+  WriteEncoded(path, ".png", m);
   nlohmann::json j{{"mm_per_unit", unit},
                    {"offset_mm", lo},
                    {"formula",
@@ -58,14 +68,7 @@ void WriteHeightPng16(const fs::path& path, const Plane<float>& height) {
 void WriteHeightExr(const fs::path& path, const Plane<float>& height) {
   cv::Mat m(height.height(), height.width(), CV_32F,
             const_cast<float*>(height.data()));
-  WriteAtomically(path, [&](const fs::path& temp) {
-    std::vector<uchar> bytes;
-    Require(cv::imencode(".exr", m, bytes), path.string(),
-            "OpenEXR encode failed");
-    std::ofstream out(temp, std::ios::binary);
-    out.write(reinterpret_cast<const char*>(bytes.data()), bytes.size());
-    Require(static_cast<bool>(out), path.string(), "write failed");
-  });
+  WriteEncoded(path, ".exr", m);
 }
 
 Mesh MeshFromHeight(const Plane<float>& height, double mm_per_pixel,
