@@ -36,6 +36,9 @@ void AddRenderOptions(CLI::App* app, RenderOptions* o) {
   app->add_option("--lobe-samples", o->lobe_samples,
                   "screen images: lobe directions per axis and sub-pixel ray")
       ->capture_default_str();
+  app->add_flag("--relief-heights", o->relief_heights,
+                "surface points at the relief's height, not on the base "
+                "plane (built-in and height-map samples)");
   app->add_flag("--perfect-mirror", o->perfect_mirror,
                 "screen images: a lobe of width 0 (ignores --phong)");
 }
@@ -71,6 +74,10 @@ void AddRecoverOptions(CLI::App* app, RecoverOptions* o, RecoverFlags* f) {
   app->add_flag("--no-black", f->no_black,
                 "do not subtract the capture's black frame");
   app->add_flag("--filter", o->filter, "bilateral-filter the normal map");
+  app->add_option("--refine-height", o->refine_height,
+                  "phase: integrate, move surface points to that height and "
+                  "solve again, this many times")
+      ->capture_default_str();
   app->add_flag("--diffuse-fallback", o->diffuse_fallback,
                 "photometric-stereo normals for pixels without a highlight "
                 "(mask.png 128)");

@@ -11,6 +11,7 @@
 #include "mesoscan/io/image_io.h"
 #include "mesoscan/io/npy.h"
 #include "mesoscan/recovery/normals.h"
+#include "mesoscan/surface/integrate.h"
 #include "mesoscan/util/error.h"
 #include "mesoscan/util/file.h"
 #include "mesoscan/util/parallel.h"
@@ -60,6 +61,19 @@ float GlossFromBlur(const Setup& setup, const Eigen::Vector3f& p, double dx,
   return static_cast<float>(std::min(1e6, (d / sigma_mm) * (d / sigma_mm)));
 }
 
+// Shifts each 4-connected region of heights so that its lowest 2 % lie on
+// the base plane (0): integration leaves the offset free, and a relief sits
+// on its plane.
+void RestOnBasePlane(Plane<float>* z) {
+  for (const std::vector<int>& region : ConnectedRegions(*z)) {
+    std::vector<float> values;
+    for (int i : region) values.push_back(z->data()[i]);
+    const std::size_t k = values.size() / 50;
+    std::nth_element(values.begin(), values.begin() + k, values.end());
+    for (int i : region) z->data()[i] -= values[k];
+  }
+}
+
 // Decodes a PHASESHIFT capture into `r` (setup and model read).
 void RecoverPhaseShift(const CaptureManifest& manifest,
                        const RecoverOptions& options, Recovery* out) {
@@ -88,6 +102,13 @@ void RecoverPhaseShift(const CaptureManifest& manifest,
       options.phase);
   const SurfacePoints points(r.setup);
   r.normals = NormalsFromScreenPositions(r.setup, points, r.positions);
+  for (int k = 0; k < options.refine_height; ++k) {
+    r.height = IntegrateGradients(GradientsFromNormals(r.normals, r.setup),
+                                  IntegrateOptions());
+    RestOnBasePlane(&r.height);
+    r.normals =
+        NormalsFromScreenPositions(r.setup, points, r.positions, &r.height);
+  }
   if (options.diffuse_fallback)
     DiffuseFallback(r.model, r.setup, ViewsOf(images),
                     black.empty() ? PlaneView<const uint16_t>() : black.View(),
@@ -139,6 +160,8 @@ void RecoverOptions::Check() const {
   threshold.Check();
   codify.Check();
   phase.Check();
+  Require(refine_height >= 0 && refine_height <= 10, "--refine-height",
+          "must be 0 to 10");
   diffuse.Check();
   spill.Check();
   bilateral.Check();

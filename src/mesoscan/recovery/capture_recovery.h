@@ -38,6 +38,11 @@ struct RecoverOptions {
   bool subtract_black = true;  // subtract the capture's black frame, if any
   SpillOptions spill;          // glossy-spill rejection; needs a white level:
                                // codify has it, other methods use white.png
+  // kPhase: integrate the normals, put each surface point at that height
+  // (the lowest 2 % of each region on the base plane) instead of on the
+  // base plane, and solve the normals again; this many times (0: thesis's
+  // base-plane assumption, eq. 5.4-5.6).
+  int refine_height = 0;
   bool diffuse_fallback = false;  // photometric stereo where no highlight
   DiffuseFallbackOptions diffuse;
   bool filter = false;  // bilateral-filter the normal map
@@ -60,6 +65,8 @@ struct Recovery {
   Plane<float> gloss;
   // 255 where the normal came from the diffuse fallback (empty: not run).
   Plane<uint8_t> diffuse;
+  // With refine_height: the height (mm above the base plane) used last.
+  Plane<float> height;
 };
 
 // Throws InputError naming the file for a wrong image count, images of

@@ -133,7 +133,8 @@ namespace {
 
 // A PHASESHIFT capture of `sample` at 96x72, rendered from the pattern images.
 fs::path SimulatePhase(const std::string& name, const std::string& sample,
-                       bool mirror, double phong, int footprint = 3) {
+                       bool mirror, double phong, int footprint = 3,
+                       bool relief_heights = false) {
   const fs::path dir = FreshTempDir(name);
   TwoScreenOptions o;
   o.camera_width = 96;
@@ -141,6 +142,7 @@ fs::path SimulatePhase(const std::string& name, const std::string& sample,
   SimulateOptions options;
   options.render.perfect_mirror = mirror;
   options.render.footprint_samples = footprint;
+  options.render.relief_heights = relief_heights;
   options.render.phong_exponent = phong;
   options.render.noise_sigma = 0.002;
   WriteSimulatedCapture(dir, MakeTwoScreenSetup(o),
@@ -190,6 +192,30 @@ TEST(PhaseRecoveryTest, MirrorNormalsAreNotQuantised) {
       }
     EXPECT_GT(confident, 0.8 * with_normal) << sample;
   }
+}
+
+TEST(PhaseRecoveryTest, RefiningAtTheIntegratedHeightBeatsTheBasePlane) {
+  // Rendered at the bumps' true heights (up to ~1 mm above the plane): the
+  // base-plane assumption puts each surface point up to 1 mm off along its
+  // ray, which tilts L and V by up to ~0.2 mrad. One pass at the integrated
+  // height removes most of it (measured at 320x240: 0.021 -> 0.011 deg).
+  const fs::path dir =
+      SimulatePhase("phase_heights", "bumps", true, 200, 1, true);
+  RecoverOptions o;
+  double plain, refined, coverage;
+  const Recovery r0 = RecoverCapture(dir, o);
+  Score(dir, r0, &plain, &coverage);
+  o.refine_height = 1;
+  const Recovery r1 = RecoverCapture(dir, o);
+  Score(dir, r1, &refined, &coverage);
+  EXPECT_LT(refined, 0.75 * plain);
+  // The height it used rests on the plane and reaches the bumps' ~1 mm.
+  float top = 0;
+  for (std::size_t i = 0; i < r1.height.size(); ++i)
+    if (std::isfinite(r1.height.data()[i]))
+      top = std::max(top, r1.height.data()[i]);
+  EXPECT_GT(top, 0.5);
+  EXPECT_LT(top, 1.5);
 }
 
 TEST(PhaseRecoveryTest, GlossyLobeCentreAndGloss) {

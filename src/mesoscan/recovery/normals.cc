@@ -59,7 +59,12 @@ Eigen::Vector3f NormalFrom(const Eigen::Vector3f& light_position,
 
 NormalMap NormalsFromScreenPositions(const Setup& setup,
                                      const SurfacePoints& points,
-                                     const PhaseMap& map) {
+                                     const PhaseMap& map,
+                                     const Plane<float>* height) {
+  // A point t r with (t r - P0) . n = h: the plane point scaled by
+  // (h + P0 . n) / (P0 . n).
+  const float c =
+      static_cast<float>(setup.sample.point.dot(setup.sample.normal));
   MESO_CHECK(map.x.width() == points.width() &&
              map.x.height() == points.height());
   NormalMap normals(points.width(), points.height(), NoNormal());
@@ -71,8 +76,10 @@ NormalMap NormalsFromScreenPositions(const Setup& setup,
         if (!std::isfinite(dx)) continue;
         double sx = 0;
         const int s = ScreenAtDesktopX(setup, dx, &sx);
-        const Eigen::Vector3f p = points(x, y);
+        Eigen::Vector3f p = points(x, y);
         if (s < 0 || !p.allFinite()) continue;
+        if (height && std::isfinite((*height)(x, y)))
+          p *= ((*height)(x, y) + c) / c;
         const Eigen::Vector3f light =
             setup.screens[s].PointInCamera(sx, map.y(x, y)).cast<float>();
         normals(x, y) = NormalFrom(light, p);

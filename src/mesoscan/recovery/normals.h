@@ -47,10 +47,13 @@ class SurfacePoints {
 NormalMap NormalsFromLights(const LightGrid& grid, const SurfacePoints& points,
                             PlaneView<const int32_t> light);
 // Normals from decoded desktop positions (PHASESHIFT): L points to that
-// screen point. NaN where the map has none.
+// screen point. NaN where the map has none. With `height` (mm above the base
+// plane, toward the camera; NaN: on the plane) each pixel's surface point
+// moves along its ray to that height.
 NormalMap NormalsFromScreenPositions(const Setup& setup,
                                      const SurfacePoints& points,
-                                     const PhaseMap& map);
+                                     const PhaseMap& map,
+                                     const Plane<float>* height = nullptr);
 // The same, using the map's continuous positions where it has them.
 NormalMap NormalsFromLights(const LightGrid& grid, const SurfacePoints& points,
                             const LightMap& map);

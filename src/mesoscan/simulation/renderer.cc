@@ -66,20 +66,19 @@ Renderer::Renderer(const Setup& setup, const Sample& sample,
   normals_ = NormalMap(width_, height_, NoNormal());
   sees_screen_ = Plane<uint8_t>(width_, height_, 0);
   const Plane<Eigen::Vector3f> rays = ComputeRayMap(setup.camera);
-  const Eigen::Matrix3d sample_from_camera = setup.SampleFromCamera();
-  const Eigen::Matrix3d camera_from_sample = sample_from_camera.transpose();
+  sample_from_camera_ = setup.SampleFromCamera();
+  heights_ = options_.relief_heights
+                 ? dynamic_cast<const HeightFieldSample*>(&sample)
+                 : nullptr;
+  Require(!options_.relief_heights || heights_, "render options",
+          "relief heights need a height-field sample, not a normal map");
   ParallelFor(0, height_, [&](long y0, long y1) {
     for (long y = y0; y < y1; ++y)
       for (int x = 0; x < width_; ++x) {
         const std::size_t i = y * width_ + x;
         const Eigen::Vector3d ray = rays(x, static_cast<int>(y)).cast<double>();
-        const auto t = setup.RayToSample(ray);
-        if (!t) continue;
-        const Eigen::Vector3d p = *t * ray;
-        const Eigen::Vector3d uv =
-            sample_from_camera * (p - setup.sample.point);
-        const Eigen::Vector3d n =
-            camera_from_sample * sample.NormalAt(uv.x(), uv.y());
+        Eigen::Vector3d p, n;
+        if (!SurfaceAt(ray, &p, &n)) continue;
         const Eigen::Vector3d v = -ray;
         if (n.dot(v) <= 0) continue;
         const Eigen::Vector3d r = 2 * n.dot(v) * n - v;
@@ -89,6 +88,26 @@ Renderer::Renderer(const Setup& setup, const Sample& sample,
         if (setup.TraceToScreens(p, r)) sees_screen_.data()[i] = 255;
       }
   });
+}
+
+bool Renderer::SurfaceAt(const Eigen::Vector3d& ray, Eigen::Vector3d* p,
+                         Eigen::Vector3d* n) const {
+  const auto t = setup_.RayToSample(ray);
+  if (!t) return false;
+  *p = *t * ray;
+  Eigen::Vector3d uv = sample_from_camera_ * (*p - setup_.sample.point);
+  if (heights_) {
+    // The ray's point at the relief's height: (p - P0) . n = h(u, v), by
+    // fixed-point steps (the relief is shallow against the distance).
+    const double c = setup_.sample.point.dot(setup_.sample.normal);
+    const double rn = ray.dot(setup_.sample.normal);
+    for (int k = 0; k < 8; ++k) {
+      *p = ((heights_->HeightAt(uv.x(), uv.y()) + c) / rn) * ray;
+      uv = sample_from_camera_ * (*p - setup_.sample.point);
+    }
+  }
+  *n = sample_from_camera_.transpose() * sample_.NormalAt(uv.x(), uv.y());
+  return true;
 }
 
 float Renderer::Specular(int l, float cos_rl, float dx, float dy, float dz,
@@ -257,8 +276,6 @@ std::vector<Plane<float>> Renderer::RenderScreenImages(
       static_cast<float>(options_.specular) / static_cast<float>(f * f * q * q);
   const float falloff = static_cast<float>(options_.lcd_falloff);
   const double exponent = 1.0 / (options_.phong_exponent + 1);
-  const Eigen::Matrix3d sample_from_camera = setup_.SampleFromCamera();
-  const Eigen::Matrix3d camera_from_sample = sample_from_camera.transpose();
   if (options_.specular > 0)
     ParallelFor(0, height_, [&](long y0, long y1) {
       std::vector<float> sums(m);
@@ -271,13 +288,8 @@ std::vector<Plane<float>> Renderer::RenderScreenImages(
           for (int a = 0; a < f * f; ++a) {
             const Eigen::Vector3d ray = setup_.camera.PixelRay(
                 x - 0.5 + (a % f + 0.5) / f, y - 0.5 + (a / f + 0.5) / f);
-            const auto t = setup_.RayToSample(ray);
-            if (!t) continue;
-            const Eigen::Vector3d p = *t * ray;
-            const Eigen::Vector3d uv =
-                sample_from_camera * (p - setup_.sample.point);
-            const Eigen::Vector3d n =
-                camera_from_sample * sample_.NormalAt(uv.x(), uv.y());
+            Eigen::Vector3d p, n;
+            if (!SurfaceAt(ray, &p, &n)) continue;
             const double nv = -n.dot(ray);
             if (nv <= 0) continue;
             const Eigen::Vector3d r = 2 * nv * n + ray;

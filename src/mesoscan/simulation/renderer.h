@@ -44,6 +44,9 @@ struct RenderOptions {
   int lobe_samples = 16;        // lobe directions per sub-pixel ray (a square)
   bool perfect_mirror = false;  // lobe of width 0 (k_s times what R sees)
   int diffuse_cell_px = 32;     // screen cells (pixels a side) for diffuse
+  // Surface points at the relief's height (height-field samples) instead of
+  // on the base plane, as the thesis's renderer (and recovery) assume.
+  bool relief_heights = false;
   void Check() const;
 };
 
@@ -96,6 +99,10 @@ class Renderer {
 
  private:
   double Emission(double weight) const;
+  // The surface point and normal (camera frame) a ray meets: on the base
+  // plane, or at the relief's height with relief_heights.
+  bool SurfaceAt(const Eigen::Vector3d& ray, Eigen::Vector3d* p,
+                 Eigen::Vector3d* n) const;
   // Adds the diffuse reflection of `e` (emission[l * m + j] of emitter l in
   // image j) to the m images of `out`.
   void AddDiffuse(const Emitters& e, const std::vector<float>& emission,
@@ -121,6 +128,8 @@ class Renderer {
   const Setup& setup_;
   const LightGrid* grid_;  // null: screen images only
   const Sample& sample_;
+  const HeightFieldSample* heights_ = nullptr;  // with relief_heights
+  Eigen::Matrix3d sample_from_camera_;
   RenderOptions options_;
   int width_, height_;
   double cos_cutoff_;

@@ -256,25 +256,7 @@ Plane<float> LeastSquares(const Gradients& g, const IntegrateOptions& o) {
 
 // Subtracts each 4-connected region's mean height.
 void CentreRegions(Plane<float>* z) {
-  const int w = z->width(), h = z->height();
-  std::vector<int> label(static_cast<std::size_t>(w) * h, -1), stack;
-  for (int start = 0; start < w * h; ++start) {
-    if (label[start] >= 0 || !std::isfinite(z->data()[start])) continue;
-    std::vector<int> region;
-    stack.push_back(start);
-    label[start] = start;
-    while (!stack.empty()) {
-      const int i = stack.back();
-      stack.pop_back();
-      region.push_back(i);
-      const int x = i % w, y = i / w;
-      for (const int j : {x > 0 ? i - 1 : -1, x + 1 < w ? i + 1 : -1,
-                          y > 0 ? i - w : -1, y + 1 < h ? i + w : -1})
-        if (j >= 0 && label[j] < 0 && std::isfinite(z->data()[j])) {
-          label[j] = start;
-          stack.push_back(j);
-        }
-    }
+  for (const std::vector<int>& region : ConnectedRegions(*z)) {
     double mean = 0;
     for (int i : region) mean += z->data()[i];
     mean /= region.size();
@@ -283,6 +265,33 @@ void CentreRegions(Plane<float>* z) {
 }
 
 }  // namespace
+
+std::vector<std::vector<int>> ConnectedRegions(const Plane<float>& z) {
+  const int w = z.width(), h = z.height();
+  std::vector<std::vector<int>> regions;
+  std::vector<char> seen(static_cast<std::size_t>(w) * h, 0);
+  std::vector<int> stack;
+  for (int start = 0; start < w * h; ++start) {
+    if (seen[start] || !std::isfinite(z.data()[start])) continue;
+    std::vector<int> region;
+    stack.push_back(start);
+    seen[start] = 1;
+    while (!stack.empty()) {
+      const int i = stack.back();
+      stack.pop_back();
+      region.push_back(i);
+      const int x = i % w, y = i / w;
+      for (const int j : {x > 0 ? i - 1 : -1, x + 1 < w ? i + 1 : -1,
+                          y > 0 ? i - w : -1, y + 1 < h ? i + w : -1})
+        if (j >= 0 && !seen[j] && std::isfinite(z.data()[j])) {
+          seen[j] = 1;
+          stack.push_back(j);
+        }
+    }
+    regions.push_back(std::move(region));
+  }
+  return regions;
+}
 
 Gradients GradientsFromNormals(const NormalMap& normals, const Setup& setup,
                                double min_nz) {

@@ -7,6 +7,7 @@
 
 #include <Eigen/Core>
 #include <string>
+#include <vector>
 
 #include "mesoscan/geometry/setup.h"
 #include "mesoscan/io/normal_map_io.h"
@@ -51,6 +52,9 @@ IntegrateOptions::Method ParseIntegrationMethod(const std::string& name);
 // region has mean height 0.
 Plane<float> IntegrateGradients(const Gradients& g,
                                 const IntegrateOptions& options);
+
+// Each 4-connected region of finite values, as pixel indices (y * w + x).
+std::vector<std::vector<int>> ConnectedRegions(const Plane<float>& z);
 
 // Gradients, integration and relighting of a recovered normal map.
 struct SurfaceResult;
