@@ -200,6 +200,11 @@ Recovery RecoverCapture(const fs::path& dir, const RecoverOptions& options) {
               manifest.kind + "' capture");
   Require(r.method != RecoveryMethod::kCodify || r.model.IsCoded(), where,
           "codify needs a coded model, not " + ModelTypeName(r.model.type));
+  Require(r.method != RecoveryMethod::kPhase, where,
+          "phase needs a PHASESHIFT model, not " + ModelTypeName(r.model.type));
+  Require(options.refine_height == 0, where,
+          "--refine-height is for PHASESHIFT models (light blocks are "
+          "coarser than what it corrects)");
   Require(r.method != RecoveryMethod::kDecode || r.model.demultiplex.size() > 0,
           where, "the model has no demultiplex matrix");
 

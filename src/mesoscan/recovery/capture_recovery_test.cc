@@ -245,6 +245,14 @@ TEST(PhaseRecoveryTest, WrongImageCountAndMethodAreInputErrors) {
   RecoverOptions o;
   o.method = RecoveryMethod::kCodify;
   EXPECT_THROW(RecoverCapture(dir, o), InputError);
+  // And the other way round: phase decoding or height refinement of a
+  // light-grid capture.
+  const fs::path coded = SimulateSmall("phase_bad_coded", ModelType::kGray);
+  o.method = RecoveryMethod::kPhase;
+  EXPECT_THROW(RecoverCapture(coded, o), InputError);
+  o = RecoverOptions();
+  o.refine_height = 1;
+  EXPECT_THROW(RecoverCapture(coded, o), InputError);
   nlohmann::json j = nlohmann::json::parse(ReadTextFile(dir / "manifest.json"));
   j["images"].erase(j["images"].size() - 1);
   WriteTextFile(dir / "manifest.json", j.dump());

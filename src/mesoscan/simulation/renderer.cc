@@ -220,6 +220,7 @@ Plane<float> Renderer::RenderSingle(int light) const {
 }
 
 Plane<float> Renderer::RenderUniform(double weight) const {
+  MESO_CHECK(grid_);
   Eigen::MatrixXf s = Eigen::MatrixXf::Constant(1, grid_->num_lights(),
                                                 static_cast<float>(weight));
   return std::move(RenderPatterns(s)[0]);
