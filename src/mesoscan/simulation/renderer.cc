@@ -30,8 +30,8 @@ void RenderOptions::Check() const {
   Require(diffuse_step >= 1, w, "diffuse step must be >= 1");
   Require(footprint_samples >= 1 && footprint_samples <= 16, w,
           "footprint samples must be 1 to 16");
-  Require(lobe_samples >= 1 && lobe_samples <= 4096, w,
-          "lobe samples must be 1 to 4096");
+  Require(lobe_samples >= 1 && lobe_samples <= 64, w,
+          "lobe samples must be 1 to 64 per axis");
   Require(diffuse_cell_px >= 1, w, "diffuse cell size must be >= 1 pixel");
 }
 

@@ -41,7 +41,8 @@ struct RenderOptions {
   int diffuse_step = 8;      // pixel spacing of the diffuse-light grid
   // Screen-image path only:
   int footprint_samples = 3;    // sub-pixel rays per axis of a camera pixel
-  int lobe_samples = 16;        // lobe directions per sub-pixel ray (a square)
+  int lobe_samples = 16;        // lobe directions per axis and sub-pixel ray
+                                // (16 x 16 = 256 per ray)
   bool perfect_mirror = false;  // lobe of width 0 (k_s times what R sees)
   int diffuse_cell_px = 32;     // screen cells (pixels a side) for diffuse
   // Surface points at the relief's height (height-field samples) instead of

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "mesoscan/geometry/default_setups.h"
 #include "mesoscan/illumination/model.h"
 #include "mesoscan/util/error.h"
@@ -137,6 +139,88 @@ TEST(RendererTest, RejectsBadOptions) {
   options = {};
   options.black_level = 1.5;
   EXPECT_THROW(Renderer(setup, grid, *sample, options), InputError);
+}
+
+}  // namespace
+}  // namespace mesoscan
+
+namespace mesoscan {
+namespace {
+
+// [image][screen] planes of one value each.
+std::vector<std::vector<Plane<uint8_t>>> Uniform(const mesoscan::Setup& setup,
+                                                 std::vector<uint8_t> values) {
+  std::vector<std::vector<Plane<uint8_t>>> images;
+  for (uint8_t v : values) {
+    images.emplace_back();
+    for (const Screen& s : setup.screens)
+      images.back().emplace_back(s.width_px, s.height_px, v);
+  }
+  return images;
+}
+
+TEST(ScreenImageRendererTest, AMirrorShowsWhatTheScreenShowsWhereItSeesOne) {
+  // Perfect mirror, flat: radiance = k_s * emission of the pixel its ray
+  // meets (black level 0.1 + 0.9 (v/255)^2.2), 0 where it meets no screen.
+  const mesoscan::Setup setup = SmallSetup();
+  const auto sample = MakeBuiltInSample("flat");
+  RenderOptions o;
+  o.perfect_mirror = true;
+  o.specular = 0.8;
+  o.black_level = 0.1;
+  o.footprint_samples = 1;
+  const Renderer renderer(setup, *sample, o);
+  const auto radiance =
+      renderer.RenderScreenImages(Uniform(setup, {0, 128, 255}));
+  const double mid = 0.1 + 0.9 * std::pow(128 / 255.0, 2.2);
+  long seen = 0;
+  for (std::size_t i = 0; i < radiance[0].size(); ++i) {
+    if (!renderer.sees_screen().data()[i]) {
+      EXPECT_EQ(radiance[2].data()[i], 0.f);
+      continue;
+    }
+    ++seen;
+    EXPECT_NEAR(radiance[0].data()[i], 0.8 * 0.1, 1e-5);
+    EXPECT_NEAR(radiance[1].data()[i], 0.8 * mid, 1e-5);
+    EXPECT_NEAR(radiance[2].data()[i], 0.8, 1e-5);
+  }
+  EXPECT_GT(seen, 100);
+}
+
+TEST(ScreenImageRendererTest, AGlossyLobeInsideTheScreenAveragesToKs) {
+  // A normalised lobe that falls wholly on a white screen gives k_s: checked
+  // on bump pixels whose mirror ray lands far (> 4 lobe sigmas) from every
+  // edge.
+  // 256 importance samples per ray: the missing tails are < 1e-3.
+  const mesoscan::Setup setup = SmallSetup();
+  const auto sample = MakeBuiltInSample("bumps");
+  RenderOptions o;
+  o.phong_exponent = 20000;  // sigma ~ 0.4 degrees: ~13 screen pixels
+  o.footprint_samples = 1;
+  const Renderer renderer(setup, *sample, o);
+  const auto radiance = renderer.RenderScreenImages(Uniform(setup, {255}));
+  const Plane<Eigen::Vector3f> rays = ComputeRayMap(setup.camera);
+  long checked = 0;
+  for (int y = 0; y < setup.camera.height; ++y)
+    for (int x = 0; x < setup.camera.width; ++x) {
+      const Eigen::Vector3d ray = rays(x, y).cast<double>();
+      const auto t = setup.RayToSample(ray);
+      if (!t) continue;
+      const Eigen::Vector3f nf = renderer.truth_normals()(x, y);
+      if (!HasNormal(nf)) continue;
+      const Eigen::Vector3d p = *t * ray, n = nf.cast<double>();
+      const Eigen::Vector3d r = ray - 2 * ray.dot(n) * n;
+      const auto hit = setup.TraceToScreens(p, r);
+      if (!hit) continue;
+      const Screen& s = setup.screens[hit->screen];
+      const double margin = 4 * 0.0071 * 500 / s.pixel_pitch_mm.x();
+      if (hit->sx < margin || hit->sy < margin ||
+          hit->sx > s.width_px - margin || hit->sy > s.height_px - margin)
+        continue;
+      ++checked;
+      EXPECT_NEAR(radiance[0](x, y), 1.0, 2e-3);
+    }
+  EXPECT_GT(checked, 50);
 }
 
 }  // namespace
