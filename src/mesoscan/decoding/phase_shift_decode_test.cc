@@ -44,8 +44,8 @@ Scene MakeScene(const Model& m, const mesoscan::Setup& setup, int w, int h,
     Plane<uint16_t> image(w, h);
     for (int i = 0; i < w * h; ++i) {
       const double u = pp.axis == 0 ? s.x[i] : s.y[i];
-      const double c = std::cos(2 * M_PI * (u / period -
-                                            double(pp.step) / m.phase.steps));
+      const double c =
+          std::cos(2 * M_PI * (u / period - double(pp.step) / m.phase.steps));
       image.data()[i] = put(base + level * (0.5 + 0.5 * fade * c));
     }
     s.images.push_back(std::move(image));
@@ -57,6 +57,12 @@ Scene MakeScene(const Model& m, const mesoscan::Setup& setup, int w, int h,
     s.white.data()[i] = put(base + level);
   }
   return s;
+}
+
+PhaseMap DecodeScene(const Model& m, const mesoscan::Setup& setup,
+                     const Scene& s) {
+  return DecodePhaseShift(m, setup, ViewsOf(s.images), s.black.View(),
+                          s.white.View(), PhaseDecodeOptions());
 }
 
 mesoscan::Setup SmallDesktop() {
@@ -97,9 +103,7 @@ TEST(PhaseShiftDecodeTest, HierarchicalPeriodsGiveSubPixelPositions) {
   // Noise 0.2 % of full scale on an amplitude of 0.4: phase noise ~0.005
   // rad, i.e. 0.03 px at the 32 px period; 0.1 px leaves room for the tails.
   const Scene s = MakeScene(m, setup, 60, 50, 0.0, 0.002, 7);
-  const PhaseMap map =
-      DecodePhaseShift(m, setup, ViewsOf(s.images), s.black.View(),
-                       s.white.View(), PhaseDecodeOptions());
+  const PhaseMap map = DecodeScene(m, setup, s);
   double coverage, worst, mean;
   Measure(s, map, setup, 1.0, &coverage, &worst, &mean);
   EXPECT_GT(coverage, 0.99);
@@ -113,9 +117,7 @@ TEST(PhaseShiftDecodeTest, MicroPeriodsAloneAreSearched) {
   const mesoscan::Setup setup = SmallDesktop();
   const Model m = CreatePhaseShiftModel({61, 53, 47, 43}, 4);
   const Scene s = MakeScene(m, setup, 60, 50, 0.0, 0.001, 11);
-  const PhaseMap map =
-      DecodePhaseShift(m, setup, ViewsOf(s.images), s.black.View(),
-                       s.white.View(), PhaseDecodeOptions());
+  const PhaseMap map = DecodeScene(m, setup, s);
   double coverage, worst, mean;
   Measure(s, map, setup, 1.0, &coverage, &worst, &mean);
   EXPECT_GT(coverage, 0.95);
@@ -127,9 +129,7 @@ TEST(PhaseShiftDecodeTest, GlossyLobeWidthIsMeasuredAndEdgesRejected) {
   const Model m = CreatePhaseShiftModel({2048, 256, 64}, 4);
   const double sigma = 12;  // contrast 0.99, 0.69 and 0.0 at P = 64: unused
   const Scene s = MakeScene(m, setup, 60, 50, sigma, 0.001, 3);
-  const PhaseMap map =
-      DecodePhaseShift(m, setup, ViewsOf(s.images), s.black.View(),
-                       s.white.View(), PhaseDecodeOptions());
+  const PhaseMap map = DecodeScene(m, setup, s);
   double coverage, worst, mean;
   Measure(s, map, setup, 0.5 + 2 * sigma + 2, &coverage, &worst, &mean);
   EXPECT_GT(coverage, 0.98);
@@ -158,9 +158,7 @@ TEST(PhaseShiftDecodeTest, DarkPixelsAndDisagreeingPeriodsGetNoPosition) {
     s.images[p].data()[1] = static_cast<uint16_t>(
         std::lround(65535 * (0.05 + 0.8 * (0.5 + 0.5 * c))));
   }
-  const PhaseMap map =
-      DecodePhaseShift(m, setup, ViewsOf(s.images), s.black.View(),
-                       s.white.View(), PhaseDecodeOptions());
+  const PhaseMap map = DecodeScene(m, setup, s);
   EXPECT_FALSE(std::isfinite(map.x.data()[0]));
   EXPECT_FALSE(std::isfinite(map.x.data()[1]));
   EXPECT_TRUE(std::isfinite(map.x.data()[2]) ||
