@@ -102,6 +102,31 @@ TEST(CliTest, PhaseShiftScanIntegratesIntoHeightMeshAndFigure) {
   EXPECT_FALSE(fs::exists(dir / "bad.xml"));
 }
 
+TEST(CliTest, CaptureWithTheSimulatedCameraFeedsRecover) {
+  const fs::path dir = FreshTempDir("cli_capture");
+  const std::string d = dir.string();
+  ASSERT_EQ(Mesoscan({"setup", "two-screen", "--out", d + "/setup.json",
+                      "--camera-px", "48x36"}),
+            0);
+  ASSERT_EQ(Mesoscan({"model", "create", "--type",
+                      "CODEDILLUMINATION_GRAY_COMPLEMENTS", "--horizontal", "8",
+                      "--vertical", "8", "--out", d + "/m.xml"}),
+            0);
+  ASSERT_EQ(Mesoscan({"capture", "--model", d + "/m.xml", "--setup",
+                      d + "/setup.json", "--out", d + "/scan", "--sample",
+                      "bumps", "--settle-ms", "0", "--perfect-mirror"}),
+            0);
+  ASSERT_EQ(
+      Mesoscan({"recover", "--captures", d + "/scan", "--out", d + "/result"}),
+      0);
+  EXPECT_TRUE(fs::exists(dir / "result" / "normals.npy"));
+  EXPECT_EQ(Mesoscan({"capture", "--model", d + "/m.xml", "--setup",
+                      d + "/setup.json", "--out", d + "/scan2", "--camera",
+                      "webcam"}),
+            1);
+  EXPECT_FALSE(fs::exists(dir / "scan2"));
+}
+
 TEST(CliTest, DemoRunsSmallWithItsDefaultRelativeFolder) {
   const fs::path dir = FreshTempDir("cli_demo");
   const fs::path cwd = fs::current_path();

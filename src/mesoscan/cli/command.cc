@@ -48,6 +48,8 @@ int RunMain(int argc, char** argv) {
        "write a model's pattern images for each screen"},
       {"simulate", RunSimulate,
        "render a capture folder of a sample (built-in, normal or height map)"},
+      {"capture", RunCapture,
+       "show the patterns and photograph them into a capture folder"},
       {"recover", RunRecover, "decode a capture folder into a normal map"},
       {"filter", RunFilter, "bilateral-filter a normal map"},
       {"integrate", RunIntegrate,

@@ -1,0 +1,148 @@
+#include "mesoscan/acquisition/capture.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <thread>
+
+#include "mesoscan/geometry/light_grid.h"
+#include "mesoscan/illumination/model_io.h"
+#include "mesoscan/illumination/patterns.h"
+#include "mesoscan/io/capture_manifest.h"
+#include "mesoscan/io/image_io.h"
+#include "mesoscan/util/error.h"
+#include "mesoscan/util/file.h"
+
+namespace mesoscan {
+namespace fs = std::filesystem;
+namespace {
+
+// The frames in capture order: black, white, then the patterns.
+struct Frame {
+  std::string file;
+  int pattern;  // -1: black, -2: white
+};
+
+std::vector<Frame> Frames(const Model& model) {
+  std::vector<Frame> frames = {{"black.png", -1}, {"white.png", -2}};
+  for (int j = 0; j < model.num_patterns(); ++j) {
+    char name[32];
+    std::snprintf(name, sizeof(name), "pattern_%04d.png", j);
+    frames.push_back({name, j});
+  }
+  return frames;
+}
+
+// What the screens show for a frame.
+std::vector<Plane<uint8_t>> Shown(const Model& model, const LightGrid* grid,
+                                  const Setup& setup, int pattern) {
+  std::vector<Plane<uint8_t>> out;
+  for (int s = 0; s < static_cast<int>(setup.screens.size()); ++s) {
+    const Screen& sc = setup.screens[s];
+    if (pattern < 0)
+      out.emplace_back(sc.width_px, sc.height_px, pattern == -1 ? 0 : 255);
+    else
+      out.push_back(RenderPatternImage(model, grid, setup, pattern, s));
+  }
+  return out;
+}
+
+// progress.json: the frames already taken, with the model's name and count,
+// so that a resumed capture of a different model starts over instead.
+nlohmann::json ReadProgress(const fs::path& path, const Model& model) {
+  if (!fs::exists(path)) return nlohmann::json::object();
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(ReadTextFile(path));
+  } catch (const nlohmann::json::exception&) {
+    return nlohmann::json::object();  // torn by a crash: start over
+  }
+  if (j.value("model", "") != model.name ||
+      j.value("patterns", -1) != model.num_patterns())
+    throw InputError(path.string() +
+                     ": an unfinished capture of another model is in this "
+                     "folder; use another --out or remove it");
+  return j;
+}
+
+}  // namespace
+
+void CaptureOptions::Check() const {
+  Require(average >= 1 && average <= 64, "--average", "must be 1 to 64");
+  Require(settle.count() >= 0, "--settle-ms", "must be >= 0");
+}
+
+CaptureReport RunCapture(const fs::path& dir, const Model& model,
+                         const Setup& setup, Display* display, Camera16* camera,
+                         const CaptureOptions& options, std::FILE* progress) {
+  options.Check();
+  model.Check();
+  setup.Check();
+  Require(model.type != ModelType::kSingle, "capture",
+          "SINGLE models (one photo per light) are not captured this way; use "
+          "a coded or PHASESHIFT model");
+  EnsureDirectory(dir);
+  const fs::path progress_path = dir / "progress.json";
+  nlohmann::json state = ReadProgress(progress_path, model);
+  state["model"] = model.name;
+  state["patterns"] = model.num_patterns();
+  if (!state.contains("done")) state["done"] = nlohmann::json::array();
+  WriteSetup(dir / "setup.json", setup);
+  WriteModel(dir / "model.xml", model);
+  std::optional<LightGrid> grid;
+  if (!model.IsPhaseShift())
+    grid.emplace(setup, model.horizontal_lights, model.vertical_lights);
+  const std::vector<Frame> frames = Frames(model);
+  CaptureReport report;
+  const int w = setup.camera.width, h = setup.camera.height;
+  for (std::size_t f = 0; f < frames.size(); ++f) {
+    const Frame& frame = frames[f];
+    const bool done = std::find(state["done"].begin(), state["done"].end(),
+                                frame.file) != state["done"].end() &&
+                      fs::exists(dir / frame.file);
+    if (done) {
+      ++report.resumed;
+      continue;
+    }
+    display->Show(Shown(model, grid ? &*grid : nullptr, setup, frame.pattern));
+    if (options.settle.count() > 0) std::this_thread::sleep_for(options.settle);
+    Plane<double> sum(w, h, 0.0);
+    for (int a = 0; a < options.average; ++a) {
+      const Plane<uint16_t> photo = camera->Grab();
+      RequireCameraSize(setup.camera, photo.width(), photo.height(),
+                        "camera photo " + frame.file);
+      for (std::size_t i = 0; i < photo.size(); ++i)
+        sum.data()[i] += photo.data()[i];
+    }
+    Plane<uint16_t> image(w, h);
+    for (std::size_t i = 0; i < image.size(); ++i)
+      image.data()[i] =
+          static_cast<uint16_t>(std::lround(sum.data()[i] / options.average));
+    WriteGray16(dir / frame.file, image);
+    state["done"].push_back(frame.file);
+    WriteTextFile(progress_path, state.dump(1) + "\n");
+    ++report.taken;
+    if (progress)
+      std::fprintf(progress, "[%zu/%zu] %s\n", f + 1, frames.size(),
+                   frame.file.c_str());
+  }
+  WriteTextFile(dir / "camera.json",
+                nlohmann::json{{"camera", camera->Describe()},
+                               {"average", options.average},
+                               {"settle_ms", options.settle.count()}}
+                        .dump(2) +
+                    "\n");
+  CaptureManifest manifest;
+  manifest.model = dir / "model.xml";
+  manifest.setup = dir / "setup.json";
+  manifest.black = dir / "black.png";
+  manifest.white = dir / "white.png";
+  for (std::size_t f = 2; f < frames.size(); ++f)
+    manifest.images.push_back(dir / frames[f].file);
+  WriteCaptureManifest(dir, manifest);
+  return report;
+}
+
+}  // namespace mesoscan

@@ -1,0 +1,100 @@
+#include "mesoscan/acquisition/devices.h"
+
+#include <algorithm>
+#include <cctype>
+#include <thread>
+
+#include "mesoscan/io/image_io.h"
+#include "mesoscan/util/check.h"
+#include "mesoscan/util/error.h"
+
+namespace mesoscan {
+namespace fs = std::filesystem;
+
+void RecordingDisplay::Show(const std::vector<Plane<uint8_t>>& per_screen) {
+  shown_.clear();
+  for (const auto& p : per_screen) shown_.push_back(p.Clone());
+  ++count_;
+}
+
+SimulatedCamera::SimulatedCamera(const Setup& setup,
+                                 std::unique_ptr<Sample> sample,
+                                 const RenderOptions& options,
+                                 const RecordingDisplay& display)
+    : setup_(setup),
+      sample_(std::move(sample)),
+      options_(options),
+      display_(display),
+      renderer_(setup_, *sample_, options_) {
+  // Exposure from an all-white screen, as a user sets it before a scan.
+  std::vector<std::vector<Plane<uint8_t>>> white(1);
+  for (const Screen& s : setup_.screens)
+    white[0].emplace_back(s.width_px, s.height_px, 255);
+  exposure_ = renderer_.PatternExposure(renderer_.RenderScreenImages(white));
+}
+
+Plane<uint16_t> SimulatedCamera::Grab() {
+  MESO_CHECK(display_.count() > 0);
+  std::vector<std::vector<Plane<uint8_t>>> images(1);
+  for (const auto& p : display_.shown()) images[0].push_back(p.Clone());
+  const auto radiance = renderer_.RenderScreenImages(images);
+  return renderer_.Expose(radiance[0], exposure_, frames_++);
+}
+
+std::string SimulatedCamera::Describe() const {
+  return "simulated camera " + std::to_string(setup_.camera.width) + "x" +
+         std::to_string(setup_.camera.height) + ", exposure " +
+         std::to_string(exposure_) + ", noise " +
+         std::to_string(options_.noise_sigma);
+}
+
+FolderCamera::FolderCamera(const fs::path& folder,
+                           std::chrono::milliseconds timeout)
+    : folder_(folder), timeout_(timeout) {
+  Require(fs::is_directory(folder_), folder_.string(),
+          "is not a folder to watch for photos");
+  seen_ = Images();
+}
+
+std::vector<fs::path> FolderCamera::Images() const {
+  std::vector<fs::path> out;
+  for (const auto& e : fs::directory_iterator(folder_)) {
+    if (!e.is_regular_file()) continue;
+    std::string ext = e.path().extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(),
+                   [](unsigned char c) { return std::tolower(c); });
+    if (ext == ".png" || ext == ".tif" || ext == ".tiff" || ext == ".jpg" ||
+        ext == ".jpeg")
+      out.push_back(e.path());
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+Plane<uint16_t> FolderCamera::Grab() {
+  const auto deadline = std::chrono::steady_clock::now() + timeout_;
+  while (true) {
+    for (const fs::path& p : Images())
+      if (std::find(seen_.begin(), seen_.end(), p) == seen_.end()) {
+        // A file still being written may not decode yet: retry until the
+        // deadline.
+        try {
+          Plane<uint16_t> image = ReadIntensity(p);
+          seen_.push_back(p);
+          return image;
+        } catch (const InputError&) {
+          if (std::chrono::steady_clock::now() > deadline) throw;
+        }
+      }
+    if (std::chrono::steady_clock::now() > deadline)
+      throw InputError(folder_.string() + ": no new photo within " +
+                       std::to_string(timeout_.count() / 1000.0) + " s");
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+}
+
+std::string FolderCamera::Describe() const {
+  return "photos saved into " + folder_.string() + " by the user's camera";
+}
+
+}  // namespace mesoscan

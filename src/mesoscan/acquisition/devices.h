@@ -1,0 +1,90 @@
+// What a capture talks to: a display that shows one image per screen, and a
+// camera that takes a photo. Hardware-free implementations live here (a
+// display that only records what it was asked to show, the simulator as a
+// camera, a folder a camera or phone saves into); hardware ones (SDL2,
+// VideoCapture, gphoto2) implement the same interfaces.
+#pragma once
+
+#include <chrono>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "mesoscan/geometry/setup.h"
+#include "mesoscan/simulation/renderer.h"
+#include "mesoscan/simulation/samples.h"
+#include "mesoscan/util/image.h"
+
+namespace mesoscan {
+
+class Display {
+ public:
+  virtual ~Display() = default;
+  // One 8-bit image per screen, each of that screen's size.
+  virtual void Show(const std::vector<Plane<uint8_t>>& per_screen) = 0;
+};
+
+// Shows nothing; keeps a copy of the last images (for the simulated camera
+// and for tests).
+class RecordingDisplay : public Display {
+ public:
+  void Show(const std::vector<Plane<uint8_t>>& per_screen) override;
+  const std::vector<Plane<uint8_t>>& shown() const { return shown_; }
+  int count() const { return count_; }
+
+ private:
+  std::vector<Plane<uint8_t>> shown_;
+  int count_ = 0;
+};
+
+class Camera16 {
+ public:
+  virtual ~Camera16() = default;
+  // One photo, 16-bit scale. Throws InputError when the camera is gone.
+  virtual Plane<uint16_t> Grab() = 0;
+  // A line for the capture's camera.json: what it is and its settings.
+  virtual std::string Describe() const = 0;
+};
+
+// The simulator as a camera: renders what `display` shows on a built-in or
+// loaded sample, with fixed exposure (white at 90 % at the brightest
+// highlights, chosen on the first photo), seeded noise per photo.
+class SimulatedCamera : public Camera16 {
+ public:
+  SimulatedCamera(const Setup& setup, std::unique_ptr<Sample> sample,
+                  const RenderOptions& options,
+                  const RecordingDisplay& display);
+  Plane<uint16_t> Grab() override;
+  std::string Describe() const override;
+  const Renderer& renderer() const { return renderer_; }
+
+ private:
+  Setup setup_;
+  std::unique_ptr<Sample> sample_;
+  RenderOptions options_;
+  const RecordingDisplay& display_;
+  Renderer renderer_;
+  double exposure_ = 0;
+  uint64_t frames_ = 0;
+};
+
+// Any camera with a remote, a phone, a tethering tool: the k-th new image
+// file (png, tif, tiff, jpg, jpeg) that appears in `folder`, in name order,
+// counted from the files there when the capture starts. Waits up to
+// `timeout` for each.
+class FolderCamera : public Camera16 {
+ public:
+  FolderCamera(const std::filesystem::path& folder,
+               std::chrono::milliseconds timeout);
+  Plane<uint16_t> Grab() override;
+  std::string Describe() const override;
+
+ private:
+  std::vector<std::filesystem::path> Images() const;
+  std::filesystem::path folder_;
+  std::chrono::milliseconds timeout_;
+  std::vector<std::filesystem::path> seen_;
+};
+
+}  // namespace mesoscan
