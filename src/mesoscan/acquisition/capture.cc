@@ -74,9 +74,10 @@ void CaptureOptions::Check() const {
   Require(settle.count() >= 0, "--settle-ms", "must be >= 0");
 }
 
-CaptureReport RunCapture(const fs::path& dir, const Model& model,
-                         const Setup& setup, Display* display, Camera16* camera,
-                         const CaptureOptions& options, std::FILE* progress) {
+CaptureReport CaptureScan(const fs::path& dir, const Model& model,
+                          const Setup& setup, Display* display,
+                          Camera16* camera, const CaptureOptions& options,
+                          std::FILE* progress) {
   options.Check();
   model.Check();
   setup.Check();

@@ -34,9 +34,9 @@ struct CaptureReport {
 // camera.json, progress.json and, when all are there, manifest.json into
 // `dir`. `progress` (may be null) gets a line per photo. Throws InputError
 // for a camera or disk failure, after everything taken so far is kept.
-CaptureReport RunCapture(const std::filesystem::path& dir, const Model& model,
-                         const Setup& setup, Display* display, Camera16* camera,
-                         const CaptureOptions& options,
-                         std::FILE* progress = nullptr);
+CaptureReport CaptureScan(const std::filesystem::path& dir, const Model& model,
+                          const Setup& setup, Display* display,
+                          Camera16* camera, const CaptureOptions& options,
+                          std::FILE* progress = nullptr);
 
 }  // namespace mesoscan

@@ -71,7 +71,7 @@ TEST(CaptureTest, SimulatedCameraScanRecoversAccurateNormals) {
   CaptureOptions o;
   o.settle = std::chrono::milliseconds(0);
   const CaptureReport report =
-      RunCapture(dir, model, setup, &display, &camera, o);
+      CaptureScan(dir, model, setup, &display, &camera, o);
   EXPECT_EQ(report.taken, 26);
   EXPECT_EQ(display.count(), 26);
   ASSERT_TRUE(fs::exists(dir / "manifest.json"));
@@ -93,21 +93,21 @@ TEST(CaptureTest, AnInterruptedCaptureResumesAndIsNeverTakenAsFinished) {
   CaptureOptions o;
   o.settle = std::chrono::milliseconds(0);
   FlakyCamera flaky(&camera, 5);
-  EXPECT_THROW(RunCapture(dir, model, setup, &display, &flaky, o), InputError);
+  EXPECT_THROW(CaptureScan(dir, model, setup, &display, &flaky, o), InputError);
   EXPECT_FALSE(fs::exists(dir / "manifest.json"));
   EXPECT_TRUE(fs::exists(dir / "pattern_0002.png"));  // 5th frame kept
   EXPECT_FALSE(fs::exists(dir / "pattern_0003.png"));
   EXPECT_THROW(RecoverCapture(dir, RecoverOptions()), InputError);
   const CaptureReport report =
-      RunCapture(dir, model, setup, &display, &camera, o);
+      CaptureScan(dir, model, setup, &display, &camera, o);
   EXPECT_EQ(report.resumed, 5);
   EXPECT_EQ(report.taken, model.num_patterns() + 2 - 5);
   ASSERT_TRUE(fs::exists(dir / "manifest.json"));
   EXPECT_NO_THROW(RecoverCapture(dir, RecoverOptions()));
   // Another model into the same unfinished folder is refused.
   fs::remove(dir / "manifest.json");
-  EXPECT_THROW(RunCapture(dir, CreateModel(ModelType::kGray, 4, 4), setup,
-                          &display, &camera, o),
+  EXPECT_THROW(CaptureScan(dir, CreateModel(ModelType::kGray, 4, 4), setup,
+                           &display, &camera, o),
                InputError);
 }
 

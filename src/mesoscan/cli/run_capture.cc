@@ -43,8 +43,8 @@ int RunCapture(int argc, char** argv) {
     const Model model = ReadModel(model_path);
     RecordingDisplay display;
     SimulatedCamera cam(setup, MakeBuiltInSample(sample), render, display);
-    const CaptureReport report = mesoscan::RunCapture(
-        out, model, setup, &display, &cam, options, stdout);
+    const CaptureReport report =
+        CaptureScan(out, model, setup, &display, &cam, options, stdout);
     std::printf("captured %d photos (%d kept from an earlier run) into %s\n",
                 report.taken, report.resumed, out.c_str());
     return 0;
