@@ -78,18 +78,6 @@ void RestOnBasePlane(Plane<float>* z) {
 void RecoverPhaseShift(const CaptureManifest& manifest,
                        const RecoverOptions& options, Recovery* out) {
   Recovery& r = *out;
-  const std::string where =
-      (manifest.setup.parent_path() / "manifest.json").string();
-  Require(static_cast<int>(manifest.images.size()) == r.model.num_patterns(),
-          where,
-          "lists " + std::to_string(manifest.images.size()) +
-              " images but model '" + r.model.name + "' needs " +
-              std::to_string(r.model.num_patterns()) + " (one per pattern)");
-  r.method = options.method == RecoveryMethod::kAuto ? RecoveryMethod::kPhase
-                                                     : options.method;
-  Require(r.method == RecoveryMethod::kPhase, where,
-          "method '" + RecoveryMethodName(r.method) +
-              "' does not fit a PHASESHIFT model; use phase");
   const Plane<uint16_t> black = options.subtract_black
                                     ? ReadOptionalFrame(manifest.black, r.setup)
                                     : Plane<uint16_t>();
@@ -174,15 +162,10 @@ Recovery RecoverCapture(const fs::path& dir, const RecoverOptions& options) {
   r.setup = ReadSetup(manifest.setup);
   r.model = ReadModel(manifest.model);
   const std::string where = (dir / "manifest.json").string();
-  if (r.model.IsPhaseShift()) {
-    RecoverPhaseShift(manifest, options, &r);
-    return r;
-  }
-  const LightGrid grid(r.setup, r.model.horizontal_lights,
-                       r.model.vertical_lights);
+  const bool phase = r.model.IsPhaseShift();
   // A SINGLE model's patterns are single-source images whatever the kind.
-  const bool single_kind =
-      manifest.kind == "single" || r.model.type == ModelType::kSingle;
+  const bool single_kind = !phase && (manifest.kind == "single" ||
+                                      r.model.type == ModelType::kSingle);
   const int expected =
       single_kind ? r.model.num_lights() : r.model.num_patterns();
   Require(static_cast<int>(manifest.images.size()) == expected, where,
@@ -192,29 +175,38 @@ Recovery RecoverCapture(const fs::path& dir, const RecoverOptions& options) {
               (single_kind ? " (one per light)" : " (one per pattern)"));
   r.method = options.method;
   if (r.method == RecoveryMethod::kAuto)
-    r.method = single_kind ? RecoveryMethod::kSingle
-                           : (r.model.IsCoded() ? RecoveryMethod::kCodify
-                                                : RecoveryMethod::kDecode);
+    r.method =
+        phase ? RecoveryMethod::kPhase
+              : (single_kind ? RecoveryMethod::kSingle
+                             : (r.model.IsCoded() ? RecoveryMethod::kCodify
+                                                  : RecoveryMethod::kDecode));
+  Require(!phase || r.method == RecoveryMethod::kPhase, where,
+          "method '" + RecoveryMethodName(r.method) +
+              "' does not fit a PHASESHIFT model; use phase");
   Require(single_kind == (r.method == RecoveryMethod::kSingle), where,
           "method '" + RecoveryMethodName(r.method) + "' does not fit a '" +
               manifest.kind + "' capture");
   Require(r.method != RecoveryMethod::kCodify || r.model.IsCoded(), where,
           "codify needs a coded model, not " + ModelTypeName(r.model.type));
-  Require(r.method != RecoveryMethod::kPhase, where,
+  Require(phase || r.method != RecoveryMethod::kPhase, where,
           "phase needs a PHASESHIFT model, not " + ModelTypeName(r.model.type));
+  if (phase) {
+    RecoverPhaseShift(manifest, options, &r);
+    return r;
+  }
   Require(options.refine_height == 0, where,
           "--refine-height is for PHASESHIFT models (light blocks are "
           "coarser than what it corrects)");
   Require(r.method != RecoveryMethod::kDecode || r.model.demultiplex.size() > 0,
           where, "the model has no demultiplex matrix");
+  const LightGrid grid(r.setup, r.model.horizontal_lights,
+                       r.model.vertical_lights);
 
-  Plane<uint16_t> black;
-  if (!manifest.black.empty() && options.subtract_black) {
-    black = ReadIntensity(manifest.black);
-    RequireCameraSize(r.setup.camera, black.width(), black.height(),
-                      manifest.black.string());
-  }
+  const Plane<uint16_t> black = options.subtract_black
+                                    ? ReadOptionalFrame(manifest.black, r.setup)
+                                    : Plane<uint16_t>();
   const int w = r.setup.camera.width, h = r.setup.camera.height;
+  std::vector<Plane<uint16_t>> images;  // the patterns, kept for the fallback
   if (r.method == RecoveryMethod::kSingle) {
     // Streamed in batches of one image per thread: memory stays flat in N.
     SingleSourceAccumulator accumulator(w, h, options.threshold);
@@ -230,9 +222,7 @@ Recovery RecoverCapture(const fs::path& dir, const RecoverOptions& options) {
       }
     }
     r.lights = accumulator.TakeResult();
-  }
-  std::vector<Plane<uint16_t>> images;  // the patterns, kept for the fallback
-  if (r.method != RecoveryMethod::kSingle) {
+  } else {
     images = ReadAll(manifest.images, r.setup);
     const std::vector<PlaneView<const uint16_t>> views = ViewsOf(images);
     if (r.method == RecoveryMethod::kCodify) {
@@ -252,9 +242,7 @@ Recovery RecoverCapture(const fs::path& dir, const RecoverOptions& options) {
     RejectSpill(grid, r.setup, points, r.lights.strength.View(), options.spill,
                 &r.lights);
   } else if (!manifest.white.empty()) {
-    const Plane<uint16_t> image = ReadIntensity(manifest.white);
-    RequireCameraSize(r.setup.camera, image.width(), image.height(),
-                      manifest.white.string());
+    const Plane<uint16_t> image = ReadOptionalFrame(manifest.white, r.setup);
     Plane<float> white(w, h);
     for (std::size_t i = 0; i < white.size(); ++i)
       white.data()[i] =
