@@ -21,11 +21,19 @@ struct AxisResult {
   double blur = kNaN;      // lobe sigma, pixels
 };
 
+// Per-thread buffers of DecodeAxis, so that no pixel allocates.
+struct AxisScratch {
+  std::vector<int> order;
+  std::vector<double> unwrapped;
+  // Consistent candidates: position and worst disagreement (in periods).
+  std::vector<std::pair<double, double>> consistent;
+};
+
 // One axis of one pixel: wrapped positions w[f] and relative amplitudes
 // r[f] of every period.
 AxisResult DecodeAxis(const std::vector<double>& periods, const double* w,
                       const double* r, double level, double extent,
-                      const PhaseDecodeOptions& options) {
+                      const PhaseDecodeOptions& options, AxisScratch* scratch) {
   AxisResult out;
   const int nf = static_cast<int>(periods.size());
   // Levels with contrast, coarse to fine. Contrast counts relative to the
@@ -33,7 +41,8 @@ AxisResult DecodeAxis(const std::vector<double>& periods, const double* w,
   const double best_r = *std::max_element(r, r + nf);
   const double min_r = std::max(options.min_modulation * best_r,
                                 options.min_amplitude / (0.5 * level));
-  std::vector<int> order;
+  std::vector<int>& order = scratch->order;
+  order.clear();
   for (int f = 0; f < nf; ++f)
     if (r[f] >= min_r) order.push_back(f);
   if (order.empty()) return out;
@@ -43,11 +52,12 @@ AxisResult DecodeAxis(const std::vector<double>& periods, const double* w,
   const double pc = periods[coarse];
   const int candidates =
       pc >= extent ? 1 : static_cast<int>(std::ceil(extent / pc)) + 1;
-  // Consistent candidates: position and worst disagreement (in periods).
-  std::vector<std::pair<double, double>> consistent;
+  auto& consistent = scratch->consistent;
+  consistent.clear();
   double best_cost = std::numeric_limits<double>::infinity(), best = kNaN;
   int best_fine = coarse;
-  std::vector<double> unwrapped(nf);
+  std::vector<double>& unwrapped = scratch->unwrapped;
+  unwrapped.resize(nf);
   for (int k = candidates == 1 ? 0 : -1; k < candidates; ++k) {
     double x = w[coarse] + k * pc;
     if (x < -0.5 || x > extent + 0.5) continue;
@@ -190,6 +200,7 @@ PhaseMap DecodePhaseShift(
   constexpr double kScale = 1.0 / 65535.0;
   ParallelFor(0, height, [&](long y0, long y1) {
     std::vector<double> w(2 * nf), r(2 * nf);
+    AxisScratch scratch;
     for (long yl = y0; yl < y1; ++yl) {
       const int y = static_cast<int>(yl);
       for (int x = 0; x < width; ++x) {
@@ -217,10 +228,10 @@ PhaseMap DecodePhaseShift(
         map.white(x, y) = static_cast<float>(std::max(0.0, level));
         if (level < options.min_white) continue;
         for (double& v : r) v /= 0.5 * level;
-        const AxisResult ax =
-            DecodeAxis(periods, w.data(), r.data(), level, extent[0], options);
+        const AxisResult ax = DecodeAxis(periods, w.data(), r.data(), level,
+                                         extent[0], options, &scratch);
         const AxisResult ay = DecodeAxis(periods, w.data() + nf, r.data() + nf,
-                                         level, extent[1], options);
+                                         level, extent[1], options, &scratch);
         if (!std::isfinite(ax.position) || !std::isfinite(ay.position))
           continue;
         // Edge test on the screen the x position falls on.

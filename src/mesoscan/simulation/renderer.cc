@@ -280,7 +280,6 @@ std::vector<Plane<float>> Renderer::RenderScreenImages(
   if (options_.specular > 0)
     ParallelFor(0, height_, [&](long y0, long y1) {
       std::vector<float> sums(m);
-      std::vector<const uint8_t*> values(m);
       for (long y = y0; y < y1; ++y)
         for (int x = 0; x < width_; ++x) {
           const std::size_t i = y * width_ + x;
