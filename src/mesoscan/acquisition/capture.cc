@@ -92,9 +92,7 @@ CaptureReport CaptureScan(const fs::path& dir, const Model& model,
   if (!state.contains("done")) state["done"] = nlohmann::json::array();
   WriteSetup(dir / "setup.json", setup);
   WriteModel(dir / "model.xml", model);
-  std::optional<LightGrid> grid;
-  if (!model.IsPhaseShift())
-    grid.emplace(setup, model.horizontal_lights, model.vertical_lights);
+  const std::optional<LightGrid> grid = LightGridOf(model, setup);
   const std::vector<Frame> frames = Frames(model);
   CaptureReport report;
   const int w = setup.camera.width, h = setup.camera.height;

@@ -14,6 +14,11 @@
 namespace mesoscan {
 namespace fs = std::filesystem;
 
+std::optional<LightGrid> LightGridOf(const Model& model, const Setup& setup) {
+  if (model.IsPhaseShift()) return std::nullopt;
+  return LightGrid(setup, model.horizontal_lights, model.vertical_lights);
+}
+
 Plane<uint8_t> RenderPatternImage(const Model& model, const LightGrid* grid,
                                   const Setup& setup, int pattern, int screen) {
   MESO_CHECK(pattern >= 0 && pattern < model.num_patterns());
@@ -49,9 +54,7 @@ Plane<uint8_t> RenderPatternImage(const Model& model, const LightGrid* grid,
 
 std::vector<std::vector<Plane<uint8_t>>> RenderPatternImages(
     const Model& model, const Setup& setup) {
-  std::optional<LightGrid> grid;
-  if (!model.IsPhaseShift())
-    grid.emplace(setup, model.horizontal_lights, model.vertical_lights);
+  const std::optional<LightGrid> grid = LightGridOf(model, setup);
   std::vector<std::vector<Plane<uint8_t>>> images(model.num_patterns());
   for (int p = 0; p < model.num_patterns(); ++p)
     for (int s = 0; s < static_cast<int>(setup.screens.size()); ++s)
@@ -62,9 +65,7 @@ std::vector<std::vector<Plane<uint8_t>>> RenderPatternImages(
 
 void WritePatterns(const fs::path& dir, const Model& model,
                    const Setup& setup) {
-  std::optional<LightGrid> grid;
-  if (!model.IsPhaseShift())
-    grid.emplace(setup, model.horizontal_lights, model.vertical_lights);
+  const std::optional<LightGrid> grid = LightGridOf(model, setup);
   EnsureDirectory(dir);
   nlohmann::json j;
   j["format"] = "mesoscan-patterns";

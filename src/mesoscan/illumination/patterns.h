@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <vector>
 
 #include "mesoscan/geometry/light_grid.h"
@@ -12,6 +13,10 @@
 #include "mesoscan/util/image.h"
 
 namespace mesoscan {
+
+// The model's light grid on the setup's screens; none for PHASESHIFT models,
+// which have no lights.
+std::optional<LightGrid> LightGridOf(const Model& model, const Setup& setup);
 
 // `grid` is the model's light grid; null for PHASESHIFT models.
 Plane<uint8_t> RenderPatternImage(const Model& model, const LightGrid* grid,

@@ -60,9 +60,7 @@ int WriteSimulatedCapture(const fs::path& dir, const Setup& setup,
               !(options.single_sources || model.type == ModelType::kSingle),
           "simulate",
           "screen images are for pattern models, not single lights");
-  std::optional<LightGrid> grid;
-  if (!model.IsPhaseShift())
-    grid.emplace(setup, model.horizontal_lights, model.vertical_lights);
+  const std::optional<LightGrid> grid = LightGridOf(model, setup);
   const Renderer renderer = grid
                                 ? Renderer(setup, *grid, sample, options.render)
                                 : Renderer(setup, sample, options.render);
