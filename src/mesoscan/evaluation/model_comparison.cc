@@ -1,6 +1,7 @@
 #include "mesoscan/evaluation/model_comparison.h"
 
 #include <chrono>
+#include <cmath>
 #include <optional>
 
 #include "mesoscan/decoding/codify.h"
@@ -54,12 +55,6 @@ NormalMap Recover(const Model& model, const Setup& setup,
   return NormalsFromLights(grid, points, lights);
 }
 
-std::string Fmt(const char* format, double v) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof(buffer), format, v);
-  return buffer;
-}
-
 }  // namespace
 
 ModelComparisonOptions::ModelComparisonOptions() {
@@ -109,7 +104,8 @@ std::string RunModelComparison(const ModelComparisonOptions& o,
   plastic.diffuse_albedo = 0.25;
   materials.push_back({"mirror", mirror, &o.mirror_samples});
   materials.push_back(
-      {"glossy n=" + Fmt("%.0f", o.glossy_phong), glossy, &o.glossy_samples});
+      {"glossy n=" + std::to_string(std::lround(o.glossy_phong)), glossy,
+       &o.glossy_samples});
   materials.push_back({"plastic", plastic, &o.plastic_samples});
   std::string table =
       "| sample | model | images | mean deg | median deg | <=1 deg % | "
@@ -133,15 +129,15 @@ std::string RunModelComparison(const ModelComparisonOptions& o,
         // the MSB's complement is the black frame).
         const int count =
             e.model.num_patterns() + (e.model.HasComplements() ? 1 : 2);
-        const std::string row =
-            "| " + name + " (" + m.name + ") | " + e.label + " | " +
-            std::to_string(count) + " | " + Fmt("%.3f", r.mean_deg) + " | " +
-            Fmt("%.3f", r.median_deg) + " | " +
-            Fmt("%.1f", r.within_1deg_percent) + " | " +
-            Fmt("%.1f", r.coverage_percent) + " | " + std::to_string(r.wrong) +
-            " | " + Fmt("%.1f", seconds) + " |\n";
+        char row[512];
+        std::snprintf(row, sizeof(row),
+                      "| %s (%s) | %s | %d | %.3f | %.3f | %.1f | %.1f | %ld | "
+                      "%.1f |\n",
+                      name.c_str(), m.name.c_str(), e.label.c_str(), count,
+                      r.mean_deg, r.median_deg, r.within_1deg_percent,
+                      r.coverage_percent, r.wrong, seconds);
         table += row;
-        if (progress) std::fprintf(progress, "%s", row.c_str());
+        if (progress) std::fprintf(progress, "%s", row);
       }
     }
   return table;
