@@ -6,6 +6,9 @@ packages=(
   libopencv-dev libopencv-contrib-dev   # images, calibration; structured_light for the benchmark baseline
   libeigen3-dev libcli11-dev nlohmann-json3-dev libpugixml-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  libsdl2-dev libx11-dev                # full-screen pattern display (acquisition)
+  libgphoto2-dev                        # tethered DSLR / mirrorless cameras
+  xvfb                                  # a private X server for the display test
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -15,6 +15,7 @@ void RecordingDisplay::Show(const std::vector<Plane<uint8_t>>& per_screen) {
   shown_.clear();
   for (const auto& p : per_screen) shown_.push_back(p.Clone());
   ++count_;
+  if (also_) also_->Show(per_screen);
 }
 
 SimulatedCamera::SimulatedCamera(const Setup& setup,

@@ -23,17 +23,28 @@ class Display {
   virtual ~Display() = default;
   // One 8-bit image per screen, each of that screen's size.
   virtual void Show(const std::vector<Plane<uint8_t>>& per_screen) = 0;
+  // True once the user asked to stop (a key, a closed window).
+  virtual bool StopRequested() { return false; }
+  // A line for camera.json: which monitors showed the patterns.
+  virtual std::string Describe() const { return "no display"; }
 };
 
-// Shows nothing; keeps a copy of the last images (for the simulated camera
-// and for tests).
+// Keeps a copy of the last images (for the simulated camera and for tests)
+// and passes them on to `also` (a real display, so the user sees the
+// simulated scan) when given.
 class RecordingDisplay : public Display {
  public:
+  explicit RecordingDisplay(Display* also = nullptr) : also_(also) {}
   void Show(const std::vector<Plane<uint8_t>>& per_screen) override;
+  bool StopRequested() override { return also_ && also_->StopRequested(); }
+  std::string Describe() const override {
+    return also_ ? also_->Describe() : "no display (simulated)";
+  }
   const std::vector<Plane<uint8_t>>& shown() const { return shown_; }
   int count() const { return count_; }
 
  private:
+  Display* also_;
   std::vector<Plane<uint8_t>> shown_;
   int count_ = 0;
 };
