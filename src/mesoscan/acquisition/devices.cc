@@ -39,13 +39,19 @@ Plane<uint16_t> SimulatedCamera::Grab() {
   std::vector<std::vector<Plane<uint8_t>>> images(1);
   for (const auto& p : display_.shown()) images[0].push_back(p.Clone());
   const auto radiance = renderer_.RenderScreenImages(images);
-  return renderer_.Expose(radiance[0], exposure_, frames_++);
+  return renderer_.Expose(radiance[0], exposure_ * relative_, frames_++);
+}
+
+double SimulatedCamera::SetExposure(double relative) {
+  MESO_CHECK(relative > 0);
+  relative_ = relative;
+  return relative_;
 }
 
 std::string SimulatedCamera::Describe() const {
   return "simulated camera " + std::to_string(setup_.camera.width) + "x" +
          std::to_string(setup_.camera.height) + ", exposure " +
-         std::to_string(exposure_) + ", noise " +
+         std::to_string(exposure_ * relative_) + ", noise " +
          std::to_string(options_.noise_sigma);
 }
 

@@ -56,6 +56,10 @@ class Camera16 {
   virtual Plane<uint16_t> Grab() = 0;
   // A line for the capture's camera.json: what it is and its settings.
   virtual std::string Describe() const = 0;
+  // Sets the exposure relative to the one the camera started with (1) and
+  // returns the relative exposure it really set (the nearest step it has),
+  // or 0 when it cannot change it (auto-exposure and bracketing need it).
+  virtual double SetExposure(double relative) { return 0; }
 };
 
 // The simulator as a camera: renders what `display` shows on a built-in or
@@ -68,6 +72,7 @@ class SimulatedCamera : public Camera16 {
                   const RecordingDisplay& display);
   Plane<uint16_t> Grab() override;
   std::string Describe() const override;
+  double SetExposure(double relative) override;
   const Renderer& renderer() const { return renderer_; }
 
  private:
@@ -76,7 +81,8 @@ class SimulatedCamera : public Camera16 {
   RenderOptions options_;
   const RecordingDisplay& display_;
   Renderer renderer_;
-  double exposure_ = 0;
+  double exposure_ = 0;  // the starting exposure
+  double relative_ = 1;
   uint64_t frames_ = 0;
 };
 

@@ -55,11 +55,11 @@ void SdlDisplayOptions::Check() const {
 SdlDisplay::SdlDisplay(const Setup& setup, const SdlDisplayOptions& options) {
   options.Check();
   const int screens = static_cast<int>(setup.screens.size());
-  Require(options.monitors.empty() ||
-              static_cast<int>(options.monitors.size()) == screens,
-          "--monitors",
-          "give one monitor per setup screen (" + std::to_string(screens) +
-              ")");
+  Require(
+      options.monitors.empty() ||
+          static_cast<int>(options.monitors.size()) == screens,
+      "--monitors",
+      "give one monitor per setup screen (" + std::to_string(screens) + ")");
   InitVideo();
   video_ = true;
   SDL_SetHint(SDL_HINT_RENDER_SCALE_QUALITY, "0");  // nearest, never blur
@@ -89,11 +89,11 @@ SdlDisplay::SdlDisplay(const Setup& setup, const SdlDisplayOptions& options) {
       w.width = r.w;
       w.height = r.h;
       w.rgb.assign(static_cast<std::size_t>(r.w) * r.h * 3, 0);
-      w.window = SDL_CreateWindow(
-          "mesoscan", SDL_WINDOWPOS_CENTERED_DISPLAY(m),
-          SDL_WINDOWPOS_CENTERED_DISPLAY(m), r.w, r.h,
-          SDL_WINDOW_BORDERLESS | SDL_WINDOW_FULLSCREEN_DESKTOP |
-              SDL_WINDOW_ALWAYS_ON_TOP);
+      w.window = SDL_CreateWindow("mesoscan", SDL_WINDOWPOS_CENTERED_DISPLAY(m),
+                                  SDL_WINDOWPOS_CENTERED_DISPLAY(m), r.w, r.h,
+                                  SDL_WINDOW_BORDERLESS |
+                                      SDL_WINDOW_FULLSCREEN_DESKTOP |
+                                      SDL_WINDOW_ALWAYS_ON_TOP);
       Require(w.window != nullptr, "display",
               std::string("cannot open a window: ") + SDL_GetError());
       const Uint32 vsync = options.vsync ? SDL_RENDERER_PRESENTVSYNC : 0;
@@ -117,13 +117,12 @@ SdlDisplay::SdlDisplay(const Setup& setup, const SdlDisplayOptions& options) {
       SDL_RendererInfo info;
       SDL_GetRendererInfo(w.renderer, &info);
       const char* name = SDL_GetDisplayName(m);
-      description_ += (s ? "; " : "") + std::string("screen ") +
-                      std::to_string(s) + " on monitor " + std::to_string(m) +
-                      " '" + (name ? name : "") + "' " + Size(r.w, r.h) +
-                      " at (" + std::to_string(r.x) + "," +
-                      std::to_string(r.y) + "), renderer " + info.name +
-                      ((info.flags & SDL_RENDERER_PRESENTVSYNC) ? ", vsync"
-                                                                : ", no vsync");
+      description_ +=
+          (s ? "; " : "") + std::string("screen ") + std::to_string(s) +
+          " on monitor " + std::to_string(m) + " '" + (name ? name : "") +
+          "' " + Size(r.w, r.h) + " at (" + std::to_string(r.x) + "," +
+          std::to_string(r.y) + "), renderer " + info.name +
+          ((info.flags & SDL_RENDERER_PRESENTVSYNC) ? ", vsync" : ", no vsync");
     }
   } catch (...) {
     Close();
@@ -173,8 +172,8 @@ bool SdlDisplay::StopRequested() {
     if (e.type == SDL_QUIT) stop_ = true;
     if (e.type == SDL_WINDOWEVENT && e.window.event == SDL_WINDOWEVENT_CLOSE)
       stop_ = true;
-    if (e.type == SDL_KEYDOWN && (e.key.keysym.sym == SDLK_ESCAPE ||
-                                  e.key.keysym.sym == SDLK_q))
+    if (e.type == SDL_KEYDOWN &&
+        (e.key.keysym.sym == SDLK_ESCAPE || e.key.keysym.sym == SDLK_q))
       stop_ = true;
   }
   return stop_;

@@ -39,8 +39,8 @@ long Differences(const Plane<uint8_t>& a, const Plane<uint8_t>& b) {
   return n;
 }
 
-#define REQUIRE_XVFB(x)                                                \
-  if (!Xvfb::Found()) GTEST_SKIP() << "Xvfb not installed (xvfb)";     \
+#define REQUIRE_XVFB(x)                                            \
+  if (!Xvfb::Found()) GTEST_SKIP() << "Xvfb not installed (xvfb)"; \
   ASSERT_TRUE((x).running()) << "Xvfb did not start"
 
 // Random grey noise is the hardest pattern for 1:1 mapping: any scaling,

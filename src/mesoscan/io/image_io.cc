@@ -4,12 +4,23 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "mesoscan/util/check.h"
 #include "mesoscan/util/error.h"
 #include "mesoscan/util/file.h"
 
 namespace mesoscan {
 namespace fs = std::filesystem;
 namespace {
+
+void CheckDecoded(const cv::Mat& image, const std::string& where) {
+  Require(!image.empty(), where,
+          "cannot decode image (unreadable or truncated)");
+  Require(image.depth() == CV_8U || image.depth() == CV_16U, where,
+          "unsupported bit depth; use 8- or 16-bit images");
+  Require(
+      image.channels() == 1 || image.channels() == 3 || image.channels() == 4,
+      where, "unsupported channel count " + std::to_string(image.channels()));
+}
 
 cv::Mat ReadUnchanged(const fs::path& path) {
   const std::string where = path.string();
@@ -19,13 +30,7 @@ cv::Mat ReadUnchanged(const fs::path& path) {
     image = cv::imread(path.string(), cv::IMREAD_UNCHANGED);
   } catch (const cv::Exception&) {
   }
-  Require(!image.empty(), where,
-          "cannot decode image (unreadable or truncated)");
-  Require(image.depth() == CV_8U || image.depth() == CV_16U, where,
-          "unsupported bit depth; use 8- or 16-bit images");
-  Require(
-      image.channels() == 1 || image.channels() == 3 || image.channels() == 4,
-      where, "unsupported channel count " + std::to_string(image.channels()));
+  CheckDecoded(image, where);
   return image;
 }
 
@@ -42,28 +47,55 @@ void WriteMat(const fs::path& path, const cv::Mat& image) {
 
 }  // namespace
 
-Plane<uint16_t> ReadIntensity(const fs::path& path) {
-  const cv::Mat image = ReadUnchanged(path);
-  Plane<uint16_t> out(image.cols, image.rows);
-  const int ch = image.channels();
-  const bool eight = image.depth() == CV_8U;
-  for (int y = 0; y < image.rows; ++y) {
+Plane<uint16_t> IntensityFromPixels(const void* pixels, int width, int height,
+                                    std::size_t row_bytes, int channels,
+                                    int bytes_per_channel) {
+  MESO_CHECK(channels >= 1 &&
+             (bytes_per_channel == 1 || bytes_per_channel == 2));
+  Plane<uint16_t> out(width, height);
+  const int ch = channels;
+  for (int y = 0; y < height; ++y) {
     uint16_t* dst = out.Row(y);
-    if (eight) {
-      const uint8_t* src = image.ptr<uint8_t>(y);
-      for (int x = 0; x < image.cols; ++x, src += ch) {
+    const auto* row = static_cast<const uint8_t*>(pixels) + y * row_bytes;
+    if (bytes_per_channel == 1) {
+      const uint8_t* src = row;
+      for (int x = 0; x < width; ++x, src += ch) {
         const int v = ch == 1 ? src[0] * 3 : src[0] + src[1] + src[2];
         dst[x] = static_cast<uint16_t>((v * 257 + 1) / 3);
       }
     } else {
-      const uint16_t* src = image.ptr<uint16_t>(y);
-      for (int x = 0; x < image.cols; ++x, src += ch) {
+      const auto* src = reinterpret_cast<const uint16_t*>(row);
+      for (int x = 0; x < width; ++x, src += ch) {
         const int v = ch == 1 ? src[0] * 3 : src[0] + src[1] + src[2];
         dst[x] = static_cast<uint16_t>((v + 1) / 3);
       }
     }
   }
   return out;
+}
+
+namespace {
+
+Plane<uint16_t> Intensity(const cv::Mat& image) {
+  return IntensityFromPixels(image.data, image.cols, image.rows, image.step,
+                             image.channels(), image.depth() == CV_8U ? 1 : 2);
+}
+
+}  // namespace
+
+Plane<uint16_t> ReadIntensity(const fs::path& path) {
+  return Intensity(ReadUnchanged(path));
+}
+
+Plane<uint16_t> DecodeIntensity(const std::vector<uint8_t>& encoded,
+                                const std::string& where) {
+  cv::Mat image;
+  try {
+    image = cv::imdecode(encoded, cv::IMREAD_UNCHANGED);
+  } catch (const cv::Exception&) {
+  }
+  CheckDecoded(image, where);
+  return Intensity(image);
 }
 
 Plane<uint8_t> ReadMask(const fs::path& path) {

@@ -5,10 +5,23 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <string>
+#include <vector>
 
 #include "mesoscan/util/image.h"
 
 namespace mesoscan {
+
+// Intensity (mean of the colour channels) on the 16-bit scale (8-bit values
+// times 257) of 1-, 3- or 4-channel pixels of 8 or 16 bits: a camera frame.
+Plane<uint16_t> IntensityFromPixels(const void* pixels, int width, int height,
+                                    std::size_t row_bytes, int channels,
+                                    int bytes_per_channel);
+
+// ReadIntensity for an encoded image in memory (PNG, TIFF, JPEG): a photo
+// downloaded from a camera; `where` names it in errors.
+Plane<uint16_t> DecodeIntensity(const std::vector<uint8_t>& encoded,
+                                const std::string& where);
 
 // Reads an 8- or 16-bit grey, RGB or RGBA PNG/TIFF (any format OpenCV reads).
 // Throws InputError naming `path` when unreadable or of another depth.
