@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <thread>
@@ -72,7 +73,56 @@ nlohmann::json ReadProgress(const fs::path& path, const Model& model) {
 void CaptureOptions::Check() const {
   Require(average >= 1 && average <= 64, "--average", "must be 1 to 64");
   Require(settle.count() >= 0, "--settle-ms", "must be >= 0");
+  Require(bracket >= 1 && bracket <= 6, "--bracket", "must be 1 to 6");
+  Require(bracket_stops > 0 && bracket_stops <= 6, "--bracket-stops",
+          "must be in (0, 6]");
+  auto_exposure_options.Check();
 }
+
+namespace {
+
+std::string Now() {
+  const std::time_t t = std::time(nullptr);
+  char text[32];
+  std::strftime(text, sizeof(text), "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
+  return text;
+}
+
+// One frame: `average` photos at each bracketed exposure, averaged, merged.
+Plane<uint16_t> TakeFrame(Camera16* camera, const Setup& setup,
+                          const CaptureOptions& options, double exposure,
+                          const std::string& what) {
+  std::vector<Plane<uint16_t>> photos;
+  std::vector<double> exposures;
+  for (int b = 0; b < options.bracket; ++b) {
+    double relative = exposure;
+    if (options.bracket > 1) {
+      relative = camera->SetExposure(exposure *
+                                     std::pow(2.0, -options.bracket_stops * b));
+      Require(relative > 0, "--bracket",
+              "this camera's exposure cannot be set from here");
+    }
+    Plane<double> sum(setup.camera.width, setup.camera.height, 0.0);
+    for (int a = 0; a < options.average; ++a) {
+      const Plane<uint16_t> photo = camera->Grab();
+      RequireCameraSize(setup.camera, photo.width(), photo.height(),
+                        "camera photo " + what);
+      for (std::size_t i = 0; i < photo.size(); ++i)
+        sum.data()[i] += photo.data()[i];
+    }
+    Plane<uint16_t> image(sum.width(), sum.height());
+    for (std::size_t i = 0; i < image.size(); ++i)
+      image.data()[i] =
+          static_cast<uint16_t>(std::lround(sum.data()[i] / options.average));
+    photos.push_back(std::move(image));
+    exposures.push_back(relative);
+  }
+  if (options.bracket > 1) camera->SetExposure(exposure);
+  return photos.size() == 1 ? std::move(photos[0])
+                            : MergeBracket(photos, exposures);
+}
+
+}  // namespace
 
 CaptureReport CaptureScan(const fs::path& dir, const Model& model,
                           const Setup& setup, Display* display,
@@ -90,12 +140,33 @@ CaptureReport CaptureScan(const fs::path& dir, const Model& model,
   state["model"] = model.name;
   state["patterns"] = model.num_patterns();
   if (!state.contains("done")) state["done"] = nlohmann::json::array();
+  if (!state.contains("times")) state["times"] = nlohmann::json::object();
   WriteSetup(dir / "setup.json", setup);
   WriteModel(dir / "model.xml", model);
   const std::optional<LightGrid> grid = LightGridOf(model, setup);
   const std::vector<Frame> frames = Frames(model);
   CaptureReport report;
-  const int w = setup.camera.width, h = setup.camera.height;
+  auto stop_requested = [&] {
+    return (options.stop && options.stop->load()) || display->StopRequested();
+  };
+  // A resumed capture keeps the exposure its first photos were taken at.
+  if (state.contains("exposure")) {
+    report.exposure = state["exposure"].get<double>();
+    if (report.exposure != 1) camera->SetExposure(report.exposure);
+  } else if (options.auto_exposure) {
+    const AutoExposureResult ae =
+        AutoExpose(display, Shown(model, nullptr, setup, -2), camera,
+                   options.auto_exposure_options);
+    report.exposure = ae.relative;
+    if (progress)
+      std::fprintf(progress,
+                   "auto exposure: %.4gx the camera's setting, highlights at "
+                   "%.0f %% after %d photos%s\n",
+                   ae.relative, 100 * ae.level, ae.steps,
+                   ae.converged ? "" : " (not converged: check the light)");
+  }
+  state["exposure"] = report.exposure;
+  const auto started = std::chrono::steady_clock::now();
   for (std::size_t f = 0; f < frames.size(); ++f) {
     const Frame& frame = frames[f];
     const bool done = std::find(state["done"].begin(), state["done"].end(),
@@ -105,32 +176,52 @@ CaptureReport CaptureScan(const fs::path& dir, const Model& model,
       ++report.resumed;
       continue;
     }
+    if (stop_requested())
+      throw InputError("capture: stopped after " +
+                       std::to_string(report.resumed + report.taken) + " of " +
+                       std::to_string(frames.size()) +
+                       " frames; run the same command again to resume");
     display->Show(Shown(model, grid ? &*grid : nullptr, setup, frame.pattern));
     if (options.settle.count() > 0) std::this_thread::sleep_for(options.settle);
-    Plane<double> sum(w, h, 0.0);
-    for (int a = 0; a < options.average; ++a) {
-      const Plane<uint16_t> photo = camera->Grab();
-      RequireCameraSize(setup.camera, photo.width(), photo.height(),
-                        "camera photo " + frame.file);
-      for (std::size_t i = 0; i < photo.size(); ++i)
-        sum.data()[i] += photo.data()[i];
+    const Plane<uint16_t> image =
+        TakeFrame(camera, setup, options, report.exposure, frame.file);
+    if (frame.pattern == -2) {
+      long high = 0;
+      for (std::size_t i = 0; i < image.size(); ++i)
+        high += image.data()[i] >= 0.98 * 65535;
+      report.saturated = static_cast<double>(high) / image.size();
     }
-    Plane<uint16_t> image(w, h);
-    for (std::size_t i = 0; i < image.size(); ++i)
-      image.data()[i] =
-          static_cast<uint16_t>(std::lround(sum.data()[i] / options.average));
     WriteGray16(dir / frame.file, image);
     state["done"].push_back(frame.file);
+    state["times"][frame.file] = Now();
     WriteTextFile(progress_path, state.dump(1) + "\n");
     ++report.taken;
-    if (progress)
-      std::fprintf(progress, "[%zu/%zu] %s\n", f + 1, frames.size(),
-                   frame.file.c_str());
+    if (progress) {
+      const double per = std::chrono::duration<double>(
+                             std::chrono::steady_clock::now() - started)
+                             .count() /
+                         report.taken;
+      const double left = per * (frames.size() - f - 1);
+      std::fprintf(progress,
+                   "[%3zu/%zu] %-18s %5.1f s per frame, %4.0f s left\n", f + 1,
+                   frames.size(), frame.file.c_str(), per, left);
+      std::fflush(progress);
+    }
   }
+  if (progress && report.saturated > 0.001)
+    std::fprintf(progress,
+                 "warning: %.2f %% of the white frame's pixels are saturated; "
+                 "lower the exposure, use --auto-exposure or --bracket\n",
+                 100 * report.saturated);
   WriteTextFile(dir / "camera.json",
                 nlohmann::json{{"camera", camera->Describe()},
+                               {"display", display->Describe()},
                                {"average", options.average},
-                               {"settle_ms", options.settle.count()}}
+                               {"settle_ms", options.settle.count()},
+                               {"exposure", report.exposure},
+                               {"bracket", options.bracket},
+                               {"bracket_stops", options.bracket_stops},
+                               {"times", state["times"]}}
                         .dump(2) +
                     "\n");
   CaptureManifest manifest;

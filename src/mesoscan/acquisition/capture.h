@@ -7,12 +7,14 @@
 // written last, so a folder without it is never taken for a finished scan.
 #pragma once
 
+#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <functional>
 
 #include "mesoscan/acquisition/devices.h"
+#include "mesoscan/acquisition/exposure.h"
 #include "mesoscan/geometry/setup.h"
 #include "mesoscan/illumination/model.h"
 
@@ -22,18 +24,29 @@ struct CaptureOptions {
   int average = 1;  // photos averaged per pattern (sensor noise / sqrt(n))
   std::chrono::milliseconds settle{200};  // wait after showing, before the
                                           // photo (LCD response; 0 in tests)
-  void Check() const;                     // throws InputError
+  bool auto_exposure = false;  // step the exposure on the white frame first
+  AutoExposureOptions auto_exposure_options;
+  int bracket = 1;           // exposures per frame, merged (1: no bracket)
+  double bracket_stops = 2;  // between bracketed exposures (2: 4x shorter)
+  // Set from another thread or a signal handler (Ctrl-C): the capture stops
+  // before its next photo, keeping what it took. May be null.
+  const std::atomic<bool>* stop = nullptr;
+  void Check() const;  // throws InputError
 };
 
 struct CaptureReport {
-  int taken = 0;    // photos taken now (patterns and frames, not averages)
-  int resumed = 0;  // frames already in the folder from an earlier run
+  int taken = 0;         // frames taken now (black, white, patterns)
+  int resumed = 0;       // frames already in the folder from an earlier run
+  double exposure = 1;   // relative exposure used (auto-exposure's result)
+  double saturated = 0;  // share of the white frame's pixels at >= 98 %
 };
 
 // Writes setup.json, the model, black.png, white.png, pattern_NNNN.png,
-// camera.json, progress.json and, when all are there, manifest.json into
-// `dir`. `progress` (may be null) gets a line per photo. Throws InputError
-// for a camera or disk failure, after everything taken so far is kept.
+// camera.json (the camera's and display's settings, each frame's time),
+// progress.json and, when all are there, manifest.json into `dir`.
+// `progress` (may be null) gets a line per frame with the time left. Throws
+// InputError for a camera or disk failure or a stop request, after
+// everything taken so far is kept.
 CaptureReport CaptureScan(const std::filesystem::path& dir, const Model& model,
                           const Setup& setup, Display* display,
                           Camera16* camera, const CaptureOptions& options,

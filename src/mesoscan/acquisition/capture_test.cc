@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <fstream>
 
 #include "mesoscan/geometry/default_setups.h"
@@ -109,6 +110,112 @@ TEST(CaptureTest, AnInterruptedCaptureResumesAndIsNeverTakenAsFinished) {
   EXPECT_THROW(CaptureScan(dir, CreateModel(ModelType::kGray, 4, 4), setup,
                            &display, &camera, o),
                InputError);
+}
+
+// Ctrl-C (or Escape on the display) between photos: a clear error, the
+// photos kept, and the same call finishes the scan.
+TEST(CaptureTest, AStopRequestKeepsThePhotosAndTheCaptureResumes) {
+  const fs::path dir = FreshTempDir("capture_stop");
+  const mesoscan::Setup setup = SmallSetup();
+  const Model model = CreateModel(ModelType::kGray, 4, 4);
+  RecordingDisplay display;
+  SimulatedCamera camera(setup, MakeBuiltInSample("bumps"), MirrorOptions(),
+                         display);
+  std::atomic<bool> stop{false};
+  // A camera that presses Ctrl-C on its 4th photo.
+  class Pressing : public Camera16 {
+   public:
+    Pressing(Camera16* inner, std::atomic<bool>* stop)
+        : inner_(inner), stop_(stop) {}
+    Plane<uint16_t> Grab() override {
+      if (++n_ == 4) *stop_ = true;
+      return inner_->Grab();
+    }
+    std::string Describe() const override { return "pressing"; }
+
+   private:
+    Camera16* inner_;
+    std::atomic<bool>* stop_;
+    int n_ = 0;
+  } pressing(&camera, &stop);
+  CaptureOptions o;
+  o.settle = std::chrono::milliseconds(0);
+  o.stop = &stop;
+  try {
+    CaptureScan(dir, model, setup, &display, &pressing, o);
+    FAIL() << "a stop request did not stop the capture";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("stopped after 4 of"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_FALSE(fs::exists(dir / "manifest.json"));
+  stop = false;
+  const CaptureReport report =
+      CaptureScan(dir, model, setup, &display, &camera, o);
+  EXPECT_EQ(report.resumed, 4);
+  EXPECT_TRUE(fs::exists(dir / "manifest.json"));
+}
+
+// A camera set 6x too bright (the highlights clip). Either auto exposure
+// brings the white frame's highlights below saturation, or bracketing (3
+// exposures 2 stops apart: 6x, 1.5x, 0.375x) recovers the clipped pixels
+// from the shorter exposures; both scans must recover to 0.03 degree.
+TEST(CaptureTest, AutoExposureOrBracketingRescuesAnOverexposedCamera) {
+  const mesoscan::Setup setup = SmallSetup();
+  const Model model = CreatePhaseShiftModel({4096, 256, 32}, 4);
+  class TooBright : public Camera16 {
+   public:
+    explicit TooBright(SimulatedCamera* inner) : inner_(inner) {
+      inner_->SetExposure(6);
+    }
+    Plane<uint16_t> Grab() override { return inner_->Grab(); }
+    std::string Describe() const override { return inner_->Describe(); }
+    double SetExposure(double r) override {
+      return inner_->SetExposure(6 * r) / 6;
+    }
+
+   private:
+    SimulatedCamera* inner_;
+  };
+  for (const bool bracket : {false, true}) {
+    const fs::path dir =
+        FreshTempDir(bracket ? "capture_bracket" : "capture_ae");
+    RecordingDisplay display;
+    SimulatedCamera camera(setup, MakeBuiltInSample("bumps"), MirrorOptions(),
+                           display);
+    TooBright bright(&camera);
+    CaptureOptions o;
+    o.settle = std::chrono::milliseconds(0);
+    o.auto_exposure = !bracket;
+    o.bracket = bracket ? 3 : 1;
+    const CaptureReport report =
+        CaptureScan(dir, model, setup, &display, &bright, o);
+    // The merged frames are on the shortest exposure's scale: no clipping.
+    EXPECT_LT(report.saturated, 0.001);
+    if (bracket)
+      EXPECT_EQ(report.exposure, 1);
+    else
+      EXPECT_LT(report.exposure, 1.0 / 6 * 1.2);
+    const Recovery r = RecoverCapture(dir, RecoverOptions());
+    long n = 0;
+    const double mean =
+        MeanDegrees(r.normals, camera.renderer().truth_normals(), &n);
+    EXPECT_GT(n, 500) << "bracket " << bracket;
+    EXPECT_LT(mean, 0.03) << "bracket " << bracket;
+  }
+  // Without either, the same camera clips the highlights.
+  const fs::path dir = FreshTempDir("capture_clipped");
+  RecordingDisplay display;
+  SimulatedCamera camera(setup, MakeBuiltInSample("bumps"), MirrorOptions(),
+                         display);
+  TooBright bright(&camera);
+  CaptureOptions o;
+  o.settle = std::chrono::milliseconds(0);
+  EXPECT_GT(CaptureScan(dir, model, setup, &display, &bright, o).saturated,
+            0.01);
+  o.bracket = 0;
+  EXPECT_THROW(o.Check(), InputError);
 }
 
 TEST(CaptureTest, FolderCameraTakesNewFilesInOrderAndTimesOut) {
