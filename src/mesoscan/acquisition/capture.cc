@@ -183,8 +183,14 @@ CaptureReport CaptureScan(const fs::path& dir, const Model& model,
                        " frames; run the same command again to resume");
     display->Show(Shown(model, grid ? &*grid : nullptr, setup, frame.pattern));
     if (options.settle.count() > 0) std::this_thread::sleep_for(options.settle);
-    const Plane<uint16_t> image =
-        TakeFrame(camera, setup, options, report.exposure, frame.file);
+    Plane<uint16_t> image;
+    try {
+      image = TakeFrame(camera, setup, options, report.exposure, frame.file);
+    } catch (const InputError& e) {  // the camera failed: say what is kept
+      throw InputError(std::string(e.what()) + " (" +
+                       std::to_string(report.resumed + report.taken) +
+                       " frames kept; run the same command again to resume)");
+    }
     if (frame.pattern == -2) {
       long high = 0;
       for (std::size_t i = 0; i < image.size(); ++i)

@@ -56,8 +56,9 @@ std::string SimulatedCamera::Describe() const {
 }
 
 FolderCamera::FolderCamera(const fs::path& folder,
-                           std::chrono::milliseconds timeout)
-    : folder_(folder), timeout_(timeout) {
+                           std::chrono::milliseconds timeout,
+                           const std::atomic<bool>* stop)
+    : folder_(folder), timeout_(timeout), stop_(stop) {
   Require(fs::is_directory(folder_), folder_.string(),
           "is not a folder to watch for photos");
   seen_ = Images();
@@ -93,6 +94,9 @@ Plane<uint16_t> FolderCamera::Grab() {
           if (std::chrono::steady_clock::now() > deadline) throw;
         }
       }
+    if (stop_ && stop_->load())
+      throw InputError(folder_.string() +
+                       ": stopped while waiting for a photo");
     if (std::chrono::steady_clock::now() > deadline)
       throw InputError(folder_.string() + ": no new photo within " +
                        std::to_string(timeout_.count() / 1000.0) + " s");

@@ -5,6 +5,7 @@
 // VideoCapture, gphoto2) implement the same interfaces.
 #pragma once
 
+#include <atomic>
 #include <chrono>
 #include <filesystem>
 #include <memory>
@@ -89,11 +90,12 @@ class SimulatedCamera : public Camera16 {
 // Any camera with a remote, a phone, a tethering tool: the k-th new image
 // file (png, tif, tiff, jpg, jpeg) that appears in `folder`, in name order,
 // counted from the files there when the capture starts. Waits up to
-// `timeout` for each.
+// `timeout` for each, or until `stop` (may be null) is set.
 class FolderCamera : public Camera16 {
  public:
   FolderCamera(const std::filesystem::path& folder,
-               std::chrono::milliseconds timeout);
+               std::chrono::milliseconds timeout,
+               const std::atomic<bool>* stop = nullptr);
   Plane<uint16_t> Grab() override;
   std::string Describe() const override;
 
@@ -101,6 +103,7 @@ class FolderCamera : public Camera16 {
   std::vector<std::filesystem::path> Images() const;
   std::filesystem::path folder_;
   std::chrono::milliseconds timeout_;
+  const std::atomic<bool>* stop_;
   std::vector<std::filesystem::path> seen_;
 };
 

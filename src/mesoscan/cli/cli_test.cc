@@ -5,9 +5,12 @@
 #include <filesystem>
 #include <vector>
 
+#include "mesoscan/acquisition/display_check.h"
+#include "mesoscan/acquisition/xvfb_test_util.h"
 #include "mesoscan/calibration/synthetic_photos.h"
 #include "mesoscan/cli/command.h"
 #include "mesoscan/geometry/setup.h"
+#include "mesoscan/illumination/model_io.h"
 #include "mesoscan/io/image_io.h"
 #include "mesoscan/io/normal_map_io.h"
 #include "mesoscan/util/file.h"
@@ -120,11 +123,139 @@ TEST(CliTest, CaptureWithTheSimulatedCameraFeedsRecover) {
       Mesoscan({"recover", "--captures", d + "/scan", "--out", d + "/result"}),
       0);
   EXPECT_TRUE(fs::exists(dir / "result" / "normals.npy"));
+  // The same photos, as an 8-bit image sequence (what OpenCV's sequence
+  // reader delivers), replayed through the VideoCapture path: the capture
+  // holds them unchanged and recovers.
+  fs::create_directories(dir / "seq");
+  std::vector<std::string> frames = {"black.png", "white.png"};
+  for (int j = 0; j < 14; ++j) {
+    char name[32];
+    std::snprintf(name, sizeof(name), "pattern_%04d.png", j);
+    frames.push_back(name);
+  }
+  std::vector<Plane<uint8_t>> eight;
+  for (std::size_t k = 0; k < frames.size(); ++k) {
+    char name[32];
+    std::snprintf(name, sizeof(name), "frame_%04zu.png", k);
+    eight.push_back(ReadGray8(dir / "scan" / frames[k]));
+    WriteGray8(dir / "seq" / name, eight.back());
+  }
+  ASSERT_EQ(
+      Mesoscan({"capture", "--model", d + "/m.xml", "--setup",
+                d + "/setup.json", "--out", d + "/replay", "--camera",
+                "video:" + d + "/seq/frame_%04d.png", "--settle-ms", "0"}),
+      0);
+  for (std::size_t k = 0; k < frames.size(); ++k) {
+    const Plane<uint16_t> got = ReadIntensity(dir / "replay" / frames[k]);
+    long wrong = 0;
+    for (std::size_t i = 0; i < got.size(); ++i)
+      wrong += got.data()[i] != eight[k].data()[i] * 257;
+    EXPECT_EQ(wrong, 0) << frames[k];
+  }
+  EXPECT_EQ(
+      Mesoscan({"recover", "--captures", d + "/replay", "--out", d + "/r2"}),
+      0);
+  // Cameras that are not there, or not known: one line, no folder.
+  for (const std::string camera : {"webcam", "webcam:57", "gphoto2", "sim:x"}) {
+    EXPECT_EQ(Mesoscan({"capture", "--model", d + "/m.xml", "--setup",
+                        d + "/setup.json", "--out", d + "/scan2", "--camera",
+                        camera, "--display", "none"}),
+              1);
+    EXPECT_FALSE(fs::exists(dir / "scan2")) << camera;
+  }
+  EXPECT_EQ(Mesoscan({"capture", "--model", d + "/m.xml", "--setup",
+                      d + "/setup.json", "--out", d + "/scan2", "--settle-ms",
+                      "soon"}),
+            1);
+  // A webcam with nothing on screen is refused before it is opened.
   EXPECT_EQ(Mesoscan({"capture", "--model", d + "/m.xml", "--setup",
                       d + "/setup.json", "--out", d + "/scan2", "--camera",
-                      "webcam"}),
+                      "webcam:0", "--display", "none"}),
             1);
   EXPECT_FALSE(fs::exists(dir / "scan2"));
+}
+
+// measure-display through the simulator's flat mirror: the profile's gamma
+// is the simulated display's, and it flows into a PHASESHIFT model and a
+// capture's settle time.
+TEST(CliTest, MeasureDisplayProfileFeedsModelAndCapture) {
+  const fs::path dir = FreshTempDir("cli_display_profile");
+  const std::string d = dir.string();
+  ASSERT_EQ(Mesoscan({"setup", "two-screen", "--out", d + "/setup.json",
+                      "--camera-px", "32x24"}),
+            0);
+  ASSERT_EQ(Mesoscan({"measure-display", "--setup", d + "/setup.json",
+                      "--camera", "sim", "--sample", "flat", "--perfect-mirror",
+                      "--gamma", "1.9", "--levels", "9", "--average", "1",
+                      "--out", d + "/display.json"}),
+            0);
+  const DisplayProfile profile = ReadDisplayProfile(dir / "display.json");
+  EXPECT_NEAR(profile.gamma, 1.9, 0.03);
+  EXPECT_GE(profile.settle_ms, 0);
+  ASSERT_EQ(Mesoscan({"model", "create", "--type", "PHASESHIFT", "--periods",
+                      "2048,128", "--display-profile", d + "/display.json",
+                      "--out", d + "/ps.xml"}),
+            0);
+  EXPECT_NEAR(ReadModel(dir / "ps.xml").phase.gamma, profile.gamma, 1e-6);
+  EXPECT_EQ(Mesoscan({"model", "create", "--type", "CODEDILLUMINATION_GRAY",
+                      "--display-profile", d + "/display.json", "--out",
+                      d + "/g.xml"}),
+            1);
+  ASSERT_EQ(Mesoscan({"capture", "--model", d + "/ps.xml", "--setup",
+                      d + "/setup.json", "--out", d + "/scan", "--sample",
+                      "flat", "--display-profile", d + "/display.json"}),
+            0);
+  EXPECT_NE(ReadTextFile(dir / "scan" / "camera.json")
+                .find("\"settle_ms\": " + std::to_string(profile.settle_ms)),
+            std::string::npos);
+  EXPECT_EQ(Mesoscan({"measure-display", "--setup", d + "/setup.json",
+                      "--camera", "sim", "--levels", "1"}),
+            1);
+}
+
+// The full-screen display under a private X server: a chart, a pattern, the
+// monitor list, and the errors.
+TEST(CliTest, DisplayShowsChartsAndPatterns) {
+  const fs::path dir = FreshTempDir("cli_display");
+  const std::string d = dir.string();
+  ASSERT_EQ(
+      Mesoscan({"setup", "camera-above-screen", "--out", d + "/setup.json",
+                "--camera-px", "32x24", "--screen-px", "320x200"}),
+      0);
+  EXPECT_EQ(Mesoscan({"display", "--setup", d + "/setup.json", "--chart",
+                      "sparkles"}),
+            1);
+  Xvfb x({"320x200"});
+  if (!Xvfb::Found()) GTEST_SKIP() << "Xvfb not installed (xvfb)";
+  ASSERT_TRUE(x.running());
+  EXPECT_EQ(Mesoscan({"display", "--list"}), 0);
+  for (const std::string chart : {"ids", "checker", "ramp", "grey:128"})
+    EXPECT_EQ(Mesoscan({"display", "--setup", d + "/setup.json", "--chart",
+                        chart, "--seconds", "0.05"}),
+              0)
+        << chart;
+  ASSERT_EQ(
+      Mesoscan({"model", "create", "--type", "CODEDILLUMINATION_GRAY",
+                "--horizontal", "8", "--vertical", "8", "--out", d + "/m.xml"}),
+      0);
+  EXPECT_EQ(Mesoscan({"display", "--setup", d + "/setup.json", "--model",
+                      d + "/m.xml", "--pattern", "3", "--seconds", "0.05"}),
+            0);
+  EXPECT_EQ(Mesoscan({"display", "--setup", d + "/setup.json", "--model",
+                      d + "/m.xml", "--pattern", "99"}),
+            1);
+  EXPECT_EQ(
+      Mesoscan({"display", "--setup", d + "/setup.json", "--monitors", "0,x"}),
+      1);
+  // With the patterns on screen, cameras that are not there: exit 1 with
+  // one line, and no capture folder.
+  for (const std::string camera : {"webcam:57", "gphoto2"}) {
+    EXPECT_EQ(
+        Mesoscan({"capture", "--model", d + "/m.xml", "--setup",
+                  d + "/setup.json", "--out", d + "/scan", "--camera", camera}),
+        1);
+    EXPECT_FALSE(fs::exists(dir / "scan")) << camera;
+  }
 }
 
 TEST(CliTest, DemoRunsSmallWithItsDefaultRelativeFolder) {

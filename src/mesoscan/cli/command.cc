@@ -50,6 +50,10 @@ int RunMain(int argc, char** argv) {
        "render a capture folder of a sample (built-in, normal or height map)"},
       {"capture", RunCapture,
        "show the patterns and photograph them into a capture folder"},
+      {"display", RunDisplay,
+       "show a test chart or a pattern full screen; list the monitors"},
+      {"measure-display", RunMeasureDisplay,
+       "settle time and response curve of the display, through the camera"},
       {"recover", RunRecover, "decode a capture folder into a normal map"},
       {"filter", RunFilter, "bilateral-filter a normal map"},
       {"integrate", RunIntegrate,
@@ -68,7 +72,7 @@ int RunMain(int argc, char** argv) {
   std::fprintf(
       argc >= 2 && std::strcmp(argv[1], "--help") != 0 ? stderr : stdout,
       "usage: mesoscan <command> [options]   (mesoscan <command> --help)\n\n");
-  for (const Command& c : commands) std::printf("  %-12s %s\n", c.name, c.help);
+  for (const Command& c : commands) std::printf("  %-16s %s\n", c.name, c.help);
   if (argc < 2 || std::strcmp(argv[1], "--help") == 0 ||
       std::strcmp(argv[1], "-h") == 0)
     return argc < 2 ? 2 : 0;

@@ -20,6 +20,8 @@ int RunSetup(int argc, char** argv);
 int RunCalibrate(int argc, char** argv);
 int RunIntegrate(int argc, char** argv);
 int RunCapture(int argc, char** argv);
+int RunDisplay(int argc, char** argv);
+int RunMeasureDisplay(int argc, char** argv);
 
 // Dispatches argv[1] to its RunX; prints usage for none or an unknown one.
 int RunMain(int argc, char** argv);

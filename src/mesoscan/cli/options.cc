@@ -1,5 +1,7 @@
 #include "mesoscan/cli/options.h"
 
+#include <sstream>
+
 #include "mesoscan/util/error.h"
 
 namespace mesoscan {
@@ -125,6 +127,57 @@ void FinishRecoverOptions(const RecoverFlags& f, RecoverOptions* o) {
   if (f.no_spill_rejection) o->spill.min_lobe_fraction = 0;
   o->subtract_black = !f.no_black;
   o->Check();
+}
+
+void AddRigOptions(CLI::App* app, RigOptions* o, RigFlags* f,
+                   bool with_camera) {
+  app->add_option("--display", o->display,
+                  "sdl (full screen on the setup's monitors), none, or auto "
+                  "(sdl unless the camera is sim or video)")
+      ->capture_default_str();
+  app->add_option("--monitors", f->monitors,
+                  "SDL monitor per setup screen, e.g. 1,0 (default: screen i "
+                  "on monitor i; mesoscan display --list)");
+  if (!with_camera) return;
+  app->add_option("--camera", o->camera,
+                  "sim | webcam:N | video:PATH | gphoto2 | gphoto2:MODEL@PORT "
+                  "| folder:DIR")
+      ->capture_default_str();
+  app->add_option("--sample", o->sample, "sim: built-in sample")
+      ->capture_default_str();
+  app->add_option("--webcam-exposure", o->video.exposure,
+                  "webcam: exposure in driver units (V4L2: 100 us); default "
+                  "keeps what auto exposure settled on");
+  app->add_option("--webcam-gain", o->video.gain,
+                  "webcam: gain in driver units; default keeps the current");
+  app->add_option("--drop-frames", o->video.drop_frames,
+                  "webcam: stale frames discarded before each photo")
+      ->capture_default_str();
+  app->add_option("--timeout-s", f->timeout_s,
+                  "folder: seconds to wait for each photo")
+      ->capture_default_str();
+  app->add_flag("--keep-on-card", o->keep_on_card,
+                "gphoto2: leave the photos on the memory card too");
+  AddRenderOptions(app, &o->render);
+}
+
+void FinishRigOptions(const RigFlags& f, RigOptions* o) {
+  o->sdl.monitors.clear();
+  std::stringstream ss(f.monitors);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    try {
+      std::size_t used = 0;
+      o->sdl.monitors.push_back(std::stoi(item, &used));
+      Require(used == item.size(), "--monitors", "'" + f.monitors + "'");
+    } catch (const std::logic_error&) {
+      throw InputError("--monitors: '" + f.monitors +
+                       "' is not a list of monitor indices like 1,0");
+    }
+  }
+  Require(f.timeout_s > 0, "--timeout-s", "must be > 0");
+  o->folder_timeout =
+      std::chrono::milliseconds(static_cast<long>(f.timeout_s * 1000));
 }
 
 }  // namespace mesoscan

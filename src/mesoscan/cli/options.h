@@ -3,6 +3,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "mesoscan/acquisition/rig.h"
 #include "mesoscan/recovery/capture_recovery.h"
 #include "mesoscan/simulation/renderer.h"
 
@@ -30,5 +31,15 @@ struct RecoverFlags {
 };
 void AddRecoverOptions(CLI::App* app, RecoverOptions* o, RecoverFlags* flags);
 void FinishRecoverOptions(const RecoverFlags& flags, RecoverOptions* o);
+
+// Camera and display options of `capture`, `display` and `measure-display`;
+// FinishRigOptions parses --monitors and the time-out.
+struct RigFlags {
+  std::string monitors;    // "1,0": SDL monitor per setup screen
+  double timeout_s = 120;  // folder camera: wait per photo
+};
+void AddRigOptions(CLI::App* app, RigOptions* o, RigFlags* flags,
+                   bool with_camera);
+void FinishRigOptions(const RigFlags& flags, RigOptions* o);
 
 }  // namespace mesoscan

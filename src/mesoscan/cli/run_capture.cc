@@ -1,51 +1,100 @@
 #include <CLI/CLI.hpp>
+#include <atomic>
+#include <csignal>
 #include <cstdio>
 
 #include "mesoscan/acquisition/capture.h"
+#include "mesoscan/acquisition/display_check.h"
+#include "mesoscan/acquisition/rig.h"
 #include "mesoscan/cli/command.h"
 #include "mesoscan/cli/options.h"
 #include "mesoscan/illumination/model_io.h"
 #include "mesoscan/util/error.h"
 
 namespace mesoscan {
+namespace {
+
+std::atomic<bool> g_stop{false};
+
+// First Ctrl-C: stop before the next photo, keeping what was taken; a
+// second one kills the program as usual.
+void OnInterrupt(int) {
+  g_stop = true;
+  std::signal(SIGINT, SIG_DFL);
+}
+
+}  // namespace
 
 int RunCapture(int argc, char** argv) {
   return Guarded("capture", [&] {
     CLI::App app(
-        "Show every pattern and photograph it into a capture folder that "
-        "`mesoscan recover` reads (black, white, patterns; resumable). "
-        "Cameras: sim (the simulator photographs a built-in sample).",
+        "Show every pattern full screen and photograph it into a capture "
+        "folder that `mesoscan recover` reads (black, white, patterns). "
+        "Ctrl-C or Escape stops; the same command resumes.",
         "mesoscan capture");
-    std::string model_path, setup_path, out, camera = "sim", sample = "coin";
-    int settle_ms = 200;
+    std::string model_path, setup_path, out, settle = "200", profile_path;
     CaptureOptions options;
-    RenderOptions render;
+    RigOptions rig_options;
+    RigFlags rig_flags;
     app.add_option("--model", model_path, "model XML")->required();
     app.add_option("--setup", setup_path, "setup.json")->required();
     app.add_option("--out", out, "capture folder (an unfinished one resumes)")
         ->required();
-    app.add_option("--camera", camera, "sim")->capture_default_str();
-    app.add_option("--sample", sample, "sim: built-in sample")
-        ->capture_default_str();
+    AddRigOptions(&app, &rig_options, &rig_flags, true);
     app.add_option("--average", options.average, "photos averaged per pattern")
         ->capture_default_str();
-    app.add_option("--settle-ms", settle_ms,
-                   "wait after showing a pattern, before the photo")
+    app.add_option("--settle-ms", settle,
+                   "wait after showing a pattern before the photo, in ms, or "
+                   "'auto' to measure it first (needs a mirror-like sample)")
         ->capture_default_str();
-    AddRenderOptions(&app, &render);
+    app.add_option("--display-profile", profile_path,
+                   "display.json from `mesoscan measure-display`: its settle "
+                   "time unless --settle-ms is given");
+    app.add_flag("--auto-exposure", options.auto_exposure,
+                 "step the camera's exposure until the white frame's "
+                 "highlights sit at 60-90 % (webcam, gphoto2, sim)");
+    app.add_option("--bracket", options.bracket,
+                   "exposures per frame, merged linearly (linear cameras)")
+        ->capture_default_str();
+    app.add_option("--bracket-stops", options.bracket_stops,
+                   "stops between bracketed exposures")
+        ->capture_default_str();
     if (const int rc = ParseArgs(app, argc, argv); rc >= 0) return rc;
-    options.settle = std::chrono::milliseconds(settle_ms);
-    Require(camera == "sim", "--camera",
-            "'" + camera +
-                "': only 'sim' so far (webcams, gphoto2 and full-screen "
-                "display are issue 4's next steps)");
+    const bool settle_given = app.count("--settle-ms") > 0;
+    FinishRigOptions(rig_flags, &rig_options);
+    rig_options.stop = &g_stop;
+    options.stop = &g_stop;
     const Setup setup = ReadSetup(setup_path);
     const Model model = ReadModel(model_path);
-    RecordingDisplay display;
-    SimulatedCamera cam(setup, MakeBuiltInSample(sample), render, display);
-    const CaptureReport report =
-        CaptureScan(out, model, setup, &display, &cam, options, stdout);
-    std::printf("captured %d photos (%d kept from an earlier run) into %s\n",
+    Rig rig(setup, rig_options);
+    for (const std::string& w : rig.warnings())
+      std::fprintf(stderr, "mesoscan capture: warning: %s\n", w.c_str());
+    if (settle == "auto") {
+      options.settle = MeasureSettle(rig.display(), rig.camera(), setup,
+                                     DisplayCheckOptions{});
+      std::printf("settle time measured: %ld ms\n",
+                  static_cast<long>(options.settle.count()));
+    } else {
+      try {
+        std::size_t used = 0;
+        options.settle = std::chrono::milliseconds(std::stol(settle, &used));
+        Require(used == settle.size(), "--settle-ms", "");
+      } catch (const std::exception&) {
+        throw InputError("--settle-ms: '" + settle +
+                         "' is neither a number of ms nor 'auto'");
+      }
+      if (!profile_path.empty() && !settle_given) {
+        const DisplayProfile profile = ReadDisplayProfile(profile_path);
+        Require(profile.settle_ms >= 0, profile_path,
+                "has no settle time; run mesoscan measure-display again");
+        options.settle = std::chrono::milliseconds(profile.settle_ms);
+      }
+    }
+    std::signal(SIGINT, OnInterrupt);
+    const CaptureReport report = CaptureScan(out, model, setup, rig.display(),
+                                             rig.camera(), options, stdout);
+    std::signal(SIGINT, SIG_DFL);
+    std::printf("captured %d frames (%d kept from an earlier run) into %s\n",
                 report.taken, report.resumed, out.c_str());
     return 0;
   });

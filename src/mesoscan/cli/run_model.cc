@@ -1,6 +1,7 @@
 #include <CLI/CLI.hpp>
 #include <cstdio>
 
+#include "mesoscan/acquisition/display_check.h"
 #include "mesoscan/cli/command.h"
 #include "mesoscan/cli/options.h"
 #include "mesoscan/illumination/demultiplex.h"
@@ -52,6 +53,10 @@ int RunModel(int argc, char** argv) {
                      "PHASESHIFT: display gamma that the pattern values "
                      "pre-compensate")
         ->capture_default_str();
+    std::string profile_path;
+    create->add_option("--display-profile", profile_path,
+                       "PHASESHIFT: take the gamma from this display.json "
+                       "(mesoscan measure-display)");
     create->add_option("--out", out, "model XML file to write")->required();
     create->add_flag("--least-squares", least_squares,
                      "demultiplex by the thesis's per-row constrained least "
@@ -59,6 +64,13 @@ int RunModel(int argc, char** argv) {
                      "instead of the closed form");
     if (const int rc = ParseArgs(app, argc, argv); rc >= 0) return rc;
     const ModelType model_type = ParseModelType(type);
+    if (!profile_path.empty()) {
+      Require(model_type == ModelType::kPhaseShift, "--display-profile",
+              "only PHASESHIFT patterns have grey levels to pre-compensate");
+      Require(create->count("--gamma") == 0, "--display-profile",
+              "give it or --gamma, not both");
+      gamma = ReadDisplayProfile(profile_path).gamma;
+    }
     if (model_type == ModelType::kPhaseShift) {
       const Model model = CreatePhaseShiftModel(periods, steps, gamma, name);
       WriteModel(out, model);

@@ -1,0 +1,117 @@
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cstdio>
+#include <thread>
+
+#include "mesoscan/acquisition/display_check.h"
+#include "mesoscan/acquisition/rig.h"
+#include "mesoscan/cli/command.h"
+#include "mesoscan/cli/options.h"
+#include "mesoscan/illumination/model_io.h"
+#include "mesoscan/illumination/patterns.h"
+#include "mesoscan/util/error.h"
+
+namespace mesoscan {
+
+int RunDisplay(int argc, char** argv) {
+  return Guarded("display", [&] {
+    CLI::App app(
+        "Show a test chart or one pattern full screen on the setup's "
+        "monitors (check the 1:1 mapping, aim the camera, focus), or list "
+        "the monitors. Escape or q closes.",
+        "mesoscan display");
+    std::string setup_path, chart = "ids", model_path;
+    int pattern = -1;
+    double seconds = 0;
+    bool list = false;
+    RigOptions rig_options;
+    RigFlags rig_flags;
+    app.add_flag("--list", list, "list the monitors SDL sees and exit");
+    app.add_option("--setup", setup_path, "setup.json");
+    app.add_option("--chart", chart,
+                   "ids | checker | ramp | white | black | grey:V")
+        ->capture_default_str();
+    app.add_option("--model", model_path, "model XML (with --pattern)");
+    app.add_option("--pattern", pattern, "show this pattern of --model");
+    app.add_option("--seconds", seconds, "close after this long (0: on a key)")
+        ->capture_default_str();
+    AddRigOptions(&app, &rig_options, &rig_flags, false);
+    if (const int rc = ParseArgs(app, argc, argv); rc >= 0) return rc;
+    if (list) {
+      for (const MonitorInfo& m : ListMonitors())
+        std::printf("monitor %d: %dx%d at (%d,%d) %s\n", m.index, m.width,
+                    m.height, m.x, m.y, m.name.c_str());
+      return 0;
+    }
+    Require(!setup_path.empty(), "--setup", "is required (or --list)");
+    Require(seconds >= 0, "--seconds", "must be >= 0");
+    Require((pattern >= 0) == !model_path.empty(), "--pattern",
+            "give both --model and --pattern, or neither");
+    FinishRigOptions(rig_flags, &rig_options);
+    const Setup setup = ReadSetup(setup_path);
+    std::vector<Plane<uint8_t>> images;
+    if (pattern >= 0) {
+      const Model model = ReadModel(model_path);
+      Require(pattern < model.num_patterns(), "--pattern",
+              std::to_string(pattern) + " is not below the model's " +
+                  std::to_string(model.num_patterns()) + " patterns");
+      const std::optional<LightGrid> grid = LightGridOf(model, setup);
+      for (int s = 0; s < static_cast<int>(setup.screens.size()); ++s)
+        images.push_back(RenderPatternImage(model, grid ? &*grid : nullptr,
+                                            setup, pattern, s));
+    } else {
+      images = TestChart(setup, chart);
+    }
+    SdlDisplay display(setup, rig_options.sdl);
+    display.Show(images);
+    std::printf("%s\n", display.Describe().c_str());
+    const auto until = std::chrono::steady_clock::now() +
+                       std::chrono::duration<double>(seconds);
+    while (!display.StopRequested() &&
+           (seconds == 0 || std::chrono::steady_clock::now() < until))
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    return 0;
+  });
+}
+
+int RunMeasureDisplay(int argc, char** argv) {
+  return Guarded("measure-display", [&] {
+    CLI::App app(
+        "Measure the display through the camera, with a mirror (or the "
+        "sample) reflecting the screens: the settle time after a pattern "
+        "change, and the response curve (black level, gamma) into "
+        "display.json, for `capture --display-profile` and `model create "
+        "--display-profile`.",
+        "mesoscan measure-display");
+    std::string setup_path, out = "display.json";
+    DisplayCheckOptions options;
+    RigOptions rig_options;
+    RigFlags rig_flags;
+    app.add_option("--setup", setup_path, "setup.json")->required();
+    app.add_option("--out", out, "display profile")->capture_default_str();
+    app.add_option("--levels", options.levels, "grey levels measured")
+        ->capture_default_str();
+    app.add_option("--average", options.average, "photos per level")
+        ->capture_default_str();
+    AddRigOptions(&app, &rig_options, &rig_flags, true);
+    if (const int rc = ParseArgs(app, argc, argv); rc >= 0) return rc;
+    options.Check();
+    FinishRigOptions(rig_flags, &rig_options);
+    const Setup setup = ReadSetup(setup_path);
+    Rig rig(setup, rig_options);
+    const std::chrono::milliseconds settle =
+        MeasureSettle(rig.display(), rig.camera(), setup, options);
+    DisplayProfile profile =
+        MeasureResponse(rig.display(), rig.camera(), setup, settle, options);
+    profile.settle_ms = static_cast<int>(settle.count());
+    WriteDisplayProfile(out, profile);
+    std::printf(
+        "settle %d ms, gamma %.3f, black/white %.4f over %ld camera pixels "
+        "-> %s\n",
+        profile.settle_ms, profile.gamma, profile.black_to_white,
+        profile.pixels, out.c_str());
+    return 0;
+  });
+}
+
+}  // namespace mesoscan
