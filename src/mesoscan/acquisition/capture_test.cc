@@ -112,6 +112,37 @@ TEST(CaptureTest, AnInterruptedCaptureResumesAndIsNeverTakenAsFinished) {
                InputError);
 }
 
+// A disk that fails while the 6th frame is written (here: its name is taken
+// by a folder, which fails even for root): a clear error naming the file,
+// the 5 frames before it kept, and a resume once the disk is fixed.
+TEST(CaptureTest, AWriteFailureKeepsWhatWasTakenAndResumes) {
+  const fs::path dir = FreshTempDir("capture_disk");
+  const mesoscan::Setup setup = SmallSetup();
+  const Model model = CreateModel(ModelType::kGray, 4, 4);
+  RecordingDisplay display;
+  SimulatedCamera camera(setup, MakeBuiltInSample("bumps"), MirrorOptions(),
+                         display);
+  CaptureOptions o;
+  o.settle = std::chrono::milliseconds(0);
+  fs::create_directories(dir / "pattern_0003.png" / "blocker");
+  try {
+    CaptureScan(dir, model, setup, &display, &camera, o);
+    FAIL() << "a failed write went unnoticed";
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("pattern_0003.png"), std::string::npos) << m;
+    EXPECT_NE(m.find("5 frames kept"), std::string::npos) << m;
+  }
+  EXPECT_FALSE(fs::exists(dir / "manifest.json"));
+  for (const auto& e : fs::directory_iterator(dir))  // no temporaries left
+    EXPECT_NE(e.path().filename().string().rfind(".tmp", 0), 0u) << e.path();
+  fs::remove_all(dir / "pattern_0003.png");
+  const CaptureReport report =
+      CaptureScan(dir, model, setup, &display, &camera, o);
+  EXPECT_EQ(report.resumed, 5);
+  EXPECT_NO_THROW(RecoverCapture(dir, RecoverOptions()));
+}
+
 // Ctrl-C (or Escape on the display) between photos: a clear error, the
 // photos kept, and the same call finishes the scan.
 TEST(CaptureTest, AStopRequestKeepsThePhotosAndTheCaptureResumes) {
