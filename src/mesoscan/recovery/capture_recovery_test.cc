@@ -84,6 +84,39 @@ TEST(CaptureRecoveryTest, EveryMethodRecoversTheSimulatedWall) {
   }
 }
 
+// LCD panels dim away from their normal (cos^k, thesis fig. 4.1). White
+// normalisation cancels it for the bits, but the glossy-spill test compares
+// white levels across the screen: without the fitted falloff it took the
+// dimming for a lumpy lobe and switched itself off (1316 wrong normals on
+// 320x240 bumps at k = 4). With it, k = 4 must reject spill as k = 0 does:
+// no normal off by more than 5 degrees, and a mean within 0.1 degree.
+TEST(CaptureRecoveryTest, SpillRejectionCopesWithLcdFalloff) {
+  TwoScreenOptions o;
+  o.camera_width = 160;
+  o.camera_height = 120;
+  double means[2];
+  for (int i = 0; i < 2; ++i) {
+    const fs::path dir = FreshTempDir("recover_falloff" + std::to_string(i));
+    SimulateOptions options;
+    options.render.lcd_falloff = i == 0 ? 0 : 4;
+    const auto sample = MakeBuiltInSample("bumps");
+    WriteSimulatedCapture(dir, MakeTwoScreenSetup(o),
+                          CreateModel(ModelType::kGrayComplements, 64, 64),
+                          *sample, options);
+    const Recovery r = RecoverCapture(dir, RecoverOptions());
+    const NormalMap truth = ReadNormalsNpy(dir / "truth" / "normals.npy");
+    long count = 0, wrong = 0;
+    means[i] = MeanDegrees(r.normals, truth, &count);
+    for (std::size_t p = 0; p < truth.size(); ++p)
+      if (HasNormal(r.normals.data()[p]) && HasNormal(truth.data()[p]) &&
+          r.normals.data()[p].dot(truth.data()[p]) < std::cos(5 * M_PI / 180))
+        ++wrong;
+    EXPECT_EQ(wrong, 0) << "falloff " << options.render.lcd_falloff;
+    EXPECT_GT(count, 4000);
+  }
+  EXPECT_NEAR(means[1], means[0], 0.1);
+}
+
 void ExpectRejected(const fs::path& dir, const std::string& fragment) {
   try {
     RecoverCapture(dir, {});

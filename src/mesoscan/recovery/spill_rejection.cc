@@ -13,11 +13,12 @@ namespace {
 
 // Lights per steradian around light l, seen from p.
 double LightDensity(const LightGrid& grid, const Setup& setup, int l,
-                    const Eigen::Vector3f& p) {
+                    const Eigen::Vector3f& p, double* cos_emission) {
   const Screen& s = setup.screens[grid.ScreenOf(l)];
   const Eigen::Vector3d d = p.cast<double>() - grid.Position(l);
   const double dist = d.norm();
   const double cos_emit = s.EmitDirection().dot(d) / dist;
+  *cos_emission = cos_emit;
   const double area = s.width_px * s.pixel_pitch_mm.x() /
                       grid.columns_per_screen() * s.height_px *
                       s.pixel_pitch_mm.y() / grid.vertical();
@@ -60,25 +61,59 @@ long RejectSpill(const LightGrid& grid, const Setup& setup,
                                                grid.columns_per_screen())));
   const int my = std::max(
       1, static_cast<int>(std::lround(options.edge_margin * grid.vertical())));
-  // White level over the lobe model, for a decoded pixel.
-  auto ratio = [&](int x, int y) {
+  // White level over the lobe model, for a decoded pixel, and the cosine of
+  // the angle at which its light emits toward it.
+  auto raw_ratio = [&](int x, int y, double* cos_emit) {
     const double density =
-        LightDensity(grid, setup, map->light(x, y), points(x, y));
-    return density > 0 ? static_cast<float>(white(x, y) / density) : 0.f;
+        LightDensity(grid, setup, map->light(x, y), points(x, y), cos_emit);
+    return density > 0 ? white(x, y) / density : 0.0;
   };
   // The reference from interior-light pixels; a sparse lattice of pixels is
   // plenty for a median and keeps this off the recovery's critical path.
   const long pixels = static_cast<long>(w) * h;
   const int step = std::max(1, static_cast<int>(std::sqrt(pixels / 250000.0)));
-  std::vector<float> reference;
+  std::vector<double> log_ratio, log_cos;
   for (int y = 0; y < h; y += step)
     for (int x = 0; x < w; x += step) {
       const int l = map->light(x, y);
-      if (l >= 0 && points(x, y).allFinite() && Interior(grid, l, mx, my))
-        reference.push_back(ratio(x, y));
+      if (l < 0 || !points(x, y).allFinite() || !Interior(grid, l, mx, my))
+        continue;
+      double c = 0;
+      const double r = raw_ratio(x, y, &c);
+      if (r > 0 && c > 1e-3) {
+        log_ratio.push_back(std::log(r));
+        log_cos.push_back(std::log(c));
+      }
     }
-  if (static_cast<int>(reference.size()) < options.min_reference_pixels)
+  if (static_cast<int>(log_ratio.size()) < options.min_reference_pixels)
     return 0;
+  // LCD panels dim with the viewing angle (thesis fig. 4.1), roughly as
+  // cos^k: fit k on the reference (log-log regression) so that the falloff
+  // is not mistaken for a lumpy lobe or for spill.
+  double k = 0;
+  {
+    const double n = static_cast<double>(log_cos.size());
+    double mc = 0, mr = 0;
+    for (std::size_t i = 0; i < log_cos.size(); ++i) {
+      mc += log_cos[i] / n;
+      mr += log_ratio[i] / n;
+    }
+    double cov = 0, var = 0;
+    for (std::size_t i = 0; i < log_cos.size(); ++i) {
+      cov += (log_cos[i] - mc) * (log_ratio[i] - mr);
+      var += (log_cos[i] - mc) * (log_cos[i] - mc);
+    }
+    if (var > 1e-4 * n) k = std::clamp(cov / var, 0.0, 20.0);
+  }
+  auto ratio = [&](int x, int y) {
+    double c = 0;
+    const double r = raw_ratio(x, y, &c);
+    return c > 1e-3 ? static_cast<float>(r / std::pow(c, k)) : 0.f;
+  };
+  std::vector<float> reference;
+  for (std::size_t i = 0; i < log_ratio.size(); ++i)
+    reference.push_back(
+        static_cast<float>(std::exp(log_ratio[i] - k * log_cos[i])));
   auto quantile = [&](double q) {
     auto it = reference.begin() + static_cast<long>(q * (reference.size() - 1));
     std::nth_element(reference.begin(), it, reference.end());

@@ -5,7 +5,9 @@
 // all off) is then below half of what the whole lobe would give. The full
 // lobe's level is the density of lights per steradian at the decoded light
 // (d^2 / (block area * cos of the emission angle)) times one constant for the
-// sample, estimated from pixels decoded to lights away from every screen edge.
+// sample, estimated from pixels decoded to lights away from every screen edge,
+// times cos^k of the emission angle: the LCD's angular falloff (thesis fig.
+// 4.1), with k fitted on those same pixels.
 // Only pixels decoded to lights near a screen's edge can be spill, so only
 // they are tested. Assumes one material (gloss) over the sample.
 #pragma once
