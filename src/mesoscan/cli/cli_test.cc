@@ -247,6 +247,20 @@ TEST(CliTest, DisplayShowsChartsAndPatterns) {
   EXPECT_EQ(
       Mesoscan({"display", "--setup", d + "/setup.json", "--monitors", "0,x"}),
       1);
+  // An image file on a named screen (a calibration board), shown 1:1 only.
+  WriteGray8(dir / "board.png", Plane<uint8_t>(320, 200, 200));
+  WriteGray8(dir / "small.png", Plane<uint8_t>(300, 200, 200));
+  const std::string screen = ReadSetup(dir / "setup.json").screens[0].name;
+  EXPECT_EQ(
+      Mesoscan({"display", "--setup", d + "/setup.json", "--image",
+                d + "/board.png", "--screen", screen, "--seconds", "0.05"}),
+      0);
+  EXPECT_EQ(Mesoscan({"display", "--setup", d + "/setup.json", "--image",
+                      d + "/small.png", "--seconds", "0.05"}),
+            1);
+  EXPECT_EQ(Mesoscan({"display", "--setup", d + "/setup.json", "--image",
+                      d + "/board.png", "--screen", "nowhere"}),
+            1);
   // With the patterns on screen, cameras that are not there: exit 1 with
   // one line, and no capture folder.
   for (const std::string camera : {"webcam:57", "gphoto2"}) {

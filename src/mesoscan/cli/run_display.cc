@@ -9,6 +9,7 @@
 #include "mesoscan/cli/options.h"
 #include "mesoscan/illumination/model_io.h"
 #include "mesoscan/illumination/patterns.h"
+#include "mesoscan/io/image_io.h"
 #include "mesoscan/util/error.h"
 
 namespace mesoscan {
@@ -20,7 +21,7 @@ int RunDisplay(int argc, char** argv) {
         "monitors (check the 1:1 mapping, aim the camera, focus), or list "
         "the monitors. Escape or q closes.",
         "mesoscan display");
-    std::string setup_path, chart = "ids", model_path;
+    std::string setup_path, chart = "ids", model_path, image_path, screen_name;
     int pattern = -1;
     double seconds = 0;
     bool list = false;
@@ -33,6 +34,12 @@ int RunDisplay(int argc, char** argv) {
         ->capture_default_str();
     app.add_option("--model", model_path, "model XML (with --pattern)");
     app.add_option("--pattern", pattern, "show this pattern of --model");
+    app.add_option("--image", image_path,
+                   "show this image (e.g. calibrate screen-pattern's "
+                   "screen-board.png), of the screen's exact size");
+    app.add_option("--screen", screen_name,
+                   "with --image: the screen to show it on (others black; "
+                   "default: every screen)");
     app.add_option("--seconds", seconds, "close after this long (0: on a key)")
         ->capture_default_str();
     AddRigOptions(&app, &rig_options, &rig_flags, false);
@@ -47,6 +54,10 @@ int RunDisplay(int argc, char** argv) {
     Require(seconds >= 0, "--seconds", "must be >= 0");
     Require((pattern >= 0) == !model_path.empty(), "--pattern",
             "give both --model and --pattern, or neither");
+    Require(image_path.empty() || pattern < 0, "--image",
+            "give --image or --pattern, not both");
+    Require(screen_name.empty() || !image_path.empty(), "--screen",
+            "only goes with --image");
     FinishRigOptions(rig_flags, &rig_options);
     const Setup setup = ReadSetup(setup_path);
     std::vector<Plane<uint8_t>> images;
@@ -59,6 +70,24 @@ int RunDisplay(int argc, char** argv) {
       for (int s = 0; s < static_cast<int>(setup.screens.size()); ++s)
         images.push_back(RenderPatternImage(model, grid ? &*grid : nullptr,
                                             setup, pattern, s));
+    } else if (!image_path.empty()) {
+      const Plane<uint8_t> image = ReadGray8(image_path);
+      bool found = screen_name.empty();
+      for (const Screen& sc : setup.screens) {
+        const bool here = screen_name.empty() || sc.name == screen_name;
+        found = found || here;
+        if (here)
+          Require(
+              image.width() == sc.width_px && image.height() == sc.height_px,
+              image_path,
+              "is " + std::to_string(image.width()) + "x" +
+                  std::to_string(image.height()) + " but screen '" + sc.name +
+                  "' is " + std::to_string(sc.width_px) + "x" +
+                  std::to_string(sc.height_px) + " (shown 1:1, never scaled)");
+        images.push_back(here ? image.Clone()
+                              : Plane<uint8_t>(sc.width_px, sc.height_px, 0));
+      }
+      Require(found, "--screen", "'" + screen_name + "' is not in the setup");
     } else {
       images = TestChart(setup, chart);
     }
