@@ -261,6 +261,15 @@ TEST(CliTest, DisplayShowsChartsAndPatterns) {
   EXPECT_EQ(Mesoscan({"display", "--setup", d + "/setup.json", "--image",
                       d + "/board.png", "--screen", "nowhere"}),
             1);
+  // A whole scan on the real display, photographed by the simulator.
+  ASSERT_EQ(Mesoscan({"capture", "--model", d + "/m.xml", "--setup",
+                      d + "/setup.json", "--out", d + "/simscan", "--camera",
+                      "sim", "--display", "sdl", "--settle-ms", "0",
+                      "--sample", "bumps"}),
+            0);
+  EXPECT_TRUE(fs::exists(dir / "simscan" / "manifest.json"));
+  EXPECT_NE(ReadTextFile(dir / "simscan" / "camera.json").find("SDL2"),
+            std::string::npos);
   // With the patterns on screen, cameras that are not there: exit 1 with
   // one line, and no capture folder.
   for (const std::string camera : {"webcam:57", "gphoto2"}) {
