@@ -102,18 +102,9 @@ Plane<uint16_t> TakeFrame(Camera16* camera, const Setup& setup,
       Require(relative > 0, "--bracket",
               "this camera's exposure cannot be set from here");
     }
-    Plane<double> sum(setup.camera.width, setup.camera.height, 0.0);
-    for (int a = 0; a < options.average; ++a) {
-      const Plane<uint16_t> photo = camera->Grab();
-      RequireCameraSize(setup.camera, photo.width(), photo.height(),
-                        "camera photo " + what);
-      for (std::size_t i = 0; i < photo.size(); ++i)
-        sum.data()[i] += photo.data()[i];
-    }
-    Plane<uint16_t> image(sum.width(), sum.height());
-    for (std::size_t i = 0; i < image.size(); ++i)
-      image.data()[i] =
-          static_cast<uint16_t>(std::lround(sum.data()[i] / options.average));
+    Plane<uint16_t> image = GrabMean(camera, options.average, what);
+    RequireCameraSize(setup.camera, image.width(), image.height(),
+                      "camera photo " + what);
     photos.push_back(std::move(image));
     exposures.push_back(relative);
   }

@@ -32,6 +32,21 @@ RenderOptions MirrorOptions() {
   return o;
 }
 
+// The hardware-free rig of these tests: the small setup, a recording display
+// and the simulator photographing mirror bumps through it.
+struct SimulatedRig {
+  mesoscan::Setup setup = SmallSetup();
+  RecordingDisplay display;
+  SimulatedCamera camera{setup, MakeBuiltInSample("bumps"), MirrorOptions(),
+                         display};
+};
+
+CaptureOptions NoSettle() {
+  CaptureOptions o;
+  o.settle = std::chrono::milliseconds(0);
+  return o;
+}
+
 // A camera that works `photos` times, then is "unplugged".
 class FlakyCamera : public Camera16 {
  public:
@@ -64,13 +79,10 @@ TEST(CaptureTest, SimulatedCameraScanRecoversAccurateNormals) {
   // the simulator, write the folder, recover. Phase shifting on mirror bumps
   // at a point footprint: the same 0.03 degree bound as the recovery tests.
   const fs::path dir = FreshTempDir("capture_sim");
-  const mesoscan::Setup setup = SmallSetup();
+  SimulatedRig rig;
+  auto& [setup, display, camera] = rig;
   const Model model = CreatePhaseShiftModel({4096, 256, 32}, 4);
-  RecordingDisplay display;
-  SimulatedCamera camera(setup, MakeBuiltInSample("bumps"), MirrorOptions(),
-                         display);
-  CaptureOptions o;
-  o.settle = std::chrono::milliseconds(0);
+  CaptureOptions o = NoSettle();
   const CaptureReport report =
       CaptureScan(dir, model, setup, &display, &camera, o);
   EXPECT_EQ(report.taken, 26);
@@ -86,13 +98,10 @@ TEST(CaptureTest, SimulatedCameraScanRecoversAccurateNormals) {
 
 TEST(CaptureTest, AnInterruptedCaptureResumesAndIsNeverTakenAsFinished) {
   const fs::path dir = FreshTempDir("capture_resume");
-  const mesoscan::Setup setup = SmallSetup();
+  SimulatedRig rig;
+  auto& [setup, display, camera] = rig;
   const Model model = CreateModel(ModelType::kGrayComplements, 8, 8);
-  RecordingDisplay display;
-  SimulatedCamera camera(setup, MakeBuiltInSample("bumps"), MirrorOptions(),
-                         display);
-  CaptureOptions o;
-  o.settle = std::chrono::milliseconds(0);
+  CaptureOptions o = NoSettle();
   FlakyCamera flaky(&camera, 5);
   EXPECT_THROW(CaptureScan(dir, model, setup, &display, &flaky, o), InputError);
   EXPECT_FALSE(fs::exists(dir / "manifest.json"));
@@ -117,13 +126,10 @@ TEST(CaptureTest, AnInterruptedCaptureResumesAndIsNeverTakenAsFinished) {
 // the 5 frames before it kept, and a resume once the disk is fixed.
 TEST(CaptureTest, AWriteFailureKeepsWhatWasTakenAndResumes) {
   const fs::path dir = FreshTempDir("capture_disk");
-  const mesoscan::Setup setup = SmallSetup();
+  SimulatedRig rig;
+  auto& [setup, display, camera] = rig;
   const Model model = CreateModel(ModelType::kGray, 4, 4);
-  RecordingDisplay display;
-  SimulatedCamera camera(setup, MakeBuiltInSample("bumps"), MirrorOptions(),
-                         display);
-  CaptureOptions o;
-  o.settle = std::chrono::milliseconds(0);
+  CaptureOptions o = NoSettle();
   fs::create_directories(dir / "pattern_0003.png" / "blocker");
   try {
     CaptureScan(dir, model, setup, &display, &camera, o);
@@ -147,11 +153,9 @@ TEST(CaptureTest, AWriteFailureKeepsWhatWasTakenAndResumes) {
 // photos kept, and the same call finishes the scan.
 TEST(CaptureTest, AStopRequestKeepsThePhotosAndTheCaptureResumes) {
   const fs::path dir = FreshTempDir("capture_stop");
-  const mesoscan::Setup setup = SmallSetup();
+  SimulatedRig rig;
+  auto& [setup, display, camera] = rig;
   const Model model = CreateModel(ModelType::kGray, 4, 4);
-  RecordingDisplay display;
-  SimulatedCamera camera(setup, MakeBuiltInSample("bumps"), MirrorOptions(),
-                         display);
   std::atomic<bool> stop{false};
   // A camera that presses Ctrl-C on its 4th photo.
   class Pressing : public Camera16 {
@@ -169,8 +173,7 @@ TEST(CaptureTest, AStopRequestKeepsThePhotosAndTheCaptureResumes) {
     std::atomic<bool>* stop_;
     int n_ = 0;
   } pressing(&camera, &stop);
-  CaptureOptions o;
-  o.settle = std::chrono::milliseconds(0);
+  CaptureOptions o = NoSettle();
   o.stop = &stop;
   try {
     CaptureScan(dir, model, setup, &display, &pressing, o);
@@ -193,7 +196,6 @@ TEST(CaptureTest, AStopRequestKeepsThePhotosAndTheCaptureResumes) {
 // exposures 2 stops apart: 6x, 1.5x, 0.375x) recovers the clipped pixels
 // from the shorter exposures; both scans must recover to 0.03 degree.
 TEST(CaptureTest, AutoExposureOrBracketingRescuesAnOverexposedCamera) {
-  const mesoscan::Setup setup = SmallSetup();
   const Model model = CreatePhaseShiftModel({4096, 256, 32}, 4);
   class TooBright : public Camera16 {
    public:
@@ -209,42 +211,35 @@ TEST(CaptureTest, AutoExposureOrBracketingRescuesAnOverexposedCamera) {
    private:
     SimulatedCamera* inner_;
   };
-  for (const bool bracket : {false, true}) {
+  enum Rescue { kNone, kAutoExposure, kBracket };
+  for (const Rescue rescue : {kNone, kAutoExposure, kBracket}) {
     const fs::path dir =
-        FreshTempDir(bracket ? "capture_bracket" : "capture_ae");
-    RecordingDisplay display;
-    SimulatedCamera camera(setup, MakeBuiltInSample("bumps"), MirrorOptions(),
-                           display);
-    TooBright bright(&camera);
-    CaptureOptions o;
-    o.settle = std::chrono::milliseconds(0);
-    o.auto_exposure = !bracket;
-    o.bracket = bracket ? 3 : 1;
+        FreshTempDir("capture_rescue" + std::to_string(rescue));
+    SimulatedRig rig;
+    TooBright bright(&rig.camera);
+    CaptureOptions o = NoSettle();
+    o.auto_exposure = rescue == kAutoExposure;
+    o.bracket = rescue == kBracket ? 3 : 1;
     const CaptureReport report =
-        CaptureScan(dir, model, setup, &display, &bright, o);
-    // The merged frames are on the shortest exposure's scale: no clipping.
+        CaptureScan(dir, model, rig.setup, &rig.display, &bright, o);
+    if (rescue == kNone) {  // the highlights clip
+      EXPECT_GT(report.saturated, 0.01);
+      continue;
+    }
+    // Bracketed frames are on the shortest exposure's scale: no clipping.
     EXPECT_LT(report.saturated, 0.001);
-    if (bracket)
+    if (rescue == kBracket)
       EXPECT_EQ(report.exposure, 1);
     else
       EXPECT_LT(report.exposure, 1.0 / 6 * 1.2);
     const Recovery r = RecoverCapture(dir, RecoverOptions());
     long n = 0;
     const double mean =
-        MeanDegrees(r.normals, camera.renderer().truth_normals(), &n);
-    EXPECT_GT(n, 500) << "bracket " << bracket;
-    EXPECT_LT(mean, 0.03) << "bracket " << bracket;
+        MeanDegrees(r.normals, rig.camera.renderer().truth_normals(), &n);
+    EXPECT_GT(n, 500) << "rescue " << rescue;
+    EXPECT_LT(mean, 0.03) << "rescue " << rescue;
   }
-  // Without either, the same camera clips the highlights.
-  const fs::path dir = FreshTempDir("capture_clipped");
-  RecordingDisplay display;
-  SimulatedCamera camera(setup, MakeBuiltInSample("bumps"), MirrorOptions(),
-                         display);
-  TooBright bright(&camera);
   CaptureOptions o;
-  o.settle = std::chrono::milliseconds(0);
-  EXPECT_GT(CaptureScan(dir, model, setup, &display, &bright, o).saturated,
-            0.01);
   o.bracket = 0;
   EXPECT_THROW(o.Check(), InputError);
 }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <thread>
 
 #include "mesoscan/io/image_io.h"
@@ -16,6 +17,23 @@ void RecordingDisplay::Show(const std::vector<Plane<uint8_t>>& per_screen) {
   for (const auto& p : per_screen) shown_.push_back(p.Clone());
   ++count_;
   if (also_) also_->Show(per_screen);
+}
+
+Plane<uint16_t> GrabMean(Camera16* camera, int photos,
+                         const std::string& what) {
+  MESO_CHECK(photos >= 1);
+  Plane<uint16_t> first = camera->Grab();
+  if (photos == 1) return first;
+  std::vector<double> sum(first.data(), first.data() + first.size());
+  for (int a = 1; a < photos; ++a) {
+    const Plane<uint16_t> more = camera->Grab();
+    Require(more.width() == first.width() && more.height() == first.height(),
+            what, "the camera changed its image size between photos");
+    for (std::size_t i = 0; i < sum.size(); ++i) sum[i] += more.data()[i];
+  }
+  for (std::size_t i = 0; i < sum.size(); ++i)
+    first.data()[i] = static_cast<uint16_t>(std::lround(sum[i] / photos));
+  return first;
 }
 
 SimulatedCamera::SimulatedCamera(const Setup& setup,

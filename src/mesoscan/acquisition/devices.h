@@ -63,6 +63,10 @@ class Camera16 {
   virtual double SetExposure(double relative) { return 0; }
 };
 
+// The mean of `photos` photos (sensor noise / sqrt(n)), rounded; all must
+// have the first one's size (else InputError naming `what`).
+Plane<uint16_t> GrabMean(Camera16* camera, int photos, const std::string& what);
+
 // The simulator as a camera: renders what `display` shows on a built-in or
 // loaded sample, with fixed exposure (white at 90 % at the brightest
 // highlights, chosen on the first photo), seeded noise per photo.

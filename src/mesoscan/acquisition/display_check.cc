@@ -108,17 +108,7 @@ DisplayProfile MeasureResponse(Display* display, Camera16* camera,
     p.levels.push_back(v);
     display->Show(Uniform(setup, static_cast<uint8_t>(v)));
     std::this_thread::sleep_for(settle);
-    Plane<uint16_t> mean = camera->Grab();
-    if (options.average > 1) {
-      std::vector<double> acc(mean.data(), mean.data() + mean.size());
-      for (int a = 1; a < options.average; ++a) {
-        const Plane<uint16_t> more = camera->Grab();
-        for (std::size_t i = 0; i < acc.size(); ++i) acc[i] += more.data()[i];
-      }
-      for (std::size_t i = 0; i < acc.size(); ++i)
-        mean.data()[i] =
-            static_cast<uint16_t>(std::lround(acc[i] / options.average));
-    }
+    Plane<uint16_t> mean = GrabMean(camera, options.average, "display check");
     photos.push_back(std::move(mean));
   }
   const std::vector<std::size_t> lit =
