@@ -39,14 +39,10 @@ std::vector<Frame> Frames(const Model& model) {
 // What the screens show for a frame.
 std::vector<Plane<uint8_t>> Shown(const Model& model, const LightGrid* grid,
                                   const Setup& setup, int pattern) {
+  if (pattern < 0) return UniformScreenImages(setup, pattern == -1 ? 0 : 255);
   std::vector<Plane<uint8_t>> out;
-  for (int s = 0; s < static_cast<int>(setup.screens.size()); ++s) {
-    const Screen& sc = setup.screens[s];
-    if (pattern < 0)
-      out.emplace_back(sc.width_px, sc.height_px, pattern == -1 ? 0 : 255);
-    else
-      out.push_back(RenderPatternImage(model, grid, setup, pattern, s));
-  }
+  for (int s = 0; s < static_cast<int>(setup.screens.size()); ++s)
+    out.push_back(RenderPatternImage(model, grid, setup, pattern, s));
   return out;
 }
 

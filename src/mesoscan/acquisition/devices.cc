@@ -5,6 +5,7 @@
 #include <cmath>
 #include <thread>
 
+#include "mesoscan/illumination/patterns.h"
 #include "mesoscan/io/image_io.h"
 #include "mesoscan/util/check.h"
 #include "mesoscan/util/error.h"
@@ -46,9 +47,8 @@ SimulatedCamera::SimulatedCamera(const Setup& setup,
       display_(display),
       renderer_(setup_, *sample_, options_) {
   // Exposure from an all-white screen, as a user sets it before a scan.
-  std::vector<std::vector<Plane<uint8_t>>> white(1);
-  for (const Screen& s : setup_.screens)
-    white[0].emplace_back(s.width_px, s.height_px, 255);
+  std::vector<std::vector<Plane<uint8_t>>> white;
+  white.push_back(UniformScreenImages(setup_, 255));
   exposure_ = renderer_.PatternExposure(renderer_.RenderScreenImages(white));
 }
 

@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
+#include "mesoscan/illumination/patterns.h"
 #include "mesoscan/util/error.h"
 #include "mesoscan/util/file.h"
 
@@ -11,16 +12,9 @@ namespace mesoscan {
 namespace {
 using Clock = std::chrono::steady_clock;
 
-std::vector<Plane<uint8_t>> Uniform(const Setup& setup, uint8_t v) {
-  std::vector<Plane<uint8_t>> out;
-  for (const Screen& s : setup.screens)
-    out.emplace_back(s.width_px, s.height_px, v);
-  return out;
-}
-
 Plane<uint16_t> Steady(Display* display, Camera16* camera, const Setup& setup,
                        uint8_t v, std::chrono::milliseconds wait) {
-  display->Show(Uniform(setup, v));
+  display->Show(UniformScreenImages(setup, v));
   std::this_thread::sleep_for(wait);
   return camera->Grab();
 }
@@ -75,7 +69,7 @@ std::chrono::milliseconds MeasureSettle(Display* display, Camera16* camera,
   for (const uint8_t to : {uint8_t{255}, uint8_t{0}}) {
     // Black is showing (steady) before the first step, white before the
     // second; each photo's start is when a capture would have exposed.
-    display->Show(Uniform(setup, to));
+    display->Show(UniformScreenImages(setup, to));
     const Clock::time_point shown = Clock::now();
     while (true) {
       const Clock::time_point start = Clock::now();
@@ -106,7 +100,7 @@ DisplayProfile MeasureResponse(Display* display, Camera16* camera,
     const int v =
         static_cast<int>(std::lround(255.0 * k / (options.levels - 1)));
     p.levels.push_back(v);
-    display->Show(Uniform(setup, static_cast<uint8_t>(v)));
+    display->Show(UniformScreenImages(setup, static_cast<uint8_t>(v)));
     std::this_thread::sleep_for(settle);
     Plane<uint16_t> mean = GrabMean(camera, options.average, "display check");
     photos.push_back(std::move(mean));

@@ -11,13 +11,24 @@ namespace mesoscan {
 namespace {
 
 // SDL's video subsystem, initialised once per object that needs it.
+// With no X11 or Wayland session SDL falls back to drivers that show
+// nothing (offscreen, dummy); a scan through them would photograph a dark
+// screen, so they count as no display.
 void InitVideo() {
+  const auto fail = [](const std::string& why) {
+    return InputError("display: no screen to show patterns on (" + why +
+                      "); run inside a desktop session or set DISPLAY, or "
+                      "use --display none with a simulated or recorded "
+                      "camera");
+  };
   if (SDL_InitSubSystem(SDL_INIT_VIDEO) != 0)
-    throw InputError(
-        std::string("display: no screen to show patterns on (SDL: ") +
-        SDL_GetError() +
-        "); run inside a desktop session or set DISPLAY, or use --display "
-        "none with a simulated or recorded camera");
+    throw fail(std::string("SDL: ") + SDL_GetError());
+  const std::string driver =
+      SDL_GetCurrentVideoDriver() ? SDL_GetCurrentVideoDriver() : "";
+  if (driver == "offscreen" || driver == "dummy" || driver == "evdev") {
+    SDL_QuitSubSystem(SDL_INIT_VIDEO);
+    throw fail("SDL found only its '" + driver + "' driver");
+  }
 }
 
 std::string Size(int w, int h) {

@@ -95,21 +95,28 @@ TEST(SdlDisplayTest, RefusesAMonitorOfAnotherSize) {
                InputError);
 }
 
+// With no X11 or Wayland session SDL picks its offscreen driver (a fake
+// 1024x768 monitor): that must count as no display, not as a monitor.
 TEST(SdlDisplayTest, NoDisplayIsAClearError) {
-  const char* old = std::getenv("DISPLAY");
-  const std::string saved = old ? old : "";
-  unsetenv("DISPLAY");
-  setenv("SDL_VIDEODRIVER", "x11", 1);
-  try {
-    SdlDisplay display(SetupWithScreens({{320, 200}}), SdlDisplayOptions{});
-    FAIL() << "opened a display with no X server";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("no screen to show patterns on"),
-              std::string::npos)
-        << e.what();
+  std::vector<std::pair<std::string, std::string>> saved;
+  for (const char* name : {"DISPLAY", "WAYLAND_DISPLAY", "SDL_VIDEODRIVER"}) {
+    if (const char* v = std::getenv(name)) saved.push_back({name, v});
+    unsetenv(name);
   }
-  unsetenv("SDL_VIDEODRIVER");
-  if (!saved.empty()) setenv("DISPLAY", saved.c_str(), 1);
+  for (const std::pair<int, int>& size :
+       {std::pair<int, int>{320, 200}, std::pair<int, int>{1024, 768}}) {
+    try {
+      SdlDisplay display(SetupWithScreens({size}), SdlDisplayOptions{});
+      ADD_FAILURE() << "opened a display with no X or Wayland server";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("no screen to show patterns on"),
+                std::string::npos)
+          << e.what();
+    }
+  }
+  EXPECT_THROW(ListMonitors(), InputError);
+  for (const auto& [name, value] : saved)
+    setenv(name.c_str(), value.c_str(), 1);
 }
 
 }  // namespace

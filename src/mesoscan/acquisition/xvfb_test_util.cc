@@ -18,8 +18,11 @@ Xvfb::Xvfb(const std::vector<std::string>& screens) {
   if (!Found()) return;
   int fds[2];
   if (pipe(fds) != 0) return;
-  std::vector<std::string> args = {"Xvfb", "-displayfd", std::to_string(fds[1]),
-                                   "-nolisten", "tcp"};
+  // -noreset: by default the server resets when its last client leaves,
+  // and a command connecting during the reset finds no display.
+  std::vector<std::string> args = {
+      "Xvfb",      "-displayfd", std::to_string(fds[1]),
+      "-nolisten", "tcp",        "-noreset"};
   for (std::size_t i = 0; i < screens.size(); ++i) {
     args.push_back("-screen");
     args.push_back(std::to_string(i));
@@ -49,6 +52,7 @@ Xvfb::Xvfb(const std::vector<std::string>& screens) {
   display_ = ":" + number;
   if (const char* old = std::getenv("DISPLAY")) old_display_ = old;
   setenv("DISPLAY", display_.c_str(), 1);
+  setenv("SDL_VIDEODRIVER", "x11", 1);  // never another driver's monitors
 }
 
 Xvfb::~Xvfb() {
@@ -56,6 +60,7 @@ Xvfb::~Xvfb() {
     kill(pid_, SIGTERM);
     waitpid(pid_, nullptr, 0);
   }
+  unsetenv("SDL_VIDEODRIVER");
   if (old_display_.empty())
     unsetenv("DISPLAY");
   else

@@ -52,6 +52,14 @@ Plane<uint8_t> RenderPatternImage(const Model& model, const LightGrid* grid,
   return image;
 }
 
+std::vector<Plane<uint8_t>> UniformScreenImages(const Setup& setup,
+                                                uint8_t value) {
+  std::vector<Plane<uint8_t>> out;
+  for (const Screen& s : setup.screens)
+    out.emplace_back(s.width_px, s.height_px, value);
+  return out;
+}
+
 std::vector<std::vector<Plane<uint8_t>>> RenderPatternImages(
     const Model& model, const Setup& setup) {
   const std::optional<LightGrid> grid = LightGridOf(model, setup);

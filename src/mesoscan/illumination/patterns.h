@@ -25,6 +25,10 @@ Plane<uint8_t> RenderPatternImage(const Model& model, const LightGrid* grid,
 std::vector<std::vector<Plane<uint8_t>>> RenderPatternImages(
     const Model& model, const Setup& setup);
 
+// Every screen all at `value` (0: the black frame, 255: the white frame).
+std::vector<Plane<uint8_t>> UniformScreenImages(const Setup& setup,
+                                                uint8_t value);
+
 // Writes DIR/pattern_<jjj>_<screen>.png for every pattern (MSB first) and
 // screen, and DIR/manifest.json listing them in display order.
 void WritePatterns(const std::filesystem::path& dir, const Model& model,

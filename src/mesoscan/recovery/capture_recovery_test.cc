@@ -88,7 +88,8 @@ TEST(CaptureRecoveryTest, EveryMethodRecoversTheSimulatedWall) {
 // normalisation cancels it for the bits, but the glossy-spill test compares
 // white levels across the screen: without the fitted falloff it took the
 // dimming for a lumpy lobe and switched itself off (1316 wrong normals on
-// 320x240 bumps at k = 4). With it, k = 4 must reject spill as k = 0 does:
+// 320x240 bumps at k = 4). The fitted falloff (used only where it explains
+// the spread, so k = 0 keeps the plain model) must reject spill as k = 0 does:
 // no normal off by more than 5 degrees, and a mean within 0.1 degree.
 TEST(CaptureRecoveryTest, SpillRejectionCopesWithLcdFalloff) {
   TwoScreenOptions o;

@@ -88,9 +88,11 @@ long RejectSpill(const LightGrid& grid, const Setup& setup,
   if (static_cast<int>(log_ratio.size()) < options.min_reference_pixels)
     return 0;
   // LCD panels dim with the viewing angle (thesis fig. 4.1), roughly as
-  // cos^k: fit k on the reference (log-log regression) so that the falloff
-  // is not mistaken for a lumpy lobe or for spill.
-  double k = 0;
+  // cos^k: fit k on the reference (log-log regression). It is used only when
+  // it explains the reference's spread (at least a fifth of it), so that the
+  // falloff is not mistaken for a lumpy lobe or for spill, while a sample
+  // without falloff keeps the plain model.
+  double fitted_k = 0;
   {
     const double n = static_cast<double>(log_cos.size());
     double mc = 0, mr = 0;
@@ -103,29 +105,44 @@ long RejectSpill(const LightGrid& grid, const Setup& setup,
       cov += (log_cos[i] - mc) * (log_ratio[i] - mr);
       var += (log_cos[i] - mc) * (log_cos[i] - mc);
     }
-    if (var > 1e-4 * n) k = std::clamp(cov / var, 0.0, 20.0);
+    if (var > 1e-4 * n) fitted_k = std::clamp(cov / var, 0.0, 20.0);
+  }
+  // Median and interquartile spread / median of the reference at exponent k.
+  auto reference_at = [&](double k, float* median) {
+    std::vector<float> reference(log_ratio.size());
+    for (std::size_t i = 0; i < log_ratio.size(); ++i)
+      reference[i] =
+          static_cast<float>(std::exp(log_ratio[i] - k * log_cos[i]));
+    auto quantile = [&](double q) {
+      auto it =
+          reference.begin() + static_cast<long>(q * (reference.size() - 1));
+      std::nth_element(reference.begin(), it, reference.end());
+      return *it;
+    };
+    const float q25 = quantile(0.25), q75 = quantile(0.75);
+    *median = quantile(0.5);
+    return *median > 0 ? (q75 - q25) / *median : 1e9f;
+  };
+  float median = 0, median_k = 0;
+  double k = 0;
+  float spread = reference_at(0, &median);
+  if (fitted_k > 0) {
+    const float spread_k = reference_at(fitted_k, &median_k);
+    if (spread_k < 0.8f * spread) {
+      k = fitted_k;
+      spread = spread_k;
+      median = median_k;
+    }
   }
   auto ratio = [&](int x, int y) {
     double c = 0;
     const double r = raw_ratio(x, y, &c);
     return c > 1e-3 ? static_cast<float>(r / std::pow(c, k)) : 0.f;
   };
-  std::vector<float> reference;
-  for (std::size_t i = 0; i < log_ratio.size(); ++i)
-    reference.push_back(
-        static_cast<float>(std::exp(log_ratio[i] - k * log_cos[i])));
-  auto quantile = [&](double q) {
-    auto it = reference.begin() + static_cast<long>(q * (reference.size() - 1));
-    std::nth_element(reference.begin(), it, reference.end());
-    return *it;
-  };
-  const float q25 = quantile(0.25), q75 = quantile(0.75),
-              median = quantile(0.5);
   // A lobe narrower than the light spacing makes the white level lumpy (it
   // depends on how near the nearest light is): the full-lobe model does not
   // hold, and spill then costs no more than the light grid itself.
-  if (!(median > 0 && (q75 - q25) / median <= options.max_reference_spread))
-    return 0;
+  if (!(spread <= options.max_reference_spread)) return 0;
   const float limit = static_cast<float>(options.min_lobe_fraction) * median;
   std::vector<long> rejected_rows(h, 0);
   ParallelFor(0, h, [&](long y0, long y1) {

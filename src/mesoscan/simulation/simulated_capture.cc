@@ -41,11 +41,8 @@ std::vector<Plane<float>> RenderShownPatterns(const Renderer& renderer,
                                               const Setup& setup) {
   std::vector<std::vector<Plane<uint8_t>>> images =
       RenderPatternImages(model, setup);
-  for (uint8_t v : {uint8_t{0}, uint8_t{255}}) {
-    images.emplace_back();
-    for (const Screen& sc : setup.screens)
-      images.back().emplace_back(sc.width_px, sc.height_px, v);
-  }
+  for (uint8_t v : {uint8_t{0}, uint8_t{255}})
+    images.push_back(UniformScreenImages(setup, v));
   return renderer.RenderScreenImages(images);
 }
 
