@@ -17,3 +17,7 @@ target_link_libraries(bench_simulate PRIVATE mesoscan_simulation benchmark::benc
 
 add_executable(bench_integrate bench_integrate.cc)
 target_link_libraries(bench_integrate PRIVATE mesoscan_surface benchmark::benchmark)
+
+add_executable(bench_capture bench_capture.cc)
+target_include_directories(bench_capture PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(bench_capture PRIVATE mesoscan_acquisition mesoscan_io benchmark::benchmark)

@@ -22,10 +22,11 @@ void RecordingDisplay::Show(const std::vector<Plane<uint8_t>>& per_screen) {
 
 Plane<uint16_t> GrabMean(Camera16* camera, int photos,
                          const std::string& what) {
-  MESO_CHECK(photos >= 1);
+  MESO_CHECK(photos >= 1 && photos <= 65536);
   Plane<uint16_t> first = camera->Grab();
   if (photos == 1) return first;
-  std::vector<double> sum(first.data(), first.data() + first.size());
+  // 64 photos of 16 bits fit 32 bits: half the memory of doubles at 13.5 MP.
+  std::vector<uint32_t> sum(first.data(), first.data() + first.size());
   for (int a = 1; a < photos; ++a) {
     const Plane<uint16_t> more = camera->Grab();
     Require(more.width() == first.width() && more.height() == first.height(),
@@ -33,7 +34,7 @@ Plane<uint16_t> GrabMean(Camera16* camera, int photos,
     for (std::size_t i = 0; i < sum.size(); ++i) sum[i] += more.data()[i];
   }
   for (std::size_t i = 0; i < sum.size(); ++i)
-    first.data()[i] = static_cast<uint16_t>(std::lround(sum[i] / photos));
+    first.data()[i] = static_cast<uint16_t>((sum[i] + photos / 2) / photos);
   return first;
 }
 

@@ -2,7 +2,10 @@
 // one-line errors for bad input.
 #include <gtest/gtest.h>
 
+#include <chrono>
+#include <csignal>
 #include <filesystem>
+#include <thread>
 #include <vector>
 
 #include "mesoscan/acquisition/display_check.h"
@@ -175,6 +178,65 @@ TEST(CliTest, CaptureWithTheSimulatedCameraFeedsRecover) {
   EXPECT_FALSE(fs::exists(dir / "scan2"));
 }
 
+// Ctrl-C while the folder camera waits for the user's photo: the capture
+// stops at once with the resumable message, not after its time-out, and a
+// photo that then arrives is taken by the resumed capture.
+TEST(CliTest, CtrlCStopsAWaitingCaptureAndItResumes) {
+  const fs::path dir = FreshTempDir("cli_ctrl_c");
+  const std::string d = dir.string();
+  ASSERT_EQ(Mesoscan({"setup", "two-screen", "--out", d + "/setup.json",
+                      "--camera-px", "16x12"}),
+            0);
+  ASSERT_EQ(
+      Mesoscan({"model", "create", "--type", "CODEDILLUMINATION_GRAY",
+                "--horizontal", "2", "--vertical", "2", "--out", d + "/m.xml"}),
+      0);
+  fs::create_directories(dir / "camera");
+  const auto start = std::chrono::steady_clock::now();
+  // The capture writes model.xml once its camera and Ctrl-C handler are set
+  // up: only then may the key be pressed or the photos arrive.
+  const auto wait_for_capture = [&] {
+    const auto give_up =
+        std::chrono::steady_clock::now() + std::chrono::seconds(10);
+    while (!fs::exists(dir / "scan" / "model.xml") &&
+           std::chrono::steady_clock::now() < give_up)
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  };
+  std::thread presser([&] {
+    wait_for_capture();
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    std::raise(SIGINT);
+  });
+  const int rc = Mesoscan({"capture", "--model", d + "/m.xml", "--setup",
+                           d + "/setup.json", "--out", d + "/scan", "--camera",
+                           "folder:" + d + "/camera", "--display", "none",
+                           "--timeout-s", "20", "--settle-ms", "0"});
+  presser.join();
+  EXPECT_EQ(rc, 1);
+  EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(10));
+  EXPECT_FALSE(fs::exists(dir / "scan" / "manifest.json"));
+  // The user's camera saves every frame now; the same command finishes.
+  const int frames = 2 + ReadModel(dir / "m.xml").num_patterns();
+  fs::remove(dir / "scan" / "model.xml");
+  std::thread camera([&] {
+    wait_for_capture();
+    for (int f = 0; f < frames; ++f) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(60));
+      char name[32];
+      std::snprintf(name, sizeof(name), "IMG_%04d.png", f);
+      WriteGray16(dir / "camera" / name, Plane<uint16_t>(16, 12, 1000 + f));
+    }
+  });
+  EXPECT_EQ(Mesoscan({"capture", "--model", d + "/m.xml", "--setup",
+                      d + "/setup.json", "--out", d + "/scan", "--camera",
+                      "folder:" + d + "/camera", "--display", "none",
+                      "--timeout-s", "20", "--settle-ms", "0"}),
+            0);
+  camera.join();
+  EXPECT_TRUE(fs::exists(dir / "scan" / "manifest.json"));
+  EXPECT_EQ(ReadIntensity(dir / "scan" / "white.png")(0, 0), 1001);
+}
+
 // measure-display through the simulator's flat mirror: the profile's gamma
 // is the simulated display's, and it flows into a PHASESHIFT model and a
 // capture's settle time.
@@ -262,11 +324,11 @@ TEST(CliTest, DisplayShowsChartsAndPatterns) {
                       d + "/board.png", "--screen", "nowhere"}),
             1);
   // A whole scan on the real display, photographed by the simulator.
-  ASSERT_EQ(Mesoscan({"capture", "--model", d + "/m.xml", "--setup",
-                      d + "/setup.json", "--out", d + "/simscan", "--camera",
-                      "sim", "--display", "sdl", "--settle-ms", "0",
-                      "--sample", "bumps"}),
-            0);
+  ASSERT_EQ(
+      Mesoscan({"capture", "--model", d + "/m.xml", "--setup",
+                d + "/setup.json", "--out", d + "/simscan", "--camera", "sim",
+                "--display", "sdl", "--settle-ms", "0", "--sample", "bumps"}),
+      0);
   EXPECT_TRUE(fs::exists(dir / "simscan" / "manifest.json"));
   EXPECT_NE(ReadTextFile(dir / "simscan" / "camera.json").find("SDL2"),
             std::string::npos);

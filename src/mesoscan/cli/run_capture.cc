@@ -23,6 +23,15 @@ void OnInterrupt(int) {
   std::signal(SIGINT, SIG_DFL);
 }
 
+// Ctrl-C handling for one capture, and back to the default after it.
+struct InterruptGuard {
+  InterruptGuard() {
+    g_stop = false;
+    std::signal(SIGINT, OnInterrupt);
+  }
+  ~InterruptGuard() { std::signal(SIGINT, SIG_DFL); }
+};
+
 }  // namespace
 
 int RunCapture(int argc, char** argv) {
@@ -90,10 +99,9 @@ int RunCapture(int argc, char** argv) {
         options.settle = std::chrono::milliseconds(profile.settle_ms);
       }
     }
-    std::signal(SIGINT, OnInterrupt);
+    const InterruptGuard guard;
     const CaptureReport report = CaptureScan(out, model, setup, rig.display(),
                                              rig.camera(), options, stdout);
-    std::signal(SIGINT, SIG_DFL);
     std::printf("captured %d frames (%d kept from an earlier run) into %s\n",
                 report.taken, report.resumed, out.c_str());
     return 0;

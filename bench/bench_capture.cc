@@ -1,0 +1,99 @@
+// The capture sequence's own cost at the thesis's camera size (4500 x 3000
+// 16-bit): `mesoscan capture` with a camera that returns a prepared photo
+// at once and a display that shows nothing, against only writing the same
+// photos as PNG (the floor: a capture must write them), and the peak memory
+// growth over one frame, which must not grow with the number of frames.
+#include <benchmark/benchmark.h>
+#include <sys/resource.h>
+
+#include <filesystem>
+
+#include "bench/bench_common.h"
+#include "mesoscan/acquisition/capture.h"
+#include "mesoscan/geometry/default_setups.h"
+#include "mesoscan/io/image_io.h"
+
+namespace mesoscan::bench {
+namespace {
+namespace fs = std::filesystem;
+
+class InstantCamera : public Camera16 {
+ public:
+  explicit InstantCamera(const Plane<uint16_t>* photo) : photo_(photo) {}
+  Plane<uint16_t> Grab() override { return photo_->Clone(); }
+  std::string Describe() const override { return "instant"; }
+
+ private:
+  const Plane<uint16_t>* photo_;
+};
+
+class BlankDisplay : public Display {
+ public:
+  void Show(const std::vector<Plane<uint8_t>>&) override {}
+};
+
+const Plane<uint16_t>& Photo() {
+  static const Plane<uint16_t> photo =
+      std::move(MakePatternImages(CreateModel(ModelType::kGray, 64, 64))[0]);
+  return photo;
+}
+
+Setup ThesisCamera() {
+  TwoScreenOptions o;
+  o.camera_width = kWidth;
+  o.camera_height = kHeight;
+  return MakeTwoScreenSetup(o);
+}
+
+double MaxRssMb() {
+  rusage u;
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_maxrss / 1024.0;
+}
+
+// Frames per scan: 2 + the patterns of a Gray + complements model.
+void BM_WritePngOnly(benchmark::State& state) {
+  const fs::path dir = fs::temp_directory_path() / "mesoscan_bench_write";
+  fs::create_directories(dir);
+  const Plane<uint16_t>& photo = Photo();
+  const int frames = static_cast<int>(state.range(0));
+  for (auto _ : state)
+    for (int f = 0; f < frames; ++f)
+      WriteGray16(dir / ("frame_" + std::to_string(f) + ".png"), photo);
+  state.counters["frames"] = frames;
+  fs::remove_all(dir);
+}
+
+void BM_CaptureScan(benchmark::State& state) {
+  const Setup setup = ThesisCamera();
+  const int lights = static_cast<int>(state.range(1));
+  const Model model = CreateModel(ModelType::kGrayComplements, lights, lights);
+  InstantCamera camera(&Photo());
+  BlankDisplay display;
+  CaptureOptions o;
+  o.settle = std::chrono::milliseconds(0);
+  const double rss_before = MaxRssMb();
+  for (auto _ : state) {
+    state.PauseTiming();
+    const fs::path dir = fs::temp_directory_path() / "mesoscan_bench_capture";
+    fs::remove_all(dir);
+    state.ResumeTiming();
+    CaptureScan(dir, model, setup, &display, &camera, o);
+  }
+  state.counters["frames"] = model.num_patterns() + 2;
+  state.counters["peak_growth_MB"] = MaxRssMb() - rss_before;
+  fs::remove_all(fs::temp_directory_path() / "mesoscan_bench_capture");
+}
+
+// 26 frames (64x64 lights) and 34 (1024x1024 lights): the writing floor for
+// each count, then the capture.
+BENCHMARK(BM_WritePngOnly)->Arg(26)->Arg(34)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_CaptureScan)
+    ->Args({0, 64})
+    ->Args({0, 1024})
+    ->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace mesoscan::bench
+
+BENCHMARK_MAIN();
