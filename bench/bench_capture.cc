@@ -2,7 +2,7 @@
 // 16-bit): `mesoscan capture` with a camera that returns a prepared photo
 // at once and a display that shows nothing, against only writing the same
 // photos as PNG (the floor: a capture must write them), and the peak memory
-// growth over one frame, which must not grow with the number of frames.
+// (max RSS), which must not grow with the number of frames.
 #include <benchmark/benchmark.h>
 #include <sys/resource.h>
 
@@ -61,6 +61,7 @@ void BM_WritePngOnly(benchmark::State& state) {
     for (int f = 0; f < frames; ++f)
       WriteGray16(dir / ("frame_" + std::to_string(f) + ".png"), photo);
   state.counters["frames"] = frames;
+  state.counters["max_rss_MB"] = MaxRssMb();
   fs::remove_all(dir);
 }
 
@@ -72,7 +73,6 @@ void BM_CaptureScan(benchmark::State& state) {
   BlankDisplay display;
   CaptureOptions o;
   o.settle = std::chrono::milliseconds(0);
-  const double rss_before = MaxRssMb();
   for (auto _ : state) {
     state.PauseTiming();
     const fs::path dir = fs::temp_directory_path() / "mesoscan_bench_capture";
@@ -81,16 +81,16 @@ void BM_CaptureScan(benchmark::State& state) {
     CaptureScan(dir, model, setup, &display, &camera, o);
   }
   state.counters["frames"] = model.num_patterns() + 2;
-  state.counters["peak_growth_MB"] = MaxRssMb() - rss_before;
+  state.counters["max_rss_MB"] = MaxRssMb();
   fs::remove_all(fs::temp_directory_path() / "mesoscan_bench_capture");
 }
 
-// 26 frames (64x64 lights) and 34 (1024x1024 lights): the writing floor for
-// each count, then the capture.
-BENCHMARK(BM_WritePngOnly)->Arg(26)->Arg(34)->Unit(benchmark::kMillisecond);
+// 28 frames (64x64 lights) and 36 (256x256): the writing floor for each
+// count, then the capture. Run each filter in its own process for max RSS.
+BENCHMARK(BM_WritePngOnly)->Arg(28)->Arg(36)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_CaptureScan)
     ->Args({0, 64})
-    ->Args({0, 1024})
+    ->Args({0, 256})
     ->Unit(benchmark::kMillisecond);
 
 }  // namespace

@@ -39,14 +39,27 @@ Plane<uint8_t> RenderPatternImage(const Model& model, const LightGrid* grid,
         image(x, y) = line[p.axis == 0 ? x : y];
     return image;
   }
+  // The light of pixel (x, y) is row_light[y] + column_light[x]: two lookup
+  // tables and one of the pattern's 8-bit values per light, instead of a
+  // division and a strided matrix read per pixel (a 1024 x 1024 model's
+  // matrix is 170 MB).
+  std::vector<int> column_light(s.width_px), row_light(s.height_px);
+  const int origin = grid->LightAtPixel(screen, 0, 0);
+  for (int x = 0; x < s.width_px; ++x)
+    column_light[x] = grid->LightAtPixel(screen, x, 0);
+  for (int y = 0; y < s.height_px; ++y)
+    row_light[y] = grid->LightAtPixel(screen, 0, y) - origin;
+  std::vector<uint8_t> value(model.num_lights());
+  ParallelFor(0, model.num_lights(), [&](long l0, long l1) {
+    for (long l = l0; l < l1; ++l)
+      value[l] = static_cast<uint8_t>(
+          std::lround(255.f * model.Weight(pattern, static_cast<int>(l))));
+  });
   ParallelFor(0, s.height_px, [&](long y0, long y1) {
     for (long y = y0; y < y1; ++y) {
       uint8_t* row = image.Row(static_cast<int>(y));
-      for (int x = 0; x < s.width_px; ++x) {
-        const int light = grid->LightAtPixel(screen, x, static_cast<int>(y));
-        row[x] = static_cast<uint8_t>(
-            std::lround(255.f * model.Weight(pattern, light)));
-      }
+      const uint8_t* v = value.data() + row_light[y];
+      for (int x = 0; x < s.width_px; ++x) row[x] = v[column_light[x]];
     }
   });
   return image;
