@@ -199,9 +199,12 @@ CaptureReport CaptureScan(const fs::path& dir, const Model& model,
                              .count() /
                          report.taken;
       const double left = per * (frames.size() - f - 1);
-      std::fprintf(progress,
-                   "[%3zu/%zu] %-18s %5.1f s per frame, %4.0f s left\n", f + 1,
-                   frames.size(), frame.file.c_str(), per, left);
+      const std::size_t done_width = (f + 1) * 20 / frames.size();
+      const std::string bar =
+          std::string(done_width, '#') + std::string(20 - done_width, '.');
+      std::fprintf(
+          progress, "[%s] %3zu/%zu %-18s %5.1f s per frame, %4.0f s left\n",
+          bar.c_str(), f + 1, frames.size(), frame.file.c_str(), per, left);
       std::fflush(progress);
     }
   }

@@ -248,11 +248,20 @@ TEST(CaptureTest, FolderCameraTakesNewFilesInOrderAndTimesOut) {
   const fs::path dir = FreshTempDir("capture_folder");
   Plane<uint16_t> old_photo(4, 3, 100), a(4, 3, 200), b(4, 3, 300);
   WriteGray16(dir / "IMG_0001.png", old_photo);  // there before: ignored
-  FolderCamera camera(dir, std::chrono::milliseconds(300));
+  std::FILE* prompts = std::tmpfile();
+  FolderCamera camera(dir, std::chrono::milliseconds(300), nullptr, prompts);
   WriteGray16(dir / "IMG_0003.png", b);
   WriteGray16(dir / "IMG_0002.png", a);
   EXPECT_EQ(camera.Grab()(0, 0), 200);
   EXPECT_EQ(camera.Grab()(0, 0), 300);
+  // The user was asked for photos 1 and 2 (the old file does not count).
+  std::rewind(prompts);
+  char line[512];
+  ASSERT_TRUE(std::fgets(line, sizeof(line), prompts));
+  EXPECT_NE(std::string(line).find("take photo 1 now"), std::string::npos);
+  ASSERT_TRUE(std::fgets(line, sizeof(line), prompts));
+  EXPECT_NE(std::string(line).find("take photo 2 now"), std::string::npos);
+  std::fclose(prompts);
   try {
     camera.Grab();
     ADD_FAILURE() << "no photo, yet Grab returned";

@@ -76,11 +76,12 @@ std::string SimulatedCamera::Describe() const {
 
 FolderCamera::FolderCamera(const fs::path& folder,
                            std::chrono::milliseconds timeout,
-                           const std::atomic<bool>* stop)
-    : folder_(folder), timeout_(timeout), stop_(stop) {
+                           const std::atomic<bool>* stop, std::FILE* prompt)
+    : folder_(folder), timeout_(timeout), stop_(stop), prompt_(prompt) {
   Require(fs::is_directory(folder_), folder_.string(),
           "is not a folder to watch for photos");
   seen_ = Images();
+  initial_ = seen_.size();
 }
 
 std::vector<fs::path> FolderCamera::Images() const {
@@ -100,6 +101,11 @@ std::vector<fs::path> FolderCamera::Images() const {
 
 Plane<uint16_t> FolderCamera::Grab() {
   const auto deadline = std::chrono::steady_clock::now() + timeout_;
+  if (prompt_) {
+    std::fprintf(prompt_, "\atake photo %zu now (waiting for it in %s)\n",
+                 seen_.size() - initial_ + 1, folder_.string().c_str());
+    std::fflush(prompt_);
+  }
   while (true) {
     for (const fs::path& p : Images())
       if (std::find(seen_.begin(), seen_.end(), p) == seen_.end()) {

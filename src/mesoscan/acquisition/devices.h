@@ -7,6 +7,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <cstdio>
 #include <filesystem>
 #include <memory>
 #include <string>
@@ -94,12 +95,15 @@ class SimulatedCamera : public Camera16 {
 // Any camera with a remote, a phone, a tethering tool: the k-th new image
 // file (png, tif, tiff, jpg, jpeg) that appears in `folder`, in name order,
 // counted from the files there when the capture starts. Waits up to
-// `timeout` for each, or until `stop` (may be null) is set.
+// `timeout` for each, or until `stop` (may be null) is set. `prompt` (may be
+// null) gets "take photo k" with a bell when a photo is wanted: the pattern
+// is on screen and the user presses the shutter.
 class FolderCamera : public Camera16 {
  public:
   FolderCamera(const std::filesystem::path& folder,
                std::chrono::milliseconds timeout,
-               const std::atomic<bool>* stop = nullptr);
+               const std::atomic<bool>* stop = nullptr,
+               std::FILE* prompt = nullptr);
   Plane<uint16_t> Grab() override;
   std::string Describe() const override;
 
@@ -108,7 +112,9 @@ class FolderCamera : public Camera16 {
   std::filesystem::path folder_;
   std::chrono::milliseconds timeout_;
   const std::atomic<bool>* stop_;
+  std::FILE* prompt_;
   std::vector<std::filesystem::path> seen_;
+  std::size_t initial_ = 0;  // files there before the capture
 };
 
 }  // namespace mesoscan

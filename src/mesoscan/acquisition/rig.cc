@@ -82,7 +82,7 @@ Rig::Rig(const Setup& setup, const RigOptions& options) {
       camera_ = std::make_unique<GPhoto2Camera>(g);
     } else {
       camera_ = std::make_unique<FolderCamera>(
-          cam.substr(7), options.folder_timeout, options.stop);
+          cam.substr(7), options.folder_timeout, options.stop, stdout);
     }
   }
 }
