@@ -67,6 +67,13 @@ void AddRecoverOptions(CLI::App* app, RecoverOptions* o, RecoverFlags* f) {
   app->add_option("--min-bit-contrast", o->codify.min_bit_contrast,
                   "complements: reject pixels with a weaker bit")
       ->capture_default_str();
+  app->add_option("--min-strong-share", o->codify.min_strong_share,
+                  "share of a pixel's bits that must be clearly on or off (a "
+                  "highlight, not diffuse light); 0 = off")
+      ->capture_default_str();
+  app->add_option("--strong-contrast", o->codify.strong_contrast,
+                  "what clearly on or off means: contrast over on - black")
+      ->capture_default_str();
   app->add_option("--ambiguous-contrast", o->codify.ambiguous_contrast,
                   "bits weaker than this are resolved to the centroid of their "
                   "lights; 0 = off")

@@ -57,6 +57,10 @@ void CodifyOptions::Check() const {
           "must be in [0, 1)");
   Require(ambiguous_contrast >= 0 && ambiguous_contrast < 1,
           "ambiguous contrast", "must be in [0, 1)");
+  Require(min_strong_share >= 0 && min_strong_share <= 1, "min strong share",
+          "must be in [0, 1]");
+  Require(strong_contrast > 0 && strong_contrast <= 1, "strong contrast",
+          "must be in (0, 1]");
   Require(max_ambiguous_bits >= 0 && max_ambiguous_bits <= 12,
           "max ambiguous bits", "must be in [0, 12]");
   Require(max_candidate_spread >= 0, "max candidate spread", "must be >= 0");
@@ -79,11 +83,15 @@ struct RowScratch {
         code16(w),
         unsure16(w),
         half16(w),
-        amb16(w) {}
+        amb16(w),
+        strong(w),
+        strong16(w),
+        strong_count(w) {}
   std::vector<uint32_t> code, unsure;
-  std::vector<int32_t> limit, span, amb, weak;
+  std::vector<int32_t> limit, span, amb, weak, strong;
   std::vector<uint8_t> valid;
-  std::vector<uint16_t> code16, unsure16, half16, amb16;
+  std::vector<uint16_t> code16, unsure16, half16, amb16, strong16;
+  std::vector<uint16_t> strong_count;  // bits of at least strong contrast
 };
 
 // |a - b| of unsigned 16-bit values with saturating subtractions (one SIMD
@@ -103,14 +111,19 @@ void CodeTile16(const std::vector<PlaneView<const uint16_t>>& patterns, int y,
   uint16_t* __restrict unsure = s->unsure16.data();
   uint16_t* __restrict half = s->half16.data();
   uint16_t* __restrict amb = s->amb16.data();
+  uint16_t* __restrict strong = s->strong16.data();
+  uint16_t* __restrict count = s->strong_count.data();
   for (int x = x0; x < x1; ++x) {
     code[x] = 0;
     unsure[x] = 0;
+    count[x] = 0;
     // Without complements: bit = 2a >= on + black <=> a >= half, and the bit
     // is unsure when |2a - on - black| < amb <=> |a - half| < amb / 2.
     half[x] = static_cast<uint16_t>((s->limit[x] + 1) >> 1);
     amb[x] =
         static_cast<uint16_t>(complements ? s->amb[x] : (s->amb[x] + 1) >> 1);
+    strong[x] = static_cast<uint16_t>(complements ? s->strong[x]
+                                                  : (s->strong[x] + 1) >> 1);
   }
   for (int j = 0; j < k; ++j) {
     const uint16_t* __restrict a = patterns[j].Row(y);
@@ -120,6 +133,8 @@ void CodeTile16(const std::vector<PlaneView<const uint16_t>>& patterns, int y,
         code[x] = static_cast<uint16_t>((code[x] << 1) | (a[x] > c[x]));
         unsure[x] = static_cast<uint16_t>((unsure[x] << 1) |
                                           (AbsDiff(a[x], c[x]) < amb[x]));
+        count[x] = static_cast<uint16_t>(count[x] +
+                                         (AbsDiff(a[x], c[x]) >= strong[x]));
       }
       if (weak_check)
         for (int x = x0; x < x1; ++x)
@@ -129,6 +144,8 @@ void CodeTile16(const std::vector<PlaneView<const uint16_t>>& patterns, int y,
         code[x] = static_cast<uint16_t>((code[x] << 1) | (a[x] >= c[x]));
         unsure[x] = static_cast<uint16_t>((unsure[x] << 1) |
                                           (AbsDiff(a[x], c[x]) < amb[x]));
+        count[x] = static_cast<uint16_t>(count[x] +
+                                         (AbsDiff(a[x], c[x]) >= strong[x]));
       }
     }
   }
@@ -144,11 +161,14 @@ void CodeTile16(const std::vector<PlaneView<const uint16_t>>& patterns, int y,
 void FastTile16(const std::vector<PlaneView<const uint16_t>>& patterns, int y,
                 int k, bool complements, const uint16_t* __restrict on,
                 const uint16_t* __restrict off, int t16, uint32_t amb_q,
-                uint32_t weak_q, int x0, int x1, RowScratch* s) {
+                uint32_t strong_q, uint32_t weak_q, int x0, int x1,
+                RowScratch* s) {
   uint16_t* __restrict code = s->code16.data();
   uint16_t* __restrict unsure = s->unsure16.data();
   uint16_t* __restrict half = s->half16.data();
   uint16_t* __restrict amb = s->amb16.data();
+  uint16_t* __restrict strong = s->strong16.data();
+  uint16_t* __restrict count = s->strong_count.data();
   int32_t* __restrict span = s->span.data();
   int32_t* __restrict weak = s->weak.data();
   uint8_t* __restrict valid = s->valid.data();
@@ -161,9 +181,11 @@ void FastTile16(const std::vector<PlaneView<const uint16_t>>& patterns, int y,
     valid[x] = static_cast<uint8_t>(static_cast<int>(sp) >= t16 && sp > 0);
     half[x] = static_cast<uint16_t>((o + b + 1) >> 1);
     amb[x] = static_cast<uint16_t>((sp * amb_q) >> amb_shift);
+    strong[x] = static_cast<uint16_t>((sp * strong_q) >> amb_shift);
     weak[x] = static_cast<int32_t>((sp * weak_q) >> 16);
     code[x] = 0;
     unsure[x] = 0;
+    count[x] = 0;
   }
   int j = 0;
   if (!complements) {
@@ -177,6 +199,9 @@ void FastTile16(const std::vector<PlaneView<const uint16_t>>& patterns, int y,
         unsure[x] = static_cast<uint16_t>(
             (unsure[x] << 2) | ((AbsDiff(a[x], half[x]) < amb[x]) << 1) |
             (AbsDiff(b[x], half[x]) < amb[x]));
+        count[x] = static_cast<uint16_t>(count[x] +
+                                         (AbsDiff(a[x], half[x]) >= strong[x]) +
+                                         (AbsDiff(b[x], half[x]) >= strong[x]));
       }
     }
   }
@@ -188,6 +213,8 @@ void FastTile16(const std::vector<PlaneView<const uint16_t>>& patterns, int y,
         code[x] = static_cast<uint16_t>((code[x] << 1) | (a[x] > c[x]));
         unsure[x] = static_cast<uint16_t>((unsure[x] << 1) |
                                           (AbsDiff(a[x], c[x]) < amb[x]));
+        count[x] = static_cast<uint16_t>(count[x] +
+                                         (AbsDiff(a[x], c[x]) >= strong[x]));
       }
       if (weak_q > 0)
         for (int x = x0; x < x1; ++x)
@@ -197,6 +224,8 @@ void FastTile16(const std::vector<PlaneView<const uint16_t>>& patterns, int y,
         code[x] = static_cast<uint16_t>((code[x] << 1) | (a[x] >= half[x]));
         unsure[x] = static_cast<uint16_t>((unsure[x] << 1) |
                                           (AbsDiff(a[x], half[x]) < amb[x]));
+        count[x] = static_cast<uint16_t>(count[x] +
+                                         (AbsDiff(a[x], half[x]) >= strong[x]));
       }
     }
   }
@@ -243,6 +272,12 @@ void Codify(const Model& model,
                                       options.ambiguous_contrast * 65536));
   const uint32_t weak_q =
       static_cast<uint32_t>(std::lround(options.min_bit_contrast * 65536));
+  const uint32_t strong_q =
+      static_cast<uint32_t>(std::lround(options.strong_contrast * 65536));
+  // Bits (of k) that must be strong; none for the thesis rule.
+  const int min_strong =
+      thesis ? 0
+             : static_cast<int>(std::ceil(options.min_strong_share * k - 1e-9));
   const int lights_h = model.horizontal_lights;
   LightMap& map = *out;
   if (map.light.width() != w || map.light.height() != h) {
@@ -265,8 +300,8 @@ void Codify(const Model& model,
         const int x1 = std::min(width, x0 + kTile);
         const bool fast = !thesis && k <= 16;
         if (fast) {
-          FastTile16(patterns, y, k, complements, on, off, t16, amb_q, weak_q,
-                     x0, x1, &s);
+          FastTile16(patterns, y, k, complements, on, off, t16, amb_q, strong_q,
+                     weak_q, x0, x1, &s);
         } else {
           std::fill(s.code.begin() + x0, s.code.begin() + x1, 0u);
           std::fill(s.unsure.begin() + x0, s.unsure.begin() + x1, 0u);
@@ -299,16 +334,21 @@ void Codify(const Model& model,
                   static_cast<uint32_t>(std::max(span, 0));
               // Complements compare a - c (range 2 span); without, 2a - on - b.
               s.amb[x] = static_cast<int32_t>((positive * amb_q) >> 16);
+              s.strong[x] = static_cast<int32_t>((positive * strong_q) >> 16);
               s.weak[x] = static_cast<int32_t>((positive * weak_q) >> 16);
             }
             if (k <= 16) {
               CodeTile16(patterns, y, k, complements, weak_q > 0, x0, x1, &s);
             } else {
+              std::fill(s.strong_count.begin() + x0,
+                        s.strong_count.begin() + x1, uint16_t{0});
               for (int j = 0; j < k; ++j) {
                 const uint16_t* a = patterns[j].Row(y);
                 uint32_t* __restrict code = s.code.data();
                 uint32_t* __restrict unsure = s.unsure.data();
                 const int32_t* __restrict amb = s.amb.data();
+                const int32_t* __restrict strong = s.strong.data();
+                uint16_t* __restrict count = s.strong_count.data();
                 if (complements) {
                   const uint16_t* c = patterns[j + k].Row(y);
                   for (int x = x0; x < x1; ++x) {
@@ -317,6 +357,8 @@ void Codify(const Model& model,
                     code[x] = (code[x] << 1) | static_cast<uint32_t>(d > 0);
                     unsure[x] =
                         (unsure[x] << 1) | static_cast<uint32_t>(ad < amb[x]);
+                    count[x] =
+                        static_cast<uint16_t>(count[x] + (ad >= strong[x]));
                   }
                   if (weak_q > 0)
                     for (int x = x0; x < x1; ++x) {
@@ -331,12 +373,18 @@ void Codify(const Model& model,
                     code[x] = (code[x] << 1) | static_cast<uint32_t>(d >= 0);
                     unsure[x] =
                         (unsure[x] << 1) | static_cast<uint32_t>(ad < amb[x]);
+                    count[x] =
+                        static_cast<uint16_t>(count[x] + (ad >= strong[x]));
                   }
                 }
               }
             }
           }
         }
+        // Too few clearly lit-or-dark bits: diffuse light, not a highlight.
+        if (min_strong > 0)
+          for (int x = x0; x < x1; ++x)
+            if (s.strong_count[x] < min_strong) s.valid[x] = 0;
         int32_t* light = map.light.Row(y);
         float* strength = map.strength.Row(y);
         if (fast && table) {

@@ -37,6 +37,18 @@ struct CodifyOptions {
   // continuous position, provided they are compact (see below); 0 = off.
   double ambiguous_contrast = 0.003;
   int max_ambiguous_bits = 4;  // more ambiguous bits: no normal
+  // A highlight lights a pixel from one place: most bits are clearly on or
+  // off, a few (finer than the lobe) ambiguous. A matte pixel sees the whole
+  // screen: its bits differ only by the diffuse difference between halves
+  // and stripes, which fades with finer stripes, and by noise; it would
+  // decode to a wrong code (matte bumps, 320x240: 47 000 normals off by
+  // more than 5 degrees). A pixel needs this share of its bits with a
+  // contrast of at least `strong_contrast`; 0 = off. (0.3 of the bits let
+  // matte pixels through; 0.5 at contrast 0.3 cost the glossy coin 3 % of
+  // its good pixels.)
+  double min_strong_share = 0.4;
+  double strong_contrast = 0.2;  // |pattern - complement| or |2 pattern -
+                                 // on - black| over on - black
   double max_candidate_spread =
       2.0;             // candidates farther than this (in
                        // lights) from their centroid: no normal.

@@ -32,6 +32,12 @@ fs::path SimulateSmall(const std::string& name, ModelType type,
   return dir;
 }
 
+std::size_t HasNormalCount(const NormalMap& n) {
+  std::size_t count = 0;
+  for (std::size_t i = 0; i < n.size(); ++i) count += HasNormal(n.data()[i]);
+  return count;
+}
+
 double MeanDegrees(const NormalMap& a, const NormalMap& b, long* count) {
   double sum = 0;
   *count = 0;
@@ -354,6 +360,14 @@ TEST(DiffuseFallbackTest, MatteBumpsGetPhotometricStereoNormals) {
     diffuse += r.diffuse.data()[i] == 255;
   EXPECT_GT(marked, 0);
   EXPECT_EQ(marked, diffuse);
+  // Codification reports no highlight on a matte pixel: every normal is the
+  // fallback's (before the strong-bit test it decoded diffuse differences
+  // into codes: most pixels, with errors of degrees).
+  EXPECT_EQ(diffuse, static_cast<long>(HasNormalCount(r.normals)));
+  RecoverOptions plain;
+  EXPECT_EQ(HasNormalCount(RecoverCapture(dir, plain).normals), 0);
+  plain.codify.min_strong_share = 0;  // the test can fail: without it
+  EXPECT_GT(HasNormalCount(RecoverCapture(dir, plain).normals), 96 * 72 / 2);
 }
 
 }  // namespace
