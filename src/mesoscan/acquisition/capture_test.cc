@@ -261,13 +261,13 @@ TEST(CaptureTest, FolderCameraTakesNewFilesInOrderAndTimesOut) {
   EXPECT_NE(std::string(line).find("take photo 1 now"), std::string::npos);
   ASSERT_TRUE(std::fgets(line, sizeof(line), prompts));
   EXPECT_NE(std::string(line).find("take photo 2 now"), std::string::npos);
-  std::fclose(prompts);
   try {
     camera.Grab();
     ADD_FAILURE() << "no photo, yet Grab returned";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("no new photo"), std::string::npos);
   }
+  std::fclose(prompts);  // only now: the camera prints to it
   EXPECT_THROW(FolderCamera(dir / "missing", std::chrono::milliseconds(1)),
                InputError);
   CaptureOptions o;
