@@ -137,6 +137,7 @@ long RejectSpill(const LightGrid& grid, const Setup& setup,
   auto ratio = [&](int x, int y) {
     double c = 0;
     const double r = raw_ratio(x, y, &c);
+    if (k == 0) return static_cast<float>(r);
     return c > 1e-3 ? static_cast<float>(r / std::pow(c, k)) : 0.f;
   };
   // A lobe narrower than the light spacing makes the white level lumpy (it
