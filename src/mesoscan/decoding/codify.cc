@@ -79,12 +79,12 @@ struct RowScratch {
         span(w),
         amb(w),
         weak(w),
+        strong(w),
         valid(w),
         code16(w),
         unsure16(w),
         half16(w),
         amb16(w),
-        strong(w),
         strong16(w),
         strong_count(w) {}
   std::vector<uint32_t> code, unsure;
@@ -100,59 +100,6 @@ inline uint16_t AbsDiff(uint16_t a, uint16_t b) {
   const uint16_t ab = a > b ? uint16_t(a - b) : 0,
                  ba = b > a ? uint16_t(b - a) : 0;
   return ab | ba;
-}
-
-// Codes of up to 16 bits in 16-bit lanes: twice the pixels per instruction of
-// the 32-bit path. Fills s->code and s->unsure for [x0, x1).
-void CodeTile16(const std::vector<PlaneView<const uint16_t>>& patterns, int y,
-                int k, bool complements, bool weak_check, int x0, int x1,
-                RowScratch* s) {
-  uint16_t* __restrict code = s->code16.data();
-  uint16_t* __restrict unsure = s->unsure16.data();
-  uint16_t* __restrict half = s->half16.data();
-  uint16_t* __restrict amb = s->amb16.data();
-  uint16_t* __restrict strong = s->strong16.data();
-  uint16_t* __restrict count = s->strong_count.data();
-  for (int x = x0; x < x1; ++x) {
-    code[x] = 0;
-    unsure[x] = 0;
-    count[x] = 0;
-    // Without complements: bit = 2a >= on + black <=> a >= half, and the bit
-    // is unsure when |2a - on - black| < amb <=> |a - half| < amb / 2.
-    half[x] = static_cast<uint16_t>((s->limit[x] + 1) >> 1);
-    amb[x] =
-        static_cast<uint16_t>(complements ? s->amb[x] : (s->amb[x] + 1) >> 1);
-    strong[x] = static_cast<uint16_t>(complements ? s->strong[x]
-                                                  : (s->strong[x] + 1) >> 1);
-  }
-  for (int j = 0; j < k; ++j) {
-    const uint16_t* __restrict a = patterns[j].Row(y);
-    const uint16_t* __restrict c = complements ? patterns[j + k].Row(y) : half;
-    if (complements) {
-      for (int x = x0; x < x1; ++x) {
-        code[x] = static_cast<uint16_t>((code[x] << 1) | (a[x] > c[x]));
-        unsure[x] = static_cast<uint16_t>((unsure[x] << 1) |
-                                          (AbsDiff(a[x], c[x]) < amb[x]));
-        count[x] = static_cast<uint16_t>(count[x] +
-                                         (AbsDiff(a[x], c[x]) >= strong[x]));
-      }
-      if (weak_check)
-        for (int x = x0; x < x1; ++x)
-          if (AbsDiff(a[x], c[x]) < s->weak[x]) s->valid[x] = 0;
-    } else {
-      for (int x = x0; x < x1; ++x) {
-        code[x] = static_cast<uint16_t>((code[x] << 1) | (a[x] >= c[x]));
-        unsure[x] = static_cast<uint16_t>((unsure[x] << 1) |
-                                          (AbsDiff(a[x], c[x]) < amb[x]));
-        count[x] = static_cast<uint16_t>(count[x] +
-                                         (AbsDiff(a[x], c[x]) >= strong[x]));
-      }
-    }
-  }
-  for (int x = x0; x < x1; ++x) {
-    s->code[x] = code[x];
-    s->unsure[x] = unsure[x];
-  }
 }
 
 // The whole decision for codes of up to 16 bits (the common case: 4096
@@ -337,45 +284,41 @@ void Codify(const Model& model,
               s.strong[x] = static_cast<int32_t>((positive * strong_q) >> 16);
               s.weak[x] = static_cast<int32_t>((positive * weak_q) >> 16);
             }
-            if (k <= 16) {
-              CodeTile16(patterns, y, k, complements, weak_q > 0, x0, x1, &s);
-            } else {
-              std::fill(s.strong_count.begin() + x0,
-                        s.strong_count.begin() + x1, uint16_t{0});
-              for (int j = 0; j < k; ++j) {
-                const uint16_t* a = patterns[j].Row(y);
-                uint32_t* __restrict code = s.code.data();
-                uint32_t* __restrict unsure = s.unsure.data();
-                const int32_t* __restrict amb = s.amb.data();
-                const int32_t* __restrict strong = s.strong.data();
-                uint16_t* __restrict count = s.strong_count.data();
-                if (complements) {
-                  const uint16_t* c = patterns[j + k].Row(y);
+            std::fill(s.strong_count.begin() + x0, s.strong_count.begin() + x1,
+                      uint16_t{0});
+            for (int j = 0; j < k; ++j) {
+              const uint16_t* a = patterns[j].Row(y);
+              uint32_t* __restrict code = s.code.data();
+              uint32_t* __restrict unsure = s.unsure.data();
+              const int32_t* __restrict amb = s.amb.data();
+              const int32_t* __restrict strong = s.strong.data();
+              uint16_t* __restrict count = s.strong_count.data();
+              if (complements) {
+                const uint16_t* c = patterns[j + k].Row(y);
+                for (int x = x0; x < x1; ++x) {
+                  const int32_t d = int32_t(a[x]) - int32_t(c[x]);
+                  const int32_t ad = d < 0 ? -d : d;
+                  code[x] = (code[x] << 1) | static_cast<uint32_t>(d > 0);
+                  unsure[x] =
+                      (unsure[x] << 1) | static_cast<uint32_t>(ad < amb[x]);
+                  count[x] =
+                      static_cast<uint16_t>(count[x] + (ad >= strong[x]));
+                }
+                if (weak_q > 0)
                   for (int x = x0; x < x1; ++x) {
                     const int32_t d = int32_t(a[x]) - int32_t(c[x]);
-                    const int32_t ad = d < 0 ? -d : d;
-                    code[x] = (code[x] << 1) | static_cast<uint32_t>(d > 0);
-                    unsure[x] =
-                        (unsure[x] << 1) | static_cast<uint32_t>(ad < amb[x]);
-                    count[x] =
-                        static_cast<uint16_t>(count[x] + (ad >= strong[x]));
+                    if ((d < 0 ? -d : d) < s.weak[x]) s.valid[x] = 0;
                   }
-                  if (weak_q > 0)
-                    for (int x = x0; x < x1; ++x) {
-                      const int32_t d = int32_t(a[x]) - int32_t(c[x]);
-                      if ((d < 0 ? -d : d) < s.weak[x]) s.valid[x] = 0;
-                    }
-                } else {
-                  const int32_t* __restrict limit = s.limit.data();
-                  for (int x = x0; x < x1; ++x) {
-                    const int32_t d = 2 * int32_t(a[x]) - limit[x];
-                    const int32_t ad = d < 0 ? -d : d;
-                    code[x] = (code[x] << 1) | static_cast<uint32_t>(d >= 0);
-                    unsure[x] =
-                        (unsure[x] << 1) | static_cast<uint32_t>(ad < amb[x]);
-                    count[x] =
-                        static_cast<uint16_t>(count[x] + (ad >= strong[x]));
-                  }
+              } else {
+                const int32_t* __restrict limit = s.limit.data();
+                for (int x = x0; x < x1; ++x) {
+                  const int32_t d = 2 * int32_t(a[x]) - limit[x];
+                  const int32_t ad = d < 0 ? -d : d;
+                  code[x] = (code[x] << 1) | static_cast<uint32_t>(d >= 0);
+                  unsure[x] =
+                      (unsure[x] << 1) | static_cast<uint32_t>(ad < amb[x]);
+                  count[x] =
+                      static_cast<uint16_t>(count[x] + (ad >= strong[x]));
                 }
               }
             }

@@ -177,10 +177,11 @@ TEST(MeshTest, FilesHoldTheHeightsAndTriangles) {
   EXPECT_EQ(png(3, 2), 0);
   for (int y = 0; y < 3; ++y)
     for (int x = 0; x < 4; ++x)
-      if (std::isfinite(z(x, y)))
+      if (std::isfinite(z(x, y))) {
         EXPECT_NEAR(j["offset_mm"].get<double>() +
                         (png(x, y) - 1) * j["mm_per_unit"].get<double>(),
                     z(x, y), j["mm_per_unit"].get<double>());
+      }
   WriteHeightExr(dir / "h.exr", z);
   EXPECT_GT(fs::file_size(dir / "h.exr"), 0u);
 }
