@@ -40,10 +40,7 @@ std::vector<Frame> Frames(const Model& model) {
 std::vector<Plane<uint8_t>> Shown(const Model& model, const LightGrid* grid,
                                   const Setup& setup, int pattern) {
   if (pattern < 0) return UniformScreenImages(setup, pattern == -1 ? 0 : 255);
-  std::vector<Plane<uint8_t>> out;
-  for (int s = 0; s < static_cast<int>(setup.screens.size()); ++s)
-    out.push_back(RenderPatternImage(model, grid, setup, pattern, s));
-  return out;
+  return RenderPatternScreens(model, grid, setup, pattern);
 }
 
 // progress.json: the frames already taken, with the model's name and count,

@@ -67,9 +67,8 @@ int RunDisplay(int argc, char** argv) {
               std::to_string(pattern) + " is not below the model's " +
                   std::to_string(model.num_patterns()) + " patterns");
       const std::optional<LightGrid> grid = LightGridOf(model, setup);
-      for (int s = 0; s < static_cast<int>(setup.screens.size()); ++s)
-        images.push_back(RenderPatternImage(model, grid ? &*grid : nullptr,
-                                            setup, pattern, s));
+      images =
+          RenderPatternScreens(model, grid ? &*grid : nullptr, setup, pattern);
     } else if (!image_path.empty()) {
       const Plane<uint8_t> image = ReadGray8(image_path);
       bool found = screen_name.empty();

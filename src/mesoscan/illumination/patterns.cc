@@ -73,14 +73,23 @@ std::vector<Plane<uint8_t>> UniformScreenImages(const Setup& setup,
   return out;
 }
 
+std::vector<Plane<uint8_t>> RenderPatternScreens(const Model& model,
+                                                 const LightGrid* grid,
+                                                 const Setup& setup,
+                                                 int pattern) {
+  std::vector<Plane<uint8_t>> out;
+  for (int s = 0; s < static_cast<int>(setup.screens.size()); ++s)
+    out.push_back(RenderPatternImage(model, grid, setup, pattern, s));
+  return out;
+}
+
 std::vector<std::vector<Plane<uint8_t>>> RenderPatternImages(
     const Model& model, const Setup& setup) {
   const std::optional<LightGrid> grid = LightGridOf(model, setup);
-  std::vector<std::vector<Plane<uint8_t>>> images(model.num_patterns());
+  std::vector<std::vector<Plane<uint8_t>>> images;
   for (int p = 0; p < model.num_patterns(); ++p)
-    for (int s = 0; s < static_cast<int>(setup.screens.size()); ++s)
-      images[p].push_back(
-          RenderPatternImage(model, grid ? &*grid : nullptr, setup, p, s));
+    images.push_back(
+        RenderPatternScreens(model, grid ? &*grid : nullptr, setup, p));
   return images;
 }
 

@@ -21,6 +21,11 @@ std::optional<LightGrid> LightGridOf(const Model& model, const Setup& setup);
 // `grid` is the model's light grid; null for PHASESHIFT models.
 Plane<uint8_t> RenderPatternImage(const Model& model, const LightGrid* grid,
                                   const Setup& setup, int pattern, int screen);
+// One pattern on every screen, in the setup's screen order.
+std::vector<Plane<uint8_t>> RenderPatternScreens(const Model& model,
+                                                 const LightGrid* grid,
+                                                 const Setup& setup,
+                                                 int pattern);
 // Every pattern on every screen: [pattern][screen].
 std::vector<std::vector<Plane<uint8_t>>> RenderPatternImages(
     const Model& model, const Setup& setup);
