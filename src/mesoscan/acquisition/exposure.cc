@@ -62,23 +62,23 @@ Plane<uint16_t> MergeBracket(const std::vector<Plane<uint16_t>>& photos,
                              const std::vector<double>& exposures,
                              uint16_t saturation) {
   MESO_CHECK(!photos.empty() && photos.size() == exposures.size());
-  const double shortest = *std::min_element(exposures.begin(), exposures.end());
   const std::size_t shortest_index =
       std::min_element(exposures.begin(), exposures.end()) - exposures.begin();
+  const double shortest = exposures[shortest_index];
   Plane<uint16_t> out(photos[0].width(), photos[0].height());
   for (std::size_t i = 0; i < out.size(); ++i) {
-    // Weights proportional to exposure: the maximum-likelihood mean under
-    // shot noise, expressed at the shortest exposure.
+    // Weights proportional to exposure, the maximum-likelihood mean under
+    // shot noise: sum_k e_k (v_k / e_k) / sum_k e_k, at the shortest exposure.
     double sum = 0, weight = 0;
     for (std::size_t k = 0; k < photos.size(); ++k) {
       const uint16_t v = photos[k].data()[i];
       if (v >= saturation) continue;
-      sum += v * (shortest / exposures[k]) * exposures[k];
+      sum += v;
       weight += exposures[k];
     }
-    out.data()[i] = weight > 0
-                        ? static_cast<uint16_t>(std::lround(sum / weight))
-                        : photos[shortest_index].data()[i];
+    out.data()[i] =
+        weight > 0 ? static_cast<uint16_t>(std::lround(shortest * sum / weight))
+                   : photos[shortest_index].data()[i];
   }
   return out;
 }

@@ -138,14 +138,14 @@ void FinishRecoverOptions(const RecoverFlags& f, RecoverOptions* o) {
 
 void AddRigOptions(CLI::App* app, RigOptions* o, RigFlags* f,
                    bool with_camera) {
+  app->add_option("--monitors", f->monitors,
+                  "SDL monitor per setup screen, e.g. 1,0 (default: screen i "
+                  "on monitor i; mesoscan display --list)");
+  if (!with_camera) return;  // `mesoscan display` always shows full screen
   app->add_option("--display", o->display,
                   "sdl (full screen on the setup's monitors), none, or auto "
                   "(sdl unless the camera is sim or video)")
       ->capture_default_str();
-  app->add_option("--monitors", f->monitors,
-                  "SDL monitor per setup screen, e.g. 1,0 (default: screen i "
-                  "on monitor i; mesoscan display --list)");
-  if (!with_camera) return;
   app->add_option("--camera", o->camera,
                   "sim | webcam:N | video:PATH | gphoto2 | gphoto2:MODEL@PORT "
                   "| folder:DIR")
