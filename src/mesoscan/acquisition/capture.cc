@@ -139,7 +139,7 @@ CaptureReport CaptureScan(const fs::path& dir, const Model& model,
     if (report.exposure != 1) camera->SetExposure(report.exposure);
   } else if (options.auto_exposure) {
     const AutoExposureResult ae =
-        AutoExpose(display, Shown(model, nullptr, setup, -2), camera,
+        AutoExpose(display, UniformScreenImages(setup, 255), camera,
                    options.auto_exposure_options);
     report.exposure = ae.relative;
     if (progress)
@@ -167,27 +167,23 @@ CaptureReport CaptureScan(const fs::path& dir, const Model& model,
                        " frames; run the same command again to resume");
     display->Show(Shown(model, grid ? &*grid : nullptr, setup, frame.pattern));
     if (options.settle.count() > 0) std::this_thread::sleep_for(options.settle);
-    // A camera or disk failure stops here with what is kept said.
-    const auto kept = [&](const InputError& e) {
-      return InputError(std::string(e.what()) + " (" +
-                        std::to_string(report.resumed + report.taken) +
-                        " frames kept; run the same command again to resume)");
-    };
     try {
       const Plane<uint16_t> image =
           TakeFrame(camera, setup, options, report.exposure, frame.file);
       if (frame.pattern == -2) {
         long high = 0;
         for (std::size_t i = 0; i < image.size(); ++i)
-          high += image.data()[i] >= 0.98 * 65535;
+          high += image.data()[i] >= kSaturatedLevel * 65535;
         report.saturated = static_cast<double>(high) / image.size();
       }
       WriteGray16(dir / frame.file, image);
       state["done"].push_back(frame.file);
       state["times"][frame.file] = Now();
       WriteTextFile(progress_path, state.dump(1) + "\n");
-    } catch (const InputError& e) {
-      throw kept(e);
+    } catch (const InputError& e) {  // camera or disk: say what is kept
+      throw InputError(std::string(e.what()) + " (" +
+                       std::to_string(report.resumed + report.taken) +
+                       " frames kept; run the same command again to resume)");
     }
     ++report.taken;
     if (progress) {

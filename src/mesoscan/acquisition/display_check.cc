@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
+#include "mesoscan/acquisition/exposure.h"
 #include "mesoscan/illumination/patterns.h"
 #include "mesoscan/util/error.h"
 #include "mesoscan/util/file.h"
@@ -26,7 +27,7 @@ std::vector<std::size_t> LitPixels(const Plane<uint16_t>& white,
   std::vector<std::size_t> out;
   for (std::size_t i = 0; i < white.size(); ++i)
     if (white.data()[i] - black.data()[i] >= min_signal * 65535 &&
-        (!unsaturated || white.data()[i] < 0.98 * 65535))
+        (!unsaturated || white.data()[i] < kSaturatedLevel * 65535))
       out.push_back(i);
   return out;
 }

@@ -49,9 +49,10 @@ AutoExposureResult AutoExpose(Display* display,
     // Saturated: the true level is unknown, so step down 4x; otherwise aim
     // at the target (linear sensor), at most 16x per step.
     const double factor =
-        r.level >= 0.98 ? 0.25
-                        : std::clamp(options.target / std::max(r.level, 1e-4),
-                                     1.0 / 16, 16.0);
+        r.level >= kSaturatedLevel
+            ? 0.25
+            : std::clamp(options.target / std::max(r.level, 1e-4), 1.0 / 16,
+                         16.0);
     want = r.relative * factor;
   }
   r.steps = std::min(r.steps, options.max_steps);

@@ -10,6 +10,10 @@
 
 namespace mesoscan {
 
+// A pixel at or above this fraction of full scale counts as saturated (the
+// sensor's clipping is not sharp at the top).
+constexpr double kSaturatedLevel = 0.98;
+
 struct AutoExposureOptions {
   double percentile = 0.999;  // of the white frame's pixels: the highlights
   double target = 0.8;        // that percentile's aim, fraction of full scale
