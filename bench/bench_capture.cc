@@ -38,13 +38,6 @@ const Plane<uint16_t>& Photo() {
   return photo;
 }
 
-Setup ThesisCamera() {
-  TwoScreenOptions o;
-  o.camera_width = kWidth;
-  o.camera_height = kHeight;
-  return MakeTwoScreenSetup(o);
-}
-
 double MaxRssMb() {
   rusage u;
   getrusage(RUSAGE_SELF, &u);
@@ -66,7 +59,7 @@ void BM_WritePngOnly(benchmark::State& state) {
 }
 
 void BM_CaptureScan(benchmark::State& state) {
-  const Setup setup = ThesisCamera();
+  const Setup setup = ThesisCameraSetup();
   const int lights = static_cast<int>(state.range(1));
   const Model model = CreateModel(ModelType::kGrayComplements, lights, lights);
   InstantCamera camera(&Photo());

@@ -62,10 +62,7 @@ void BM_Codify13(benchmark::State& state) {
 // Codification plus the normal of every pixel (the whole one-pass recovery).
 void BM_CodifyAndNormals13(benchmark::State& state) {
   const auto views = ViewsOf(Images());
-  TwoScreenOptions o;
-  o.camera_width = kWidth;
-  o.camera_height = kHeight;
-  const Setup setup = MakeTwoScreenSetup(o);
+  const Setup setup = ThesisCameraSetup();
   const LightGrid grid(setup, 64, 64);
   const SurfacePoints points(setup);
   LightMap map;

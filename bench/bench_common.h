@@ -7,6 +7,7 @@
 #include <random>
 #include <vector>
 
+#include "mesoscan/geometry/default_setups.h"
 #include "mesoscan/illumination/model.h"
 #include "mesoscan/util/image.h"
 #include "mesoscan/util/parallel.h"
@@ -14,6 +15,14 @@
 namespace mesoscan::bench {
 
 constexpr int kWidth = 4500, kHeight = 3000;
+
+// The thesis's two-screen setup with its camera's size.
+inline Setup ThesisCameraSetup() {
+  TwoScreenOptions o;
+  o.camera_width = kWidth;
+  o.camera_height = kHeight;
+  return MakeTwoScreenSetup(o);
+}
 
 inline std::vector<Plane<uint16_t>> MakePatternImages(const Model& model,
                                                       int width = kWidth,

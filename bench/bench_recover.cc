@@ -30,10 +30,7 @@ const fs::path& CaptureDir() {
     }
     if (fs::exists(d / "manifest.json")) return d;  // made by an earlier run
     fs::create_directories(d);
-    TwoScreenOptions o;
-    o.camera_width = kWidth;
-    o.camera_height = kHeight;
-    WriteSetup(m.setup, MakeTwoScreenSetup(o));
+    WriteSetup(m.setup, ThesisCameraSetup());
     WriteModel(m.model, model);
     const auto images = MakePatternImages(model);
     ParallelFor(0, model.num_patterns(), [&](long b, long e) {

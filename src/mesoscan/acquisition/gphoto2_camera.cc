@@ -91,8 +91,8 @@ GPhoto2Camera::GPhoto2Camera(const GPhoto2Options& options)
     for (int i = 0; i < gp_widget_count_choices(w); ++i) {
       const char* c = nullptr;
       gp_widget_get_choice(w, i, &c);
-      if (c && ShutterSeconds(c) > 0)
-        shutter_speeds_.push_back({c, ShutterSeconds(c)});
+      const double seconds = c ? ShutterSeconds(c) : 0;
+      if (seconds > 0) shutter_speeds_.push_back({c, seconds});
     }
     gp_widget_free(w);
   }
