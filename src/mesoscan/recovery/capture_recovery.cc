@@ -250,9 +250,6 @@ Recovery RecoverCapture(const fs::path& dir, const RecoverOptions& options) {
     RejectSpill(grid, r.setup, points, white.View(), options.spill, &r.lights);
   }
   r.normals = NormalsFromLights(grid, points, r.lights);
-  r.confidence = Plane<float>(w, h, 0.f);
-  for (std::size_t i = 0; i < r.confidence.size(); ++i)
-    r.confidence.data()[i] = HasNormal(r.normals.data()[i]) ? 1.f : 0.f;
   if (options.diffuse_fallback) {
     Require(!images.empty(), where,
             "the diffuse fallback needs pattern images, not single lights");
@@ -282,13 +279,14 @@ void WriteRecovery(const fs::path& out_dir, const Recovery& r) {
         mask.data()[i] = r.diffuse.data()[i] ? 128 : 255;
     WriteGray8(out_dir / "mask.png", mask);
   }
-  if (!r.confidence.empty()) {
-    Plane<uint8_t> c(r.confidence.width(), r.confidence.height());
-    for (std::size_t i = 0; i < c.size(); ++i)
-      c.data()[i] = static_cast<uint8_t>(
-          std::lround(255 * std::clamp(r.confidence.data()[i], 0.f, 1.f)));
-    WriteGray8(out_dir / "confidence.png", c);
-  }
+  Plane<uint8_t> c(r.normals.width(), r.normals.height());
+  for (std::size_t i = 0; i < c.size(); ++i)
+    c.data()[i] =
+        r.confidence.empty()
+            ? (HasNormal(r.normals.data()[i]) ? 255 : 0)
+            : static_cast<uint8_t>(std::lround(
+                  255 * std::clamp(r.confidence.data()[i], 0.f, 1.f)));
+  WriteGray8(out_dir / "confidence.png", c);
   if (!r.gloss.empty())
     WriteNpy(out_dir / "gloss.npy",
              {std::size_t(r.gloss.height()), std::size_t(r.gloss.width())},

@@ -58,7 +58,8 @@ struct Recovery {
   PhaseMap positions;  // kPhase
   NormalMap normals;   // camera frame, NaN where none
   // Per pixel, 0..1: how much the normal can be trusted (kPhase: the finest
-  // period's relative contrast; others: 1 where there is a normal).
+  // period's relative contrast). Empty for the light-grid methods: 1 where
+  // there is a normal (a 4 bytes/pixel plane would say no more).
   Plane<float> confidence;
   // Per pixel Phong exponent of the lobe, from its width on the screen
   // (kPhase; NaN where the periods could not tell, e.g. a mirror).
