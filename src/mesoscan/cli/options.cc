@@ -110,8 +110,19 @@ void AddRecoverOptions(CLI::App* app, RecoverOptions* o, RecoverFlags* f) {
                   "prediction (a crease fits none)")
       ->capture_default_str();
   app->add_option("--edge-margin", o->phase.edge_margin,
-                  "phase: reject positions within 1/2 px + this many lobe "
-                  "sigmas of a screen edge")
+                  "phase: positions within 1/2 px + this many lobe sigmas of "
+                  "a screen edge must pass the white-level test")
+      ->capture_default_str();
+  app->add_option("--edge-white-ratio", o->phase.edge_white_ratio,
+                  "phase: ... their white level must be at least this share "
+                  "of the brightest interior neighbour's (> 1: reject all)")
+      ->capture_default_str();
+  app->add_option("--min-white-share", o->phase.min_white_share,
+                  "phase: every position's white level must be at least this "
+                  "share of the brightest interior neighbour's (0: off)")
+      ->capture_default_str();
+  app->add_option("--edge-window", o->phase.edge_window,
+                  "phase: ... among neighbours within this many pixels")
       ->capture_default_str();
   app->add_option("--sigma-spatial", o->bilateral.sigma_spatial,
                   "filter: pixels")

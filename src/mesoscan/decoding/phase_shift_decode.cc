@@ -135,6 +135,64 @@ AxisResult DecodeAxis(const std::vector<double>& periods, const double* w,
   return out;
 }
 
+// A lobe cut by a screen edge (or the gap) loses part of its light: its white
+// level falls below that of neighbours whose lobes lie wholly on a screen.
+// Positions near an edge are kept only when their white level shows no cut;
+// any position only when most of its footprint reflects a screen (against
+// the brightest white of the blocks around it: a whole region can be dim).
+void RejectCutLobes(const Plane<uint8_t>& near_edge,
+                    const PhaseDecodeOptions& options, PhaseMap* map) {
+  const int width = near_edge.width(), height = near_edge.height();
+  auto reference_pixel = [&](int u, int v) {
+    return !near_edge(u, v) && std::isfinite(map->x(u, v));
+  };
+  // Brightest reference white per block of b x b pixels.
+  const int b = std::max(8, std::min(width, height) / 16);
+  const int bw = (width + b - 1) / b, bh = (height + b - 1) / b;
+  std::vector<float> block(static_cast<std::size_t>(bw) * bh, 0.f);
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x)
+      if (reference_pixel(x, y)) {
+        float& m = block[(y / b) * bw + x / b];
+        m = std::max(m, map->white(x, y));
+      }
+  const int r = options.edge_window;
+  std::vector<uint8_t> keep(near_edge.size(), 0);
+  ParallelFor(0, height, [&](long y0, long y1) {
+    for (long yl = y0; yl < y1; ++yl) {
+      const int y = static_cast<int>(yl);
+      for (int x = 0; x < width; ++x) {
+        if (!std::isfinite(map->x(x, y))) continue;
+        const float white = map->white(x, y);
+        float wide = 0;
+        for (int v = std::max(0, y / b - 1); v <= std::min(bh - 1, y / b + 1);
+             ++v)
+          for (int u = std::max(0, x / b - 1); u <= std::min(bw - 1, x / b + 1);
+               ++u)
+            wide = std::max(wide, block[v * bw + u]);
+        bool ok = white >= options.min_white_share * wide;
+        if (ok && near_edge(x, y)) {
+          float local = 0;
+          for (int v = std::max(0, y - r); v <= std::min(height - 1, y + r);
+               ++v)
+            for (int u = std::max(0, x - r); u <= std::min(width - 1, x + r);
+                 ++u)
+              if (reference_pixel(u, v))
+                local = std::max(local, map->white(u, v));
+          ok = local > 0 && white >= options.edge_white_ratio * local;
+        }
+        keep[static_cast<std::size_t>(y) * width + x] = ok;
+      }
+    }
+  });
+  for (std::size_t i = 0; i < keep.size(); ++i)
+    if (!keep[i]) {
+      map->x.data()[i] = map->y.data()[i] = kNaN;
+      map->modulation.data()[i] = 0;
+      map->blur.data()[i] = kNaN;
+    }
+}
+
 }  // namespace
 
 void PhaseDecodeOptions::Check() const {
@@ -149,6 +207,11 @@ void PhaseDecodeOptions::Check() const {
   Require(max_disagreement > 0 && max_disagreement < 0.5, w,
           "max disagreement must be in (0, 0.5)");
   Require(edge_margin >= 0, w, "edge margin must be >= 0");
+  Require(edge_white_ratio > 0, w, "edge white ratio must be positive");
+  Require(min_white_share >= 0 && min_white_share <= 1, w,
+          "min white share must be in [0, 1]");
+  Require(edge_window >= 1 && edge_window <= 64, w,
+          "edge window must be 1 to 64 pixels");
   Require(lobe_tolerance > 0, w, "lobe tolerance must be positive");
 }
 
@@ -197,6 +260,8 @@ PhaseMap DecodePhaseShift(
   for (int f = 1; f < nf; ++f)
     if (periods[f] > periods[coarsest]) coarsest = f;
   PhaseMap map(width, height);
+  // 1: decoded within the edge margin, to be tested against its neighbours.
+  Plane<uint8_t> near_edge(width, height, 0);
   constexpr double kScale = 1.0 / 65535.0;
   ParallelFor(0, height, [&](long y0, long y1) {
     std::vector<double> w(2 * nf), r(2 * nf);
@@ -241,12 +306,14 @@ PhaseMap DecodePhaseShift(
         const Screen& sc = setup.screens[screen];
         const double sigma = std::max(std::isfinite(ax.blur) ? ax.blur : 0.0,
                                       std::isfinite(ay.blur) ? ay.blur : 0.0);
+        auto inside = [&](double margin) {
+          return sx >= margin && sx <= sc.width_px - margin &&
+                 ay.position >= margin && ay.position <= sc.height_px - margin;
+        };
+        if (!inside(0.5)) continue;
         // A lobe of a few pixels (or noise in its estimate) cannot bias much.
-        const double margin =
-            0.5 + (sigma > kMinLobePx ? options.edge_margin * sigma : 0.0);
-        if (sx < margin || sx > sc.width_px - margin || ay.position < margin ||
-            ay.position > sc.height_px - margin)
-          continue;
+        if (sigma > kMinLobePx && !inside(0.5 + options.edge_margin * sigma))
+          near_edge(x, y) = 1;
         map.x(x, y) = static_cast<float>(ax.position);
         map.y(x, y) = static_cast<float>(ay.position);
         map.modulation(x, y) =
@@ -256,6 +323,7 @@ PhaseMap DecodePhaseShift(
       }
     }
   });
+  RejectCutLobes(near_edge, options, &map);
   return map;
 }
 

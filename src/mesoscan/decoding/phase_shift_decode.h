@@ -15,10 +15,10 @@
 namespace mesoscan {
 
 struct PhaseDecodeOptions {
-  double min_white = 0.01;      // white - black below this (fraction of full
-                                // scale): no highlight
-  double min_modulation = 0.2;  // a period counts when its contrast is at
-                                // least this share of the best period's
+  double min_white = 0.01;       // white - black below this (fraction of full
+                                 // scale): no highlight
+  double min_modulation = 0.2;   // a period counts when its contrast is at
+                                 // least this share of the best period's
   double min_amplitude = 0.003;  // ... and its amplitude at least this
                                  // (fraction of full scale: above noise)
   double trusted_modulation = 0.5;  // a period this contrasty (share of
@@ -31,11 +31,20 @@ struct PhaseDecodeOptions {
   // Every period's relative contrast must lie within this of what one
   // Gaussian lobe (fitted to the coarsest and finest) predicts; else the
   // footprint saw two places (a crease, an edge): rejected.
-  double lobe_tolerance = 0.15;  // share of the best contrast; 1: off
-  double edge_margin = 2.0;     // reject positions closer to a screen edge than
-                                // 1/2 pixel + this many lobe sigmas: a lobe cut
-                                // by the edge has a biased centroid
-  void Check() const;           // throws InputError
+  double lobe_tolerance = 0.35;  // share of the best contrast; 1: off
+  double edge_margin = 1.0;      // positions closer to a screen edge than
+                                 // 1/2 pixel + this many lobe sigmas may have a
+                                 // lobe cut by the edge (a biased centroid) ...
+  double edge_white_ratio = 0.97;  // ... and are kept only when their white
+                                   // level is at least this share of the
+                                   // brightest interior neighbour's (an uncut
+                                   // lobe); above 1: always rejected
+  int edge_window = 4;  // neighbours within this many pixels (x and y)
+  // Any position needs a white level of at least this share of the brightest
+  // interior neighbour's: a footprint that mostly reflects no screen (a
+  // facet tilted away) decodes the facet that does, maybe not its centre's.
+  double min_white_share = 0.7;  // 0: off
+  void Check() const;            // throws InputError
 };
 
 struct PhaseMap {

@@ -124,24 +124,53 @@ TEST(PhaseShiftDecodeTest, MicroPeriodsAloneAreSearched) {
   EXPECT_LT(worst, 0.5);
 }
 
-TEST(PhaseShiftDecodeTest, GlossyLobeWidthIsMeasuredAndEdgesRejected) {
+TEST(PhaseShiftDecodeTest, GlossyLobeWidthIsMeasuredAndCutLobesRejected) {
   const mesoscan::Setup setup = SmallDesktop();
   const Model m = CreatePhaseShiftModel({2048, 256, 64}, 4);
   const double sigma = 12;  // contrast 0.99, 0.69 and 0.0 at P = 64: unused
-  const Scene s = MakeScene(m, setup, 60, 50, sigma, 0.001, 3);
+  Scene s = MakeScene(m, setup, 60, 50, sigma, 0.001, 3);
+  // Lobes within one sigma of a screen edge lose part of their light to it:
+  // 20 % (the edge test's business) or 50 % (dim for any pixel).
+  auto edge_distance = [&](std::size_t i) {
+    double sx = 0;
+    ScreenAtDesktopX(setup, s.x[i], &sx);
+    return std::min({sx, 1024 - sx, s.y[i], 600 - s.y[i]});
+  };
+  std::vector<double> kept_share(s.x.size(), 1.0);
+  for (std::size_t i = 0; i < s.x.size(); ++i) {
+    if (edge_distance(i) > sigma) continue;
+    kept_share[i] = i % 2 ? 0.8 : 0.5;
+    auto cut = [&](Plane<uint16_t>* image) {
+      const double b = s.black.data()[i];
+      image->data()[i] = static_cast<uint16_t>(
+          std::lround(b + kept_share[i] * (image->data()[i] - b)));
+    };
+    for (auto& image : s.images) cut(&image);
+    cut(&s.white);
+  }
   const PhaseMap map = DecodeScene(m, setup, s);
   double coverage, worst, mean;
-  Measure(s, map, setup, 0.5 + 2 * sigma + 2, &coverage, &worst, &mean);
+  Measure(s, map, setup, 0.5 + sigma + 2, &coverage, &worst, &mean);
   EXPECT_GT(coverage, 0.98);
   EXPECT_LT(worst, 0.5);
-  // Nothing within 2 sigma of an edge, and the lobe width within 10 %.
+  long cut = 0, near_uncut = 0, near_uncut_kept = 0;
   for (std::size_t i = 0; i < s.x.size(); ++i) {
-    if (!std::isfinite(map.x.data()[i])) continue;
-    double sx = 0;
-    ScreenAtDesktopX(setup, map.x.data()[i], &sx);
-    EXPECT_GT(std::min(sx, 1024 - sx), 2 * sigma * 0.9);
-    EXPECT_NEAR(map.blur.data()[i], sigma, 0.1 * sigma);
+    const bool decoded = std::isfinite(map.x.data()[i]);
+    if (kept_share[i] < 1) {
+      ++cut;
+      EXPECT_FALSE(decoded) << "a lobe cut to " << kept_share[i];
+    } else if (edge_distance(i) < 2 * sigma && edge_distance(i) > 1) {
+      // Within the edge margin but whole: the white level clears it.
+      ++near_uncut;
+      near_uncut_kept += decoded;
+    }
+    if (decoded) {
+      EXPECT_NEAR(map.blur.data()[i], sigma, 0.1 * sigma);
+    }
   }
+  EXPECT_GT(cut, 50);
+  EXPECT_GT(near_uncut, 50);
+  EXPECT_GT(near_uncut_kept, 0.9 * near_uncut);
 }
 
 TEST(PhaseShiftDecodeTest, DarkPixelsAndDisagreeingPeriodsGetNoPosition) {

@@ -171,14 +171,15 @@ TEST(CaptureRecoveryTest, FailedRecoveryWritesNothing) {
 namespace mesoscan {
 namespace {
 
-// A PHASESHIFT capture of `sample` at 96x72, rendered from the pattern images.
+// A PHASESHIFT capture of `sample` (96x72 unless `width` is given, 4:3),
+// rendered from the pattern images.
 fs::path SimulatePhase(const std::string& name, const std::string& sample,
                        bool mirror, double phong, int footprint = 3,
-                       bool relief_heights = false) {
+                       bool relief_heights = false, int width = 96) {
   const fs::path dir = FreshTempDir(name);
   TwoScreenOptions o;
-  o.camera_width = 96;
-  o.camera_height = 72;
+  o.camera_width = width;
+  o.camera_height = width * 3 / 4;
   SimulateOptions options;
   options.render.perfect_mirror = mirror;
   options.render.footprint_samples = footprint;
@@ -231,6 +232,46 @@ TEST(PhaseRecoveryTest, MirrorNormalsAreNotQuantised) {
         confident += r.confidence.data()[i] > 0.5;
       }
     EXPECT_GT(confident, 0.8 * with_normal) << sample;
+  }
+}
+
+// Normals more than `degrees` from the truth at their pixel centre.
+long WrongNormals(const fs::path& dir, const Recovery& r, double degrees) {
+  const NormalMap truth = ReadNormalsNpy(dir / "truth" / "normals.npy");
+  long wrong = 0;
+  for (std::size_t i = 0; i < truth.size(); ++i) {
+    const Eigen::Vector3f a = r.normals.data()[i], b = truth.data()[i];
+    if (HasNormal(a) && HasNormal(b) &&
+        std::atan2(a.cross(b).norm(), a.dot(b)) > degrees * M_PI / 180)
+      ++wrong;
+  }
+  return wrong;
+}
+
+TEST(PhaseRecoveryTest, FootprintsThatMostlySeeNoScreenAreRejected) {
+  // A 3x3-sampled footprint on a brick edge or the coin's rim has facets
+  // that reflect no screen: the rest decodes cleanly to a normal that need
+  // not be the pixel centre's (tens of degrees off). Their white level gives
+  // them away; without the test many are reported. (The coin keeps a few at
+  // this size whose footprint sees two screen places: its rim changes its
+  // normal by 20-40 degrees from one pixel to the next.)
+  for (const char* sample : {"wall", "coin"}) {
+    const fs::path dir = SimulatePhase(std::string("phase_mixed_") + sample,
+                                       sample, true, 200, 3, false, 192);
+    const Recovery r = RecoverCapture(dir, RecoverOptions());
+    long with_normal = 0;
+    for (std::size_t i = 0; i < r.normals.size(); ++i)
+      with_normal += HasNormal(r.normals.data()[i]);
+    const long wrong = WrongNormals(dir, r, 5);
+    EXPECT_LE(wrong, 0.001 * with_normal) << sample;
+    double mean, coverage;
+    Score(dir, r, &mean, &coverage);
+    EXPECT_GT(coverage, 0.4) << sample;
+    RecoverOptions off;
+    off.phase.min_white_share = 0;
+    EXPECT_GT(WrongNormals(dir, RecoverCapture(dir, off), 5),
+              10 * std::max(1L, wrong))
+        << sample;
   }
 }
 
