@@ -90,6 +90,10 @@ void AddRecoverOptions(CLI::App* app, RecoverOptions* o, RecoverFlags* f) {
   app->add_flag("--diffuse-fallback", o->diffuse_fallback,
                 "photometric-stereo normals for pixels without a highlight "
                 "(mask.png 128)");
+  app->add_option("--noise-factor", o->phase.noise_factor,
+                  "phase: ... and at least this many times the amplitude "
+                  "noise estimated from the capture (0: off)")
+      ->capture_default_str();
   app->add_option("--min-amplitude", o->phase.min_amplitude,
                   "phase: smallest amplitude a period needs, fraction of full "
                   "scale")

@@ -32,15 +32,16 @@ struct AxisScratch {
 // One axis of one pixel: wrapped positions w[f] and relative amplitudes
 // r[f] of every period.
 AxisResult DecodeAxis(const std::vector<double>& periods, const double* w,
-                      const double* r, double level, double extent,
-                      const PhaseDecodeOptions& options, AxisScratch* scratch) {
+                      const double* r, double level, double min_amplitude,
+                      double extent, const PhaseDecodeOptions& options,
+                      AxisScratch* scratch) {
   AxisResult out;
   const int nf = static_cast<int>(periods.size());
   // Levels with contrast, coarse to fine. Contrast counts relative to the
   // best period's: a dielectric's white level is mostly diffuse light.
   const double best_r = *std::max_element(r, r + nf);
-  const double min_r = std::max(options.min_modulation * best_r,
-                                options.min_amplitude / (0.5 * level));
+  const double min_r =
+      std::max(options.min_modulation * best_r, min_amplitude / (0.5 * level));
   std::vector<int>& order = scratch->order;
   order.clear();
   for (int f = 0; f < nf; ++f)
@@ -85,7 +86,7 @@ AxisResult DecodeAxis(const std::vector<double>& periods, const double* w,
     }
     if (!ok) continue;
     // In search mode a lone coarse level says nothing about which candidate.
-    if (candidates > 1 && used < 2) continue;
+    if (candidates > 1 && used < std::min(3, nf)) continue;
     double worst = 0;
     for (int u = 0; u < used; ++u) {
       const int f = order[u];
@@ -133,6 +134,61 @@ AxisResult DecodeAxis(const std::vector<double>& periods, const double* w,
     out.blur = std::sqrt(sigma2);
   }
   return out;
+}
+
+// Standard deviation of a period's amplitude (fraction of full scale) from
+// noise alone: the median over a lattice of lit pixels of what the N-step
+// fits leave unexplained (N > 3), or, with 3 steps, of how far each
+// period's mean lies from half of white + black, which a sinusoid of full
+// swing has.
+double AmplitudeNoise(const Model& model,
+                      const std::vector<PlaneView<const uint16_t>>& patterns,
+                      PlaneView<const uint16_t> black,
+                      PlaneView<const uint16_t> white, double min_white) {
+  const int width = patterns[0].width, height = patterns[0].height;
+  const int nf = static_cast<int>(model.phase.periods.size());
+  const int steps = model.phase.steps;
+  const bool by_mean = steps == 3;
+  if (by_mean && white.empty()) return 0;
+  const int step = std::max(
+      1, static_cast<int>(std::sqrt(double(width) * height / 20000.0)));
+  constexpr double kScale = 1.0 / 65535.0;
+  std::vector<double> variances;
+  for (int y = step / 2; y < height; y += step)
+    for (int x = step / 2; x < width; x += step) {
+      const double b = black.empty() ? 0.0 : black(x, y) * kScale;
+      const double level = white.empty() ? 1.0 : white(x, y) * kScale - b;
+      if (!white.empty() && level < min_white) continue;
+      double sum_sq = 0;
+      int dof = 0;
+      for (int a = 0; a < 2; ++a)
+        for (int f = 0; f < nf; ++f) {
+          double c = 0, s = 0, sum = 0, sq = 0;
+          for (int k = 0; k < steps; ++k) {
+            const double v =
+                patterns[PhasePatternIndex(model, a, f, k)](x, y) * kScale;
+            c += v * std::cos(2 * M_PI * k / steps);
+            s += v * std::sin(2 * M_PI * k / steps);
+            sum += v;
+            sq += v * v;
+          }
+          const double mean = sum / steps;
+          if (by_mean) {
+            const double d = mean - (b + 0.5 * level);
+            sum_sq += steps * d * d;  // the mean of N has 1/N the variance
+            dof += 1;
+          } else {
+            sum_sq += std::max(
+                0.0, sq - steps * mean * mean - 2.0 / steps * (c * c + s * s));
+            dof += steps - 3;
+          }
+        }
+      if (dof > 0) variances.push_back(sum_sq / dof);
+    }
+  if (variances.empty()) return 0;
+  auto mid = variances.begin() + variances.size() / 2;
+  std::nth_element(variances.begin(), mid, variances.end());
+  return std::sqrt(*mid * 2.0 / steps);
 }
 
 // A lobe cut by a screen edge (or the gap) loses part of its light: its white
@@ -198,6 +254,8 @@ void RejectCutLobes(const Plane<uint8_t>& near_edge,
 void PhaseDecodeOptions::Check() const {
   const std::string w = "phase decode options";
   Require(min_white >= 0 && min_white < 1, w, "min white must be in [0, 1)");
+  Require(noise_factor >= 0 && noise_factor <= 100, w,
+          "noise factor must be 0 to 100");
   Require(min_amplitude >= 0 && min_amplitude < 1, w,
           "min amplitude must be in [0, 1)");
   Require(min_modulation > 0 && min_modulation <= 1, w,
@@ -259,6 +317,12 @@ PhaseMap DecodePhaseShift(
   int coarsest = 0;
   for (int f = 1; f < nf; ++f)
     if (periods[f] > periods[coarsest]) coarsest = f;
+  const double min_amplitude = std::max(
+      options.min_amplitude,
+      options.noise_factor > 0
+          ? options.noise_factor *
+                AmplitudeNoise(model, patterns, black, white, options.min_white)
+          : 0.0);
   PhaseMap map(width, height);
   // 1: decoded within the edge margin, to be tested against its neighbours.
   Plane<uint8_t> near_edge(width, height, 0);
@@ -293,10 +357,12 @@ PhaseMap DecodePhaseShift(
         map.white(x, y) = static_cast<float>(std::max(0.0, level));
         if (level < options.min_white) continue;
         for (double& v : r) v /= 0.5 * level;
-        const AxisResult ax = DecodeAxis(periods, w.data(), r.data(), level,
-                                         extent[0], options, &scratch);
-        const AxisResult ay = DecodeAxis(periods, w.data() + nf, r.data() + nf,
-                                         level, extent[1], options, &scratch);
+        const AxisResult ax =
+            DecodeAxis(periods, w.data(), r.data(), level, min_amplitude,
+                       extent[0], options, &scratch);
+        const AxisResult ay =
+            DecodeAxis(periods, w.data() + nf, r.data() + nf, level,
+                       min_amplitude, extent[1], options, &scratch);
         if (!std::isfinite(ax.position) || !std::isfinite(ay.position))
           continue;
         // Edge test on the screen the x position falls on.

@@ -21,6 +21,10 @@ struct PhaseDecodeOptions {
                                  // least this share of the best period's
   double min_amplitude = 0.003;  // ... and its amplitude at least this
                                  // (fraction of full scale: above noise)
+  double noise_factor = 4;  // ... and at least this many times the capture's
+                            // amplitude noise (estimated from the fits'
+                            // residuals; pure noise exceeds 4 sigma in 3e-4
+                            // of the fits); 0: off
   double trusted_modulation = 0.5;  // a period this contrasty (share of
                                     // the best period's) that
                                     // disagrees rejects the position; a

@@ -173,6 +173,32 @@ TEST(PhaseShiftDecodeTest, GlossyLobeWidthIsMeasuredAndCutLobesRejected) {
   EXPECT_GT(near_uncut_kept, 0.9 * near_uncut);
 }
 
+TEST(PhaseShiftDecodeTest, WashedOutPeriodsDecodeNothing) {
+  // A lobe far wider than every period leaves the images flat: their
+  // amplitudes are noise, and among ~40 candidate positions of the micro
+  // periods some would agree by chance. The noise estimated from the fits
+  // (3 and 4 steps) keeps every one of them out.
+  const mesoscan::Setup setup = SmallDesktop();
+  for (int steps : {3, 4}) {
+    const Model m = CreatePhaseShiftModel({61, 53, 47, 43}, steps);
+    const Scene s = MakeScene(m, setup, 80, 60, 300, 0.004, 13);
+    const PhaseMap map = DecodeScene(m, setup, s);
+    long decoded = 0;
+    for (std::size_t i = 0; i < s.x.size(); ++i)
+      decoded += std::isfinite(map.x.data()[i]);
+    EXPECT_EQ(decoded, 0) << steps << " steps";
+    PhaseDecodeOptions no_noise_test;
+    no_noise_test.noise_factor = 0;
+    const PhaseMap loose =
+        DecodePhaseShift(m, setup, ViewsOf(s.images), s.black.View(),
+                         s.white.View(), no_noise_test);
+    long chance = 0;
+    for (std::size_t i = 0; i < s.x.size(); ++i)
+      chance += std::isfinite(loose.x.data()[i]);
+    EXPECT_GT(chance, 0) << steps << " steps";
+  }
+}
+
 TEST(PhaseShiftDecodeTest, DarkPixelsAndDisagreeingPeriodsGetNoPosition) {
   const mesoscan::Setup setup = SmallDesktop();
   const Model m = CreatePhaseShiftModel({2048, 256, 32}, 4);
@@ -200,6 +226,15 @@ TEST(PhaseShiftDecodeTest, BadOptionsAreInputErrors) {
   EXPECT_THROW(o.Check(), InputError);
   o = PhaseDecodeOptions();
   o.trusted_modulation = 0.05;  // below min_modulation
+  EXPECT_THROW(o.Check(), InputError);
+  o = PhaseDecodeOptions();
+  o.noise_factor = -1;
+  EXPECT_THROW(o.Check(), InputError);
+  o = PhaseDecodeOptions();
+  o.min_white_share = 1.5;
+  EXPECT_THROW(o.Check(), InputError);
+  o = PhaseDecodeOptions();
+  o.edge_window = 0;
   EXPECT_THROW(o.Check(), InputError);
 }
 
