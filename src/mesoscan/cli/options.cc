@@ -90,6 +90,10 @@ void AddRecoverOptions(CLI::App* app, RecoverOptions* o, RecoverFlags* f) {
   app->add_flag("--diffuse-fallback", o->diffuse_fallback,
                 "photometric-stereo normals for pixels without a highlight "
                 "(mask.png 128)");
+  app->add_option("--min-coarse-contrast", o->phase.min_coarse_contrast,
+                  "phase: contrast a period of half the desktop or more needs "
+                  "(less: diffuse light shifted it; 0: off)")
+      ->capture_default_str();
   app->add_option("--noise-factor", o->phase.noise_factor,
                   "phase: ... and at least this many times the amplitude "
                   "noise estimated from the capture (0: off)")

@@ -51,6 +51,10 @@ AxisResult DecodeAxis(const std::vector<double>& periods, const double* w,
             [&](int a, int b) { return periods[a] > periods[b]; });
   const int coarse = order[0];
   const double pc = periods[coarse];
+  // A period of half the desktop or more modulates the diffuse light the
+  // whole screen casts, and that light shifts its phase; a highlight alone
+  // (any lobe much narrower than the period) keeps nearly full contrast.
+  if (pc >= 0.5 * extent && r[coarse] < options.min_coarse_contrast) return out;
   const int candidates =
       pc >= extent ? 1 : static_cast<int>(std::ceil(extent / pc)) + 1;
   auto& consistent = scratch->consistent;
@@ -254,6 +258,8 @@ void RejectCutLobes(const Plane<uint8_t>& near_edge,
 void PhaseDecodeOptions::Check() const {
   const std::string w = "phase decode options";
   Require(min_white >= 0 && min_white < 1, w, "min white must be in [0, 1)");
+  Require(min_coarse_contrast >= 0 && min_coarse_contrast <= 1, w,
+          "min coarse contrast must be in [0, 1]");
   Require(noise_factor >= 0 && noise_factor <= 100, w,
           "noise factor must be 0 to 100");
   Require(min_amplitude >= 0 && min_amplitude < 1, w,

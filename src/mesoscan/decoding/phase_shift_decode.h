@@ -21,6 +21,10 @@ struct PhaseDecodeOptions {
                                  // least this share of the best period's
   double min_amplitude = 0.003;  // ... and its amplitude at least this
                                  // (fraction of full scale: above noise)
+  // A period of at least half the desktop needs this contrast: below it,
+  // diffuse light from the lit half of the screen (a dielectric) is mixed
+  // in and has shifted the phase.
+  double min_coarse_contrast = 0.85;  // 0: off
   double noise_factor = 4;  // ... and at least this many times the capture's
                             // amplitude noise (estimated from the fits'
                             // residuals; pure noise exceeds 4 sigma in 3e-4

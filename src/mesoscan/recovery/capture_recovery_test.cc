@@ -175,7 +175,8 @@ namespace {
 // rendered from the pattern images.
 fs::path SimulatePhase(const std::string& name, const std::string& sample,
                        bool mirror, double phong, int footprint = 3,
-                       bool relief_heights = false, int width = 96) {
+                       bool relief_heights = false, int width = 96,
+                       double specular = 1, double albedo = 0) {
   const fs::path dir = FreshTempDir(name);
   TwoScreenOptions o;
   o.camera_width = width;
@@ -185,6 +186,8 @@ fs::path SimulatePhase(const std::string& name, const std::string& sample,
   options.render.footprint_samples = footprint;
   options.render.relief_heights = relief_heights;
   options.render.phong_exponent = phong;
+  options.render.specular = specular;
+  options.render.diffuse_albedo = albedo;
   options.render.noise_sigma = 0.002;
   WriteSimulatedCapture(dir, MakeTwoScreenSetup(o),
                         CreatePhaseShiftModel({4096, 256, 32}, 4),
@@ -273,6 +276,20 @@ TEST(PhaseRecoveryTest, FootprintsThatMostlySeeNoScreenAreRejected) {
               10 * std::max(1L, wrong))
         << sample;
   }
+}
+
+TEST(PhaseRecoveryTest, DiffuseLightOnPlasticGivesNoPhaseNormals) {
+  // Plastic (albedo 0.25, a 4 % highlight): the screen-wide period's diffuse
+  // reflection shifts its phase, and every finer period agrees with the
+  // shifted place. Its contrast gives it away; without the test nearly every
+  // pixel gets a normal degrees off.
+  const fs::path dir = SimulatePhase("phase_plastic", "bumps", false, 200, 3,
+                                     false, 96, 0.04, 0.25);
+  const Recovery r = RecoverCapture(dir, RecoverOptions());
+  EXPECT_EQ(WrongNormals(dir, r, 2), 0);
+  RecoverOptions off;
+  off.phase.min_coarse_contrast = 0;
+  EXPECT_GT(WrongNormals(dir, RecoverCapture(dir, off), 2), 500);
 }
 
 TEST(PhaseRecoveryTest, RefiningAtTheIntegratedHeightBeatsTheBasePlane) {
