@@ -113,6 +113,10 @@ void AddRecoverOptions(CLI::App* app, RecoverOptions* o, RecoverFlags* f) {
   app->add_option("--max-disagreement", o->phase.max_disagreement,
                   "phase: largest disagreement between periods, in periods")
       ->capture_default_str();
+  app->add_option("--search-disagreement", o->phase.search_disagreement,
+                  "phase: ... in a candidate search (micro periods), unless "
+                  "the pixel's phase noise needs more")
+      ->capture_default_str();
   app->add_option("--lobe-tolerance", o->phase.lobe_tolerance,
                   "phase: largest contrast deviation from one lobe's "
                   "prediction (a crease fits none)")

@@ -33,8 +33,8 @@ struct AxisScratch {
 // r[f] of every period.
 AxisResult DecodeAxis(const std::vector<double>& periods, const double* w,
                       const double* r, double level, double min_amplitude,
-                      double extent, const PhaseDecodeOptions& options,
-                      AxisScratch* scratch) {
+                      double amplitude_noise, double extent,
+                      const PhaseDecodeOptions& options, AxisScratch* scratch) {
   AxisResult out;
   const int nf = static_cast<int>(periods.size());
   // Levels with contrast, coarse to fine. Contrast counts relative to the
@@ -57,6 +57,17 @@ AxisResult DecodeAxis(const std::vector<double>& periods, const double* w,
   if (pc >= 0.5 * extent && r[coarse] < options.min_coarse_contrast) return out;
   const int candidates =
       pc >= extent ? 1 : static_cast<int>(std::ceil(extent / pc)) + 1;
+  // Agreement a period needs, in periods. Among the tens of candidates of a
+  // search a loose bound lets a wrong place agree by chance (a footprint
+  // that sees two places offers one): there it is the pixel's phase noise
+  // (noise_factor sigmas), at least search_disagreement.
+  auto tolerance = [&](int f) {
+    if (candidates == 1) return options.max_disagreement;
+    const double phase_sigma =
+        amplitude_noise / (2 * M_PI * std::max(1e-9, r[f] * 0.5 * level));
+    return std::clamp(options.noise_factor * phase_sigma,
+                      options.search_disagreement, options.max_disagreement);
+  };
   auto& consistent = scratch->consistent;
   consistent.clear();
   double best_cost = std::numeric_limits<double>::infinity(), best = kNaN;
@@ -76,7 +87,7 @@ AxisResult DecodeAxis(const std::vector<double>& periods, const double* w,
     for (int f : order) {
       const double p = periods[f];
       const double xf = w[f] + std::round((x - w[f]) / p) * p;
-      if (sum_w > 0 && std::abs(xf - x) > options.max_disagreement * p) {
+      if (sum_w > 0 && std::abs(xf - x) > tolerance(f) * p) {
         if (r[f] < options.trusted_modulation * best_r) break;
         ok = false;
         break;
@@ -270,6 +281,8 @@ void PhaseDecodeOptions::Check() const {
           "trusted modulation must be in [min modulation, 1]");
   Require(max_disagreement > 0 && max_disagreement < 0.5, w,
           "max disagreement must be in (0, 0.5)");
+  Require(search_disagreement > 0 && search_disagreement <= max_disagreement, w,
+          "search disagreement must be in (0, max disagreement]");
   Require(edge_margin >= 0, w, "edge margin must be >= 0");
   Require(edge_white_ratio > 0, w, "edge white ratio must be positive");
   Require(min_white_share >= 0 && min_white_share <= 1, w,
@@ -323,12 +336,10 @@ PhaseMap DecodePhaseShift(
   int coarsest = 0;
   for (int f = 1; f < nf; ++f)
     if (periods[f] > periods[coarsest]) coarsest = f;
-  const double min_amplitude = std::max(
-      options.min_amplitude,
-      options.noise_factor > 0
-          ? options.noise_factor *
-                AmplitudeNoise(model, patterns, black, white, options.min_white)
-          : 0.0);
+  const double amplitude_noise =
+      AmplitudeNoise(model, patterns, black, white, options.min_white);
+  const double min_amplitude =
+      std::max(options.min_amplitude, options.noise_factor * amplitude_noise);
   PhaseMap map(width, height);
   // 1: decoded within the edge margin, to be tested against its neighbours.
   Plane<uint8_t> near_edge(width, height, 0);
@@ -365,10 +376,10 @@ PhaseMap DecodePhaseShift(
         for (double& v : r) v /= 0.5 * level;
         const AxisResult ax =
             DecodeAxis(periods, w.data(), r.data(), level, min_amplitude,
-                       extent[0], options, &scratch);
-        const AxisResult ay =
-            DecodeAxis(periods, w.data() + nf, r.data() + nf, level,
-                       min_amplitude, extent[1], options, &scratch);
+                       amplitude_noise, extent[0], options, &scratch);
+        const AxisResult ay = DecodeAxis(periods, w.data() + nf, r.data() + nf,
+                                         level, min_amplitude, amplitude_noise,
+                                         extent[1], options, &scratch);
         if (!std::isfinite(ax.position) || !std::isfinite(ay.position))
           continue;
         // Edge test on the screen the x position falls on.

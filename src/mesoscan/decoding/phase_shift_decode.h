@@ -29,13 +29,17 @@ struct PhaseDecodeOptions {
                             // amplitude noise (estimated from the fits'
                             // residuals; pure noise exceeds 4 sigma in 3e-4
                             // of the fits); 0: off
-  double trusted_modulation = 0.5;  // a period this contrasty (share of
-                                    // the best period's) that
-                                    // disagrees rejects the position; a
-                                    // fainter one is only left out
-  double max_disagreement = 0.15;   // every used period must place the pixel
-                                    // within this many of its periods of the
-                                    // joint position; no second candidate may
+  double trusted_modulation = 0.5;    // a period this contrasty (share of
+                                      // the best period's) that
+                                      // disagrees rejects the position; a
+                                      // fainter one is only left out
+  double max_disagreement = 0.15;     // every used period must place the pixel
+                                      // within this many of its periods of the
+                                      // joint position; no second candidate may
+  double search_disagreement = 0.03;  // ... in a search over candidates (no
+                                      // period covers the desktop): this,
+                                      // or the pixel's phase noise times
+                                      // noise_factor, if larger
   // Every period's relative contrast must lie within this of what one
   // Gaussian lobe (fitted to the coarsest and finest) predicts; else the
   // footprint saw two places (a crease, an edge): rejected.

@@ -199,6 +199,37 @@ TEST(PhaseShiftDecodeTest, WashedOutPeriodsDecodeNothing) {
   }
 }
 
+TEST(PhaseShiftDecodeTest, MicroPeriodsDoNotDecodeTwoPlacesToAThird) {
+  // Footprints that see two places (60 % and 40 % of their light): each
+  // period's phase lies between the two, differently for each period. Among
+  // the ~50 candidates of the search a loose agreement bound finds a third
+  // place that fits; the bound from the phase noise leaves such pixels out.
+  const mesoscan::Setup setup = SmallDesktop();
+  const Model m = CreatePhaseShiftModel({61, 53, 47, 43}, 3);
+  Scene a = MakeScene(m, setup, 80, 60, 0.0, 0.001, 19);
+  const Scene b = MakeScene(m, setup, 80, 60, 0.0, 0.001, 23);
+  for (std::size_t p = 0; p < a.images.size(); ++p)
+    for (std::size_t i = 0; i < a.x.size(); ++i)
+      a.images[p].data()[i] = static_cast<uint16_t>(std::lround(
+          0.6 * a.images[p].data()[i] + 0.4 * b.images[p].data()[i]));
+  auto third_places = [&](const PhaseMap& map) {
+    long n = 0;
+    for (std::size_t i = 0; i < a.x.size(); ++i) {
+      const double x = map.x.data()[i], y = map.y.data()[i];
+      n += std::isfinite(x) && std::hypot(x - a.x[i], y - a.y[i]) > 5 &&
+           std::hypot(x - b.x[i], y - b.y[i]) > 5;
+    }
+    return n;
+  };
+  const long tight = third_places(DecodeScene(m, setup, a));
+  PhaseDecodeOptions loose;
+  loose.search_disagreement = loose.max_disagreement;
+  const long chance = third_places(DecodePhaseShift(
+      m, setup, ViewsOf(a.images), a.black.View(), a.white.View(), loose));
+  EXPECT_LT(tight, 0.01 * a.x.size());
+  EXPECT_GT(chance, 3 * std::max(1L, tight));  // 11 against 74 here
+}
+
 TEST(PhaseShiftDecodeTest, DarkPixelsAndDisagreeingPeriodsGetNoPosition) {
   const mesoscan::Setup setup = SmallDesktop();
   const Model m = CreatePhaseShiftModel({2048, 256, 32}, 4);
@@ -235,6 +266,9 @@ TEST(PhaseShiftDecodeTest, BadOptionsAreInputErrors) {
   EXPECT_THROW(o.Check(), InputError);
   o = PhaseDecodeOptions();
   o.edge_window = 0;
+  EXPECT_THROW(o.Check(), InputError);
+  o = PhaseDecodeOptions();
+  o.search_disagreement = 0.2;  // above max_disagreement
   EXPECT_THROW(o.Check(), InputError);
 }
 
