@@ -211,7 +211,7 @@ double AmplitudeNoise(const Model& model,
 // Positions near an edge are kept only when their white level shows no cut;
 // any position only when most of its footprint reflects a screen (against
 // the brightest white of the blocks around it: a whole region can be dim).
-void RejectCutLobes(const Plane<uint8_t>& near_edge,
+void RejectByWhiteLevel(const Plane<uint8_t>& near_edge,
                     const PhaseDecodeOptions& options, PhaseMap* map) {
   const int width = near_edge.width(), height = near_edge.height();
   auto reference_pixel = [&](int u, int v) {
@@ -406,7 +406,7 @@ PhaseMap DecodePhaseShift(
       }
     }
   });
-  RejectCutLobes(near_edge, options, &map);
+  RejectByWhiteLevel(near_edge, options, &map);
   return map;
 }
 
