@@ -57,10 +57,11 @@ AxisResult DecodeAxis(const std::vector<double>& periods, const double* w,
   if (pc >= 0.5 * extent && r[coarse] < options.min_coarse_contrast) return out;
   const int candidates =
       pc >= extent ? 1 : static_cast<int>(std::ceil(extent / pc)) + 1;
-  // Agreement a period needs, in periods. Among the tens of candidates of a
-  // search a loose bound lets a wrong place agree by chance (a footprint
-  // that sees two places offers one): there it is the pixel's phase noise
-  // (noise_factor sigmas), at least search_disagreement.
+  // Agreement the chosen place needs, in periods. Among the tens of
+  // candidates of a search the loose bound lets a wrong place agree by chance
+  // (a footprint that sees two places offers one): there it is the pixel's
+  // phase noise (noise_factor sigmas), at least search_disagreement. Rivals
+  // are still every candidate within the loose bound.
   auto tolerance = [&](int f) {
     if (candidates == 1) return options.max_disagreement;
     const double phase_sigma =
@@ -72,6 +73,7 @@ AxisResult DecodeAxis(const std::vector<double>& periods, const double* w,
   consistent.clear();
   double best_cost = std::numeric_limits<double>::infinity(), best = kNaN;
   int best_fine = coarse;
+  bool best_tight = false;
   std::vector<double>& unwrapped = scratch->unwrapped;
   unwrapped.resize(nf);
   for (int k = candidates == 1 ? 0 : -1; k < candidates; ++k) {
@@ -87,7 +89,7 @@ AxisResult DecodeAxis(const std::vector<double>& periods, const double* w,
     for (int f : order) {
       const double p = periods[f];
       const double xf = w[f] + std::round((x - w[f]) / p) * p;
-      if (sum_w > 0 && std::abs(xf - x) > tolerance(f) * p) {
+      if (sum_w > 0 && std::abs(xf - x) > options.max_disagreement * p) {
         if (r[f] < options.trusted_modulation * best_r) break;
         ok = false;
         break;
@@ -103,20 +105,24 @@ AxisResult DecodeAxis(const std::vector<double>& periods, const double* w,
     // In search mode a lone coarse level says nothing about which candidate.
     if (candidates > 1 && used < std::min(3, nf)) continue;
     double worst = 0;
+    bool tight = true;
     for (int u = 0; u < used; ++u) {
       const int f = order[u];
       const double d = (unwrapped[u] - x) / periods[f];
       cost += r[f] * r[f] * d * d;
       worst = std::max(worst, std::abs(d));
+      tight = tight && std::abs(d) <= tolerance(f);
     }
     consistent.push_back({x, worst});
     if (cost < best_cost) {
       best_cost = cost;
       best = x;
       best_fine = fine;
+      best_tight = tight;
     }
   }
-  if (consistent.empty() || best < 0 || best >= extent) return out;
+  if (consistent.empty() || !best_tight || best < 0 || best >= extent)
+    return out;
   // Unique: no other place agrees nearly as well (twice the best's worst
   // disagreement, at least a third of the allowed one).
   double best_worst = 1;

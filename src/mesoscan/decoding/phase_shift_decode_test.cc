@@ -227,7 +227,7 @@ TEST(PhaseShiftDecodeTest, MicroPeriodsDoNotDecodeTwoPlacesToAThird) {
   const long chance = third_places(DecodePhaseShift(
       m, setup, ViewsOf(a.images), a.black.View(), a.white.View(), loose));
   EXPECT_LT(tight, 0.01 * a.x.size());
-  EXPECT_GT(chance, 3 * std::max(1L, tight));  // 11 against 74 here
+  EXPECT_GT(chance, 3 * std::max(1L, tight));  // 9 against 71 here
 }
 
 TEST(PhaseShiftDecodeTest, DarkPixelsAndDisagreeingPeriodsGetNoPosition) {
