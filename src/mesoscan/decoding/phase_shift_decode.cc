@@ -90,7 +90,10 @@ AxisResult DecodeAxis(const std::vector<double>& periods, const double* w,
       const double p = periods[f];
       const double xf = w[f] + std::round((x - w[f]) / p) * p;
       if (sum_w > 0 && std::abs(xf - x) > options.max_disagreement * p) {
-        if (r[f] < options.trusted_modulation * best_r) break;
+        // Left out, but not to leave the coarsest period alone: a period
+        // with this much contrast is not washed out by a wide lobe, so its
+        // disagreement says the footprint saw two places.
+        if (r[f] < options.trusted_modulation * best_r && used >= 2) break;
         ok = false;
         break;
       }
