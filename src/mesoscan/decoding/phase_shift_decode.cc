@@ -221,7 +221,7 @@ double AmplitudeNoise(const Model& model,
 // any position only when most of its footprint reflects a screen (against
 // the brightest white of the blocks around it: a whole region can be dim).
 void RejectByWhiteLevel(const Plane<uint8_t>& near_edge,
-                    const PhaseDecodeOptions& options, PhaseMap* map) {
+                        const PhaseDecodeOptions& options, PhaseMap* map) {
   const int width = near_edge.width(), height = near_edge.height();
   auto reference_pixel = [&](int u, int v) {
     return !near_edge(u, v) && std::isfinite(map->x(u, v));

@@ -235,7 +235,8 @@ TEST(PhaseShiftDecodeTest, DarkPixelsAndDisagreeingPeriodsGetNoPosition) {
   const Model m = CreatePhaseShiftModel({2048, 256, 32}, 4);
   Scene s = MakeScene(m, setup, 20, 10, 0.0, 0.0, 5);
   // Pixel 0: dark (white = black). Pixel 1: the 256 px period says a place
-  // 100 px from what the others say (two surfaces in one footprint).
+  // 100 px from what the others say (two surfaces in one footprint), with
+  // full contrast.
   s.white.data()[0] = s.black.data()[0];
   const double moved = s.x[1] + 100;
   for (int k = 0; k < 4; ++k) {
@@ -244,11 +245,23 @@ TEST(PhaseShiftDecodeTest, DarkPixelsAndDisagreeingPeriodsGetNoPosition) {
     s.images[p].data()[1] = static_cast<uint16_t>(
         std::lround(65535 * (0.05 + 0.8 * (0.5 + 0.5 * c))));
   }
+  // Pixel 3: the same with less contrast at 256 px (0.4 of the best: it may
+  // be left out), and none at 32 px: the 2048 px period alone must not
+  // place it.
+  const double moved3 = s.x[3] + 100;
+  for (int k = 0; k < 4; ++k) {
+    const double c = std::cos(2 * M_PI * (moved3 / 256 - k / 4.0));
+    s.images[PhasePatternIndex(m, 0, 1, k)].data()[3] = static_cast<uint16_t>(
+        std::lround(65535 * (0.05 + 0.8 * (0.5 + 0.2 * c))));
+    s.images[PhasePatternIndex(m, 0, 2, k)].data()[3] =
+        static_cast<uint16_t>(std::lround(65535 * (0.05 + 0.4)));
+  }
   const PhaseMap map = DecodeScene(m, setup, s);
   EXPECT_FALSE(std::isfinite(map.x.data()[0]));
   EXPECT_FALSE(std::isfinite(map.x.data()[1]));
   EXPECT_TRUE(std::isfinite(map.x.data()[2]) ||
               std::min(s.x[2], 2048 - s.x[2]) < 2);
+  EXPECT_FALSE(std::isfinite(map.x.data()[3]));
 }
 
 TEST(PhaseShiftDecodeTest, BadOptionsAreInputErrors) {
