@@ -21,21 +21,24 @@ struct PhaseDecodeOptions {
                                  // least this share of the best period's
   double min_amplitude = 0.003;  // ... and its amplitude at least this
                                  // (fraction of full scale: above noise)
-  // A period of at least half the desktop needs this contrast: below it,
-  // diffuse light from the lit half of the screen (a dielectric) is mixed
-  // in and has shifted the phase.
-  double min_coarse_contrast = 0.85;  // 0: off
   double noise_factor = 4;  // ... and at least this many times the capture's
                             // amplitude noise (estimated from the fits'
                             // residuals; pure noise exceeds 4 sigma in 3e-4
                             // of the fits); 0: off
+  // A period of at least half the desktop needs this contrast: below it,
+  // diffuse light from the lit half of the screen (a dielectric) is mixed
+  // in and has shifted the phase.
+  double min_coarse_contrast = 0.85;  // 0: off
   double trusted_modulation = 0.5;    // a period this contrasty (share of
                                       // the best period's) that
                                       // disagrees rejects the position; a
-                                      // fainter one is only left out
+                                      // fainter one is only left out (with
+                                      // finer ones), unless that would leave
+                                      // the coarsest period alone
   double max_disagreement = 0.15;     // every used period must place the pixel
                                       // within this many of its periods of the
-                                      // joint position; no second candidate may
+                                      // joint position, and no other candidate
+                                      // may agree nearly as well
   double search_disagreement = 0.03;  // ... in a search over candidates (no
                                       // period covers the desktop): this,
                                       // or the pixel's phase noise times
