@@ -4,11 +4,8 @@
 #include <cmath>
 #include <optional>
 
-#include "mesoscan/decoding/codify.h"
-#include "mesoscan/decoding/phase_shift_decode.h"
 #include "mesoscan/evaluation/metrics.h"
-#include "mesoscan/recovery/normals.h"
-#include "mesoscan/recovery/spill_rejection.h"
+#include "mesoscan/recovery/capture_recovery.h"
 #include "mesoscan/simulation/samples.h"
 #include "mesoscan/simulation/simulated_capture.h"
 #include "mesoscan/util/error.h"
@@ -33,26 +30,16 @@ std::vector<Plane<uint16_t>> Capture(const Renderer& renderer,
   return images;
 }
 
+// Recovery as `mesoscan recover` does it, from the images in memory.
 NormalMap Recover(const Model& model, const Setup& setup,
-                  const std::vector<Plane<uint16_t>>& images,
+                  std::vector<Plane<uint16_t>> images,
                   const RecoverOptions& o) {
-  const int n = model.num_patterns();
-  std::vector<PlaneView<const uint16_t>> views;
-  for (int j = 0; j < n; ++j) views.push_back(images[j].View());
-  const PlaneView<const uint16_t> black = images[n].View(),
-                                  white = images[n + 1].View();
-  const SurfacePoints points(setup);
-  if (model.IsPhaseShift()) {
-    return NormalsFromScreenPositions(
-        setup, points,
-        DecodePhaseShift(model, setup, views, black, white, o.phase));
-  }
-  const LightGrid grid(setup, model.horizontal_lights, model.vertical_lights);
-  LightMap lights = Codify(
-      model, views,
-      model.HasComplements() ? PlaneView<const uint16_t>() : black, o.codify);
-  RejectSpill(grid, setup, points, lights.strength.View(), o.spill, &lights);
-  return NormalsFromLights(grid, points, lights);
+  Plane<uint16_t> white = std::move(images.back());
+  images.pop_back();
+  Plane<uint16_t> black = std::move(images.back());
+  images.pop_back();
+  return RecoverImages(setup, model, std::move(images), black, white, o)
+      .normals;
 }
 
 }  // namespace
@@ -117,9 +104,8 @@ std::string RunModelComparison(const ModelComparisonOptions& o,
       const Renderer renderer(setup, *sample, m.render);
       for (const Entry& e : models) {
         const auto start = std::chrono::steady_clock::now();
-        const std::vector<Plane<uint16_t>> images =
-            Capture(renderer, e.model, setup);
-        const NormalMap normals = Recover(e.model, setup, images, o.recover);
+        const NormalMap normals = Recover(
+            e.model, setup, Capture(renderer, e.model, setup), o.recover);
         const Metrics r =
             Evaluate(normals, renderer.truth_normals(), renderer.sees_screen());
         const double seconds = std::chrono::duration<double>(

@@ -12,6 +12,7 @@
 #include "mesoscan/io/npy.h"
 #include "mesoscan/recovery/normals.h"
 #include "mesoscan/surface/integrate.h"
+#include "mesoscan/util/check.h"
 #include "mesoscan/util/error.h"
 #include "mesoscan/util/file.h"
 #include "mesoscan/util/parallel.h"
@@ -34,10 +35,11 @@ std::vector<Plane<uint16_t>> ReadAll(const std::vector<fs::path>& paths,
   return images;
 }
 
-void SubtractBlack(Plane<uint16_t>* image, const Plane<uint16_t>& black) {
-  for (std::size_t i = 0; i < image->size(); ++i)
-    image->data()[i] = static_cast<uint16_t>(
-        std::max(0, int(image->data()[i]) - int(black.data()[i])));
+void SubtractBlack(Plane<uint16_t>* image, PlaneView<const uint16_t> black) {
+  for (int y = 0; y < image->height(); ++y)
+    for (int x = 0; x < image->width(); ++x)
+      (*image)(x, y) = static_cast<uint16_t>(
+          std::max(0, int((*image)(x, y)) - int(black(x, y))));
 }
 
 // Reads an optional frame of the camera's size; empty when not listed.
@@ -74,20 +76,14 @@ void RestOnBasePlane(Plane<float>* z) {
   }
 }
 
-// Decodes a PHASESHIFT capture into `r` (setup and model read).
-void RecoverPhaseShift(const CaptureManifest& manifest,
+// Decodes PHASESHIFT images into `r` (setup and model set).
+void RecoverPhaseShift(const std::vector<PlaneView<const uint16_t>>& images,
+                       PlaneView<const uint16_t> black,
+                       PlaneView<const uint16_t> white,
                        const RecoverOptions& options, Recovery* out) {
   Recovery& r = *out;
-  const Plane<uint16_t> black = options.subtract_black
-                                    ? ReadOptionalFrame(manifest.black, r.setup)
-                                    : Plane<uint16_t>();
-  const Plane<uint16_t> white = ReadOptionalFrame(manifest.white, r.setup);
-  const std::vector<Plane<uint16_t>> images = ReadAll(manifest.images, r.setup);
-  r.positions = DecodePhaseShift(
-      r.model, r.setup, ViewsOf(images),
-      black.empty() ? PlaneView<const uint16_t>() : black.View(),
-      white.empty() ? PlaneView<const uint16_t>() : white.View(),
-      options.phase);
+  r.positions =
+      DecodePhaseShift(r.model, r.setup, images, black, white, options.phase);
   const SurfacePoints points(r.setup);
   r.normals = NormalsFromScreenPositions(r.setup, points, r.positions);
   for (int k = 0; k < options.refine_height; ++k) {
@@ -98,9 +94,8 @@ void RecoverPhaseShift(const CaptureManifest& manifest,
         NormalsFromScreenPositions(r.setup, points, r.positions, &r.height);
   }
   if (options.diffuse_fallback)
-    DiffuseFallback(r.model, r.setup, ViewsOf(images),
-                    black.empty() ? PlaneView<const uint16_t>() : black.View(),
-                    options.diffuse, &r.normals, &r.diffuse);
+    DiffuseFallback(r.model, r.setup, images, black, options.diffuse,
+                    &r.normals, &r.diffuse);
   if (options.filter)
     r.normals = BilateralFilterNormals(r.normals, options.bilateral);
   const int w = r.setup.camera.width, h = r.setup.camera.height;
@@ -115,6 +110,78 @@ void RecoverPhaseShift(const CaptureManifest& manifest,
           GlossFromBlur(r.setup, points(x, y), r.positions.x(x, y),
                         r.positions.y(x, y), r.positions.blur(x, y));
     }
+}
+
+// Recovers light-grid images (codify or decode) into `r`: `images` are the
+// patterns, black and white optional (empty views). Decoding subtracts black
+// from `images` in place.
+void RecoverLightGrid(std::vector<Plane<uint16_t>>* images,
+                      PlaneView<const uint16_t> black,
+                      PlaneView<const uint16_t> white,
+                      const RecoverOptions& options, Recovery* out) {
+  Recovery& r = *out;
+  const LightGrid grid(r.setup, r.model.horizontal_lights,
+                       r.model.vertical_lights);
+  const int w = r.setup.camera.width, h = r.setup.camera.height;
+  if (r.method == RecoveryMethod::kCodify) {
+    r.lights = Codify(r.model, ViewsOf(*images), black, options.codify);
+  } else {
+    if (!black.empty())
+      for (auto& image : *images) SubtractBlack(&image, black);
+    r.lights = RecoverDecoded(r.model.demultiplex, ViewsOf(*images),
+                              options.threshold);
+  }
+  const SurfacePoints points(r.setup);
+  if (r.method == RecoveryMethod::kCodify) {
+    // Codification's strength is the white level (all-on minus black).
+    RejectSpill(grid, r.setup, points, r.lights.strength.View(), options.spill,
+                &r.lights);
+  } else if (!white.empty()) {
+    Plane<float> level(w, h);
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x)
+        level(x, y) =
+            (white(x, y) - (black.empty() ? 0.f : black(x, y))) / 65535.f;
+    RejectSpill(grid, r.setup, points, level.View(), options.spill, &r.lights);
+  }
+  r.normals = NormalsFromLights(grid, points, r.lights);
+  if (options.diffuse_fallback) {
+    // Decoding subtracted black in place; codify read the raw images.
+    const bool subtracted = r.method == RecoveryMethod::kDecode;
+    DiffuseFallback(r.model, r.setup, ViewsOf(*images),
+                    subtracted ? PlaneView<const uint16_t>() : black,
+                    options.diffuse, &r.normals, &r.diffuse);
+  }
+  if (options.filter)
+    r.normals = BilateralFilterNormals(r.normals, options.bilateral);
+}
+
+// The method `requested` resolves to for `model` (auto: by the model), and
+// the checks that it fits; `where` names the capture.
+RecoveryMethod ResolveMethod(RecoveryMethod requested, const Model& model,
+                             bool single_kind, const std::string& kind,
+                             const std::string& where) {
+  const bool phase = model.IsPhaseShift();
+  RecoveryMethod method = requested;
+  if (method == RecoveryMethod::kAuto)
+    method = phase
+                 ? RecoveryMethod::kPhase
+                 : (single_kind ? RecoveryMethod::kSingle
+                                : (model.IsCoded() ? RecoveryMethod::kCodify
+                                                   : RecoveryMethod::kDecode));
+  Require(!phase || method == RecoveryMethod::kPhase, where,
+          "method '" + RecoveryMethodName(method) +
+              "' does not fit a PHASESHIFT model; use phase");
+  Require(single_kind == (method == RecoveryMethod::kSingle), where,
+          "method '" + RecoveryMethodName(method) + "' does not fit a '" +
+              kind + "' capture");
+  Require(method != RecoveryMethod::kCodify || model.IsCoded(), where,
+          "codify needs a coded model, not " + ModelTypeName(model.type));
+  Require(phase || method != RecoveryMethod::kPhase, where,
+          "phase needs a PHASESHIFT model, not " + ModelTypeName(model.type));
+  Require(method != RecoveryMethod::kDecode || model.demultiplex.size() > 0,
+          where, "the model has no demultiplex matrix");
+  return method;
 }
 
 }  // namespace
@@ -173,42 +240,23 @@ Recovery RecoverCapture(const fs::path& dir, const RecoverOptions& options) {
               " images but model '" + r.model.name + "' needs " +
               std::to_string(expected) +
               (single_kind ? " (one per light)" : " (one per pattern)"));
-  r.method = options.method;
-  if (r.method == RecoveryMethod::kAuto)
-    r.method =
-        phase ? RecoveryMethod::kPhase
-              : (single_kind ? RecoveryMethod::kSingle
-                             : (r.model.IsCoded() ? RecoveryMethod::kCodify
-                                                  : RecoveryMethod::kDecode));
-  Require(!phase || r.method == RecoveryMethod::kPhase, where,
-          "method '" + RecoveryMethodName(r.method) +
-              "' does not fit a PHASESHIFT model; use phase");
-  Require(single_kind == (r.method == RecoveryMethod::kSingle), where,
-          "method '" + RecoveryMethodName(r.method) + "' does not fit a '" +
-              manifest.kind + "' capture");
-  Require(r.method != RecoveryMethod::kCodify || r.model.IsCoded(), where,
-          "codify needs a coded model, not " + ModelTypeName(r.model.type));
-  Require(phase || r.method != RecoveryMethod::kPhase, where,
-          "phase needs a PHASESHIFT model, not " + ModelTypeName(r.model.type));
-  if (phase) {
-    RecoverPhaseShift(manifest, options, &r);
-    return r;
-  }
-  Require(options.refine_height == 0, where,
+  r.method =
+      ResolveMethod(options.method, r.model, single_kind, manifest.kind, where);
+  Require(phase || options.refine_height == 0, where,
           "--refine-height is for PHASESHIFT models (light blocks are "
           "coarser than what it corrects)");
-  Require(r.method != RecoveryMethod::kDecode || r.model.demultiplex.size() > 0,
-          where, "the model has no demultiplex matrix");
-  const LightGrid grid(r.setup, r.model.horizontal_lights,
-                       r.model.vertical_lights);
-
   const Plane<uint16_t> black = options.subtract_black
                                     ? ReadOptionalFrame(manifest.black, r.setup)
                                     : Plane<uint16_t>();
-  const int w = r.setup.camera.width, h = r.setup.camera.height;
-  std::vector<Plane<uint16_t>> images;  // the patterns, kept for the fallback
+  const Plane<uint16_t> white = ReadOptionalFrame(manifest.white, r.setup);
+  auto view = [](const Plane<uint16_t>& p) {
+    return p.empty() ? PlaneView<const uint16_t>() : p.View();
+  };
   if (r.method == RecoveryMethod::kSingle) {
+    Require(!options.diffuse_fallback, where,
+            "the diffuse fallback needs pattern images, not single lights");
     // Streamed in batches of one image per thread: memory stays flat in N.
+    const int w = r.setup.camera.width, h = r.setup.camera.height;
     SingleSourceAccumulator accumulator(w, h, options.threshold);
     const long batch = NumThreads();
     for (long b = 0; b < expected; b += batch) {
@@ -217,51 +265,57 @@ Recovery RecoverCapture(const fs::path& dir, const RecoverOptions& options) {
                                   manifest.images.begin() + e);
       std::vector<Plane<uint16_t>> images = ReadAll(paths, r.setup);
       for (long i = b; i < e; ++i) {
-        if (!black.empty()) SubtractBlack(&images[i - b], black);
+        if (!black.empty()) SubtractBlack(&images[i - b], black.View());
         accumulator.Add(static_cast<int>(i), images[i - b].View());
       }
     }
     r.lights = accumulator.TakeResult();
-  } else {
-    images = ReadAll(manifest.images, r.setup);
-    const std::vector<PlaneView<const uint16_t>> views = ViewsOf(images);
-    if (r.method == RecoveryMethod::kCodify) {
-      r.lights =
-          Codify(r.model, views,
-                 black.empty() ? PlaneView<const uint16_t>() : black.View(),
-                 options.codify);
-    } else {
-      if (!black.empty())
-        for (auto& image : images) SubtractBlack(&image, black);
-      r.lights = RecoverDecoded(r.model.demultiplex, views, options.threshold);
+    const LightGrid grid(r.setup, r.model.horizontal_lights,
+                         r.model.vertical_lights);
+    const SurfacePoints points(r.setup);
+    if (!white.empty()) {
+      Plane<float> level(w, h);
+      for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x)
+          level(x, y) =
+              (white(x, y) - (black.empty() ? 0.f : black(x, y))) / 65535.f;
+      RejectSpill(grid, r.setup, points, level.View(), options.spill,
+                  &r.lights);
     }
+    r.normals = NormalsFromLights(grid, points, r.lights);
+    if (options.filter)
+      r.normals = BilateralFilterNormals(r.normals, options.bilateral);
+    return r;
   }
-  const SurfacePoints points(r.setup);
-  if (r.method == RecoveryMethod::kCodify) {
-    // Codification's strength is the white level (all-on minus black).
-    RejectSpill(grid, r.setup, points, r.lights.strength.View(), options.spill,
-                &r.lights);
-  } else if (!manifest.white.empty()) {
-    const Plane<uint16_t> image = ReadOptionalFrame(manifest.white, r.setup);
-    Plane<float> white(w, h);
-    for (std::size_t i = 0; i < white.size(); ++i)
-      white.data()[i] =
-          (image.data()[i] - (black.empty() ? 0.f : black.data()[i])) / 65535.f;
-    RejectSpill(grid, r.setup, points, white.View(), options.spill, &r.lights);
-  }
-  r.normals = NormalsFromLights(grid, points, r.lights);
-  if (options.diffuse_fallback) {
-    Require(!images.empty(), where,
-            "the diffuse fallback needs pattern images, not single lights");
-    // Decoding subtracted black in place; codify read the raw images.
-    const bool subtracted = r.method == RecoveryMethod::kDecode;
-    DiffuseFallback(r.model, r.setup, ViewsOf(images),
-                    black.empty() || subtracted ? PlaneView<const uint16_t>()
-                                                : black.View(),
-                    options.diffuse, &r.normals, &r.diffuse);
-  }
-  if (options.filter)
-    r.normals = BilateralFilterNormals(r.normals, options.bilateral);
+  std::vector<Plane<uint16_t>> images = ReadAll(manifest.images, r.setup);
+  if (phase)
+    RecoverPhaseShift(ViewsOf(images), view(black), view(white), options, &r);
+  else
+    RecoverLightGrid(&images, view(black), view(white), options, &r);
+  return r;
+}
+
+Recovery RecoverImages(const Setup& setup, const Model& model,
+                       std::vector<Plane<uint16_t>> patterns,
+                       const Plane<uint16_t>& black,
+                       const Plane<uint16_t>& white,
+                       const RecoverOptions& options) {
+  options.Check();
+  MESO_CHECK(static_cast<int>(patterns.size()) == model.num_patterns());
+  Recovery r;
+  r.setup = setup;
+  r.model = model;
+  r.method =
+      ResolveMethod(options.method, model, false, "patterns", "recover images");
+  auto view = [](const Plane<uint16_t>& p) {
+    return p.empty() ? PlaneView<const uint16_t>() : p.View();
+  };
+  const Plane<uint16_t> none;
+  const Plane<uint16_t>& b = options.subtract_black ? black : none;
+  if (model.IsPhaseShift())
+    RecoverPhaseShift(ViewsOf(patterns), view(b), view(white), options, &r);
+  else
+    RecoverLightGrid(&patterns, view(b), view(white), options, &r);
   return r;
 }
 

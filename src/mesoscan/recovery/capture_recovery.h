@@ -76,6 +76,15 @@ struct Recovery {
 Recovery RecoverCapture(const std::filesystem::path& capture_dir,
                         const RecoverOptions& options);
 
+// The same from images in memory (a simulation, the model comparison):
+// `patterns` in the model's order (consumed: decoding subtracts black in
+// place), black and white empty when there are none.
+Recovery RecoverImages(const Setup& setup, const Model& model,
+                       std::vector<Plane<uint16_t>> patterns,
+                       const Plane<uint16_t>& black,
+                       const Plane<uint16_t>& white,
+                       const RecoverOptions& options);
+
 // Writes normals.npy, normals.png (sample frame, eq. 5.7), mask.png (255:
 // from a highlight, 128: from the diffuse fallback) and
 // confidence.png (and gloss.npy for kPhase) into `out_dir`, each through a
