@@ -97,6 +97,39 @@ TEST(CaptureRecoveryTest, EveryMethodRecoversTheSimulatedWall) {
 // 320x240 bumps at k = 4). The fitted falloff (used only where it explains
 // the spread, so k = 0 keeps the plain model) must reject spill as k = 0 does:
 // no normal off by more than 5 degrees, and a mean within 0.1 degree.
+// RecoverImages on the capture's images read back must give RecoverCapture's
+// normals bit for bit.
+void ExpectInMemoryRecoveryEqualsFiles(const fs::path& dir,
+                                       const RecoverOptions& options) {
+  const Recovery files = RecoverCapture(dir, options);
+  const CaptureManifest m = ReadCaptureManifest(dir);
+  std::vector<Plane<uint16_t>> patterns;
+  for (const fs::path& p : m.images) patterns.push_back(ReadIntensity(p));
+  const Recovery memory = RecoverImages(
+      files.setup, files.model, std::move(patterns), ReadIntensity(m.black),
+      m.white.empty() ? Plane<uint16_t>() : ReadIntensity(m.white), options);
+  ASSERT_EQ(memory.normals.size(), files.normals.size());
+  long differ = 0, with_normal = 0;
+  for (std::size_t i = 0; i < files.normals.size(); ++i) {
+    const Eigen::Vector3f a = memory.normals.data()[i],
+                          b = files.normals.data()[i];
+    with_normal += HasNormal(b);
+    differ += HasNormal(a) != HasNormal(b) || (HasNormal(b) && a != b);
+  }
+  EXPECT_EQ(differ, 0) << dir;
+  EXPECT_GT(with_normal, 50) << dir;
+}
+
+TEST(CaptureRecoveryTest, InMemoryRecoveryEqualsRecoveryFromTheFiles) {
+  ExpectInMemoryRecoveryEqualsFiles(
+      SimulateSmall("memory_codify", ModelType::kGrayComplements),
+      RecoverOptions());
+  RecoverOptions decode;
+  decode.method = RecoveryMethod::kDecode;
+  ExpectInMemoryRecoveryEqualsFiles(
+      SimulateSmall("memory_decode", ModelType::kCoded, false, 16), decode);
+}
+
 TEST(CaptureRecoveryTest, SpillRejectionCopesWithLcdFalloff) {
   TwoScreenOptions o;
   o.camera_width = 160;
@@ -336,6 +369,13 @@ TEST(PhaseRecoveryTest, GlossyLobeCentreAndGloss) {
   const float median = gloss[gloss.size() / 2];
   EXPECT_GT(median, 100);
   EXPECT_LT(median, 400);
+}
+
+TEST(PhaseRecoveryTest, InMemoryRecoveryEqualsRecoveryFromTheFiles) {
+  RecoverOptions options;
+  options.refine_height = 1;
+  ExpectInMemoryRecoveryEqualsFiles(
+      SimulatePhase("phase_memory", "bumps", true, 200), options);
 }
 
 TEST(PhaseRecoveryTest, WrongImageCountAndMethodAreInputErrors) {
