@@ -112,6 +112,21 @@ void RecoverPhaseShift(const std::vector<PlaneView<const uint16_t>>& images,
     }
 }
 
+// Spill rejection against the white frame's level (white - black) for the
+// methods without a white level of their own; nothing without a white frame.
+void RejectSpillByWhiteFrame(const LightGrid& grid, const SurfacePoints& points,
+                             PlaneView<const uint16_t> white,
+                             PlaneView<const uint16_t> black,
+                             const SpillOptions& options, Recovery* r) {
+  if (white.empty()) return;
+  Plane<float> level(white.width, white.height);
+  for (int y = 0; y < white.height; ++y)
+    for (int x = 0; x < white.width; ++x)
+      level(x, y) =
+          (white(x, y) - (black.empty() ? 0.f : black(x, y))) / 65535.f;
+  RejectSpill(grid, r->setup, points, level.View(), options, &r->lights);
+}
+
 // Recovers light-grid images (codify or decode) into `r`: `images` are the
 // patterns, black and white optional (empty views). Decoding subtracts black
 // from `images` in place.
@@ -122,7 +137,6 @@ void RecoverLightGrid(std::vector<Plane<uint16_t>>* images,
   Recovery& r = *out;
   const LightGrid grid(r.setup, r.model.horizontal_lights,
                        r.model.vertical_lights);
-  const int w = r.setup.camera.width, h = r.setup.camera.height;
   if (r.method == RecoveryMethod::kCodify) {
     r.lights = Codify(r.model, ViewsOf(*images), black, options.codify);
   } else {
@@ -136,13 +150,8 @@ void RecoverLightGrid(std::vector<Plane<uint16_t>>* images,
     // Codification's strength is the white level (all-on minus black).
     RejectSpill(grid, r.setup, points, r.lights.strength.View(), options.spill,
                 &r.lights);
-  } else if (!white.empty()) {
-    Plane<float> level(w, h);
-    for (int y = 0; y < h; ++y)
-      for (int x = 0; x < w; ++x)
-        level(x, y) =
-            (white(x, y) - (black.empty() ? 0.f : black(x, y))) / 65535.f;
-    RejectSpill(grid, r.setup, points, level.View(), options.spill, &r.lights);
+  } else {
+    RejectSpillByWhiteFrame(grid, points, white, black, options.spill, &r);
   }
   r.normals = NormalsFromLights(grid, points, r.lights);
   if (options.diffuse_fallback) {
@@ -273,15 +282,8 @@ Recovery RecoverCapture(const fs::path& dir, const RecoverOptions& options) {
     const LightGrid grid(r.setup, r.model.horizontal_lights,
                          r.model.vertical_lights);
     const SurfacePoints points(r.setup);
-    if (!white.empty()) {
-      Plane<float> level(w, h);
-      for (int y = 0; y < h; ++y)
-        for (int x = 0; x < w; ++x)
-          level(x, y) =
-              (white(x, y) - (black.empty() ? 0.f : black(x, y))) / 65535.f;
-      RejectSpill(grid, r.setup, points, level.View(), options.spill,
-                  &r.lights);
-    }
+    RejectSpillByWhiteFrame(grid, points, view(white), view(black),
+                            options.spill, &r);
     r.normals = NormalsFromLights(grid, points, r.lights);
     if (options.filter)
       r.normals = BilateralFilterNormals(r.normals, options.bilateral);
