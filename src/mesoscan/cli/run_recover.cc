@@ -31,6 +31,11 @@ int RunRecover(int argc, char** argv) {
     SetNumThreads(threads);
     const Recovery r = RecoverCapture(captures, options);
     WriteRecovery(out, r);
+    if (r.method == RecoveryMethod::kPhase)
+      if (const std::string w =
+              CoarseContrastWarning(r.positions, options.phase);
+          !w.empty())
+        std::fprintf(stderr, "recover: warning: %s\n", w.c_str());
     long found = 0, diffuse = 0;
     for (std::size_t i = 0; i < r.normals.size(); ++i) {
       found += HasNormal(r.normals.data()[i]);

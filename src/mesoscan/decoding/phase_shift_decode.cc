@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 #include "mesoscan/illumination/phase_shift.h"
@@ -16,9 +17,10 @@ constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 constexpr double kMinLobePx = 2.0;  // narrower lobes need no edge margin
 
 struct AxisResult {
-  double position = kNaN;  // desktop pixels
-  double modulation = 0;   // finest used, relative
-  double blur = kNaN;      // lobe sigma, pixels
+  double position = kNaN;            // desktop pixels
+  double modulation = 0;             // finest used, relative
+  double blur = kNaN;                // lobe sigma, pixels
+  bool low_coarse_contrast = false;  // refused by min_coarse_contrast
 };
 
 // Per-thread buffers of DecodeAxis, so that no pixel allocates.
@@ -54,7 +56,10 @@ AxisResult DecodeAxis(const std::vector<double>& periods, const double* w,
   // A period of half the desktop or more modulates the diffuse light the
   // whole screen casts, and that light shifts its phase; a highlight alone
   // (any lobe much narrower than the period) keeps nearly full contrast.
-  if (pc >= 0.5 * extent && r[coarse] < options.min_coarse_contrast) return out;
+  if (pc >= 0.5 * extent && r[coarse] < options.min_coarse_contrast) {
+    out.low_coarse_contrast = true;
+    return out;
+  }
   const int candidates =
       pc >= extent ? 1 : static_cast<int>(std::ceil(extent / pc)) + 1;
   // Agreement the chosen place needs, in periods. Among the tens of
@@ -353,6 +358,7 @@ PhaseMap DecodePhaseShift(
   // 1: decoded within the edge margin, to be tested against its neighbours.
   Plane<uint8_t> near_edge(width, height, 0);
   constexpr double kScale = 1.0 / 65535.0;
+  std::vector<long> lit_rows(height, 0), low_rows(height, 0);
   ParallelFor(0, height, [&](long y0, long y1) {
     std::vector<double> w(2 * nf), r(2 * nf);
     AxisScratch scratch;
@@ -382,6 +388,7 @@ PhaseMap DecodePhaseShift(
             white.empty() ? 2 * mean_coarse : white(x, y) * kScale - b;
         map.white(x, y) = static_cast<float>(std::max(0.0, level));
         if (level < options.min_white) continue;
+        ++lit_rows[y];
         for (double& v : r) v /= 0.5 * level;
         const AxisResult ax =
             DecodeAxis(periods, w.data(), r.data(), level, min_amplitude,
@@ -389,6 +396,7 @@ PhaseMap DecodePhaseShift(
         const AxisResult ay = DecodeAxis(periods, w.data() + nf, r.data() + nf,
                                          level, min_amplitude, amplitude_noise,
                                          extent[1], options, &scratch);
+        low_rows[y] += ax.low_coarse_contrast || ay.low_coarse_contrast;
         if (!std::isfinite(ax.position) || !std::isfinite(ay.position))
           continue;
         // Edge test on the screen the x position falls on.
@@ -415,8 +423,29 @@ PhaseMap DecodePhaseShift(
       }
     }
   });
+  for (int y = 0; y < height; ++y) {
+    map.lit += lit_rows[y];
+    map.low_coarse_contrast += low_rows[y];
+  }
   RejectByWhiteLevel(near_edge, options, &map);
   return map;
+}
+
+std::string CoarseContrastWarning(const PhaseMap& map,
+                                  const PhaseDecodeOptions& options) {
+  if (map.lit == 0 || map.low_coarse_contrast < 0.25 * map.lit) return "";
+  char text[640];
+  std::snprintf(
+      text, sizeof(text),
+      "%.0f %% of the lit pixels have less than %.2f contrast under the "
+      "screen-wide sinusoids (--min-coarse-contrast) and got no normal: "
+      "either diffuse light from the sample (plastic, tape, skin: use a "
+      "model of short periods only, e.g. model create --type PHASESHIFT "
+      "--periods 523,457,389 --steps 4) or a camera or display response the "
+      "patterns were not made for (run mesoscan measure-display and make "
+      "the model with --display-profile)",
+      100.0 * map.low_coarse_contrast / map.lit, options.min_coarse_contrast);
+  return text;
 }
 
 }  // namespace mesoscan

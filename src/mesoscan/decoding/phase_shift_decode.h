@@ -6,6 +6,7 @@
 // lobe saw, and how much each period's contrast faded (the lobe's width).
 #pragma once
 
+#include <string>
 #include <vector>
 
 #include "mesoscan/geometry/setup.h"
@@ -68,6 +69,8 @@ struct PhaseMap {
   Plane<float> blur;        // lobe sigma on the screen (pixels), from how the
                             // contrast fades from coarse to fine periods
   Plane<float> white;       // white - black (fraction of full scale)
+  long lit = 0;             // pixels with white - black >= min_white
+  long low_coarse_contrast = 0;  // ... refused by min_coarse_contrast
   PhaseMap() = default;
   PhaseMap(int width, int height);
 };
@@ -79,6 +82,12 @@ PhaseMap DecodePhaseShift(
     const std::vector<PlaneView<const uint16_t>>& patterns,
     PlaneView<const uint16_t> black, PlaneView<const uint16_t> white,
     const PhaseDecodeOptions& options);
+
+// Empty, or a one-line warning when most lit pixels were refused by the
+// coarse-contrast test: diffuse light (a dielectric) or a camera or display
+// response the patterns were not made for; says what to do about each.
+std::string CoarseContrastWarning(const PhaseMap& map,
+                                  const PhaseDecodeOptions& options);
 
 // Desktop x (pixels) -> screen index and that screen's column coordinate; -1
 // off the desktop.

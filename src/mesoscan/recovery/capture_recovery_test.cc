@@ -260,6 +260,8 @@ TEST(PhaseRecoveryTest, MirrorNormalsAreNotQuantised) {
     Score(dir, r, &mean, &coverage);
     EXPECT_LT(mean, 0.03) << sample;
     EXPECT_GT(coverage, 0.85) << sample;
+    EXPECT_EQ(CoarseContrastWarning(r.positions, PhaseDecodeOptions()), "")
+        << sample;
     // Confidence is the fine period's contrast: near 1 on a mirror.
     long confident = 0, with_normal = 0;
     for (std::size_t i = 0; i < r.normals.size(); ++i)
@@ -320,6 +322,11 @@ TEST(PhaseRecoveryTest, DiffuseLightOnPlasticGivesNoPhaseNormals) {
                                      false, 96, 0.04, 0.25);
   const Recovery r = RecoverCapture(dir, RecoverOptions());
   EXPECT_EQ(WrongNormals(dir, r, 2), 0);
+  // The user is told why and what to do.
+  EXPECT_GT(r.positions.low_coarse_contrast, r.positions.lit / 2);
+  EXPECT_NE(CoarseContrastWarning(r.positions, PhaseDecodeOptions())
+                .find("--display-profile"),
+            std::string::npos);
   RecoverOptions off;
   off.phase.min_coarse_contrast = 0;
   EXPECT_GT(WrongNormals(dir, RecoverCapture(dir, off), 2), 500);
