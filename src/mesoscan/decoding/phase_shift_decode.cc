@@ -165,6 +165,29 @@ AxisResult DecodeAxis(const std::vector<double>& periods, const double* w,
   return out;
 }
 
+// One period's N-step sums at a pixel, v in fractions of full scale: v cos
+// and v sin (phase and amplitude), v and v^2 (mean and residual).
+struct PeriodSums {
+  double c = 0, s = 0, sum = 0, sq = 0;
+};
+
+PeriodSums SumPeriod(const Model& model,
+                     const std::vector<PlaneView<const uint16_t>>& patterns,
+                     const std::vector<double>& cos_d,
+                     const std::vector<double>& sin_d, int axis, int f, int x,
+                     int y) {
+  PeriodSums p;
+  for (int k = 0; k < model.phase.steps; ++k) {
+    const double v =
+        patterns[PhasePatternIndex(model, axis, f, k)](x, y) * (1.0 / 65535.0);
+    p.c += v * cos_d[k];
+    p.s += v * sin_d[k];
+    p.sum += v;
+    p.sq += v * v;
+  }
+  return p;
+}
+
 // Standard deviation of a period's amplitude (fraction of full scale) from
 // noise alone: the median over a lattice of lit pixels of what the N-step
 // fits leave unexplained (N > 3), or, with 3 steps, of how far each
@@ -172,6 +195,8 @@ AxisResult DecodeAxis(const std::vector<double>& periods, const double* w,
 // swing has.
 double AmplitudeNoise(const Model& model,
                       const std::vector<PlaneView<const uint16_t>>& patterns,
+                      const std::vector<double>& cos_d,
+                      const std::vector<double>& sin_d,
                       PlaneView<const uint16_t> black,
                       PlaneView<const uint16_t> white, double min_white) {
   const int width = patterns[0].width, height = patterns[0].height;
@@ -192,23 +217,16 @@ double AmplitudeNoise(const Model& model,
       int dof = 0;
       for (int a = 0; a < 2; ++a)
         for (int f = 0; f < nf; ++f) {
-          double c = 0, s = 0, sum = 0, sq = 0;
-          for (int k = 0; k < steps; ++k) {
-            const double v =
-                patterns[PhasePatternIndex(model, a, f, k)](x, y) * kScale;
-            c += v * std::cos(2 * M_PI * k / steps);
-            s += v * std::sin(2 * M_PI * k / steps);
-            sum += v;
-            sq += v * v;
-          }
-          const double mean = sum / steps;
+          const PeriodSums p =
+              SumPeriod(model, patterns, cos_d, sin_d, a, f, x, y);
+          const double mean = p.sum / steps;
           if (by_mean) {
             const double d = mean - (b + 0.5 * level);
             sum_sq += steps * d * d;  // the mean of N has 1/N the variance
             dof += 1;
           } else {
-            sum_sq += std::max(
-                0.0, sq - steps * mean * mean - 2.0 / steps * (c * c + s * s));
+            sum_sq += std::max(0.0, p.sq - steps * mean * mean -
+                                        2.0 / steps * (p.c * p.c + p.s * p.s));
             dof += steps - 3;
           }
         }
@@ -350,8 +368,8 @@ PhaseMap DecodePhaseShift(
   int coarsest = 0;
   for (int f = 1; f < nf; ++f)
     if (periods[f] > periods[coarsest]) coarsest = f;
-  const double amplitude_noise =
-      AmplitudeNoise(model, patterns, black, white, options.min_white);
+  const double amplitude_noise = AmplitudeNoise(
+      model, patterns, cos_d, sin_d, black, white, options.min_white);
   const double min_amplitude =
       std::max(options.min_amplitude, options.noise_factor * amplitude_noise);
   PhaseMap map(width, height);
@@ -370,19 +388,13 @@ PhaseMap DecodePhaseShift(
         double mean_coarse = 0;
         for (int a = 0; a < 2; ++a)
           for (int f = 0; f < nf; ++f) {
-            double c = 0, s = 0, sum = 0;
-            for (int k = 0; k < steps; ++k) {
-              const double v =
-                  patterns[PhasePatternIndex(model, a, f, k)](x, y) * kScale;
-              c += v * cos_d[k];
-              s += v * sin_d[k];
-              sum += v;
-            }
-            const double phase = std::atan2(s, c);
+            const PeriodSums ps =
+                SumPeriod(model, patterns, cos_d, sin_d, a, f, x, y);
+            const double phase = std::atan2(ps.s, ps.c);
             const double p = periods[f];
             w[a * nf + f] = std::fmod(phase / (2 * M_PI) * p + p, p);
-            r[a * nf + f] = 2.0 / steps * std::hypot(c, s);
-            if (f == coarsest) mean_coarse += 0.5 * (sum / steps - b);
+            r[a * nf + f] = 2.0 / steps * std::hypot(ps.c, ps.s);
+            if (f == coarsest) mean_coarse += 0.5 * (ps.sum / steps - b);
           }
         const double level =
             white.empty() ? 2 * mean_coarse : white(x, y) * kScale - b;
