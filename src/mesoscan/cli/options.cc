@@ -131,7 +131,8 @@ void AddRecoverOptions(CLI::App* app, RecoverOptions* o, RecoverFlags* f) {
       ->capture_default_str();
   app->add_option("--min-white-share", o->phase.min_white_share,
                   "phase: every position's white level must be at least this "
-                  "share of the brightest interior neighbour's (0: off)")
+                  "share of the brightest around it (3x3 blocks of 1/16 of the "
+                  "image side; 0: off)")
       ->capture_default_str();
   app->add_option("--edge-window", o->phase.edge_window,
                   "phase: ... among neighbours within this many pixels")

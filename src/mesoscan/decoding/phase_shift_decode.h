@@ -57,8 +57,9 @@ struct PhaseDecodeOptions {
                                    // lobe); above 1: always rejected
   int edge_window = 4;  // neighbours within this many pixels (x and y)
   // Any position needs a white level of at least this share of the brightest
-  // interior neighbour's: a footprint that mostly reflects no screen (a
-  // facet tilted away) decodes the facet that does, maybe not its centre's.
+  // decoded interior white in the 3x3 blocks (of 1/16 of the image side)
+  // around it: a footprint that mostly reflects no screen (a facet tilted
+  // away) decodes the facet that does, maybe not its centre's.
   double min_white_share = 0.7;  // 0: off
   void Check() const;            // throws InputError
 };
@@ -83,9 +84,10 @@ PhaseMap DecodePhaseShift(
     PlaneView<const uint16_t> black, PlaneView<const uint16_t> white,
     const PhaseDecodeOptions& options);
 
-// Empty, or a one-line warning when most lit pixels were refused by the
-// coarse-contrast test: diffuse light (a dielectric) or a camera or display
-// response the patterns were not made for; says what to do about each.
+// Empty, or a one-line warning when a quarter of the lit pixels or more
+// were refused by the coarse-contrast test: diffuse light (a dielectric) or a
+// camera or display response the patterns were not made for; says what to do
+// about each.
 std::string CoarseContrastWarning(const PhaseMap& map,
                                   const PhaseDecodeOptions& options);
 
