@@ -75,9 +75,7 @@ ExperimentResult RunExperiment(const std::string& name, const ExperimentCase& c,
       Plane<uint16_t> black;
       if (!model.HasComplements())
         black = renderer.Expose(renderer.RenderUniform(0), exposure, 999);
-      lights = Codify(
-          model, ViewsOf(images),
-          black.empty() ? PlaneView<const uint16_t>() : black.View(), o.codify);
+      lights = Codify(model, ViewsOf(images), black.View(), o.codify);
       if (c.reject_spill) {
         RejectSpill(grid, scene.setup, SurfacePoints(scene.setup),
                     lights.strength.View(), o.spill, &lights);

@@ -258,9 +258,6 @@ Recovery RecoverCapture(const fs::path& dir, const RecoverOptions& options) {
                                     ? ReadOptionalFrame(manifest.black, r.setup)
                                     : Plane<uint16_t>();
   const Plane<uint16_t> white = ReadOptionalFrame(manifest.white, r.setup);
-  auto view = [](const Plane<uint16_t>& p) {
-    return p.empty() ? PlaneView<const uint16_t>() : p.View();
-  };
   if (r.method == RecoveryMethod::kSingle) {
     Require(!options.diffuse_fallback, where,
             "the diffuse fallback needs pattern images, not single lights");
@@ -282,7 +279,7 @@ Recovery RecoverCapture(const fs::path& dir, const RecoverOptions& options) {
     const LightGrid grid(r.setup, r.model.horizontal_lights,
                          r.model.vertical_lights);
     const SurfacePoints points(r.setup);
-    RejectSpillByWhiteFrame(grid, points, view(white), view(black),
+    RejectSpillByWhiteFrame(grid, points, white.View(), black.View(),
                             options.spill, &r);
     r.normals = NormalsFromLights(grid, points, r.lights);
     if (options.filter)
@@ -291,9 +288,9 @@ Recovery RecoverCapture(const fs::path& dir, const RecoverOptions& options) {
   }
   std::vector<Plane<uint16_t>> images = ReadAll(manifest.images, r.setup);
   if (phase)
-    RecoverPhaseShift(ViewsOf(images), view(black), view(white), options, &r);
+    RecoverPhaseShift(ViewsOf(images), black.View(), white.View(), options, &r);
   else
-    RecoverLightGrid(&images, view(black), view(white), options, &r);
+    RecoverLightGrid(&images, black.View(), white.View(), options, &r);
   return r;
 }
 
@@ -309,15 +306,12 @@ Recovery RecoverImages(const Setup& setup, const Model& model,
   r.model = model;
   r.method =
       ResolveMethod(options.method, model, false, "patterns", "recover images");
-  auto view = [](const Plane<uint16_t>& p) {
-    return p.empty() ? PlaneView<const uint16_t>() : p.View();
-  };
   const Plane<uint16_t> none;
   const Plane<uint16_t>& b = options.subtract_black ? black : none;
   if (model.IsPhaseShift())
-    RecoverPhaseShift(ViewsOf(patterns), view(b), view(white), options, &r);
+    RecoverPhaseShift(ViewsOf(patterns), b.View(), white.View(), options, &r);
   else
-    RecoverLightGrid(&patterns, view(b), view(white), options, &r);
+    RecoverLightGrid(&patterns, b.View(), white.View(), options, &r);
   return r;
 }
 
