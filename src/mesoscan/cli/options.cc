@@ -137,6 +137,30 @@ void AddRecoverOptions(CLI::App* app, RecoverOptions* o, RecoverFlags* f) {
   app->add_option("--edge-window", o->phase.edge_window,
                   "phase: ... among neighbours within this many pixels")
       ->capture_default_str();
+  app->add_flag("--no-lobe-correction", f->no_lobe_correction,
+                "phase: report glossy lobes' decoded centroids instead of the "
+                "fitted mirror points");
+  app->add_option("--lobe-min-blur", o->lobe.min_blur,
+                  "phase: lobes narrower than this (sigma, screen pixels) are "
+                  "not corrected")
+      ->capture_default_str();
+  app->add_option("--lobe-samples", o->lobe.lobe_samples,
+                  "phase: traced lobe directions per axis")
+      ->capture_default_str();
+  app->add_option("--lobe-iterations", o->lobe.iterations,
+                  "phase: fixed-point steps of the lobe fit")
+      ->capture_default_str();
+  app->add_option("--lobe-max-residual", o->lobe.max_residual,
+                  "phase: reject lobes whose fit misses the decoded position "
+                  "by more (screen pixels)")
+      ->capture_default_str();
+  app->add_option("--lobe-width-error", o->lobe.max_width_error,
+                  "phase: the fitted lobe must explain the narrower axis's "
+                  "width within this share, else the pixel stays as decoded")
+      ->capture_default_str();
+  app->add_option("--lcd-falloff", o->lobe.lcd_falloff,
+                  "phase: the display's emission falloff cos^k (lobe fit)")
+      ->capture_default_str();
   app->add_option("--sigma-spatial", o->bilateral.sigma_spatial,
                   "filter: pixels")
       ->capture_default_str();
@@ -157,6 +181,7 @@ void FinishRecoverOptions(const RecoverFlags& f, RecoverOptions* o) {
     throw InputError("--rule '" + f.rule + "': use half or thesis");
   if (f.no_spill_rejection) o->spill.min_lobe_fraction = 0;
   o->subtract_black = !f.no_black;
+  o->correct_lobes = !f.no_lobe_correction;
   o->Check();
 }
 

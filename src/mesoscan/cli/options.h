@@ -28,6 +28,7 @@ struct RecoverFlags {
   std::string rule = "half";
   bool no_spill_rejection = false;
   bool no_black = false;
+  bool no_lobe_correction = false;
 };
 void AddRecoverOptions(CLI::App* app, RecoverOptions* o, RecoverFlags* flags);
 void FinishRecoverOptions(const RecoverFlags& flags, RecoverOptions* o);

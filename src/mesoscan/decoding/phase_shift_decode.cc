@@ -20,6 +20,7 @@ struct AxisResult {
   double position = kNaN;            // desktop pixels
   double modulation = 0;             // finest used, relative
   double blur = kNaN;                // lobe sigma, pixels
+  uint32_t used = 0;                 // bit f: period f placed the pixel
   bool low_coarse_contrast = false;  // refused by min_coarse_contrast
 };
 
@@ -78,6 +79,7 @@ AxisResult DecodeAxis(const std::vector<double>& periods, const double* w,
   consistent.clear();
   double best_cost = std::numeric_limits<double>::infinity(), best = kNaN;
   int best_fine = coarse;
+  uint32_t best_mask = 0;
   bool best_tight = false;
   std::vector<double>& unwrapped = scratch->unwrapped;
   unwrapped.resize(nf);
@@ -91,6 +93,7 @@ AxisResult DecodeAxis(const std::vector<double>& periods, const double* w,
     double sum_w = 0, sum_wx = 0, cost = 0;
     bool ok = true;
     int used = 0, fine = coarse;
+    uint32_t mask = 0;
     for (int f : order) {
       const double p = periods[f];
       const double xf = w[f] + std::round((x - w[f]) / p) * p;
@@ -103,6 +106,7 @@ AxisResult DecodeAxis(const std::vector<double>& periods, const double* w,
         break;
       }
       unwrapped[used++] = xf;
+      mask |= uint32_t{1} << f;
       const double wf = (r[f] / p) * (r[f] / p);
       sum_w += wf;
       sum_wx += wf * xf;
@@ -126,6 +130,7 @@ AxisResult DecodeAxis(const std::vector<double>& periods, const double* w,
       best_cost = cost;
       best = x;
       best_fine = fine;
+      best_mask = mask;
       best_tight = tight;
     }
   }
@@ -142,11 +147,11 @@ AxisResult DecodeAxis(const std::vector<double>& periods, const double* w,
     if (std::abs(c.first - best) >= 1 && c.second < rival) return out;
   out.position = best;
   out.modulation = r[best_fine];
-  // Lobe width from how the contrast fades: r = r_c exp(-2 pi^2 sigma^2 (1/P^2
-  // - 1/P_c^2)) for a Gaussian lobe, sigma from the finest level (the most
-  // sensitive). One lobe must explain every level's contrast; a footprint
-  // that straddles two distant screen positions (a crease, an edge) gives
-  // contrasts none does, and the midpoint it decodes to is no normal.
+  out.used = best_mask;
+  // One lobe must explain every level's contrast (a Gaussian fades as r =
+  // r_c exp(-2 pi^2 sigma^2 (1/P^2 - 1/P_c^2))); a footprint that straddles
+  // two distant screen positions (a crease, an edge) gives contrasts none
+  // does, and the midpoint it decodes to is no normal.
   if (order.size() >= 2) {
     const int finest = order.back();
     auto fade = [&](int f) {
@@ -160,8 +165,8 @@ AxisResult DecodeAxis(const std::vector<double>& periods, const double* w,
           options.lobe_tolerance * best_r)
         return AxisResult{};
     }
-    out.blur = std::sqrt(sigma2);
   }
+  out.blur = LobeSigma(pc, r[coarse], periods[best_fine], r[best_fine]);
   return out;
 }
 
@@ -292,7 +297,8 @@ void RejectByWhiteLevel(const Plane<uint8_t>& near_edge,
     if (!keep[i]) {
       map->x.data()[i] = map->y.data()[i] = kNaN;
       map->modulation.data()[i] = 0;
-      map->blur.data()[i] = kNaN;
+      map->blur.data()[i] = map->blur_min.data()[i] = kNaN;
+      map->used.data()[i] = 0;
     }
 }
 
@@ -329,7 +335,22 @@ PhaseMap::PhaseMap(int width, int height)
       y(width, height, kNaN),
       modulation(width, height, 0.f),
       blur(width, height, kNaN),
-      white(width, height, 0.f) {}
+      blur_min(width, height, kNaN),
+      white(width, height, 0.f),
+      used(width, height, 0u) {}
+
+double LobeSigma(double coarse_period, double coarse_contrast,
+                 double fine_period, double fine_contrast) {
+  if (fine_period < coarse_period) {
+    const double fade =
+        2 * M_PI * M_PI *
+        (1 / (fine_period * fine_period) - 1 / (coarse_period * coarse_period));
+    return std::sqrt(std::log(std::max(1.0, coarse_contrast / fine_contrast)) /
+                     fade);
+  }
+  return coarse_period / (std::sqrt(2.0) * M_PI) *
+         std::sqrt(-std::log(std::clamp(coarse_contrast, 1e-9, 1.0)));
+}
 
 int ScreenAtDesktopX(const Setup& setup, double x, double* sx) {
   for (int s = 0; s < static_cast<int>(setup.screens.size()); ++s) {
@@ -432,6 +453,9 @@ PhaseMap DecodePhaseShift(
             static_cast<float>(std::min(ax.modulation, ay.modulation));
         if (std::isfinite(ax.blur) || std::isfinite(ay.blur))
           map.blur(x, y) = static_cast<float>(sigma);
+        if (std::isfinite(ax.blur) && std::isfinite(ay.blur))
+          map.blur_min(x, y) = static_cast<float>(std::min(ax.blur, ay.blur));
+        map.used(x, y) = ax.used | ay.used << 16;
       }
     }
   });

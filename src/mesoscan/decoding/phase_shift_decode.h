@@ -68,8 +68,12 @@ struct PhaseMap {
   Plane<float> x, y;        // desktop position (pixels; NaN: none)
   Plane<float> modulation;  // finest used amplitude / ((white - black) / 2)
   Plane<float> blur;        // lobe sigma on the screen (pixels), from how the
-                            // contrast fades from coarse to fine periods
+                            // contrast fades from the coarsest to the finest
+                            // used period (LobeSigma); the larger axis's
+  Plane<float> blur_min;    // ... and the smaller axis's
   Plane<float> white;       // white - black (fraction of full scale)
+  Plane<uint32_t> used;     // bit f (x axis) and 16 + f (y): the periods
+                            // that placed the pixel
   long lit = 0;             // pixels with white - black >= min_white
   long low_coarse_contrast = 0;  // ... refused by min_coarse_contrast
   PhaseMap() = default;
@@ -90,6 +94,13 @@ PhaseMap DecodePhaseShift(
 // about each.
 std::string CoarseContrastWarning(const PhaseMap& map,
                                   const PhaseDecodeOptions& options);
+
+// Sigma (pixels) of the Gaussian lobe whose contrast fades from the coarse
+// to the fine period as measured (contrasts relative to a full swing); with
+// one period (fine_period >= coarse_period), from how far the coarse
+// contrast falls short of 1.
+double LobeSigma(double coarse_period, double coarse_contrast,
+                 double fine_period, double fine_contrast);
 
 // Desktop x (pixels) -> screen index and that screen's column coordinate; -1
 // off the desktop.

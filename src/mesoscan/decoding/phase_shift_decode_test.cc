@@ -173,6 +173,46 @@ TEST(PhaseShiftDecodeTest, GlossyLobeWidthIsMeasuredAndCutLobesRejected) {
   EXPECT_GT(near_uncut_kept, 0.9 * near_uncut);
 }
 
+TEST(PhaseShiftDecodeTest, LobeSigmaInvertsTheGaussianFade) {
+  // Seeded random lobes and period pairs: the contrasts a Gaussian lobe
+  // gives back its sigma, from two periods or from the coarse one alone.
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> sigma_of(1, 300), period_of(64, 4096);
+  auto contrast = [](double sigma, double p) {
+    return std::exp(-2 * M_PI * M_PI * sigma * sigma / (p * p));
+  };
+  for (int k = 0; k < 100; ++k) {
+    const double sigma = sigma_of(rng);
+    const double coarse = period_of(rng) + 4096, fine = period_of(rng);
+    if (contrast(sigma, fine) < 1e-6) continue;
+    EXPECT_NEAR(
+        LobeSigma(coarse, contrast(sigma, coarse), fine, contrast(sigma, fine)),
+        sigma, 1e-6 * sigma);
+    EXPECT_NEAR(LobeSigma(coarse, contrast(sigma, coarse), coarse,
+                          contrast(sigma, coarse)),
+                sigma, 1e-6 * sigma);
+  }
+  EXPECT_EQ(LobeSigma(4096, 1.01, 4096, 1.01), 0);  // noise above full swing
+}
+
+TEST(PhaseShiftDecodeTest, ALobeOnlyTheCoarsestPeriodResolvesHasAWidth) {
+  // sigma 150 px: contrast 0.90 at 2048 px, ~1e-3 at 256 (unused). The
+  // coarse contrast alone gives the width (Phong n ~ 20-50 at 250 mm).
+  const mesoscan::Setup setup = SmallDesktop();
+  const Model m = CreatePhaseShiftModel({2048, 256, 64}, 4);
+  const double sigma = 150;
+  const Scene s = MakeScene(m, setup, 60, 50, sigma, 0.001, 5);
+  const PhaseMap map = DecodeScene(m, setup, s);
+  long decoded = 0;
+  for (std::size_t i = 0; i < s.x.size(); ++i) {
+    if (!std::isfinite(map.x.data()[i])) continue;
+    ++decoded;
+    EXPECT_NEAR(map.blur.data()[i], sigma, 0.1 * sigma);
+    EXPECT_EQ(map.used.data()[i], 1u | 1u << 16);  // the 2048 px period
+  }
+  EXPECT_GT(decoded, 0.3 * s.x.size());
+}
+
 TEST(PhaseShiftDecodeTest, WashedOutPeriodsDecodeNothing) {
   // A lobe far wider than every period leaves the images flat: their
   // amplitudes are noise, and among ~40 candidate positions of the micro

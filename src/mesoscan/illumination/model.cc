@@ -154,6 +154,8 @@ int LightOfCode(ModelType type, int h, int v, uint64_t code) {
 void Model::Check(const std::string& where) const {
   if (type == ModelType::kPhaseShift) {
     Require(!phase.periods.empty(), where, "a PHASESHIFT model needs periods");
+    Require(phase.periods.size() <= 16, where,
+            "a PHASESHIFT model has at most 16 periods");
     for (double p : phase.periods)
       Require(std::isfinite(p) && p > 2, where,
               "phase-shift periods must be longer than 2 screen pixels");

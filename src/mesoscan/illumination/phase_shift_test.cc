@@ -68,9 +68,15 @@ TEST(PhaseShiftModelTest, XmlRoundTripAndBadFiles) {
   rejected(xml("64 eight", 4, 16), "eight");
   rejected(xml("64 1", 4, 16), "periods");
   rejected(xml("64", 2, 4), "steps");
-  rejected("<multiplexedilluminaton><type>PHASESHIFT</type><steps>4</steps>"
-           "<numpatterns>8</numpatterns></multiplexedilluminaton>",
-           "periods");
+  // Seventeen periods: the decoder records the periods that placed a pixel
+  // in 16 bits per axis.
+  std::string many;
+  for (int f = 0; f < 17; ++f) many += std::to_string(64 + f) + " ";
+  rejected(xml(many, 3, 2 * 17 * 3), "at most 16 periods");
+  rejected(
+      "<multiplexedilluminaton><type>PHASESHIFT</type><steps>4</steps>"
+      "<numpatterns>8</numpatterns></multiplexedilluminaton>",
+      "periods");
 }
 
 TEST(PhaseShiftModelTest, PatternImagesAreGammaCompensatedSinusoids) {
@@ -85,11 +91,12 @@ TEST(PhaseShiftModelTest, PatternImagesAreGammaCompensatedSinusoids) {
       const Plane<uint8_t> image = RenderPatternImage(m, nullptr, setup, p, s);
       for (int y = 0; y < image.height(); y += 7)
         for (int x = 0; x < image.width(); x += 5) {
-          const double u = pp.axis == 0 ? setup.DesktopOffset(s) + x + 0.5
-                                        : y + 0.5;
+          const double u =
+              pp.axis == 0 ? setup.DesktopOffset(s) + x + 0.5 : y + 0.5;
           const double w =
-              0.5 + 0.5 * std::cos(2 * M_PI * (u / m.phase.periods[pp.period] -
-                                               pp.step / 4.0));
+              0.5 +
+              0.5 * std::cos(2 * M_PI *
+                             (u / m.phase.periods[pp.period] - pp.step / 4.0));
           // The display emits (v/255)^gamma: within 8-bit quantisation of w.
           const double emitted = std::pow(image(x, y) / 255.0, 2.2);
           const double slope =

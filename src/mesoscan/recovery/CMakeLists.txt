@@ -1,5 +1,5 @@
 add_library(mesoscan_recovery normals.cc bilateral_filter.cc spill_rejection.cc capture_recovery.cc
-  diffuse_fallback.cc)
+  diffuse_fallback.cc lobe_correction.cc)
 target_link_libraries(mesoscan_recovery
   PUBLIC mesoscan_surface mesoscan_decoding mesoscan_illumination mesoscan_geometry mesoscan_io mesoscan_util Eigen3::Eigen)
 

@@ -85,6 +85,10 @@ void RecoverPhaseShift(const std::vector<PlaneView<const uint16_t>>& images,
   r.positions =
       DecodePhaseShift(r.model, r.setup, images, black, white, options.phase);
   const SurfacePoints points(r.setup);
+  Plane<float> exponent;
+  if (options.correct_lobes)
+    exponent = CorrectLobeCentres(r.model, r.setup, points, options.lobe,
+                                  &r.positions);
   r.normals = NormalsFromScreenPositions(r.setup, points, r.positions);
   for (int k = 0; k < options.refine_height; ++k) {
     r.height = IntegrateGradients(GradientsFromNormals(r.normals, r.setup),
@@ -107,8 +111,10 @@ void RecoverPhaseShift(const std::vector<PlaneView<const uint16_t>>& images,
       if (!r.diffuse.empty() && r.diffuse(x, y)) continue;
       r.confidence(x, y) = std::clamp(r.positions.modulation(x, y), 0.f, 1.f);
       r.gloss(x, y) =
-          GlossFromBlur(r.setup, points(x, y), r.positions.x(x, y),
-                        r.positions.y(x, y), r.positions.blur(x, y));
+          !exponent.empty() && std::isfinite(exponent(x, y))
+              ? exponent(x, y)
+              : GlossFromBlur(r.setup, points(x, y), r.positions.x(x, y),
+                              r.positions.y(x, y), r.positions.blur(x, y));
     }
 }
 
@@ -224,6 +230,7 @@ void RecoverOptions::Check() const {
   threshold.Check();
   codify.Check();
   phase.Check();
+  lobe.Check();
   Require(refine_height >= 0 && refine_height <= 10, "--refine-height",
           "must be 0 to 10");
   diffuse.Check();

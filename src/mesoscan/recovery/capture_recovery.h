@@ -14,6 +14,7 @@
 #include "mesoscan/io/normal_map_io.h"
 #include "mesoscan/recovery/bilateral_filter.h"
 #include "mesoscan/recovery/diffuse_fallback.h"
+#include "mesoscan/recovery/lobe_correction.h"
 #include "mesoscan/recovery/spill_rejection.h"
 
 namespace mesoscan {
@@ -35,6 +36,8 @@ struct RecoverOptions {
   ThresholdOptions threshold;  // kSingle and kDecode
   CodifyOptions codify;        // kCodify
   PhaseDecodeOptions phase;    // kPhase
+  bool correct_lobes = true;   // kPhase: glossy lobes' mirror points
+  LobeCorrectionOptions lobe;
   bool subtract_black = true;  // subtract the capture's black frame, if any
   SpillOptions spill;          // glossy-spill rejection; needs a white level:
                                // codify has it, other methods use white.png

@@ -329,6 +329,11 @@ TEST(PhaseRecoveryTest, DiffuseLightOnPlasticGivesNoPhaseNormals) {
             std::string::npos);
   RecoverOptions off;
   off.phase.min_coarse_contrast = 0;
+  // (The coarse contrast alone also says "a wide lobe": the edge margin of
+  // one lobe sigma and the lobe fit reject most of them too. Both are off
+  // to test this rule alone.)
+  off.correct_lobes = false;
+  off.phase.edge_margin = 0;
   EXPECT_GT(WrongNormals(dir, RecoverCapture(dir, off), 2), 500);
 }
 
@@ -376,6 +381,58 @@ TEST(PhaseRecoveryTest, GlossyLobeCentreAndGloss) {
   const float median = gloss[gloss.size() / 2];
   EXPECT_GT(median, 100);
   EXPECT_LT(median, 400);
+}
+
+TEST(PhaseRecoveryTest, WideGlossyLobesAreTracedToTheirMirrorPoints) {
+  // Phong n = 30: a lobe of ~10 degrees (sigma ~ 180 screen pixels) that
+  // only the 4096 px period resolves. Its centroid on the oblique screens
+  // lies ~1.4 degrees of normal off the mirror point (measured 1.42 on this
+  // capture); the fitted lobe puts it back within the 0.5 degrees
+  // (measured 0.38), and its exponent is the simulated one's order.
+  const fs::path dir = SimulatePhase("phase_glossy30", "bumps", false, 30);
+  RecoverOptions plain;
+  plain.correct_lobes = false;
+  const Recovery uncorrected = RecoverCapture(dir, plain);
+  const Recovery r = RecoverCapture(dir, RecoverOptions());
+  double mean_plain, coverage_plain, mean, coverage;
+  Score(dir, uncorrected, &mean_plain, &coverage_plain);
+  Score(dir, r, &mean, &coverage);
+  EXPECT_GT(mean_plain, 1.0);
+  EXPECT_LT(mean, 0.5);
+  EXPECT_LT(mean, 0.4 * mean_plain);
+  EXPECT_GT(coverage, 0.8 * coverage_plain);  // fits that miss are rejected
+  EXPECT_EQ(WrongNormals(dir, r, 5), 0);
+  std::vector<float> gloss;
+  for (std::size_t i = 0; i < r.gloss.size(); ++i)
+    if (std::isfinite(r.gloss.data()[i])) gloss.push_back(r.gloss.data()[i]);
+  ASSERT_GT(gloss.size(), 100u);
+  std::nth_element(gloss.begin(), gloss.begin() + gloss.size() / 2,
+                   gloss.end());
+  EXPECT_NEAR(gloss[gloss.size() / 2], 30, 10);
+}
+
+TEST(PhaseRecoveryTest, BadLobeCorrectionOptionsAreInputErrors) {
+  RecoverOptions o;
+  o.lobe.lobe_samples = 1;
+  EXPECT_THROW(o.Check(), InputError);
+  o = RecoverOptions();
+  o.lobe.iterations = 0;
+  EXPECT_THROW(o.Check(), InputError);
+  o = RecoverOptions();
+  o.lobe.lcd_falloff = -1;
+  EXPECT_THROW(o.Check(), InputError);
+  o = RecoverOptions();
+  o.lobe.max_residual = 0;
+  EXPECT_THROW(o.Check(), InputError);
+  o = RecoverOptions();
+  o.lobe.max_width_error = 0;
+  EXPECT_THROW(o.Check(), InputError);
+  o = RecoverOptions();
+  o.lobe.window = -1;
+  EXPECT_THROW(o.Check(), InputError);
+  o = RecoverOptions();
+  o.lobe.min_blur = -1;
+  EXPECT_THROW(o.Check(), InputError);
 }
 
 TEST(PhaseRecoveryTest, InMemoryRecoveryEqualsRecoveryFromTheFiles) {

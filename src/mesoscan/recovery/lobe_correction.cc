@@ -1,0 +1,293 @@
+#include "mesoscan/recovery/lobe_correction.h"
+
+#include <algorithm>
+#include <cmath>
+#include <complex>
+#include <limits>
+#include <vector>
+
+#include "mesoscan/util/check.h"
+#include "mesoscan/util/error.h"
+#include "mesoscan/util/parallel.h"
+
+namespace mesoscan {
+namespace {
+
+constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+constexpr double kConverged = 0.05;  // screen pixels: a fit this close stops
+
+// Gauss-Legendre nodes and weights of order q on (0, 1): Newton on the
+// Legendre polynomial's roots.
+void GaussLegendre(int q, std::vector<double>* nodes,
+                   std::vector<double>* weights) {
+  nodes->resize(q);
+  weights->resize(q);
+  for (int i = 0; i < q; ++i) {
+    double x = std::cos(M_PI * (i + 0.75) / (q + 0.5)), dp = 1;
+    for (int it = 0; it < 100; ++it) {
+      double p0 = 1, p1 = x;
+      for (int k = 2; k <= q; ++k) {
+        const double p2 = ((2 * k - 1) * x * p1 - (k - 1) * p0) / k;
+        p0 = p1;
+        p1 = p2;
+      }
+      dp = q * (x * p1 - p0) / (x * x - 1);
+      const double step = p1 / dp;
+      x -= step;
+      if (std::abs(step) < 1e-15) break;
+    }
+    (*nodes)[i] = 0.5 * (1 - x);
+    (*weights)[i] = 1 / ((1 - x * x) * dp * dp);  // half of 2 / ((1-x^2) p'^2)
+  }
+}
+
+struct ScreenFrame {
+  Eigen::Matrix3d screen_from_camera;
+  Eigen::Vector3d translation;
+  double pitch_x, pitch_y, offset;
+  int width, height;
+};
+
+// What the decoder would report for a lobe: per axis the position, and the
+// larger axis's lobe sigma (screen pixels).
+struct Decoded {
+  double position[2];
+  double sigma, sigma_min;  // the larger and the smaller axis's
+};
+
+// A Phong lobe about a mirror direction, traced to the screens and reduced
+// to the decoder's statistics.
+class LobeModel {
+ public:
+  LobeModel(const Model& model, const Setup& setup,
+            const LobeCorrectionOptions& options)
+      : setup_(setup), periods_(model.phase.periods), options_(options) {
+    for (int s = 0; s < static_cast<int>(setup.screens.size()); ++s) {
+      const Screen& sc = setup.screens[s];
+      const Eigen::Isometry3d screen_from_camera =
+          sc.camera_from_screen.inverse();
+      frames_.push_back(
+          {screen_from_camera.linear(), screen_from_camera.translation(),
+           sc.pixel_pitch_mm.x(), sc.pixel_pitch_mm.y(),
+           double(setup.DesktopOffset(s)), sc.width_px, sc.height_px});
+    }
+    const int q = options.lobe_samples;
+    for (int k = 0; k < q; ++k) {
+      cos_phi_.push_back(std::cos(2 * M_PI * (k + 0.5) / q));
+      sin_phi_.push_back(std::sin(2 * M_PI * (k + 0.5) / q));
+    }
+    GaussLegendre(q, &u_, &u_weight_);
+  }
+
+  // The camera-frame point of desktop position (x, y); false off the screens.
+  bool DesktopPoint(double x, double y, Eigen::Vector3d* q) const {
+    double sx = 0;
+    const int s = ScreenAtDesktopX(setup_, x, &sx);
+    if (s < 0) return false;
+    *q = setup_.screens[s].PointInCamera(sx, y);
+    return true;
+  }
+
+  // The lobe of exponent n about the mirror direction toward desktop point
+  // (x, y), seen from surface point p, decoded with the periods in `used`.
+  bool Decode(const Eigen::Vector3d& p, double x, double y, double n,
+              uint32_t used, Decoded* out) const {
+    Eigen::Vector3d q;
+    if (!DesktopPoint(x, y, &q)) return false;
+    const Eigen::Vector3d r = (q - p).normalized();
+    const Eigen::Vector3d normal = (r - p.normalized()).normalized();
+    const Eigen::Vector3d t1 =
+        (std::abs(r.x()) < 0.9 ? Eigen::Vector3d::UnitX()
+                               : Eigen::Vector3d::UnitY())
+            .cross(r)
+            .normalized();
+    const Eigen::Vector3d t2 = r.cross(t1);
+    const int nf = static_cast<int>(periods_.size());
+    std::complex<double> sums[2][16] = {};
+    double total = 0;
+    const int samples = options_.lobe_samples;
+    const double exponent = 1.0 / (n + 1);
+    for (int i = 0; i < samples; ++i) {
+      // Phong importance sampling: cos a = u^(1 / (n + 1)), u in (0, 1);
+      // Gauss-Legendre in u (the far tail is where the screen position
+      // bends), uniform in the azimuth (periodic).
+      const double cos_a = std::pow(u_[i], exponent);
+      const double sin_a = std::sqrt(std::max(0.0, 1 - cos_a * cos_a));
+      for (int k = 0; k < samples; ++k) {
+        const Eigen::Vector3d dir =
+            cos_a * r + sin_a * (cos_phi_[k] * t1 + sin_phi_[k] * t2);
+        if (dir.dot(normal) <= 0) continue;  // below the surface
+        double best_t = std::numeric_limits<double>::infinity(), hx = 0, hy = 0,
+               weight = 0;
+        for (const ScreenFrame& f : frames_) {
+          const Eigen::Vector3d o = f.screen_from_camera * p + f.translation;
+          const Eigen::Vector3d d = f.screen_from_camera * dir;
+          double sx, sy, t;
+          if (HitScreenFrame<double>(o, d, f.pitch_x, f.pitch_y, f.width,
+                                     f.height, &sx, &sy, &t) &&
+              t < best_t) {
+            best_t = t;
+            hx = f.offset + sx;
+            hy = sy;
+            weight = u_weight_[i] * (options_.lcd_falloff > 0
+                                         ? std::pow(d.z(), options_.lcd_falloff)
+                                         : 1.0);
+          }
+        }
+        if (weight <= 0) continue;
+        total += weight;
+        const double h[2] = {hx, hy};
+        for (int a = 0; a < 2; ++a)
+          for (int f = 0; f < nf; ++f)
+            if (used >> (16 * a + f) & 1)
+              sums[a][f] +=
+                  weight * std::polar(1.0, 2 * M_PI * h[a] / periods_[f]);
+      }
+    }
+    if (total <= 0) return false;
+    const double target[2] = {x, y};
+    out->sigma = 0;
+    out->sigma_min = std::numeric_limits<double>::infinity();
+    for (int a = 0; a < 2; ++a) {
+      // The decoder's unwrapping, coarse to fine, each period weighed by
+      // (contrast / period)^2.
+      std::vector<int> order;
+      for (int f = 0; f < nf; ++f)
+        if (used >> (16 * a + f) & 1) order.push_back(f);
+      if (order.empty()) return false;
+      std::sort(order.begin(), order.end(),
+                [&](int u, int v) { return periods_[u] > periods_[v]; });
+      double position = target[a], sum_w = 0, sum_wx = 0;
+      for (int f : order) {
+        const double period = periods_[f];
+        const double contrast = std::abs(sums[a][f]) / total;
+        const double wrapped = std::arg(sums[a][f]) / (2 * M_PI) * period;
+        const double unwrapped =
+            wrapped + std::round((position - wrapped) / period) * period;
+        const double w = (contrast / period) * (contrast / period);
+        sum_w += w;
+        sum_wx += w * unwrapped;
+        position = sum_wx / sum_w;
+      }
+      out->position[a] = position;
+      const int coarse = order.front(), fine = order.back();
+      const double sigma =
+          LobeSigma(periods_[coarse], std::abs(sums[a][coarse]) / total,
+                    periods_[fine], std::abs(sums[a][fine]) / total);
+      out->sigma = std::max(out->sigma, sigma);
+      out->sigma_min = std::min(out->sigma_min, sigma);
+    }
+    return true;
+  }
+
+ private:
+  const Setup& setup_;
+  const std::vector<double>& periods_;
+  const LobeCorrectionOptions& options_;
+  std::vector<ScreenFrame> frames_;
+  std::vector<double> cos_phi_, sin_phi_;
+  std::vector<double> u_, u_weight_;
+};
+
+}  // namespace
+
+void LobeCorrectionOptions::Check() const {
+  const std::string w = "lobe correction options";
+  Require(min_blur >= 0, w, "min blur must be >= 0");
+  Require(lobe_samples >= 2 && lobe_samples <= 64, w,
+          "lobe samples must be 2 to 64 per axis");
+  Require(iterations >= 1 && iterations <= 100, w,
+          "iterations must be 1 to 100");
+  Require(lcd_falloff >= 0 && std::isfinite(lcd_falloff), w,
+          "LCD falloff must be >= 0");
+  Require(max_residual > 0, w, "max residual must be positive");
+  Require(max_width_error > 0, w, "max width error must be positive");
+  Require(window >= 0 && window <= 16, w, "window must be 0 to 16 pixels");
+}
+
+Plane<float> CorrectLobeCentres(const Model& model, const Setup& setup,
+                                const SurfacePoints& points,
+                                const LobeCorrectionOptions& options,
+                                PhaseMap* map) {
+  options.Check();
+  MESO_CHECK(model.IsPhaseShift() && model.phase.periods.size() <= 16);
+  const int width = map->x.width(), height = map->x.height();
+  MESO_CHECK(points.width() == width && points.height() == height);
+  Plane<float> exponent(width, height, kNaN);
+  const LobeModel lobe(model, setup, options);
+  // Gloss is a material's: a lobe counts where most decoded neighbours have
+  // one too. A mirror's footprint that straddles two slopes fades the
+  // contrast alone, and that is no lobe to trace.
+  const int k = options.window;
+  Plane<uint8_t> glossy(width, height, 0);
+  ParallelFor(0, height, [&](long y0, long y1) {
+    for (long yl = y0; yl < y1; ++yl) {
+      const int y = static_cast<int>(yl);
+      for (int x = 0; x < width; ++x) {
+        if (!(map->blur(x, y) >= options.min_blur)) continue;
+        int decoded = 0, wide = 0;
+        for (int v = std::max(0, y - k); v <= std::min(height - 1, y + k); ++v)
+          for (int u = std::max(0, x - k); u <= std::min(width - 1, x + k); ++u)
+            if (std::isfinite(map->x(u, v))) {
+              ++decoded;
+              wide += map->blur(u, v) >= options.min_blur;
+            }
+        glossy(x, y) = 2 * wide > decoded;
+      }
+    }
+  });
+  ParallelFor(0, height, [&](long y0, long y1) {
+    for (long yl = y0; yl < y1; ++yl) {
+      const int y = static_cast<int>(yl);
+      for (int x = 0; x < width; ++x) {
+        const double sigma = map->blur(x, y);
+        const double mx = map->x(x, y), my = map->y(x, y);
+        if (!std::isfinite(mx) || !glossy(x, y)) continue;
+        const Eigen::Vector3d p = points(x, y).cast<double>();
+        Eigen::Vector3d q;
+        if (!p.allFinite() || !lobe.DesktopPoint(mx, my, &q)) continue;
+        // Start: the decoded place, and the exponent of a lobe of that
+        // width seen square-on (cos^n a ~ exp(-n a^2 / 2)).
+        double sx = 0;
+        const Screen& sc = setup.screens[ScreenAtDesktopX(setup, mx, &sx)];
+        const double sigma_rad =
+            sigma * sc.pixel_pitch_mm.mean() / (q - p).norm();
+        double n = std::clamp(1 / (sigma_rad * sigma_rad), 1.0, 1e6);
+        double tx = mx, ty = my, residual = 0, sigma_min = 0;
+        bool ok = true;
+        for (int it = 0; it < options.iterations && ok; ++it) {
+          Decoded d;
+          ok = lobe.Decode(p, tx, ty, n, map->used(x, y), &d);
+          if (!ok) break;
+          const double ex = mx - d.position[0], ey = my - d.position[1];
+          sigma_min = d.sigma_min;
+          residual = std::hypot(ex, ey);
+          tx += ex;
+          ty += ey;
+          // sigma ~ n^-1/2 for a lobe seen square-on.
+          const double ratio = d.sigma / sigma;
+          if (d.sigma > 0) n = std::clamp(n * ratio * ratio, 1.0, 1e6);
+          if (residual < kConverged && std::abs(ratio - 1) < 1e-3) break;
+        }
+        // A lobe whose other axis the fit does not explain is not Phong's
+        // (a mirror's footprint across a slope, brushed metal): as decoded.
+        const double measured_min = map->blur_min(x, y);
+        if (ok && std::isfinite(measured_min) &&
+            std::abs(sigma_min - measured_min) >
+                options.max_width_error * measured_min)
+          continue;
+        if (!ok || residual > options.max_residual ||
+            !lobe.DesktopPoint(tx, ty, &q)) {
+          map->x(x, y) = map->y(x, y) = kNaN;
+          continue;
+        }
+        map->x(x, y) = static_cast<float>(tx);
+        map->y(x, y) = static_cast<float>(ty);
+        exponent(x, y) = static_cast<float>(n);
+      }
+    }
+  });
+  return exponent;
+}
+
+}  // namespace mesoscan

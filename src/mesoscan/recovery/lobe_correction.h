@@ -1,0 +1,48 @@
+// Glossy lobes: a Phong lobe is symmetric about the mirror direction on the
+// sphere, not on the oblique screen, so the phases of a glossy pixel place
+// the centroid of what its lobe saw, degrees off the mirror point when the
+// lobe is wide. This fits, per pixel, the mirror point and Phong exponent
+// whose lobe, traced to the screens and decoded as the decoder decodes,
+// gives the measured position and lobe width.
+#pragma once
+
+#include "mesoscan/decoding/phase_shift_decode.h"
+#include "mesoscan/geometry/setup.h"
+#include "mesoscan/illumination/model.h"
+#include "mesoscan/recovery/normals.h"
+#include "mesoscan/util/image.h"
+
+namespace mesoscan {
+
+struct LobeCorrectionOptions {
+  // Lobes narrower than this (sigma, screen pixels) are left as decoded:
+  // at 250 mm that is Phong n ~ 1000, off by < 0.02 degree, and a mirror's
+  // footprint on curved relief spreads over up to ~30 pixels.
+  double min_blur = 32.0;
+  int window = 2;  // ... and so must most decoded pixels within this many
+                   // pixels (x and y): gloss is a material's, while a
+                   // mirror's footprint across two slopes fades alone
+  int lobe_samples = 12;     // Phong-distributed directions per axis
+  int iterations = 8;        // fixed-point steps at most
+  double lcd_falloff = 0.0;  // the display's emission cos^k, if measured
+  // A pixel whose fit still misses its measured position by more than this
+  // (screen pixels) after the last step is no Phong lobe on the screens
+  // (mixed footprints, a lobe cut by an edge): rejected.
+  double max_residual = 1.0;
+  // The fitted lobe must also explain the narrower axis's measured width
+  // within this share; else it is not a Phong lobe (a mirror's footprint
+  // across a slope, an anisotropic surface) and the pixel stays as decoded.
+  double max_width_error = 0.25;
+  void Check() const;  // throws InputError
+};
+
+// Moves `map`'s positions of pixels with lobes of at least min_blur to the
+// fitted mirror points (NaN where the fit fails) and returns the fitted Phong
+// exponent per pixel (NaN where none was fitted). `points`: the surface
+// point of each pixel.
+Plane<float> CorrectLobeCentres(const Model& model, const Setup& setup,
+                                const SurfacePoints& points,
+                                const LobeCorrectionOptions& options,
+                                PhaseMap* map);
+
+}  // namespace mesoscan
