@@ -159,7 +159,8 @@ void AddRecoverOptions(CLI::App* app, RecoverOptions* o, RecoverFlags* f) {
                   "width within this share, else the pixel stays as decoded")
       ->capture_default_str();
   app->add_option("--lcd-falloff", o->lobe.lcd_falloff,
-                  "phase: the display's emission falloff cos^k (lobe fit)")
+                  "phase: the display's emission falloff cos^k for the lobe "
+                  "fit; -1: fitted to the white levels")
       ->capture_default_str();
   app->add_option("--sigma-spatial", o->bilateral.sigma_spatial,
                   "filter: pixels")

@@ -36,6 +36,11 @@ int RunRecover(int argc, char** argv) {
               CoarseContrastWarning(r.positions, options.phase);
           !w.empty())
         std::fprintf(stderr, "recover: warning: %s\n", w.c_str());
+    if (r.method == RecoveryMethod::kPhase && options.correct_lobes)
+      std::printf("lobe fit: display falloff cos^%.2f (%s)\n", r.lcd_falloff,
+                  options.lobe.lcd_falloff < 0
+                      ? "fitted; --lcd-falloff K to set"
+                      : "--lcd-falloff");
     long found = 0, diffuse = 0;
     for (std::size_t i = 0; i < r.normals.size(); ++i) {
       found += HasNormal(r.normals.data()[i]);

@@ -88,7 +88,7 @@ void RecoverPhaseShift(const std::vector<PlaneView<const uint16_t>>& images,
   Plane<float> exponent;
   if (options.correct_lobes)
     exponent = CorrectLobeCentres(r.model, r.setup, points, options.lobe,
-                                  &r.positions);
+                                  &r.positions, &r.lcd_falloff);
   r.normals = NormalsFromScreenPositions(r.setup, points, r.positions);
   for (int k = 0; k < options.refine_height; ++k) {
     r.height = IntegrateGradients(GradientsFromNormals(r.normals, r.setup),

@@ -69,6 +69,8 @@ struct Recovery {
   Plane<float> gloss;
   // 255 where the normal came from the diffuse fallback (empty: not run).
   Plane<uint8_t> diffuse;
+  // kPhase with the lobe fit: the display falloff cos^k it assumed.
+  double lcd_falloff = 0;
   // With refine_height: the height (mm above the base plane) used last.
   Plane<float> height;
 };

@@ -411,6 +411,38 @@ TEST(PhaseRecoveryTest, WideGlossyLobesAreTracedToTheirMirrorPoints) {
   EXPECT_NEAR(gloss[gloss.size() / 2], 30, 10);
 }
 
+TEST(PhaseRecoveryTest, DisplayFalloffIsFittedToTheWhiteLevels) {
+  // A mirror under a display that dims as cos^4 off its normal: the white
+  // level of each pixel is that falloff at its decoded screen point. Without
+  // falloff the fit finds nothing to explain and assumes none.
+  for (const double k : {0.0, 4.0}) {
+    const fs::path dir = FreshTempDir("phase_falloff");
+    TwoScreenOptions o;
+    o.camera_width = 96;
+    o.camera_height = 72;
+    SimulateOptions options;
+    options.render.perfect_mirror = true;
+    options.render.footprint_samples = 1;
+    options.render.lcd_falloff = k;
+    options.render.noise_sigma = 0.002;
+    WriteSimulatedCapture(dir, MakeTwoScreenSetup(o),
+                          CreatePhaseShiftModel({4096, 256, 32}, 4),
+                          *MakeBuiltInSample("bumps"), options);
+    const Recovery r = RecoverCapture(dir, RecoverOptions());
+    double explained = 0;
+    const double fitted = EstimateLcdFalloff(r.setup, SurfacePoints(r.setup),
+                                             r.positions, &explained);
+    if (k == 0) {
+      EXPECT_EQ(r.lcd_falloff, 0);
+      EXPECT_LT(fitted, 0.5);
+    } else {
+      EXPECT_NEAR(fitted, k, 0.3);
+      EXPECT_GT(explained, 0.8);
+      EXPECT_NEAR(r.lcd_falloff, k, 0.3);
+    }
+  }
+}
+
 TEST(PhaseRecoveryTest, BadLobeCorrectionOptionsAreInputErrors) {
   RecoverOptions o;
   o.lobe.lobe_samples = 1;
@@ -419,7 +451,10 @@ TEST(PhaseRecoveryTest, BadLobeCorrectionOptionsAreInputErrors) {
   o.lobe.iterations = 0;
   EXPECT_THROW(o.Check(), InputError);
   o = RecoverOptions();
-  o.lobe.lcd_falloff = -1;
+  o.lobe.lcd_falloff = -2;  // -1 is "fit it"
+  EXPECT_THROW(o.Check(), InputError);
+  o = RecoverOptions();
+  o.lobe.min_falloff_share = 1.5;
   EXPECT_THROW(o.Check(), InputError);
   o = RecoverOptions();
   o.lobe.max_residual = 0;

@@ -6,6 +6,7 @@
 #include <limits>
 #include <vector>
 
+#include "mesoscan/recovery/spill_rejection.h"
 #include "mesoscan/util/check.h"
 #include "mesoscan/util/error.h"
 #include "mesoscan/util/parallel.h"
@@ -60,8 +61,11 @@ struct Decoded {
 class LobeModel {
  public:
   LobeModel(const Model& model, const Setup& setup,
-            const LobeCorrectionOptions& options)
-      : setup_(setup), periods_(model.phase.periods), options_(options) {
+            const LobeCorrectionOptions& options, double lcd_falloff)
+      : setup_(setup),
+        periods_(model.phase.periods),
+        options_(options),
+        lcd_falloff_(lcd_falloff) {
     for (int s = 0; s < static_cast<int>(setup.screens.size()); ++s) {
       const Screen& sc = setup.screens[s];
       const Eigen::Isometry3d screen_from_camera =
@@ -77,6 +81,8 @@ class LobeModel {
       sin_phi_.push_back(std::sin(2 * M_PI * (k + 0.5) / q));
     }
     GaussLegendre(q, &u_, &u_weight_);
+    for (double p : periods_)
+      angular_.push_back(static_cast<float>(2 * M_PI / p));
   }
 
   // The camera-frame point of desktop position (x, y); false off the screens.
@@ -129,19 +135,22 @@ class LobeModel {
             best_t = t;
             hx = f.offset + sx;
             hy = sy;
-            weight = u_weight_[i] * (options_.lcd_falloff > 0
-                                         ? std::pow(d.z(), options_.lcd_falloff)
-                                         : 1.0);
+            weight = u_weight_[i] *
+                     (lcd_falloff_ > 0 ? std::pow(d.z(), lcd_falloff_) : 1.0);
           }
         }
         if (weight <= 0) continue;
         total += weight;
-        const double h[2] = {hx, hy};
+        const float h[2] = {static_cast<float>(hx), static_cast<float>(hy)};
         for (int a = 0; a < 2; ++a)
           for (int f = 0; f < nf; ++f)
-            if (used >> (16 * a + f) & 1)
+            if (used >> (16 * a + f) & 1) {
+              // Float phases: 4000 px at P = 32 is still 5e-5 rad.
+              float sin_p, cos_p;
+              sincosf(h[a] * angular_[f], &sin_p, &cos_p);
               sums[a][f] +=
-                  weight * std::polar(1.0, 2 * M_PI * h[a] / periods_[f]);
+                  std::complex<double>(weight * cos_p, weight * sin_p);
+            }
       }
     }
     if (total <= 0) return false;
@@ -184,9 +193,11 @@ class LobeModel {
   const Setup& setup_;
   const std::vector<double>& periods_;
   const LobeCorrectionOptions& options_;
+  const double lcd_falloff_;
   std::vector<ScreenFrame> frames_;
   std::vector<double> cos_phi_, sin_phi_;
   std::vector<double> u_, u_weight_;
+  std::vector<float> angular_;  // 2 pi / period
 };
 
 }  // namespace
@@ -198,23 +209,62 @@ void LobeCorrectionOptions::Check() const {
           "lobe samples must be 2 to 64 per axis");
   Require(iterations >= 1 && iterations <= 100, w,
           "iterations must be 1 to 100");
-  Require(lcd_falloff >= 0 && std::isfinite(lcd_falloff), w,
-          "LCD falloff must be >= 0");
+  Require((lcd_falloff >= 0 || lcd_falloff == -1) && std::isfinite(lcd_falloff),
+          w, "LCD falloff must be >= 0, or -1 to fit it");
+  Require(min_falloff_share >= 0 && min_falloff_share <= 1, w,
+          "min falloff share must be in [0, 1]");
   Require(max_residual > 0, w, "max residual must be positive");
   Require(max_width_error > 0, w, "max width error must be positive");
   Require(window >= 0 && window <= 16, w, "window must be 0 to 16 pixels");
 }
 
+double EstimateLcdFalloff(const Setup& setup, const SurfacePoints& points,
+                          const PhaseMap& map, double* explained) {
+  const int width = map.x.width(), height = map.x.height();
+  const long pixels = static_cast<long>(width) * height;
+  const int step = std::max(1, static_cast<int>(std::sqrt(pixels / 250000.0)));
+  std::vector<double> log_cos, log_white;
+  for (int y = 0; y < height; y += step)
+    for (int x = 0; x < width; x += step) {
+      const double dx = map.x(x, y), dy = map.y(x, y), white = map.white(x, y);
+      const Eigen::Vector3f p = points(x, y);
+      double sx = 0;
+      const int s = std::isfinite(dx) ? ScreenAtDesktopX(setup, dx, &sx) : -1;
+      if (s < 0 || !(white > 0) || !p.allFinite()) continue;
+      // Lobes well inside a screen: the whole lobe's light.
+      const Screen& sc = setup.screens[s];
+      const double blur = map.blur(x, y),
+                   margin = 16 + 2 * (std::isfinite(blur) ? blur : 0.0);
+      if (sx < margin || sx > sc.width_px - margin || dy < margin ||
+          dy > sc.height_px - margin)
+        continue;
+      const Eigen::Vector3d q = sc.PointInCamera(sx, dy);
+      const double c =
+          (p.cast<double>() - q).normalized().dot(sc.EmitDirection());
+      if (c <= 1e-3) continue;
+      log_cos.push_back(std::log(c));
+      log_white.push_back(std::log(white));
+    }
+  return FitCosineExponent(log_cos, log_white, explained);
+}
+
 Plane<float> CorrectLobeCentres(const Model& model, const Setup& setup,
                                 const SurfacePoints& points,
                                 const LobeCorrectionOptions& options,
-                                PhaseMap* map) {
+                                PhaseMap* map, double* lcd_falloff) {
   options.Check();
   MESO_CHECK(model.IsPhaseShift() && model.phase.periods.size() <= 16);
   const int width = map->x.width(), height = map->x.height();
   MESO_CHECK(points.width() == width && points.height() == height);
   Plane<float> exponent(width, height, kNaN);
-  const LobeModel lobe(model, setup, options);
+  double falloff = options.lcd_falloff;
+  if (falloff < 0) {
+    double explained = 0;
+    falloff = EstimateLcdFalloff(setup, points, *map, &explained);
+    if (explained < options.min_falloff_share) falloff = 0;
+  }
+  if (lcd_falloff) *lcd_falloff = falloff;
+  const LobeModel lobe(model, setup, options, falloff);
   // Gloss is a material's: a lobe counts where most decoded neighbours have
   // one too. A mirror's footprint that straddles two slopes fades the
   // contrast alone, and that is no lobe to trace.
@@ -239,6 +289,10 @@ Plane<float> CorrectLobeCentres(const Model& model, const Setup& setup,
   ParallelFor(0, height, [&](long y0, long y1) {
     for (long yl = y0; yl < y1; ++yl) {
       const int y = static_cast<int>(yl);
+      // The last fit in this row (its shift off the decoded place and its
+      // exponent): the next pixel's lobe is much like it, so it starts there.
+      bool warm = false;
+      double shift_x = 0, shift_y = 0, warm_n = 0;
       for (int x = 0; x < width; ++x) {
         const double sigma = map->blur(x, y);
         const double mx = map->x(x, y), my = map->y(x, y);
@@ -254,6 +308,11 @@ Plane<float> CorrectLobeCentres(const Model& model, const Setup& setup,
             sigma * sc.pixel_pitch_mm.mean() / (q - p).norm();
         double n = std::clamp(1 / (sigma_rad * sigma_rad), 1.0, 1e6);
         double tx = mx, ty = my, residual = 0, sigma_min = 0;
+        if (warm && lobe.DesktopPoint(mx + shift_x, my + shift_y, &q)) {
+          tx += shift_x;
+          ty += shift_y;
+          n = warm_n;
+        }
         bool ok = true;
         for (int it = 0; it < options.iterations && ok; ++it) {
           Decoded d;
@@ -284,6 +343,10 @@ Plane<float> CorrectLobeCentres(const Model& model, const Setup& setup,
         map->x(x, y) = static_cast<float>(tx);
         map->y(x, y) = static_cast<float>(ty);
         exponent(x, y) = static_cast<float>(n);
+        warm = true;
+        shift_x = tx - mx;
+        shift_y = ty - my;
+        warm_n = n;
       }
     }
   });

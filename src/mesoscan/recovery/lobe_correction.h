@@ -22,9 +22,14 @@ struct LobeCorrectionOptions {
   int window = 2;  // ... and so must most decoded pixels within this many
                    // pixels (x and y): gloss is a material's, while a
                    // mirror's footprint across two slopes fades alone
-  int lobe_samples = 12;     // Phong-distributed directions per axis
-  int iterations = 8;        // fixed-point steps at most
-  double lcd_falloff = 0.0;  // the display's emission cos^k, if measured
+  int lobe_samples = 12;  // Phong-distributed directions per axis
+  int iterations = 8;     // fixed-point steps at most
+  // The display's emission falloff cos^k, which weighs the lobe's
+  // directions; -1: fitted to the white levels of lobes inside the screens
+  // (one material over the sample), and used when it explains at least
+  // min_falloff_share of their variance, else 0.
+  double lcd_falloff = -1;
+  double min_falloff_share = 0.2;
   // A pixel whose fit still misses its measured position by more than this
   // (screen pixels) after the last step is no Phong lobe on the screens
   // (mixed footprints, a lobe cut by an edge): rejected.
@@ -39,10 +44,16 @@ struct LobeCorrectionOptions {
 // Moves `map`'s positions of pixels with lobes of at least min_blur to the
 // fitted mirror points (NaN where the fit fails) and returns the fitted Phong
 // exponent per pixel (NaN where none was fitted). `points`: the surface
-// point of each pixel.
+// point of each pixel. `lcd_falloff` (optional) gets the k used.
 Plane<float> CorrectLobeCentres(const Model& model, const Setup& setup,
                                 const SurfacePoints& points,
                                 const LobeCorrectionOptions& options,
-                                PhaseMap* map);
+                                PhaseMap* map, double* lcd_falloff = nullptr);
+
+// k of white ~ cos^k of the emission angle at the decoded screen point, over
+// pixels decoded well inside a screen; `explained` gets the share of the
+// white levels' variance it explains.
+double EstimateLcdFalloff(const Setup& setup, const SurfacePoints& points,
+                          const PhaseMap& map, double* explained);
 
 }  // namespace mesoscan

@@ -47,6 +47,30 @@ void SpillOptions::Check() const {
           "edge margin must be in [0, 0.5) and reference pixels >= 1");
 }
 
+double FitCosineExponent(const std::vector<double>& log_cos,
+                         const std::vector<double>& log_level,
+                         double* explained) {
+  const double n = static_cast<double>(log_cos.size());
+  if (explained) *explained = 0;
+  if (n < 2) return 0;
+  double mc = 0, ml = 0;
+  for (std::size_t i = 0; i < log_cos.size(); ++i) {
+    mc += log_cos[i] / n;
+    ml += log_level[i] / n;
+  }
+  double cov = 0, var = 0, var_level = 0;
+  for (std::size_t i = 0; i < log_cos.size(); ++i) {
+    cov += (log_cos[i] - mc) * (log_level[i] - ml);
+    var += (log_cos[i] - mc) * (log_cos[i] - mc);
+    var_level += (log_level[i] - ml) * (log_level[i] - ml);
+  }
+  if (!(var > 1e-4 * n)) return 0;
+  const double k = std::clamp(cov / var, 0.0, 20.0);
+  if (explained && var_level > 0)
+    *explained = std::min(1.0, k * k * var / var_level);
+  return k;
+}
+
 long RejectSpill(const LightGrid& grid, const Setup& setup,
                  const SurfacePoints& points, PlaneView<const float> white,
                  const SpillOptions& options, LightMap* map) {
@@ -92,21 +116,7 @@ long RejectSpill(const LightGrid& grid, const Setup& setup,
   // it explains the reference's spread (at least a fifth of it), so that the
   // falloff is not mistaken for a lumpy lobe or for spill, while a sample
   // without falloff keeps the plain model.
-  double fitted_k = 0;
-  {
-    const double n = static_cast<double>(log_cos.size());
-    double mc = 0, mr = 0;
-    for (std::size_t i = 0; i < log_cos.size(); ++i) {
-      mc += log_cos[i] / n;
-      mr += log_ratio[i] / n;
-    }
-    double cov = 0, var = 0;
-    for (std::size_t i = 0; i < log_cos.size(); ++i) {
-      cov += (log_cos[i] - mc) * (log_ratio[i] - mr);
-      var += (log_cos[i] - mc) * (log_cos[i] - mc);
-    }
-    if (var > 1e-4 * n) fitted_k = std::clamp(cov / var, 0.0, 20.0);
-  }
+  const double fitted_k = FitCosineExponent(log_cos, log_ratio);
   // Median and interquartile spread / median of the reference at exponent k.
   auto reference_at = [&](double k, float* median) {
     std::vector<float> reference(log_ratio.size());
