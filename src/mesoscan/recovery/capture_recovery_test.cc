@@ -388,7 +388,7 @@ TEST(PhaseRecoveryTest, WideGlossyLobesAreTracedToTheirMirrorPoints) {
   // only the 4096 px period resolves. Its centroid on the oblique screens
   // lies ~1.4 degrees of normal off the mirror point (measured 1.42 on this
   // capture); the fitted lobe puts it back within the 0.5 degrees
-  // (measured 0.38), and its exponent is the simulated one's order.
+  // (measured 0.27), and its exponent is the simulated one's order.
   const fs::path dir = SimulatePhase("phase_glossy30", "bumps", false, 30);
   RecoverOptions plain;
   plain.correct_lobes = false;

@@ -15,7 +15,7 @@ namespace mesoscan {
 namespace {
 
 constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
-constexpr double kConverged = 0.05;  // screen pixels: a fit this close stops
+constexpr double kConverged = 0.2;  // screen pixels: a fit this close stops
 
 // Gauss-Legendre nodes and weights of order q on (0, 1): Newton on the
 // Legendre polynomial's roots.
@@ -109,9 +109,28 @@ class LobeModel {
             .normalized();
     const Eigen::Vector3d t2 = r.cross(t1);
     const int nf = static_cast<int>(periods_.size());
-    std::complex<double> sums[2][16] = {};
-    double total = 0;
+    // Each screen's view of the lobe frame, so that a direction costs a few
+    // multiply-adds per screen.
+    struct View {
+      Eigen::Vector3d o, r, t1, t2;
+    };
+    thread_local std::vector<View> views;
+    const int num_frames = static_cast<int>(frames_.size());
+    views.resize(num_frames);
+    for (int s = 0; s < num_frames; ++s) {
+      const ScreenFrame& f = frames_[s];
+      views[s] = {f.screen_from_camera * p + f.translation,
+                  f.screen_from_camera * r, f.screen_from_camera * t1,
+                  f.screen_from_camera * t2};
+    }
+    const double rn = r.dot(normal), t1n = t1.dot(normal), t2n = t2.dot(normal);
     const int samples = options_.lobe_samples;
+    thread_local Eigen::ArrayXf hits[2], weights, phases, cosines, sines;
+    hits[0].resize(samples * samples);
+    hits[1].resize(samples * samples);
+    weights.resize(samples * samples);
+    int m = 0;
+    double total = 0;
     const double exponent = 1.0 / (n + 1);
     for (int i = 0; i < samples; ++i) {
       // Phong importance sampling: cos a = u^(1 / (n + 1)), u in (0, 1);
@@ -120,16 +139,16 @@ class LobeModel {
       const double cos_a = std::pow(u_[i], exponent);
       const double sin_a = std::sqrt(std::max(0.0, 1 - cos_a * cos_a));
       for (int k = 0; k < samples; ++k) {
-        const Eigen::Vector3d dir =
-            cos_a * r + sin_a * (cos_phi_[k] * t1 + sin_phi_[k] * t2);
-        if (dir.dot(normal) <= 0) continue;  // below the surface
+        const double a1 = sin_a * cos_phi_[k], a2 = sin_a * sin_phi_[k];
+        if (cos_a * rn + a1 * t1n + a2 * t2n <= 0) continue;  // below surface
         double best_t = std::numeric_limits<double>::infinity(), hx = 0, hy = 0,
                weight = 0;
-        for (const ScreenFrame& f : frames_) {
-          const Eigen::Vector3d o = f.screen_from_camera * p + f.translation;
-          const Eigen::Vector3d d = f.screen_from_camera * dir;
+        for (int s = 0; s < num_frames; ++s) {
+          const ScreenFrame& f = frames_[s];
+          const View& v = views[s];
+          const Eigen::Vector3d d = cos_a * v.r + a1 * v.t1 + a2 * v.t2;
           double sx, sy, t;
-          if (HitScreenFrame<double>(o, d, f.pitch_x, f.pitch_y, f.width,
+          if (HitScreenFrame<double>(v.o, d, f.pitch_x, f.pitch_y, f.width,
                                      f.height, &sx, &sy, &t) &&
               t < best_t) {
             best_t = t;
@@ -141,19 +160,25 @@ class LobeModel {
         }
         if (weight <= 0) continue;
         total += weight;
-        const float h[2] = {static_cast<float>(hx), static_cast<float>(hy)};
-        for (int a = 0; a < 2; ++a)
-          for (int f = 0; f < nf; ++f)
-            if (used >> (16 * a + f) & 1) {
-              // Float phases: 4000 px at P = 32 is still 5e-5 rad.
-              float sin_p, cos_p;
-              sincosf(h[a] * angular_[f], &sin_p, &cos_p);
-              sums[a][f] +=
-                  std::complex<double>(weight * cos_p, weight * sin_p);
-            }
+        hits[0][m] = static_cast<float>(hx);
+        hits[1][m] = static_cast<float>(hy);
+        weights[m] = static_cast<float>(weight);
+        ++m;
       }
     }
     if (total <= 0) return false;
+    // Each used period's phasor, vectorised (float phases: 4000 px at
+    // P = 32 is still 5e-5 rad).
+    std::complex<double> sums[2][16] = {};
+    for (int a = 0; a < 2; ++a)
+      for (int f = 0; f < nf; ++f)
+        if (used >> (16 * a + f) & 1) {
+          phases = hits[a].head(m) * angular_[f];
+          cosines = phases.cos();
+          sines = phases.sin();
+          sums[a][f] = {(weights.head(m) * cosines).sum(),
+                        (weights.head(m) * sines).sum()};
+        }
     const double target[2] = {x, y};
     out->sigma = 0;
     out->sigma_min = std::numeric_limits<double>::infinity();
@@ -286,6 +311,35 @@ Plane<float> CorrectLobeCentres(const Model& model, const Setup& setup,
       }
     }
   });
+  // Fixed-point steps from (tx, ty, n) toward the mirror point whose lobe
+  // decodes to the measured place and, unless n is fixed, width. Returns
+  // the last step's residual (screen pixels; infinite when a trace failed)
+  // and the fitted lobe's narrower-axis width.
+  auto fit = [&](int x, int y, const Eigen::Vector3d& p, double sigma,
+                 bool fixed_n, double* tx, double* ty, double* n,
+                 double* sigma_min) {
+    const double mx = map->x(x, y), my = map->y(x, y);
+    double residual = std::numeric_limits<double>::infinity();
+    for (int it = 0; it < options.iterations; ++it) {
+      Decoded d;
+      if (!lobe.Decode(p, *tx, *ty, *n, map->used(x, y), &d))
+        return std::numeric_limits<double>::infinity();
+      const double ex = mx - d.position[0], ey = my - d.position[1];
+      *sigma_min = d.sigma_min;
+      residual = std::hypot(ex, ey);
+      *tx += ex;
+      *ty += ey;
+      // sigma ~ n^-1/2 for a lobe seen square-on.
+      const double ratio = fixed_n ? 1 : d.sigma / sigma;
+      if (d.sigma > 0) *n = std::clamp(*n * ratio * ratio, 1.0, 1e6);
+      if (residual < kConverged && std::abs(ratio - 1) < 3e-3) break;
+    }
+    return residual;
+  };
+  // Pass 1: each glossy pixel's mirror point and exponent from its own
+  // width. 1: fitted, 2: left as decoded (not a Phong lobe), 0: rejected.
+  Plane<float> fx(width, height, kNaN), fy(width, height, kNaN);
+  Plane<uint8_t> state(width, height, 0);
   ParallelFor(0, height, [&](long y0, long y1) {
     for (long yl = y0; yl < y1; ++yl) {
       const int y = static_cast<int>(yl);
@@ -296,6 +350,7 @@ Plane<float> CorrectLobeCentres(const Model& model, const Setup& setup,
       for (int x = 0; x < width; ++x) {
         const double sigma = map->blur(x, y);
         const double mx = map->x(x, y), my = map->y(x, y);
+        state(x, y) = 2;
         if (!std::isfinite(mx) || !glossy(x, y)) continue;
         const Eigen::Vector3d p = points(x, y).cast<double>();
         Eigen::Vector3d q;
@@ -307,46 +362,78 @@ Plane<float> CorrectLobeCentres(const Model& model, const Setup& setup,
         const double sigma_rad =
             sigma * sc.pixel_pitch_mm.mean() / (q - p).norm();
         double n = std::clamp(1 / (sigma_rad * sigma_rad), 1.0, 1e6);
-        double tx = mx, ty = my, residual = 0, sigma_min = 0;
+        double tx = mx, ty = my, sigma_min = 0;
         if (warm && lobe.DesktopPoint(mx + shift_x, my + shift_y, &q)) {
           tx += shift_x;
           ty += shift_y;
           n = warm_n;
         }
-        bool ok = true;
-        for (int it = 0; it < options.iterations && ok; ++it) {
-          Decoded d;
-          ok = lobe.Decode(p, tx, ty, n, map->used(x, y), &d);
-          if (!ok) break;
-          const double ex = mx - d.position[0], ey = my - d.position[1];
-          sigma_min = d.sigma_min;
-          residual = std::hypot(ex, ey);
-          tx += ex;
-          ty += ey;
-          // sigma ~ n^-1/2 for a lobe seen square-on.
-          const double ratio = d.sigma / sigma;
-          if (d.sigma > 0) n = std::clamp(n * ratio * ratio, 1.0, 1e6);
-          if (residual < kConverged && std::abs(ratio - 1) < 1e-3) break;
-        }
+        const double residual =
+            fit(x, y, p, sigma, false, &tx, &ty, &n, &sigma_min);
         // A lobe whose other axis the fit does not explain is not Phong's
         // (a mirror's footprint across a slope, brushed metal): as decoded.
         const double measured_min = map->blur_min(x, y);
-        if (ok && std::isfinite(measured_min) &&
+        if (std::isfinite(residual) && std::isfinite(measured_min) &&
             std::abs(sigma_min - measured_min) >
                 options.max_width_error * measured_min)
           continue;
-        if (!ok || residual > options.max_residual ||
-            !lobe.DesktopPoint(tx, ty, &q)) {
-          map->x(x, y) = map->y(x, y) = kNaN;
+        state(x, y) = 0;
+        if (!(residual <= options.max_residual) ||
+            !lobe.DesktopPoint(tx, ty, &q))
           continue;
-        }
-        map->x(x, y) = static_cast<float>(tx);
-        map->y(x, y) = static_cast<float>(ty);
+        state(x, y) = 1;
+        fx(x, y) = static_cast<float>(tx);
+        fy(x, y) = static_cast<float>(ty);
         exponent(x, y) = static_cast<float>(n);
         warm = true;
         shift_x = tx - mx;
         shift_y = ty - my;
         warm_n = n;
+      }
+    }
+  });
+  // Pass 2: the exponent is the material's, a single pixel's is noisy: each
+  // fitted pixel is fitted again with the median exponent of the fitted
+  // pixels around it, from where pass 1 ended.
+  Plane<float> median_n(width, height, kNaN);
+  ParallelFor(0, height, [&](long y0, long y1) {
+    std::vector<float> values;
+    for (long yl = y0; yl < y1; ++yl) {
+      const int y = static_cast<int>(yl);
+      for (int x = 0; x < width; ++x) {
+        if (state(x, y) != 1) continue;
+        values.clear();
+        for (int v = std::max(0, y - k); v <= std::min(height - 1, y + k); ++v)
+          for (int u = std::max(0, x - k); u <= std::min(width - 1, x + k); ++u)
+            if (state(u, v) == 1) values.push_back(exponent(u, v));
+        auto mid = values.begin() + values.size() / 2;
+        std::nth_element(values.begin(), mid, values.end());
+        median_n(x, y) = *mid;
+      }
+    }
+  });
+  ParallelFor(0, height, [&](long y0, long y1) {
+    for (long yl = y0; yl < y1; ++yl) {
+      const int y = static_cast<int>(yl);
+      for (int x = 0; x < width; ++x) {
+        if (state(x, y) == 2) continue;
+        if (state(x, y) == 1) {
+          const Eigen::Vector3d p = points(x, y).cast<double>();
+          double tx = fx(x, y), ty = fy(x, y), n = median_n(x, y),
+                 sigma_min = 0;
+          Eigen::Vector3d q;
+          const double residual =
+              fit(x, y, p, map->blur(x, y), true, &tx, &ty, &n, &sigma_min);
+          if (residual <= options.max_residual &&
+              lobe.DesktopPoint(tx, ty, &q)) {
+            map->x(x, y) = static_cast<float>(tx);
+            map->y(x, y) = static_cast<float>(ty);
+            exponent(x, y) = static_cast<float>(n);
+            continue;
+          }
+        }
+        map->x(x, y) = map->y(x, y) = kNaN;
+        exponent(x, y) = kNaN;
       }
     }
   });
