@@ -162,6 +162,13 @@ void AddRecoverOptions(CLI::App* app, RecoverOptions* o, RecoverFlags* f) {
                   "phase: the display's emission falloff cos^k for the lobe "
                   "fit; -1: fitted to the white levels")
       ->capture_default_str();
+  app->add_option("--min-neighbours", o->neighbours.min_neighbours,
+                  "phase, models without a screen-wide period: a normal needs "
+                  "this many normals among its 8 neighbours (0: off) ...")
+      ->capture_default_str();
+  app->add_option("--neighbour-degrees", o->neighbours.max_degrees,
+                  "phase: ... and one of them within this many degrees")
+      ->capture_default_str();
   app->add_option("--sigma-spatial", o->bilateral.sigma_spatial,
                   "filter: pixels")
       ->capture_default_str();

@@ -76,6 +76,15 @@ void RestOnBasePlane(Plane<float>* z) {
   }
 }
 
+// True when no period spans the desktop along some axis: positions there
+// come from a search over candidates, where a wrong place can agree by
+// chance.
+bool SearchesCandidates(const Model& model, const Setup& setup) {
+  const double longest =
+      *std::max_element(model.phase.periods.begin(), model.phase.periods.end());
+  return longest < setup.DesktopWidth() || longest < setup.DesktopHeight();
+}
+
 // Decodes PHASESHIFT images into `r` (setup and model set).
 void RecoverPhaseShift(const std::vector<PlaneView<const uint16_t>>& images,
                        PlaneView<const uint16_t> black,
@@ -90,6 +99,13 @@ void RecoverPhaseShift(const std::vector<PlaneView<const uint16_t>>& images,
     exponent = CorrectLobeCentres(r.model, r.setup, points, options.lobe,
                                   &r.positions, &r.lcd_falloff);
   r.normals = NormalsFromScreenPositions(r.setup, points, r.positions);
+  if (SearchesCandidates(r.model, r.setup)) {
+    RejectIsolatedNormals(options.neighbours, &r.normals);
+    for (std::size_t i = 0; i < r.normals.size(); ++i)
+      if (!HasNormal(r.normals.data()[i]))
+        r.positions.x.data()[i] = r.positions.y.data()[i] =
+            std::numeric_limits<float>::quiet_NaN();
+  }
   for (int k = 0; k < options.refine_height; ++k) {
     r.height = IntegrateGradients(GradientsFromNormals(r.normals, r.setup),
                                   IntegrateOptions());
@@ -231,6 +247,7 @@ void RecoverOptions::Check() const {
   codify.Check();
   phase.Check();
   lobe.Check();
+  neighbours.Check();
   Require(refine_height >= 0 && refine_height <= 10, "--refine-height",
           "must be 0 to 10");
   diffuse.Check();

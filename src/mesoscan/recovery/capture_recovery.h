@@ -38,9 +38,10 @@ struct RecoverOptions {
   PhaseDecodeOptions phase;    // kPhase
   bool correct_lobes = true;   // kPhase: glossy lobes' mirror points
   LobeCorrectionOptions lobe;
-  bool subtract_black = true;  // subtract the capture's black frame, if any
-  SpillOptions spill;          // glossy-spill rejection; needs a white level:
-                               // codify has it, other methods use white.png
+  NeighbourOptions neighbours;  // kPhase models without a screen-wide period
+  bool subtract_black = true;   // subtract the capture's black frame, if any
+  SpillOptions spill;           // glossy-spill rejection; needs a white level:
+                                // codify has it, other methods use white.png
   // kPhase: integrate the normals, put each surface point at that height
   // (the lowest 2 % of each region on the base plane) instead of on the
   // base plane, and solve the normals again; this many times (0: thesis's

@@ -313,6 +313,32 @@ TEST(PhaseRecoveryTest, FootprintsThatMostlySeeNoScreenAreRejected) {
   }
 }
 
+TEST(PhaseRecoveryTest, MicroPeriodChanceAgreementsAreRejectedByNeighbours) {
+  // Micro periods only (no screen-wide one): a coin footprint that saw two
+  // places can agree with a third by chance. Such normals stand alone or
+  // disagree with all around them (measured at 192x144: 29 normals > 5 deg
+  // off without the test, none with it, at 32 % of the pixels against 39 %).
+  const fs::path dir = FreshTempDir("phase_micro_coin");
+  TwoScreenOptions o;
+  o.camera_width = 192;
+  o.camera_height = 144;
+  SimulateOptions options;
+  options.render.perfect_mirror = true;
+  options.render.noise_sigma = 0.002;
+  WriteSimulatedCapture(dir, MakeTwoScreenSetup(o),
+                        CreatePhaseShiftModel({97, 89, 83, 79}, 3),
+                        *MakeBuiltInSample("coin"), options);
+  const Recovery r = RecoverCapture(dir, RecoverOptions());
+  EXPECT_EQ(WrongNormals(dir, r, 5), 0);
+  double mean, coverage;
+  Score(dir, r, &mean, &coverage);
+  EXPECT_LT(mean, 0.05);
+  EXPECT_GT(coverage, 0.25);
+  RecoverOptions off;
+  off.neighbours.min_neighbours = 0;
+  EXPECT_GT(WrongNormals(dir, RecoverCapture(dir, off), 5), 10);
+}
+
 TEST(PhaseRecoveryTest, DiffuseLightOnPlasticGivesNoPhaseNormals) {
   // Plastic (albedo 0.25, a 4 % highlight): the screen-wide period's diffuse
   // reflection shifts its phase, and every finer period agrees with the

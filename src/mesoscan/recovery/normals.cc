@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "mesoscan/util/check.h"
+#include "mesoscan/util/error.h"
 #include "mesoscan/util/parallel.h"
 
 namespace mesoscan {
@@ -152,6 +153,53 @@ NormalMap NormalsFromLights(const LightGrid& grid, const SurfacePoints& points,
     }
   });
   return normals;
+}
+
+void NeighbourOptions::Check() const {
+  Require(min_neighbours >= 0 && min_neighbours <= 8, "--min-neighbours",
+          "must be 0 to 8");
+  Require(max_degrees > 0 && max_degrees <= 180, "--neighbour-degrees",
+          "must be in (0, 180]");
+}
+
+long RejectIsolatedNormals(const NeighbourOptions& options,
+                           NormalMap* normals) {
+  options.Check();
+  if (options.min_neighbours == 0) return 0;
+  const int w = normals->width(), h = normals->height();
+  const float min_cos =
+      static_cast<float>(std::cos(options.max_degrees * M_PI / 180));
+  Plane<uint8_t> reject(w, h, 0);
+  ParallelFor(0, h, [&](long y0, long y1) {
+    for (long yl = y0; yl < y1; ++yl) {
+      const int y = static_cast<int>(yl);
+      for (int x = 0; x < w; ++x) {
+        const Eigen::Vector3f& n = (*normals)(x, y);
+        if (!HasNormal(n)) continue;
+        int count = 0, inside = 0;
+        float best = -1;
+        for (int v = std::max(0, y - 1); v <= std::min(h - 1, y + 1); ++v)
+          for (int u = std::max(0, x - 1); u <= std::min(w - 1, x + 1); ++u) {
+            if (u == x && v == y) continue;
+            ++inside;
+            const Eigen::Vector3f& m = (*normals)(u, v);
+            if (!HasNormal(m)) continue;
+            ++count;
+            best = std::max(best, n.dot(m));
+          }
+        // At the image's border, the same share of the neighbours it has.
+        const int needed = (options.min_neighbours * inside + 7) / 8;
+        reject(x, y) = count < needed || best < min_cos;
+      }
+    }
+  });
+  long rejected = 0;
+  for (std::size_t i = 0; i < reject.size(); ++i)
+    if (reject.data()[i]) {
+      normals->data()[i] = NoNormal();
+      ++rejected;
+    }
+  return rejected;
 }
 
 }  // namespace mesoscan

@@ -54,6 +54,18 @@ NormalMap NormalsFromScreenPositions(const Setup& setup,
                                      const SurfacePoints& points,
                                      const PhaseMap& map,
                                      const Plane<float>* height = nullptr);
+// A normal with too few normals around it, or none near it, is more likely a
+// chance agreement of a candidate search (micro periods: a footprint that
+// saw two places) than a surface: phase models without a screen-wide period
+// reject such normals.
+struct NeighbourOptions {
+  int min_neighbours = 4;   // of the 8 around; 0: off
+  double max_degrees = 15;  // ... and at least one this close
+  void Check() const;       // throws InputError
+};
+// Clears (NaN) the normals of `normals` that fail; returns how many.
+long RejectIsolatedNormals(const NeighbourOptions& options, NormalMap* normals);
+
 // The same, using the map's continuous positions where it has them.
 NormalMap NormalsFromLights(const LightGrid& grid, const SurfacePoints& points,
                             const LightMap& map);

@@ -2,9 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
 
 #include "mesoscan/geometry/default_setups.h"
+#include "mesoscan/util/error.h"
 
 namespace mesoscan {
 namespace {
@@ -63,6 +65,69 @@ TEST(SurfacePointsTest, MatchTheRayHitWithAndWithoutDistortion) {
             << distorted;
       }
   }
+}
+
+}  // namespace
+}  // namespace mesoscan
+
+namespace mesoscan {
+namespace {
+
+TEST(RejectIsolatedNormalsTest, ChanceAgreementsAreRemovedAndSurfacesKept) {
+  // A smooth field (normals tilting by 0.5 degree per pixel), seeded random
+  // pixels replaced by normals 30-60 degrees off, and a few pixels left alone
+  // in a hole: those two kinds go, every other normal stays.
+  const int w = 40, h = 30;
+  NormalMap normals(w, h);
+  auto smooth = [](int x, int y) {
+    const double a = 0.5 * M_PI / 180 * x, b = 0.3 * M_PI / 180 * y;
+    return Eigen::Vector3f(std::sin(a), std::sin(b), -1).normalized();
+  };
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) normals(x, y) = smooth(x, y);
+  std::mt19937 rng(11);
+  std::uniform_int_distribution<int> px(2, 27), py(2, h - 3);  // off the hole
+  std::uniform_real_distribution<double> tilt(30, 60);
+  Plane<uint8_t> planted(w, h, 0);
+  for (int k = 0; k < 12; ++k) {
+    const int x = px(rng), y = py(rng);
+    bool near = false;  // planted pixels apart: a pair could agree
+    for (int v = y - 1; v <= y + 1; ++v)
+      for (int u = x - 1; u <= x + 1; ++u) near = near || planted(u, v);
+    if (near) continue;
+    const double t = tilt(rng) * M_PI / 180;
+    normals(x, y) = Eigen::Vector3f(std::sin(t), 0, -std::cos(t));
+    planted(x, y) = 1;
+  }
+  // A hole of 5 x 5 with its centre kept: no neighbours at all.
+  for (int y = 20; y < 25; ++y)
+    for (int x = 30; x < 35; ++x)
+      if (x != 32 || y != 22) normals(x, y) = NoNormal();
+  NormalMap filtered = normals.Clone();
+  const long rejected = RejectIsolatedNormals(NeighbourOptions(), &filtered);
+  long planted_count = 0;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      planted_count += planted(x, y);
+      const bool in_hole = x >= 29 && x <= 35 && y >= 19 && y <= 25;
+      if (planted(x, y) || (x == 32 && y == 22)) {
+        EXPECT_FALSE(HasNormal(filtered(x, y))) << x << " " << y;
+      } else if (!in_hole && HasNormal(normals(x, y))) {
+        // A smooth pixel next to two planted ones still has 6 neighbours.
+        EXPECT_TRUE(HasNormal(filtered(x, y))) << x << " " << y;
+      }
+    }
+  EXPECT_GE(rejected, planted_count + 1);
+  NeighbourOptions off;
+  off.min_neighbours = 0;
+  NormalMap same = normals.Clone();
+  EXPECT_EQ(RejectIsolatedNormals(off, &same), 0);
+  NeighbourOptions bad;
+  bad.min_neighbours = 9;
+  EXPECT_THROW(RejectIsolatedNormals(bad, &same), InputError);
+  bad = NeighbourOptions();
+  bad.max_degrees = 0;
+  EXPECT_THROW(RejectIsolatedNormals(bad, &same), InputError);
 }
 
 }  // namespace
