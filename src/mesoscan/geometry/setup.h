@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <cmath>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -53,6 +54,17 @@ bool HitScreenFrame(const Eigen::Matrix<T, 3, 1>& o,
   *sx = (o.x() + *t * d.x()) / pitch_x;
   *sy = (o.y() + *t * d.y()) / pitch_y;
   return *sx >= 0 && *sy >= 0 && *sx < width_px && *sy < height_px;
+}
+
+// Unit t1, t2 with (t1, t2, r) right-handed and orthonormal, for unit r: the
+// frame a lobe about r is sampled in (renderer and lobe fit alike).
+inline void FrameAbout(const Eigen::Vector3d& r, Eigen::Vector3d* t1,
+                       Eigen::Vector3d* t2) {
+  *t1 = (std::abs(r.x()) < 0.9 ? Eigen::Vector3d::UnitX()
+                               : Eigen::Vector3d::UnitY())
+            .cross(r)
+            .normalized();
+  *t2 = r.cross(*t1);
 }
 
 // The base plane of the relief; `normal` is unit and faces the camera.

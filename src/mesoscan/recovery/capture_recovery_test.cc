@@ -18,18 +18,24 @@ namespace mesoscan {
 namespace {
 namespace fs = std::filesystem;
 
-fs::path SimulateSmall(const std::string& name, ModelType type,
-                       bool single = false, int lights = 32) {
+// A simulated capture of a built-in sample in the two-screen setup, the
+// camera `width` x 3/4 of it, in a fresh folder.
+fs::path Simulate(const std::string& name, int width, const Model& model,
+                  const std::string& sample, const SimulateOptions& options) {
   const fs::path dir = FreshTempDir(name);
   TwoScreenOptions o;
-  o.camera_width = 64;
-  o.camera_height = 48;
-  const auto sample = MakeBuiltInSample("wall");
+  o.camera_width = width;
+  o.camera_height = width * 3 / 4;
+  WriteSimulatedCapture(dir, MakeTwoScreenSetup(o), model,
+                        *MakeBuiltInSample(sample), options);
+  return dir;
+}
+
+fs::path SimulateSmall(const std::string& name, ModelType type,
+                       bool single = false, int lights = 32) {
   SimulateOptions options;
   options.single_sources = single;
-  WriteSimulatedCapture(dir, MakeTwoScreenSetup(o),
-                        CreateModel(type, lights, lights), *sample, options);
-  return dir;
+  return Simulate(name, 64, CreateModel(type, lights, lights), "wall", options);
 }
 
 std::size_t HasNormalCount(const NormalMap& n) {
@@ -210,10 +216,6 @@ fs::path SimulatePhase(const std::string& name, const std::string& sample,
                        bool mirror, double phong, int footprint = 3,
                        bool relief_heights = false, int width = 96,
                        double specular = 1, double albedo = 0) {
-  const fs::path dir = FreshTempDir(name);
-  TwoScreenOptions o;
-  o.camera_width = width;
-  o.camera_height = width * 3 / 4;
   SimulateOptions options;
   options.render.perfect_mirror = mirror;
   options.render.footprint_samples = footprint;
@@ -222,10 +224,8 @@ fs::path SimulatePhase(const std::string& name, const std::string& sample,
   options.render.specular = specular;
   options.render.diffuse_albedo = albedo;
   options.render.noise_sigma = 0.002;
-  WriteSimulatedCapture(dir, MakeTwoScreenSetup(o),
-                        CreatePhaseShiftModel({4096, 256, 32}, 4),
-                        *MakeBuiltInSample(sample), options);
-  return dir;
+  return Simulate(name, width, CreatePhaseShiftModel({4096, 256, 32}, 4),
+                  sample, options);
 }
 
 // Mean angular error and coverage of the pixels whose mirror ray sees a
@@ -318,16 +318,12 @@ TEST(PhaseRecoveryTest, MicroPeriodChanceAgreementsAreRejectedByNeighbours) {
   // places can agree with a third by chance. Such normals stand alone or
   // disagree with all around them (measured at 192x144: 29 normals > 5 deg
   // off without the test, none with it, at 32 % of the pixels against 39 %).
-  const fs::path dir = FreshTempDir("phase_micro_coin");
-  TwoScreenOptions o;
-  o.camera_width = 192;
-  o.camera_height = 144;
   SimulateOptions options;
   options.render.perfect_mirror = true;
   options.render.noise_sigma = 0.002;
-  WriteSimulatedCapture(dir, MakeTwoScreenSetup(o),
-                        CreatePhaseShiftModel({97, 89, 83, 79}, 3),
-                        *MakeBuiltInSample("coin"), options);
+  const fs::path dir =
+      Simulate("phase_micro_coin", 192,
+               CreatePhaseShiftModel({97, 89, 83, 79}, 3), "coin", options);
   const Recovery r = RecoverCapture(dir, RecoverOptions());
   EXPECT_EQ(WrongNormals(dir, r, 5), 0);
   double mean, coverage;
@@ -442,18 +438,14 @@ TEST(PhaseRecoveryTest, DisplayFalloffIsFittedToTheWhiteLevels) {
   // level of each pixel is that falloff at its decoded screen point. Without
   // falloff the fit finds nothing to explain and assumes none.
   for (const double k : {0.0, 4.0}) {
-    const fs::path dir = FreshTempDir("phase_falloff");
-    TwoScreenOptions o;
-    o.camera_width = 96;
-    o.camera_height = 72;
     SimulateOptions options;
     options.render.perfect_mirror = true;
     options.render.footprint_samples = 1;
     options.render.lcd_falloff = k;
     options.render.noise_sigma = 0.002;
-    WriteSimulatedCapture(dir, MakeTwoScreenSetup(o),
-                          CreatePhaseShiftModel({4096, 256, 32}, 4),
-                          *MakeBuiltInSample("bumps"), options);
+    const fs::path dir =
+        Simulate("phase_falloff", 96, CreatePhaseShiftModel({4096, 256, 32}, 4),
+                 "bumps", options);
     const Recovery r = RecoverCapture(dir, RecoverOptions());
     double explained = 0;
     const double fitted = EstimateLcdFalloff(r.setup, SurfacePoints(r.setup),
@@ -541,17 +533,13 @@ TEST(DiffuseFallbackTest, MatteBumpsGetPhotometricStereoNormals) {
   // cells describe the same light to well under a degree; the bound leaves
   // room for the bumps' slopes near the image edge, where D_j is
   // interpolated from a coarse grid.
-  const fs::path dir = FreshTempDir("diffuse_fallback");
-  TwoScreenOptions o;
-  o.camera_width = 96;
-  o.camera_height = 72;
   SimulateOptions options;
   options.render.specular = 0;
   options.render.diffuse_albedo = 0.5;
   options.render.noise_sigma = 0.001;
-  WriteSimulatedCapture(dir, MakeTwoScreenSetup(o),
-                        CreateModel(ModelType::kGrayComplements, 64, 64),
-                        *MakeBuiltInSample("bumps"), options);
+  const fs::path dir = Simulate(
+      "diffuse_fallback", 96, CreateModel(ModelType::kGrayComplements, 64, 64),
+      "bumps", options);
   // Directly on the images: every pixel is a candidate.
   const CaptureManifest manifest = ReadCaptureManifest(dir);
   std::vector<Plane<uint16_t>> images;

@@ -102,12 +102,8 @@ class LobeModel {
     if (!DesktopPoint(x, y, &q)) return false;
     const Eigen::Vector3d r = (q - p).normalized();
     const Eigen::Vector3d normal = (r - p.normalized()).normalized();
-    const Eigen::Vector3d t1 =
-        (std::abs(r.x()) < 0.9 ? Eigen::Vector3d::UnitX()
-                               : Eigen::Vector3d::UnitY())
-            .cross(r)
-            .normalized();
-    const Eigen::Vector3d t2 = r.cross(t1);
+    Eigen::Vector3d t1, t2;
+    FrameAbout(r, &t1, &t2);
     const int nf = static_cast<int>(periods_.size());
     // Each screen's view of the lobe frame, so that a direction costs a few
     // multiply-adds per screen.

@@ -293,13 +293,8 @@ std::vector<Plane<float>> Renderer::RenderScreenImages(
             const double nv = -n.dot(ray);
             if (nv <= 0) continue;
             const Eigen::Vector3d r = 2 * nv * n + ray;
-            // Orthonormal frame around r for the lobe.
-            const Eigen::Vector3d t1 =
-                (std::abs(r.x()) < 0.9 ? Eigen::Vector3d::UnitX()
-                                       : Eigen::Vector3d::UnitY())
-                    .cross(r)
-                    .normalized();
-            const Eigen::Vector3d t2 = r.cross(t1);
+            Eigen::Vector3d t1, t2;
+            FrameAbout(r, &t1, &t2);
             const uint64_t h =
                 SplitMix64(options_.seed ^ SplitMix64(i * 64 + a));
             const double o1 = UnitFromBits(h), o2 = UnitFromBits(SplitMix64(h));
