@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <nlohmann/json.hpp>
 
 #include "mesoscan/geometry/default_setups.h"
@@ -383,6 +384,17 @@ TEST(PhaseRecoveryTest, RefiningAtTheIntegratedHeightBeatsTheBasePlane) {
   EXPECT_LT(top, 1.5);
 }
 
+// Median of the recovered Phong exponents (NaN with fewer than 100).
+float MedianGloss(const Recovery& r) {
+  std::vector<float> gloss;
+  for (std::size_t i = 0; i < r.gloss.size(); ++i)
+    if (std::isfinite(r.gloss.data()[i])) gloss.push_back(r.gloss.data()[i]);
+  if (gloss.size() < 100) return std::numeric_limits<float>::quiet_NaN();
+  std::nth_element(gloss.begin(), gloss.begin() + gloss.size() / 2,
+                   gloss.end());
+  return gloss[gloss.size() / 2];
+}
+
 TEST(PhaseRecoveryTest, GlossyLobeCentreAndGloss) {
   // Phong n = 200: the lobe (sigma ~ 1/sqrt(n) = 4 degrees of light
   // direction, ~70 screen pixels) wipes out the 32 px period; the lobe's
@@ -394,13 +406,7 @@ TEST(PhaseRecoveryTest, GlossyLobeCentreAndGloss) {
   Score(dir, r, &mean, &coverage);
   EXPECT_LT(mean, 0.5);
   EXPECT_GT(coverage, 0.3);  // lobes cut by an edge or the gap are rejected
-  std::vector<float> gloss;
-  for (std::size_t i = 0; i < r.gloss.size(); ++i)
-    if (std::isfinite(r.gloss.data()[i])) gloss.push_back(r.gloss.data()[i]);
-  ASSERT_GT(gloss.size(), 100u);
-  std::nth_element(gloss.begin(), gloss.begin() + gloss.size() / 2,
-                   gloss.end());
-  const float median = gloss[gloss.size() / 2];
+  const float median = MedianGloss(r);
   EXPECT_GT(median, 100);
   EXPECT_LT(median, 400);
 }
@@ -424,13 +430,7 @@ TEST(PhaseRecoveryTest, WideGlossyLobesAreTracedToTheirMirrorPoints) {
   EXPECT_LT(mean, 0.4 * mean_plain);
   EXPECT_GT(coverage, 0.8 * coverage_plain);  // fits that miss are rejected
   EXPECT_EQ(WrongNormals(dir, r, 5), 0);
-  std::vector<float> gloss;
-  for (std::size_t i = 0; i < r.gloss.size(); ++i)
-    if (std::isfinite(r.gloss.data()[i])) gloss.push_back(r.gloss.data()[i]);
-  ASSERT_GT(gloss.size(), 100u);
-  std::nth_element(gloss.begin(), gloss.begin() + gloss.size() / 2,
-                   gloss.end());
-  EXPECT_NEAR(gloss[gloss.size() / 2], 30, 10);
+  EXPECT_NEAR(MedianGloss(r), 30, 10);
 }
 
 TEST(PhaseRecoveryTest, DisplayFalloffIsFittedToTheWhiteLevels) {
