@@ -444,6 +444,17 @@ TEST(CliTest, BadInputExitsNonZeroAndWritesNothing) {
   EXPECT_NE(Mesoscan({"recover", "--captures", d, "--out", d + "/o", "--method",
                       "guess"}),
             0);
+  // The lobe fit's and the neighbour test's options are checked too.
+  EXPECT_NE(Mesoscan({"recover", "--captures", d, "--out", d + "/o",
+                      "--lobe-samples", "1"}),
+            0);
+  EXPECT_NE(Mesoscan({"recover", "--captures", d, "--out", d + "/o",
+                      "--lcd-falloff", "-3"}),
+            0);
+  EXPECT_NE(Mesoscan({"recover", "--captures", d, "--out", d + "/o",
+                      "--min-neighbours", "9"}),
+            0);
+  EXPECT_FALSE(fs::exists(dir / "o"));
   EXPECT_NE(Mesoscan({"setup", "two-screen", "--out", d + "/s.json",
                       "--camera-px", "64by48"}),
             0);
