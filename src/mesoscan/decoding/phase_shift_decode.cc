@@ -19,7 +19,7 @@ constexpr double kMinLobePx = 2.0;  // narrower lobes need no edge margin
 struct AxisResult {
   double position = kNaN;            // desktop pixels
   double modulation = 0;             // finest used, relative
-  double blur = kNaN;                // lobe sigma, pixels
+  double blur = kNaN;                // lobe sigma, pixels (set with position)
   uint32_t used = 0;                 // bit f: period f placed the pixel
   bool low_coarse_contrast = false;  // refused by min_coarse_contrast
 };
@@ -437,8 +437,8 @@ PhaseMap DecodePhaseShift(
         const int screen = ScreenAtDesktopX(setup, ax.position, &sx);
         if (screen < 0) continue;
         const Screen& sc = setup.screens[screen];
-        const double sigma = std::max(std::isfinite(ax.blur) ? ax.blur : 0.0,
-                                      std::isfinite(ay.blur) ? ay.blur : 0.0);
+        // Every decoded axis has a width (LobeSigma is finite).
+        const double sigma = std::max(ax.blur, ay.blur);
         auto inside = [&](double margin) {
           return sx >= margin && sx <= sc.width_px - margin &&
                  ay.position >= margin && ay.position <= sc.height_px - margin;
@@ -451,10 +451,8 @@ PhaseMap DecodePhaseShift(
         map.y(x, y) = static_cast<float>(ay.position);
         map.modulation(x, y) =
             static_cast<float>(std::min(ax.modulation, ay.modulation));
-        if (std::isfinite(ax.blur) || std::isfinite(ay.blur))
-          map.blur(x, y) = static_cast<float>(sigma);
-        if (std::isfinite(ax.blur) && std::isfinite(ay.blur))
-          map.blur_min(x, y) = static_cast<float>(std::min(ax.blur, ay.blur));
+        map.blur(x, y) = static_cast<float>(sigma);
+        map.blur_min(x, y) = static_cast<float>(std::min(ax.blur, ay.blur));
         map.used(x, y) = ax.used | ay.used << 16;
       }
     }
