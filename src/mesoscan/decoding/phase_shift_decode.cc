@@ -363,6 +363,14 @@ int ScreenAtDesktopX(const Setup& setup, double x, double* sx) {
   return -1;
 }
 
+int DesktopPointInCamera(const Setup& setup, double x, double y,
+                         Eigen::Vector3d* point) {
+  double sx = 0;
+  const int s = ScreenAtDesktopX(setup, x, &sx);
+  if (s >= 0) *point = setup.screens[s].PointInCamera(sx, y);
+  return s;
+}
+
 PhaseMap DecodePhaseShift(
     const Model& model, const Setup& setup,
     const std::vector<PlaneView<const uint16_t>>& patterns,

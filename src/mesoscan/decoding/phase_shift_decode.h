@@ -105,5 +105,9 @@ double LobeSigma(double coarse_period, double coarse_contrast,
 // Desktop x (pixels) -> screen index and that screen's column coordinate; -1
 // off the desktop.
 int ScreenAtDesktopX(const Setup& setup, double x, double* sx);
+// Desktop position (x, y) -> screen index (-1: off the desktop) and that
+// screen point in the camera frame.
+int DesktopPointInCamera(const Setup& setup, double x, double y,
+                         Eigen::Vector3d* point);
 
 }  // namespace mesoscan

@@ -50,17 +50,15 @@ Plane<uint16_t> ReadOptionalFrame(const fs::path& path, const Setup& setup) {
   return image;
 }
 
-// Phong exponent of a lobe of `sigma_px` on the screen seen from `p`: cos^n a
-// ~ exp(-n a^2 / 2), so n = (distance / sigma)^2.
+// Phong exponent of a lobe of `sigma_px` on the screen seen from `p`.
 float GlossFromBlur(const Setup& setup, const Eigen::Vector3f& p, double dx,
                     double dy, double sigma_px) {
-  double sx = 0;
-  const int s = ScreenAtDesktopX(setup, dx, &sx);
+  Eigen::Vector3d q;
+  const int s = DesktopPointInCamera(setup, dx, dy, &q);
   if (s < 0 || !(sigma_px > 0)) return std::numeric_limits<float>::quiet_NaN();
-  const Screen& sc = setup.screens[s];
-  const double d = (sc.PointInCamera(sx, dy) - p.cast<double>()).norm();
-  const double sigma_mm = sigma_px * sc.pixel_pitch_mm.mean();
-  return static_cast<float>(std::min(1e6, (d / sigma_mm) * (d / sigma_mm)));
+  return static_cast<float>(std::min(
+      1e6,
+      PhongExponentOfWidth(setup.screens[s], q, p.cast<double>(), sigma_px)));
 }
 
 // Shifts each 4-connected region of heights so that its lowest 2 % lie on

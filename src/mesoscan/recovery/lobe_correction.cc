@@ -87,11 +87,7 @@ class LobeModel {
 
   // The camera-frame point of desktop position (x, y); false off the screens.
   bool DesktopPoint(double x, double y, Eigen::Vector3d* q) const {
-    double sx = 0;
-    const int s = ScreenAtDesktopX(setup_, x, &sx);
-    if (s < 0) return false;
-    *q = setup_.screens[s].PointInCamera(sx, y);
-    return true;
+    return DesktopPointInCamera(setup_, x, y, q) >= 0;
   }
 
   // The lobe of exponent n about the mirror direction toward desktop point
@@ -239,6 +235,13 @@ void LobeCorrectionOptions::Check() const {
   Require(window >= 0 && window <= 16, w, "window must be 0 to 16 pixels");
 }
 
+double PhongExponentOfWidth(const Screen& screen, const Eigen::Vector3d& q,
+                            const Eigen::Vector3d& p, double sigma_px) {
+  const double sigma_rad =
+      sigma_px * screen.pixel_pitch_mm.mean() / (q - p).norm();
+  return 1 / (sigma_rad * sigma_rad);
+}
+
 double EstimateLcdFalloff(const Setup& setup, const SurfacePoints& points,
                           const PhaseMap& map, double* explained) {
   const int width = map.x.width(), height = map.x.height();
@@ -350,14 +353,12 @@ Plane<float> CorrectLobeCentres(const Model& model, const Setup& setup,
         if (!std::isfinite(mx) || !glossy(x, y)) continue;
         const Eigen::Vector3d p = points(x, y).cast<double>();
         Eigen::Vector3d q;
-        if (!p.allFinite() || !lobe.DesktopPoint(mx, my, &q)) continue;
+        const int screen = DesktopPointInCamera(setup, mx, my, &q);
+        if (!p.allFinite() || screen < 0) continue;
         // Start: the decoded place, and the exponent of a lobe of that
-        // width seen square-on (cos^n a ~ exp(-n a^2 / 2)).
-        double sx = 0;
-        const Screen& sc = setup.screens[ScreenAtDesktopX(setup, mx, &sx)];
-        const double sigma_rad =
-            sigma * sc.pixel_pitch_mm.mean() / (q - p).norm();
-        double n = std::clamp(1 / (sigma_rad * sigma_rad), 1.0, 1e6);
+        // width seen square-on.
+        double n = std::clamp(
+            PhongExponentOfWidth(setup.screens[screen], q, p, sigma), 1.0, 1e6);
         double tx = mx, ty = my, sigma_min = 0;
         if (warm && lobe.DesktopPoint(mx + shift_x, my + shift_y, &q)) {
           tx += shift_x;

@@ -50,6 +50,12 @@ Plane<float> CorrectLobeCentres(const Model& model, const Setup& setup,
                                 const LobeCorrectionOptions& options,
                                 PhaseMap* map, double* lcd_falloff = nullptr);
 
+// Phong exponent of a lobe of `sigma_px` pixels on `screen`, seen square-on
+// from surface point p through screen point q: cos^n a ~ exp(-n a^2 / 2), so
+// n = (|q - p| / sigma in mm)^2.
+double PhongExponentOfWidth(const Screen& screen, const Eigen::Vector3d& q,
+                            const Eigen::Vector3d& p, double sigma_px);
+
 // k of white ~ cos^k of the emission angle at the decoded screen point, over
 // pixels decoded well inside a screen; `explained` gets the share of the
 // white levels' variance it explains.

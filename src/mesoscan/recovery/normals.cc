@@ -75,15 +75,14 @@ NormalMap NormalsFromScreenPositions(const Setup& setup,
       for (int x = 0; x < points.width(); ++x) {
         const float dx = map.x(x, y);
         if (!std::isfinite(dx)) continue;
-        double sx = 0;
-        const int s = ScreenAtDesktopX(setup, dx, &sx);
+        Eigen::Vector3d light;
         Eigen::Vector3f p = points(x, y);
-        if (s < 0 || !p.allFinite()) continue;
+        if (DesktopPointInCamera(setup, dx, map.y(x, y), &light) < 0 ||
+            !p.allFinite())
+          continue;
         if (height && std::isfinite((*height)(x, y)))
           p *= ((*height)(x, y) + c) / c;
-        const Eigen::Vector3f light =
-            setup.screens[s].PointInCamera(sx, map.y(x, y)).cast<float>();
-        normals(x, y) = NormalFrom(light, p);
+        normals(x, y) = NormalFrom(light.cast<float>(), p);
       }
     }
   });
