@@ -96,7 +96,7 @@ AxisResult DecodeAxis(const std::vector<double>& periods, const double* w,
     uint32_t mask = 0;
     for (int f : order) {
       const double p = periods[f];
-      const double xf = w[f] + std::round((x - w[f]) / p) * p;
+      const double xf = UnwrapNear(w[f], p, x);
       if (sum_w > 0 && std::abs(xf - x) > options.max_disagreement * p) {
         // Left out, but not to leave the coarsest period alone: a period
         // with this much contrast is not washed out by a wide lobe, so its
@@ -107,7 +107,7 @@ AxisResult DecodeAxis(const std::vector<double>& periods, const double* w,
       }
       unwrapped[used++] = xf;
       mask |= uint32_t{1} << f;
-      const double wf = (r[f] / p) * (r[f] / p);
+      const double wf = UnwrapWeight(r[f], p);
       sum_w += wf;
       sum_wx += wf * xf;
       x = sum_wx / sum_w;

@@ -6,6 +6,7 @@
 // lobe saw, and how much each period's contrast faded (the lobe's width).
 #pragma once
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -94,6 +95,17 @@ PhaseMap DecodePhaseShift(
 // about each.
 std::string CoarseContrastWarning(const PhaseMap& map,
                                   const PhaseDecodeOptions& options);
+
+// The decoder's coarse-to-fine unwrapping (shared with the lobe fit, which
+// must decode as the decoder does): a period's wrapped position moved to the
+// place nearest the running estimate x, and the weight it gets in that
+// estimate, its precision (contrast / period)^2.
+inline double UnwrapNear(double wrapped, double period, double x) {
+  return wrapped + std::round((x - wrapped) / period) * period;
+}
+inline double UnwrapWeight(double contrast, double period) {
+  return (contrast / period) * (contrast / period);
+}
 
 // Sigma (pixels) of the Gaussian lobe whose contrast fades from the coarse
 // to the fine period as measured (contrasts relative to a full swing); with

@@ -83,6 +83,10 @@ class LobeModel {
     GaussLegendre(q, &u_, &u_weight_);
     for (double p : periods_)
       angular_.push_back(static_cast<float>(2 * M_PI / p));
+    for (int f = 0; f < static_cast<int>(periods_.size()); ++f)
+      coarse_to_fine_.push_back(f);
+    std::sort(coarse_to_fine_.begin(), coarse_to_fine_.end(),
+              [&](int u, int v) { return periods_[u] > periods_[v]; });
   }
 
   // The camera-frame point of desktop position (x, y); false off the screens.
@@ -175,28 +179,22 @@ class LobeModel {
     out->sigma = 0;
     out->sigma_min = std::numeric_limits<double>::infinity();
     for (int a = 0; a < 2; ++a) {
-      // The decoder's unwrapping, coarse to fine, each period weighed by
-      // (contrast / period)^2.
-      std::vector<int> order;
-      for (int f = 0; f < nf; ++f)
-        if (used >> (16 * a + f) & 1) order.push_back(f);
-      if (order.empty()) return false;
-      std::sort(order.begin(), order.end(),
-                [&](int u, int v) { return periods_[u] > periods_[v]; });
+      // The decoder's unwrapping of the used periods, coarse to fine.
       double position = target[a], sum_w = 0, sum_wx = 0;
-      for (int f : order) {
+      int coarse = -1, fine = -1;
+      for (int f : coarse_to_fine_) {
+        if (!(used >> (16 * a + f) & 1)) continue;
         const double period = periods_[f];
-        const double contrast = std::abs(sums[a][f]) / total;
         const double wrapped = std::arg(sums[a][f]) / (2 * M_PI) * period;
-        const double unwrapped =
-            wrapped + std::round((position - wrapped) / period) * period;
-        const double w = (contrast / period) * (contrast / period);
+        const double w = UnwrapWeight(std::abs(sums[a][f]) / total, period);
         sum_w += w;
-        sum_wx += w * unwrapped;
+        sum_wx += w * UnwrapNear(wrapped, period, position);
         position = sum_wx / sum_w;
+        if (coarse < 0) coarse = f;
+        fine = f;
       }
+      if (coarse < 0) return false;
       out->position[a] = position;
-      const int coarse = order.front(), fine = order.back();
       const double sigma =
           LobeSigma(periods_[coarse], std::abs(sums[a][coarse]) / total,
                     periods_[fine], std::abs(sums[a][fine]) / total);
@@ -214,7 +212,8 @@ class LobeModel {
   std::vector<ScreenFrame> frames_;
   std::vector<double> cos_phi_, sin_phi_;
   std::vector<double> u_, u_weight_;
-  std::vector<float> angular_;  // 2 pi / period
+  std::vector<float> angular_;       // 2 pi / period
+  std::vector<int> coarse_to_fine_;  // period indices, longest first
 };
 
 }  // namespace
