@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <functional>
 #include <limits>
 #include <nlohmann/json.hpp>
 
@@ -462,30 +463,21 @@ TEST(PhaseRecoveryTest, DisplayFalloffIsFittedToTheWhiteLevels) {
 }
 
 TEST(PhaseRecoveryTest, BadLobeCorrectionOptionsAreInputErrors) {
-  RecoverOptions o;
-  o.lobe.lobe_samples = 1;
-  EXPECT_THROW(o.Check(), InputError);
-  o = RecoverOptions();
-  o.lobe.iterations = 0;
-  EXPECT_THROW(o.Check(), InputError);
-  o = RecoverOptions();
-  o.lobe.lcd_falloff = -2;  // -1 is "fit it"
-  EXPECT_THROW(o.Check(), InputError);
-  o = RecoverOptions();
-  o.lobe.min_falloff_share = 1.5;
-  EXPECT_THROW(o.Check(), InputError);
-  o = RecoverOptions();
-  o.lobe.max_residual = 0;
-  EXPECT_THROW(o.Check(), InputError);
-  o = RecoverOptions();
-  o.lobe.max_width_error = 0;
-  EXPECT_THROW(o.Check(), InputError);
-  o = RecoverOptions();
-  o.lobe.window = -1;
-  EXPECT_THROW(o.Check(), InputError);
-  o = RecoverOptions();
-  o.lobe.min_blur = -1;
-  EXPECT_THROW(o.Check(), InputError);
+  const std::vector<std::function<void(LobeCorrectionOptions*)>> spoilers = {
+      [](LobeCorrectionOptions* o) { o->lobe_samples = 1; },
+      [](LobeCorrectionOptions* o) { o->iterations = 0; },
+      [](LobeCorrectionOptions* o) { o->lcd_falloff = -2; },  // -1: fit it
+      [](LobeCorrectionOptions* o) { o->min_falloff_share = 1.5; },
+      [](LobeCorrectionOptions* o) { o->max_residual = 0; },
+      [](LobeCorrectionOptions* o) { o->max_width_error = 0; },
+      [](LobeCorrectionOptions* o) { o->window = -1; },
+      [](LobeCorrectionOptions* o) { o->min_blur = -1; },
+  };
+  for (std::size_t k = 0; k < spoilers.size(); ++k) {
+    RecoverOptions o;
+    spoilers[k](&o.lobe);
+    EXPECT_THROW(o.Check(), InputError) << "spoiler " << k;
+  }
 }
 
 TEST(PhaseRecoveryTest, InMemoryRecoveryEqualsRecoveryFromTheFiles) {
