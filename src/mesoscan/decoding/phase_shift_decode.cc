@@ -205,8 +205,9 @@ double AmplitudeNoise(const Model& model,
                       PlaneView<const uint16_t> black,
                       PlaneView<const uint16_t> white, double min_white) {
   const int width = patterns[0].width, height = patterns[0].height;
-  const int nf = static_cast<int>(model.phase.periods.size());
   const int steps = model.phase.steps;
+  // A period's mean, in units of white - black above black.
+  const double mean_share = model.phase.Light(0) + 0.5 * model.phase.FullContrast();
   const bool by_mean = steps == 3;
   if (by_mean && white.empty()) return 0;
   const int step = std::max(
@@ -221,12 +222,12 @@ double AmplitudeNoise(const Model& model,
       double sum_sq = 0;
       int dof = 0;
       for (int a = 0; a < 2; ++a)
-        for (int f = 0; f < nf; ++f) {
+        for (int f = 0; f < model.phase.NumPeriods(a); ++f) {
           const PeriodSums p =
               SumPeriod(model, patterns, cos_d, sin_d, a, f, x, y);
           const double mean = p.sum / steps;
           if (by_mean) {
-            const double d = mean - (b + 0.5 * level);
+            const double d = mean - (b + mean_share * level);
             sum_sq += steps * d * d;  // the mean of N has 1/N the variance
             dof += 1;
           } else {
@@ -384,19 +385,21 @@ PhaseMap DecodePhaseShift(
     MESO_CHECK(p.width == width && p.height == height);
   MESO_CHECK(black.empty() || (black.width == width && black.height == height));
   MESO_CHECK(white.empty() || (white.width == width && white.height == height));
-  const std::vector<double>& periods = model.phase.periods;
-  const int nf = static_cast<int>(periods.size());
+  const PhaseAxisOnDesktop axes[2] = {PhaseAxisOf(model, setup, 0),
+                                      PhaseAxisOf(model, setup, 1)};
+  const int nfs[2] = {model.phase.NumPeriods(0), model.phase.NumPeriods(1)};
   const int steps = model.phase.steps;
+  // Contrasts count against what a perfect mirror shows (the value range).
+  const double full_contrast = model.phase.FullContrast();
+  const double mean_share = model.phase.Light(0) + 0.5 * full_contrast;
   std::vector<double> cos_d(steps), sin_d(steps);
   for (int k = 0; k < steps; ++k) {
     cos_d[k] = std::cos(2 * M_PI * k / steps);
     sin_d[k] = std::sin(2 * M_PI * k / steps);
   }
-  const double extent[2] = {double(setup.DesktopWidth()),
-                            double(setup.DesktopHeight())};
   int coarsest = 0;
-  for (int f = 1; f < nf; ++f)
-    if (periods[f] > periods[coarsest]) coarsest = f;
+  for (int f = 1; f < nfs[0]; ++f)
+    if (axes[0].periods[f] > axes[0].periods[coarsest]) coarsest = f;
   const double amplitude_noise = AmplitudeNoise(
       model, patterns, cos_d, sin_d, black, white, options.min_white);
   const double min_amplitude =
@@ -407,7 +410,7 @@ PhaseMap DecodePhaseShift(
   constexpr double kScale = 1.0 / 65535.0;
   std::vector<long> lit_rows(height, 0), low_rows(height, 0);
   ParallelFor(0, height, [&](long y0, long y1) {
-    std::vector<double> w(2 * nf), r(2 * nf);
+    std::vector<double> w(nfs[0] + nfs[1]), r(nfs[0] + nfs[1]);
     AxisScratch scratch;
     for (long yl = y0; yl < y1; ++yl) {
       const int y = static_cast<int>(yl);
@@ -416,27 +419,28 @@ PhaseMap DecodePhaseShift(
         // Per axis and period: N-step least squares phase and amplitude.
         double mean_coarse = 0;
         for (int a = 0; a < 2; ++a)
-          for (int f = 0; f < nf; ++f) {
+          for (int f = 0; f < nfs[a]; ++f) {
             const PeriodSums ps =
                 SumPeriod(model, patterns, cos_d, sin_d, a, f, x, y);
-            const double phase = std::atan2(ps.s, ps.c);
-            const double p = periods[f];
-            w[a * nf + f] = std::fmod(phase / (2 * M_PI) * p + p, p);
-            r[a * nf + f] = 2.0 / steps * std::hypot(ps.c, ps.s);
-            if (f == coarsest) mean_coarse += 0.5 * (ps.sum / steps - b);
+            const int i = (a == 0 ? 0 : nfs[0]) + f;
+            w[i] = axes[a].Wrapped(f, std::atan2(ps.s, ps.c));
+            r[i] = 2.0 / steps * std::hypot(ps.c, ps.s);
+            if (a == 0 && f == coarsest) mean_coarse = ps.sum / steps - b;
           }
-        const double level =
-            white.empty() ? 2 * mean_coarse : white(x, y) * kScale - b;
+        const double level = white.empty() ? mean_coarse / mean_share
+                                            : white(x, y) * kScale - b;
         map.white(x, y) = static_cast<float>(std::max(0.0, level));
         if (level < options.min_white) continue;
         ++lit_rows[y];
-        for (double& v : r) v /= 0.5 * level;
-        const AxisResult ax =
-            DecodeAxis(periods, w.data(), r.data(), level, min_amplitude,
-                       amplitude_noise, extent[0], options, &scratch);
-        const AxisResult ay = DecodeAxis(periods, w.data() + nf, r.data() + nf,
-                                         level, min_amplitude, amplitude_noise,
-                                         extent[1], options, &scratch);
+        for (double& v : r) v /= 0.5 * level * full_contrast;
+        const double amplitude_level = level * full_contrast;
+        const AxisResult ax = DecodeAxis(
+            axes[0].periods, w.data(), r.data(), amplitude_level,
+            min_amplitude, amplitude_noise, axes[0].extent, options, &scratch);
+        const AxisResult ay = DecodeAxis(
+            axes[1].periods, w.data() + nfs[0], r.data() + nfs[0],
+            amplitude_level, min_amplitude, amplitude_noise, axes[1].extent,
+            options, &scratch);
         low_rows[y] += ax.low_coarse_contrast || ay.low_coarse_contrast;
         if (!std::isfinite(ax.position) || !std::isfinite(ay.position))
           continue;

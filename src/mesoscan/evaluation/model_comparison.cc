@@ -38,7 +38,8 @@ NormalMap Recover(const Model& model, const Setup& setup,
   images.pop_back();
   Plane<uint16_t> black = std::move(images.back());
   images.pop_back();
-  return RecoverImages(setup, model, std::move(images), black, white, o)
+  return RecoverImages(setup, model, std::move(images), std::move(black),
+                       std::move(white), o)
       .normals;
 }
 

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "mesoscan/util/check.h"
 #include "mesoscan/util/error.h"
 #include "mesoscan/util/file.h"
 
@@ -58,6 +59,51 @@ json ToJson(const Eigen::MatrixXd& m) {
 
 }  // namespace
 
+void DisplayResponse::Check(const std::string& where) const {
+  if (values.empty() && light.empty()) return;
+  Require(values.size() == light.size(), where,
+          "display response: 'values' and 'light' differ in length");
+  Require(values.size() >= 2, where,
+          "display response needs at least two entries");
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    Require(Finite(values[i]) && Finite(light[i]), where,
+            "display response has a non-finite entry");
+    Require(values[i] >= 0 && values[i] <= 255, where,
+            "display response values must lie in [0, 255]");
+    if (i > 0) {
+      Require(values[i] > values[i - 1], where,
+              "display response values must increase");
+      Require(light[i] > light[i - 1], where,
+              "display response is not monotonic: light falls or stays at "
+              "value " + std::to_string(values[i]));
+    }
+  }
+}
+
+double DisplayResponse::ValueOfShare(double t) const {
+  MESO_CHECK(values.size() >= 2);
+  const double target = light.front() + t * (light.back() - light.front());
+  if (target <= light.front()) return values.front();
+  if (target >= light.back()) return values.back();
+  const std::size_t k =
+      std::upper_bound(light.begin(), light.end(), target) - light.begin();
+  const double a = (target - light[k - 1]) / (light[k] - light[k - 1]);
+  return values[k - 1] + a * (values[k] - values[k - 1]);
+}
+
+double DisplayResponse::ShareOfValue(double v) const {
+  MESO_CHECK(values.size() >= 2);
+  auto share = [&](double l) {
+    return (l - light.front()) / (light.back() - light.front());
+  };
+  if (v <= values.front()) return 0;
+  if (v >= values.back()) return 1;
+  const std::size_t k =
+      std::upper_bound(values.begin(), values.end(), v) - values.begin();
+  const double a = (v - values[k - 1]) / (values[k] - values[k - 1]);
+  return share(light[k - 1] + a * (light[k] - light[k - 1]));
+}
+
 void Setup::Check(const std::string& where) const {
   Require(camera.width > 0 && camera.height > 0, where,
           "camera width and height must be positive");
@@ -76,6 +122,14 @@ void Setup::Check(const std::string& where) const {
             "width_px and height_px must be positive");
     Require(s.pixel_pitch_mm.allFinite() && s.pixel_pitch_mm.minCoeff() > 0, w,
             "pixel_pitch_mm must be positive");
+    if (s.HasShape()) {
+      Require(s.shape.nx >= 2 && s.shape.ny >= 2 &&
+                  s.shape.points.size() ==
+                      static_cast<std::size_t>(s.shape.nx) * s.shape.ny,
+              w, "shape needs nx x ny >= 2 x 2 points");
+      for (const Eigen::Vector3d& p : s.shape.points)
+        Require(p.allFinite(), w, "shape has a non-finite point");
+    }
     const Eigen::Matrix4d& m = s.camera_from_screen.matrix();
     Require(m.allFinite(), w, "camera_from_screen has a non-finite value");
     Require(m.row(3).isApprox(Eigen::RowVector4d(0, 0, 0, 1), 1e-12), w,
@@ -87,6 +141,7 @@ void Setup::Check(const std::string& where) const {
             "camera_from_screen rotation is not a rotation (R^T R != I or det "
             "!= 1)");
   }
+  response.Check(where);
   Require(sample.point.allFinite() && sample.normal.allFinite(), where,
           "sample point/normal has a non-finite value");
   Require(std::abs(sample.normal.norm() - 1.0) < 1e-6, where,
@@ -104,17 +159,74 @@ std::optional<double> Setup::RayToSample(const Eigen::Vector3d& ray) const {
   return t;
 }
 
+Eigen::Vector3d ScreenShape::At(double fx, double fy, Eigen::Vector3d* d_fx,
+                                Eigen::Vector3d* d_fy) const {
+  MESO_CHECK(nx >= 2 && ny >= 2 &&
+             points.size() == static_cast<std::size_t>(nx) * ny);
+  const double gx = fx * (nx - 1), gy = fy * (ny - 1);
+  const int i = std::clamp(static_cast<int>(std::floor(gx)), 0, nx - 2);
+  const int j = std::clamp(static_cast<int>(std::floor(gy)), 0, ny - 2);
+  const double u = gx - i, v = gy - j;
+  const Eigen::Vector3d& p00 = points[j * nx + i];
+  const Eigen::Vector3d& p10 = points[j * nx + i + 1];
+  const Eigen::Vector3d& p01 = points[(j + 1) * nx + i];
+  const Eigen::Vector3d& p11 = points[(j + 1) * nx + i + 1];
+  if (d_fx) *d_fx = ((1 - v) * (p10 - p00) + v * (p11 - p01)) * (nx - 1);
+  if (d_fy) *d_fy = ((1 - u) * (p01 - p00) + u * (p11 - p10)) * (ny - 1);
+  return (1 - u) * (1 - v) * p00 + u * (1 - v) * p10 + (1 - u) * v * p01 +
+         u * v * p11;
+}
+
 std::optional<Eigen::Vector2d> Screen::Trace(const Eigen::Vector3d& origin,
                                              const Eigen::Vector3d& dir,
                                              double* t) const {
   const Eigen::Isometry3d screen_from_camera = camera_from_screen.inverse();
+  const Eigen::Vector3d o = screen_from_camera * origin;
+  const Eigen::Vector3d d = screen_from_camera.linear() * dir;
   double sx = 0, sy = 0, distance = 0;
-  if (!HitScreenFrame<double>(screen_from_camera * origin,
-                              screen_from_camera.linear() * dir,
-                              pixel_pitch_mm.x(), pixel_pitch_mm.y(), width_px,
-                              height_px, &sx, &sy, &distance))
+  if (!HasShape()) {
+    if (!HitScreenFrame<double>(o, d, pixel_pitch_mm.x(), pixel_pitch_mm.y(),
+                                width_px, height_px, &sx, &sy, &distance))
+      return std::nullopt;
+    if (t) *t = distance;
+    return Eigen::Vector2d(sx, sy);
+  }
+  // Start where the ray meets the plane z = 0 (nodes of a shaped screen lie
+  // near it), then Gauss-Newton on the part of P(f) - o across the ray.
+  if (std::abs(d.z()) < 1e-12) return std::nullopt;
+  const Eigen::Vector3d u = d.normalized();
+  const Eigen::Vector3d start = o - o.z() / d.z() * d;
+  Eigen::Vector2d f(start.x() / (width_px * pixel_pitch_mm.x()),
+                    start.y() / (height_px * pixel_pitch_mm.y()));
+  Eigen::Vector3d p, d_fx, d_fy;
+  bool converged = false;
+  for (int iteration = 0; iteration < 20; ++iteration) {
+    p = shape.At(f.x(), f.y(), &d_fx, &d_fy);
+    const Eigen::Vector3d q = p - o;
+    const Eigen::Vector3d r = q - q.dot(u) * u;
+    Eigen::Matrix<double, 3, 2> j;
+    j.col(0) = d_fx - d_fx.dot(u) * u;
+    j.col(1) = d_fy - d_fy.dot(u) * u;
+    const Eigen::Vector2d step = (j.transpose() * j).ldlt().solve(
+        -j.transpose() * r);
+    if (!step.allFinite()) return std::nullopt;
+    f += step;
+    if (step.norm() < 1e-12) {
+      converged = true;
+      break;
+    }
+  }
+  p = shape.At(f.x(), f.y(), &d_fx, &d_fy);
+  const double along = (p - o).dot(u);
+  if (!converged && ((p - o) - along * u).norm() > 1e-6) return std::nullopt;
+  // The lit side: light leaves toward -(d_fx x d_fy), so the ray moves along
+  // it; and the hit lies ahead of the origin, inside the screen.
+  if (along <= 0 || u.dot(d_fx.cross(d_fy)) <= 0) return std::nullopt;
+  sx = f.x() * width_px;
+  sy = f.y() * height_px;
+  if (!(sx >= 0 && sy >= 0 && sx < width_px && sy < height_px))
     return std::nullopt;
-  if (t) *t = distance;
+  if (t) *t = along / d.norm();
   return Eigen::Vector2d(sx, sy);
 }
 
@@ -190,7 +302,31 @@ Setup ReadSetup(const fs::path& path) {
                                Number(p[1], where, w + " pitch")};
       screen.camera_from_screen.matrix() = Matrix<4, 4>(
           s.at("camera_from_screen"), where, w + " camera_from_screen");
+      if (s.contains("shape")) {
+        const json& sh = s["shape"];
+        screen.shape.nx = static_cast<int>(Number(sh.at("nx"), where, w + " shape nx"));
+        screen.shape.ny = static_cast<int>(Number(sh.at("ny"), where, w + " shape ny"));
+        const json& pts = sh.at("points_mm");
+        Require(pts.is_array() && screen.shape.nx >= 2 && screen.shape.ny >= 2 &&
+                    pts.size() == static_cast<std::size_t>(screen.shape.nx) *
+                                      screen.shape.ny,
+                where,
+                w + " shape: points_mm must hold nx x ny points (nx, ny >= 2)");
+        for (const json& p : pts)
+          screen.shape.points.push_back(Vector3(p, where, w + " shape point"));
+      }
       setup.screens.push_back(screen);
+    }
+    if (j.contains("display_response")) {
+      const json& r = j["display_response"];
+      for (const char* key : {"values", "light"}) {
+        const json& column = r.at(key);
+        Require(column.is_array(), where,
+                std::string("display_response ") + key + " must be a list");
+        for (const json& v : column)
+          (key[0] == 'v' ? setup.response.values : setup.response.light)
+              .push_back(Number(v, where, std::string("display_response ") + key));
+      }
     }
     Require(j.contains("sample"), where, "missing 'sample'");
     setup.sample.point =
@@ -220,7 +356,19 @@ void WriteSetup(const fs::path& path, const Setup& setup) {
     js["height_px"] = s.height_px;
     js["pixel_pitch_mm"] = {s.pixel_pitch_mm.x(), s.pixel_pitch_mm.y()};
     js["camera_from_screen"] = ToJson(s.camera_from_screen.matrix());
+    if (s.HasShape()) {
+      js["shape"]["nx"] = s.shape.nx;
+      js["shape"]["ny"] = s.shape.ny;
+      json pts = json::array();
+      for (const Eigen::Vector3d& p : s.shape.points)
+        pts.push_back({p.x(), p.y(), p.z()});
+      js["shape"]["points_mm"] = pts;
+    }
     j["screens"].push_back(js);
+  }
+  if (!setup.response.empty()) {
+    j["display_response"]["values"] = setup.response.values;
+    j["display_response"]["light"] = setup.response.light;
   }
   j["sample"]["point"] = {setup.sample.point.x(), setup.sample.point.y(),
                           setup.sample.point.z()};

@@ -14,6 +14,20 @@
 
 namespace mesoscan {
 
+// A measured screen shape (a projection wall, a curved or warped panel):
+// the screen-frame point (mm) of each node of a regular grid over the
+// screen's area, node (i, j) at screen fractions (i / (nx - 1), j / (ny - 1))
+// of its width and height, row-major. Points between nodes are bilinear;
+// beyond the outer nodes the edge cells extend linearly.
+struct ScreenShape {
+  int nx = 0, ny = 0;
+  std::vector<Eigen::Vector3d> points;
+  bool empty() const { return points.empty(); }
+  // The point at fractions (fx, fy) and its derivatives along them.
+  Eigen::Vector3d At(double fx, double fy, Eigen::Vector3d* d_fx = nullptr,
+                     Eigen::Vector3d* d_fy = nullptr) const;
+};
+
 // Screen frame: origin at the outer top-left corner of pixel (0, 0) as a
 // person facing the screen sees it; x along columns, y along rows, z = x × y
 // into the screen, so light leaves toward -z. Screen coordinates (sx, sy) are
@@ -24,10 +38,16 @@ struct Screen {
   int height_px = 0;
   Eigen::Vector2d pixel_pitch_mm{0.25, 0.25};
   Eigen::Isometry3d camera_from_screen = Eigen::Isometry3d::Identity();
+  // Empty: flat, pixel (sx, sy) at (sx pitch_x, sy pitch_y, 0).
+  ScreenShape shape;
 
+  bool HasShape() const { return !shape.empty(); }
+  Eigen::Vector3d PointInScreen(double sx, double sy) const {
+    if (HasShape()) return shape.At(sx / width_px, sy / height_px);
+    return Eigen::Vector3d(sx * pixel_pitch_mm.x(), sy * pixel_pitch_mm.y(), 0);
+  }
   Eigen::Vector3d PointInCamera(double sx, double sy) const {
-    return camera_from_screen *
-           Eigen::Vector3d(sx * pixel_pitch_mm.x(), sy * pixel_pitch_mm.y(), 0);
+    return camera_from_screen * PointInScreen(sx, sy);
   }
   // Direction in which the screen emits (its -z), in the camera frame.
   Eigen::Vector3d EmitDirection() const {
@@ -36,6 +56,7 @@ struct Screen {
   // Where a ray from `origin` along `dir` (camera frame) meets the screen's
   // lit side inside its area, in continuous screen pixels; `t` gets the
   // distance along `dir` when not null. nullopt for a miss or the back.
+  // A shaped screen is solved by Gauss-Newton from the flat screen's hit.
   std::optional<Eigen::Vector2d> Trace(const Eigen::Vector3d& origin,
                                        const Eigen::Vector3d& dir,
                                        double* t = nullptr) const;
@@ -79,10 +100,29 @@ struct ScreenHit {
   double sx = 0, sy = 0;
 };
 
+// The display's measured response, through the camera: relative light
+// (any positive scale) at increasing display values 0..255. Recovery uses
+// it to linearise photos of patterns that were not pre-compensated (a
+// PHASESHIFT model of gamma 1). Empty: none measured.
+struct DisplayResponse {
+  std::vector<double> values;  // strictly increasing, in [0, 255]
+  std::vector<double> light;   // strictly increasing
+  bool empty() const { return values.empty(); }
+  // Throws InputError naming `where` for sizes that differ, fewer than two
+  // entries, values outside [0, 255], or either column not increasing.
+  void Check(const std::string& where) const;
+  // The display value (0..255, interpolated) whose light lies the share
+  // t of the way from the first entry's light to the last's.
+  double ValueOfShare(double t) const;
+  // The inverse: the share of light at display value v (interpolated).
+  double ShareOfValue(double v) const;
+};
+
 struct Setup {
   Camera camera;
   std::vector<Screen> screens;
   SamplePlane sample;
+  DisplayResponse response;
 
   // Throws InputError("<where>: ...") for zero or negative sizes, NaN, a
   // camera_from_screen that is not a rigid transform, a sample plane that

@@ -153,12 +153,27 @@ int LightOfCode(ModelType type, int h, int v, uint64_t code) {
 
 void Model::Check(const std::string& where) const {
   if (type == ModelType::kPhaseShift) {
-    Require(!phase.periods.empty(), where, "a PHASESHIFT model needs periods");
-    Require(phase.periods.size() <= 16, where,
-            "a PHASESHIFT model has at most 16 periods");
-    for (double p : phase.periods)
-      Require(std::isfinite(p) && p > 2, where,
-              "phase-shift periods must be longer than 2 screen pixels");
+    for (int axis = 0; axis < 2; ++axis) {
+      const std::vector<double>& periods = phase.Periods(axis);
+      const std::string name = axis == 0 ? "x" : "y";
+      Require(!periods.empty(), where,
+              "a PHASESHIFT model needs periods (" + name + ")");
+      Require(periods.size() <= 16, where,
+              "a PHASESHIFT model has at most 16 periods per axis");
+      for (double p : periods)
+        Require(std::isfinite(p) && p > 0 && (phase.cycles || p > 2), where,
+                phase.cycles
+                    ? "phase-shift periods in cycles must be positive"
+                    : "phase-shift periods must be longer than 2 screen "
+                      "pixels");
+      Require(std::isfinite(phase.origin[axis]), where,
+              "phase origin (" + name + ") must be a number");
+      Require(phase.direction[axis] == 1 || phase.direction[axis] == -1,
+              where, "phase direction (" + name + ") must be 1 or -1");
+    }
+    Require(phase.value_min >= 0 && phase.value_max <= 255 &&
+                phase.value_min < phase.value_max,
+            where, "the value range must satisfy 0 <= min < max <= 255");
     Require(phase.steps >= 3 && phase.steps <= 64, where,
             "phase-shift steps must be 3 to 64");
     Require(std::isfinite(phase.gamma) && phase.gamma > 0, where,
@@ -205,6 +220,12 @@ void Model::Check(const std::string& where) const {
               "the second half of the rows must complement the first");
     CodeBook book(*this);  // throws on duplicate codes
   }
+}
+
+double PhaseShiftCode::Light(double w) const {
+  const double lo = std::pow(value_min / 255, gamma);
+  const double hi = std::pow(value_max / 255, gamma);
+  return lo + (hi - lo) * std::clamp(w, 0.0, 1.0);
 }
 
 Model CreatePhaseShiftModel(const std::vector<double>& periods, int steps,

@@ -28,14 +28,43 @@ enum class ModelType {
 };
 
 // Phase-shift patterns: for each axis (x across the screens, then y), each
-// period (screen pixels), `steps` shifts: weight = 1/2 + 1/2 cos(2 pi u / P -
-// 2 pi k / steps) at the pixel centre u. Periods from coarse to fine; when the
-// coarsest does not cover the screens, positions are found by a search over
-// all periods (micro phase shifting, Gupta and Nayar 2012).
+// period, `steps` shifts: weight = 1/2 + 1/2 cos(phi - 2 pi k / steps) with
+// phi = 2 pi direction (u - origin) / P at the pixel centre u (desktop
+// pixels). When the coarsest period does not cover the screens, positions
+// are found by a search over all periods (micro phase shifting, Gupta and
+// Nayar 2012).
 struct PhaseShiftCode {
-  std::vector<double> periods;
+  std::vector<double> periods;    // x, and y unless periods_y is set
+  std::vector<double> periods_y;  // y's own periods; empty: `periods`
+  // false: periods in desktop pixels; true: cycles across the desktop's
+  // width (x) or height (y), as OpenCSP's SOFAST gives them (0.9 = a period
+  // slightly wider than the screen).
+  bool cycles = false;
+  // Per axis: the phase is 0 at this fraction of the desktop's extent (0 =
+  // left / top edge) and grows with u (+1) or falls (-1).
+  double origin[2] = {0, 0};
+  int direction[2] = {1, 1};
   int steps = 4;
-  double gamma = 2.2;  // display gamma the 8-bit pattern values pre-compensate
+  // The values shown span [value_min, value_max] of 0..255: the emitted
+  // light (v / 255)^gamma runs linearly in the weight between those of the
+  // two ends. gamma 1: the values themselves are linear in the weight (not
+  // pre-compensated; recovery linearises photos with the setup's measured
+  // display response, if it has one).
+  double gamma = 2.2;
+  double value_min = 0, value_max = 255;
+
+  const std::vector<double>& Periods(int axis) const {
+    return axis == 1 && !periods_y.empty() ? periods_y : periods;
+  }
+  int NumPeriods(int axis) const {
+    return static_cast<int>(Periods(axis).size());
+  }
+  // Light of weight w in [0, 1] relative to a full-on pixel, for a display
+  // of the model's gamma.
+  double Light(double w) const;
+  // Light(1) - Light(0): the contrast a perfect mirror shows under a period
+  // much wider than its footprint (1 for the full 0..255 range).
+  double FullContrast() const { return Light(1) - Light(0); }
 };
 
 // XML names: SINGLE, CODEDILLUMINATION, CODEDILLUMINATION_COMPLEMENTS,
@@ -59,7 +88,7 @@ struct Model {
   int num_lights() const { return horizontal_lights * vertical_lights; }
   int num_patterns() const {
     if (type == ModelType::kPhaseShift)
-      return 2 * static_cast<int>(phase.periods.size()) * phase.steps;
+      return (phase.NumPeriods(0) + phase.NumPeriods(1)) * phase.steps;
     return type == ModelType::kSingle ? num_lights()
                                       : static_cast<int>(multiplex.rows());
   }
@@ -85,7 +114,8 @@ struct Model {
 };
 
 // A PHASESHIFT model; throws InputError for periods <= 2 pixels, fewer than
-// 3 steps or a gamma that is not positive.
+// 3 steps or a gamma that is not positive. Set the other fields of `phase`
+// afterwards and Check() again.
 Model CreatePhaseShiftModel(const std::vector<double>& periods, int steps,
                             double gamma = 2.2, const std::string& name = "");
 

@@ -92,29 +92,62 @@ Model ReadModel(const fs::path& path) {
     throw InputError(where + ": " + e.what());
   }
   if (model.type == ModelType::kPhaseShift) {
-    std::istringstream periods(text_of("periods", true));
-    std::string token;
-    while (periods >> token) {
-      char* end = nullptr;
-      const double p = std::strtod(token.c_str(), &end);
-      Require(end && *end == '\0', where,
-              "<periods>: '" + token + "' is not a number");
-      model.phase.periods.push_back(p);
-    }
+    auto numbers_of = [&](const char* tag, bool required) {
+      std::istringstream in(text_of(tag, required));
+      std::vector<double> values;
+      std::string token;
+      while (in >> token) {
+        char* end = nullptr;
+        const double v = std::strtod(token.c_str(), &end);
+        Require(end && *end == '\0', where,
+                std::string("<") + tag + ">: '" + token + "' is not a number");
+        values.push_back(v);
+      }
+      return values;
+    };
+    auto number_of = [&](const char* tag, double fallback) {
+      const std::vector<double> v = numbers_of(tag, false);
+      Require(v.size() <= 1, where,
+              std::string("<") + tag + "> must be one number");
+      return v.empty() ? fallback : v[0];
+    };
+    // <periods> holds both axes' unless <periods_y> is given; unit="cycles":
+    // cycles across the desktop instead of pixels.
+    model.phase.periods = numbers_of("periods", true);
+    model.phase.periods_y = numbers_of("periods_y", false);
+    const std::string unit = root.child("periods").attribute("unit").value();
+    Require(unit.empty() || unit == "pixels" || unit == "cycles", where,
+            "<periods unit=\"" + unit + "\">: use pixels or cycles");
+    model.phase.cycles = unit == "cycles";
     model.phase.steps = int_of("steps");
-    const std::string gamma = text_of("gamma", false);
-    if (!gamma.empty()) {
-      char* end = nullptr;
-      model.phase.gamma = std::strtod(gamma.c_str(), &end);
-      Require(end && *end == '\0', where,
-              "<gamma> must be a number, not '" + gamma + "'");
+    model.phase.gamma = number_of("gamma", 2.2);
+    const std::vector<double> origin = numbers_of("origin", false);
+    const std::vector<double> direction = numbers_of("direction", false);
+    Require(origin.empty() || origin.size() == 2, where,
+            "<origin> must be two numbers (x y)");
+    Require(direction.empty() || direction.size() == 2, where,
+            "<direction> must be two numbers (x y), each 1 or -1");
+    for (int a = 0; a < 2; ++a) {
+      if (!origin.empty()) model.phase.origin[a] = origin[a];
+      if (!direction.empty())
+        model.phase.direction[a] = static_cast<int>(direction[a]);
+      Require(direction.empty() || direction[a] == 1 || direction[a] == -1,
+              where, "<direction> values must be 1 or -1");
+    }
+    const std::vector<double> range = numbers_of("values", false);
+    Require(range.empty() || range.size() == 2, where,
+            "<values> must be two numbers (min max of the shown values)");
+    if (!range.empty()) {
+      model.phase.value_min = range[0];
+      model.phase.value_max = range[1];
     }
     model.Check(where);
     const int patterns = int_of("numpatterns");
     Require(patterns == model.num_patterns(), where,
             "<numpatterns> is " + std::to_string(patterns) + " but " +
-                std::to_string(model.phase.periods.size()) + " periods x " +
-                std::to_string(model.phase.steps) + " steps x 2 axes make " +
+                std::to_string(model.phase.NumPeriods(0)) + " + " +
+                std::to_string(model.phase.NumPeriods(1)) + " periods x " +
+                std::to_string(model.phase.steps) + " steps make " +
                 std::to_string(model.num_patterns()));
     return model;
   }
@@ -184,18 +217,29 @@ void WriteModel(const fs::path& path, const Model& model) {
     root.append_child(tag).text().set(value.c_str());
   };
   if (model.type == ModelType::kPhaseShift) {
-    std::ostringstream periods;
-    periods.precision(10);
-    for (std::size_t i = 0; i < model.phase.periods.size(); ++i)
-      periods << (i ? " " : "") << model.phase.periods[i];
-    std::ostringstream gamma;
-    gamma.precision(10);
-    gamma << model.phase.gamma;
+    auto numbers = [](const std::vector<double>& values) {
+      std::ostringstream text;
+      text.precision(12);
+      for (std::size_t i = 0; i < values.size(); ++i)
+        text << (i ? " " : "") << values[i];
+      return text.str();
+    };
+    const PhaseShiftCode& c = model.phase;
     add("name", model.name);
     add("type", ModelTypeName(model.type));
-    add("periods", periods.str());
-    add("steps", std::to_string(model.phase.steps));
-    add("gamma", gamma.str());
+    add("periods", numbers(c.periods));
+    if (c.cycles)
+      root.child("periods").append_attribute("unit") = "cycles";
+    if (!c.periods_y.empty()) add("periods_y", numbers(c.periods_y));
+    add("steps", std::to_string(c.steps));
+    add("gamma", numbers({c.gamma}));
+    if (c.origin[0] != 0 || c.origin[1] != 0 || c.direction[0] != 1 ||
+        c.direction[1] != 1) {
+      add("origin", numbers({c.origin[0], c.origin[1]}));
+      add("direction", numbers({double(c.direction[0]), double(c.direction[1])}));
+    }
+    if (c.value_min != 0 || c.value_max != 255)
+      add("values", numbers({c.value_min, c.value_max}));
     add("numpatterns", std::to_string(model.num_patterns()));
     std::ostringstream out;
     doc.save(out, "  ");

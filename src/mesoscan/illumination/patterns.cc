@@ -28,12 +28,13 @@ Plane<uint8_t> RenderPatternImage(const Model& model, const LightGrid* grid,
   if (model.IsPhaseShift()) {
     // Separable: one row or one column of values, repeated.
     const PhasePattern p = PhasePatternOf(model, pattern);
+    const PhaseAxisOnDesktop axis = PhaseAxisOf(model, setup, p.axis);
     const int offset = p.axis == 0 ? setup.DesktopOffset(screen) : 0;
     const int n = p.axis == 0 ? s.width_px : s.height_px;
     std::vector<uint8_t> line(n);
     for (int i = 0; i < n; ++i)
-      line[i] = DisplayValue(PhaseWeight(model, pattern, offset + i + 0.5),
-                             model.phase.gamma);
+      line[i] = DisplayValue(
+          model.phase, PhaseWeight(axis, model, pattern, offset + i + 0.5));
     for (int y = 0; y < s.height_px; ++y)
       for (int x = 0; x < s.width_px; ++x)
         image(x, y) = line[p.axis == 0 ? x : y];

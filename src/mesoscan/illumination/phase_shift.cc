@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "mesoscan/util/check.h"
+#include "mesoscan/util/error.h"
 
 namespace mesoscan {
 
@@ -11,25 +12,51 @@ PhasePattern PhasePatternOf(const Model& model, int pattern) {
   MESO_CHECK(model.IsPhaseShift() && pattern >= 0 &&
              pattern < model.num_patterns());
   const int steps = model.phase.steps;
-  const int periods = static_cast<int>(model.phase.periods.size());
+  const int nx = model.phase.NumPeriods(0);
   PhasePattern p;
   p.step = pattern % steps;
-  p.period = (pattern / steps) % periods;
-  p.axis = pattern / (steps * periods);
+  const int row = pattern / steps;
+  p.axis = row < nx ? 0 : 1;
+  p.period = row < nx ? row : row - nx;
   return p;
 }
 
-double PhaseWeight(const Model& model, int pattern, double u) {
-  const PhasePattern p = PhasePatternOf(model, pattern);
-  const double period = model.phase.periods[p.period];
-  return 0.5 +
-         0.5 * std::cos(2 * M_PI *
-                        (u / period - double(p.step) / model.phase.steps));
+double PhaseAxisOnDesktop::Wrapped(int f, double phase) const {
+  const double p = periods[f];
+  const double u = origin + direction * phase / (2 * M_PI) * p;
+  const double w = std::fmod(u, p);
+  return w < 0 ? w + p : w;
 }
 
-uint8_t DisplayValue(double weight, double gamma) {
-  const double w = std::clamp(weight, 0.0, 1.0);
-  return static_cast<uint8_t>(std::lround(255.0 * std::pow(w, 1.0 / gamma)));
+PhaseAxisOnDesktop PhaseAxisOf(const Model& model, const Setup& setup,
+                               int axis) {
+  MESO_CHECK(model.IsPhaseShift() && (axis == 0 || axis == 1));
+  PhaseAxisOnDesktop out;
+  out.extent = axis == 0 ? setup.DesktopWidth() : setup.DesktopHeight();
+  out.origin = model.phase.origin[axis] * out.extent;
+  out.direction = model.phase.direction[axis];
+  for (double p : model.phase.Periods(axis)) {
+    const double px = model.phase.cycles ? out.extent / p : p;
+    Require(px > 2, "model '" + model.name + "'",
+            "a period of " + std::to_string(p) +
+                " cycles is 2 pixels or less on this setup's desktop");
+    out.periods.push_back(px);
+  }
+  return out;
+}
+
+double PhaseWeight(const PhaseAxisOnDesktop& axis, const Model& model,
+                   int pattern, double u) {
+  const PhasePattern p = PhasePatternOf(model, pattern);
+  const double period = axis.periods[p.period];
+  return 0.5 + 0.5 * std::cos(2 * M_PI *
+                              (axis.direction * (u - axis.origin) / period -
+                               double(p.step) / model.phase.steps));
+}
+
+uint8_t DisplayValue(const PhaseShiftCode& code, double weight) {
+  return static_cast<uint8_t>(
+      std::lround(255.0 * std::pow(code.Light(weight), 1.0 / code.gamma)));
 }
 
 }  // namespace mesoscan

@@ -47,6 +47,7 @@ CaptureManifest ReadCaptureManifest(const fs::path& dir) {
       m.images.push_back(dir / image.get<std::string>());
     if (j.contains("black")) m.black = dir / j["black"].get<std::string>();
     if (j.contains("white")) m.white = dir / j["white"].get<std::string>();
+    if (j.contains("mask")) m.mask = dir / j["mask"].get<std::string>();
     if (j.contains("truth")) {
       const json& t = j["truth"];
       if (t.contains("normals"))
@@ -59,6 +60,8 @@ CaptureManifest ReadCaptureManifest(const fs::path& dir) {
   }
   for (const fs::path& p : m.images)
     Require(fs::exists(p), where, "lists missing image " + p.string());
+  Require(m.mask.empty() || fs::exists(m.mask), where,
+          "lists missing mask " + m.mask.string());
   return m;
 }
 
@@ -74,6 +77,7 @@ void WriteCaptureManifest(const fs::path& dir, const CaptureManifest& m) {
     j["images"].push_back(Relative(p, dir).generic_string());
   if (!m.black.empty()) j["black"] = Relative(m.black, dir).generic_string();
   if (!m.white.empty()) j["white"] = Relative(m.white, dir).generic_string();
+  if (!m.mask.empty()) j["mask"] = Relative(m.mask, dir).generic_string();
   if (!m.truth_normals.empty())
     j["truth"]["normals"] = Relative(m.truth_normals, dir).generic_string();
   if (!m.truth_sees_screen.empty())

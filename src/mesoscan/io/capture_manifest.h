@@ -17,6 +17,7 @@ struct CaptureManifest {
   std::vector<std::filesystem::path> images;
   std::filesystem::path black;          // optional: all lights off
   std::filesystem::path white;          // optional: all lights on
+  std::filesystem::path mask;  // optional: 8-bit image, 0 = no normal here
   std::filesystem::path truth_normals;  // optional: simulator ground truth
   std::filesystem::path
       truth_sees_screen;  // optional: 255 where a screen is seen

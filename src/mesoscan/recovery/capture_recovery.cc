@@ -9,6 +9,7 @@
 #include "mesoscan/illumination/model_io.h"
 #include "mesoscan/io/capture_manifest.h"
 #include "mesoscan/io/image_io.h"
+#include "mesoscan/illumination/phase_shift.h"
 #include "mesoscan/io/npy.h"
 #include "mesoscan/recovery/normals.h"
 #include "mesoscan/surface/integrate.h"
@@ -78,9 +79,42 @@ void RestOnBasePlane(Plane<float>* z) {
 // come from a search over candidates, where a wrong place can agree by
 // chance.
 bool SearchesCandidates(const Model& model, const Setup& setup) {
-  const double longest =
-      *std::max_element(model.phase.periods.begin(), model.phase.periods.end());
-  return longest < setup.DesktopWidth() || longest < setup.DesktopHeight();
+  for (int a = 0; a < 2; ++a) {
+    const PhaseAxisOnDesktop axis = PhaseAxisOf(model, setup, a);
+    if (*std::max_element(axis.periods.begin(), axis.periods.end()) <
+        axis.extent)
+      return true;
+  }
+  return false;
+}
+
+// 255 where a pixel may get a normal: PixelMask of white - black (all
+// pixels without a white frame), within the capture's and the user's mask
+// images.
+Plane<uint8_t> MaskOf(const Setup& setup, const RecoverOptions& options,
+                      const fs::path& capture_mask,
+                      PlaneView<const uint16_t> white,
+                      PlaneView<const uint16_t> black) {
+  const int w = setup.camera.width, h = setup.camera.height;
+  Plane<uint8_t> mask(w, h, 255);
+  if (!white.empty()) {
+    Plane<float> level(w, h);
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x)
+        level(x, y) = float(white(x, y)) - (black.empty() ? 0.f : black(x, y));
+    mask = PixelMask(level.View(), options.mask);
+  }
+  for (const fs::path& path : {capture_mask, options.mask_image}) {
+    if (path.empty()) continue;
+    const Plane<uint8_t> given = ReadGray8(path);
+    Require(given.width() == w && given.height() == h, path.string(),
+            "mask is " + std::to_string(given.width()) + "x" +
+                std::to_string(given.height()) + " but the camera is " +
+                std::to_string(w) + "x" + std::to_string(h));
+    for (std::size_t i = 0; i < mask.size(); ++i)
+      if (!given.data()[i]) mask.data()[i] = 0;
+  }
+  return mask;
 }
 
 // Decodes PHASESHIFT images into `r` (setup and model set).
@@ -91,6 +125,10 @@ void RecoverPhaseShift(const std::vector<PlaneView<const uint16_t>>& images,
   Recovery& r = *out;
   r.positions =
       DecodePhaseShift(r.model, r.setup, images, black, white, options.phase);
+  for (std::size_t i = 0; i < r.mask.size(); ++i)
+    if (!r.mask.data()[i])
+      r.positions.x.data()[i] = r.positions.y.data()[i] =
+          std::numeric_limits<float>::quiet_NaN();
   const SurfacePoints points(r.setup);
   Plane<float> exponent;
   if (options.correct_lobes)
@@ -111,6 +149,7 @@ void RecoverPhaseShift(const std::vector<PlaneView<const uint16_t>>& images,
     r.normals =
         NormalsFromScreenPositions(r.setup, points, r.positions, &r.height);
   }
+  r.screen_points = ScreenPointsFromPositions(r.setup, r.positions, r.normals);
   if (options.diffuse_fallback)
     DiffuseFallback(r.model, r.setup, images, black, options.diffuse,
                     &r.normals, &r.diffuse);
@@ -147,6 +186,15 @@ void RejectSpillByWhiteFrame(const LightGrid& grid, const SurfacePoints& points,
   RejectSpill(grid, r->setup, points, level.View(), options, &r->lights);
 }
 
+// Leaves no light where `mask` is 0.
+void MaskLights(const Plane<uint8_t>& mask, LightMap* lights) {
+  for (std::size_t i = 0; i < mask.size(); ++i)
+    if (!mask.data()[i]) lights->light.data()[i] = -1;
+  std::erase_if(lights->refined, [&](const LightMap::Refined& f) {
+    return !mask.data()[f.pixel];
+  });
+}
+
 // Recovers light-grid images (codify or decode) into `r`: `images` are the
 // patterns, black and white optional (empty views). Decoding subtracts black
 // from `images` in place.
@@ -165,6 +213,7 @@ void RecoverLightGrid(std::vector<Plane<uint16_t>>* images,
     r.lights = RecoverDecoded(r.model.demultiplex, ViewsOf(*images),
                               options.threshold);
   }
+  MaskLights(r.mask, &r.lights);
   const SurfacePoints points(r.setup);
   if (r.method == RecoveryMethod::kCodify) {
     // Codification's strength is the white level (all-on minus black).
@@ -174,6 +223,7 @@ void RecoverLightGrid(std::vector<Plane<uint16_t>>* images,
     RejectSpillByWhiteFrame(grid, points, white, black, options.spill, &r);
   }
   r.normals = NormalsFromLights(grid, points, r.lights);
+  r.screen_points = ScreenPointsByTracing(r.setup, points, r.normals);
   if (options.diffuse_fallback) {
     // Decoding subtracted black in place; codify read the raw images.
     const bool subtracted = r.method == RecoveryMethod::kDecode;
@@ -276,10 +326,11 @@ Recovery RecoverCapture(const fs::path& dir, const RecoverOptions& options) {
   Require(phase || options.refine_height == 0, where,
           "--refine-height is for PHASESHIFT models (light blocks are "
           "coarser than what it corrects)");
-  const Plane<uint16_t> black = options.subtract_black
-                                    ? ReadOptionalFrame(manifest.black, r.setup)
-                                    : Plane<uint16_t>();
-  const Plane<uint16_t> white = ReadOptionalFrame(manifest.white, r.setup);
+  Plane<uint16_t> black = options.subtract_black
+                              ? ReadOptionalFrame(manifest.black, r.setup)
+                              : Plane<uint16_t>();
+  Plane<uint16_t> white = ReadOptionalFrame(manifest.white, r.setup);
+  r.mask = MaskOf(r.setup, options, manifest.mask, white.View(), black.View());
   if (r.method == RecoveryMethod::kSingle) {
     Require(!options.diffuse_fallback, where,
             "the diffuse fallback needs pattern images, not single lights");
@@ -298,17 +349,23 @@ Recovery RecoverCapture(const fs::path& dir, const RecoverOptions& options) {
       }
     }
     r.lights = accumulator.TakeResult();
+    MaskLights(r.mask, &r.lights);
     const LightGrid grid(r.setup, r.model.horizontal_lights,
                          r.model.vertical_lights);
     const SurfacePoints points(r.setup);
     RejectSpillByWhiteFrame(grid, points, white.View(), black.View(),
                             options.spill, &r);
     r.normals = NormalsFromLights(grid, points, r.lights);
+    r.screen_points = ScreenPointsByTracing(r.setup, points, r.normals);
     if (options.filter)
       r.normals = BilateralFilterNormals(r.normals, options.bilateral);
     return r;
   }
   std::vector<Plane<uint16_t>> images = ReadAll(manifest.images, r.setup);
+  if (LinearisesByResponse(r.model, r.setup)) {
+    LinearisePhotos(r.setup.response, where, &images, &black, &white);
+    r.linearised = true;
+  }
   if (phase)
     RecoverPhaseShift(ViewsOf(images), black.View(), white.View(), options, &r);
   else
@@ -318,8 +375,7 @@ Recovery RecoverCapture(const fs::path& dir, const RecoverOptions& options) {
 
 Recovery RecoverImages(const Setup& setup, const Model& model,
                        std::vector<Plane<uint16_t>> patterns,
-                       const Plane<uint16_t>& black,
-                       const Plane<uint16_t>& white,
+                       Plane<uint16_t> black, Plane<uint16_t> white,
                        const RecoverOptions& options) {
   options.Check();
   MESO_CHECK(static_cast<int>(patterns.size()) == model.num_patterns());
@@ -328,13 +384,61 @@ Recovery RecoverImages(const Setup& setup, const Model& model,
   r.model = model;
   r.method =
       ResolveMethod(options.method, model, false, "patterns", "recover images");
-  const Plane<uint16_t> none;
-  const Plane<uint16_t>& b = options.subtract_black ? black : none;
+  if (!options.subtract_black) black = Plane<uint16_t>();
+  const Plane<uint16_t>& b = black;
+  r.mask = MaskOf(setup, options, {}, white.View(), b.View());
+  if (LinearisesByResponse(model, setup)) {
+    LinearisePhotos(setup.response, "recover images", &patterns, &black,
+                    &white);
+    r.linearised = true;
+  }
   if (model.IsPhaseShift())
     RecoverPhaseShift(ViewsOf(patterns), b.View(), white.View(), options, &r);
   else
     RecoverLightGrid(&patterns, b.View(), white.View(), options, &r);
   return r;
+}
+
+bool LinearisesByResponse(const Model& model, const Setup& setup) {
+  return model.IsPhaseShift() && model.phase.gamma == 1 &&
+         !setup.response.empty();
+}
+
+void LinearisePhotos(const DisplayResponse& response, const std::string& where,
+                     std::vector<Plane<uint16_t>>* photos,
+                     Plane<uint16_t>* black, Plane<uint16_t>* white) {
+  Require(!black->empty() && !white->empty(), where,
+          "the setup's display response linearises photos between their "
+          "black and white frames, and the capture lacks one");
+  // Share of the way from black to white (in 1/4096) -> display value.
+  constexpr int kSteps = 4096;
+  std::vector<uint16_t> lut(kSteps + 1);
+  for (int k = 0; k <= kSteps; ++k)
+    lut[k] = static_cast<uint16_t>(
+        std::lround(65535.0 * response.ValueOfShare(double(k) / kSteps) / 255));
+  const int w = black->width(), h = black->height();
+  ParallelFor(0, h, [&](long y0, long y1) {
+    for (long yl = y0; yl < y1; ++yl) {
+      const int y = static_cast<int>(yl);
+      for (int x = 0; x < w; ++x) {
+        const float b = (*black)(x, y);
+        const float range = float((*white)(x, y)) - b;
+        const float scale = range > 0 ? kSteps / range : 0.f;
+        for (Plane<uint16_t>& p : *photos) {
+          const float t = std::clamp((p(x, y) - b) * scale, 0.f, float(kSteps));
+          // Linear between the table's steps.
+          const int k = std::min(static_cast<int>(t), kSteps - 1);
+          const float a = t - k;
+          p(x, y) = static_cast<uint16_t>(
+              std::lround((1 - a) * lut[k] + a * lut[k + 1]));
+        }
+      }
+    }
+  });
+  for (std::size_t i = 0; i < black->size(); ++i) {
+    white->data()[i] = (white->data()[i] > black->data()[i]) ? 65535 : 0;
+    black->data()[i] = 0;
+  }
 }
 
 void WriteRecovery(const fs::path& out_dir, const Recovery& r) {
@@ -363,6 +467,14 @@ void WriteRecovery(const fs::path& out_dir, const Recovery& r) {
     WriteNpy(out_dir / "gloss.npy",
              {std::size_t(r.gloss.height()), std::size_t(r.gloss.width())},
              r.gloss.data());
+  const std::size_t h = r.normals.height(), w = r.normals.width();
+  const std::vector<float> slopes = SlopesInSampleFrame(r.setup, r.normals);
+  WriteNpy(out_dir / "slopes.npy", {h, w, 2}, slopes.data());
+  if (!r.screen_points.point.empty()) {
+    WriteNpy(out_dir / "screen_points.npy", {h, w, 3},
+             r.screen_points.point.data()->data());
+    WriteGray8(out_dir / "screen_index.png", r.screen_points.screen);
+  }
 }
 
 }  // namespace mesoscan

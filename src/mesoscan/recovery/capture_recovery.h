@@ -15,6 +15,8 @@
 #include "mesoscan/recovery/bilateral_filter.h"
 #include "mesoscan/recovery/diffuse_fallback.h"
 #include "mesoscan/recovery/lobe_correction.h"
+#include "mesoscan/recovery/normals.h"
+#include "mesoscan/recovery/pixel_mask.h"
 #include "mesoscan/recovery/spill_rejection.h"
 
 namespace mesoscan {
@@ -51,6 +53,11 @@ struct RecoverOptions {
   DiffuseFallbackOptions diffuse;
   bool filter = false;  // bilateral-filter the normal map
   BilateralOptions bilateral;
+  // Which pixels may get a normal (needs a white frame; without one, all):
+  // lit ones by default. A capture's own mask (manifest.json "mask") and
+  // `mask_image` (nonzero: may) narrow it further.
+  MaskMode mask = MaskMode::kLit;
+  std::filesystem::path mask_image;
   void Check() const;
 };
 
@@ -74,6 +81,12 @@ struct Recovery {
   double lcd_falloff = 0;
   // With refine_height: the height (mm above the base plane) used last.
   Plane<float> height;
+  // 255 where a pixel could get a normal (PixelMask and the mask images).
+  Plane<uint8_t> mask;
+  // The screen point each normal came from (before filtering).
+  ScreenPointMap screen_points;
+  // The photos were linearised with the setup's display response.
+  bool linearised = false;
 };
 
 // Throws InputError naming the file for a wrong image count, images of
@@ -87,14 +100,28 @@ Recovery RecoverCapture(const std::filesystem::path& capture_dir,
 // place), black and white empty when there are none.
 Recovery RecoverImages(const Setup& setup, const Model& model,
                        std::vector<Plane<uint16_t>> patterns,
-                       const Plane<uint16_t>& black,
-                       const Plane<uint16_t>& white,
+                       Plane<uint16_t> black, Plane<uint16_t> white,
                        const RecoverOptions& options);
 
+// True when recovery linearises a capture's photos with the setup's display
+// response: a PHASESHIFT model whose values were not pre-compensated
+// (gamma 1) and a setup with a measured response.
+bool LinearisesByResponse(const Model& model, const Setup& setup);
+
+// Maps each photo from camera values to the display value it shows (as a
+// share of 255, times 65535) through the response, per pixel between its
+// black and white levels; black becomes 0 and white 65535. Throws
+// InputError naming `where` without a black or white frame.
+void LinearisePhotos(const DisplayResponse& response, const std::string& where,
+                     std::vector<Plane<uint16_t>>* photos,
+                     Plane<uint16_t>* black, Plane<uint16_t>* white);
+
 // Writes normals.npy, normals.png (sample frame, eq. 5.7), mask.png (255:
-// from a highlight, 128: from the diffuse fallback) and
-// confidence.png (and gloss.npy for kPhase) into `out_dir`, each through a
-// temporary file.
+// from a highlight, 128: from the diffuse fallback), confidence.png,
+// slopes.npy (H x W x 2, dz/dx and dz/dy in the sample frame),
+// screen_points.npy (H x W x 3, camera frame, mm; NaN: none),
+// screen_index.png (screen index + 1; 0: none) and, for kPhase, gloss.npy
+// into `out_dir`, each through a temporary file.
 void WriteRecovery(const std::filesystem::path& out_dir,
                    const Recovery& recovery);
 

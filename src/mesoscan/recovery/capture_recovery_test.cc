@@ -309,6 +309,7 @@ TEST(PhaseRecoveryTest, FootprintsThatMostlySeeNoScreenAreRejected) {
     EXPECT_GT(coverage, 0.4) << sample;
     RecoverOptions off;
     off.phase.min_white_share = 0;
+    off.mask = MaskMode::kAll;  // the lit mask alone rejects most of them
     EXPECT_GT(WrongNormals(dir, RecoverCapture(dir, off), 5),
               10 * std::max(1L, wrong))
         << sample;

@@ -4,8 +4,10 @@
 #include <cmath>
 #include <complex>
 #include <limits>
+#include <optional>
 #include <vector>
 
+#include "mesoscan/illumination/phase_shift.h"
 #include "mesoscan/recovery/spill_rejection.h"
 #include "mesoscan/util/check.h"
 #include "mesoscan/util/error.h"
@@ -47,6 +49,7 @@ struct ScreenFrame {
   Eigen::Vector3d translation;
   double pitch_x, pitch_y, offset;
   int width, height;
+  bool shaped;  // a measured shape: traced by Screen::Trace
 };
 
 // What the decoder would report for a lobe: per axis the position, and the
@@ -63,7 +66,8 @@ class LobeModel {
   LobeModel(const Model& model, const Setup& setup,
             const LobeCorrectionOptions& options, double lcd_falloff)
       : setup_(setup),
-        periods_(model.phase.periods),
+        periods_{PhaseAxisOf(model, setup, 0).periods,
+                 PhaseAxisOf(model, setup, 1).periods},
         options_(options),
         lcd_falloff_(lcd_falloff) {
     for (int s = 0; s < static_cast<int>(setup.screens.size()); ++s) {
@@ -73,7 +77,8 @@ class LobeModel {
       frames_.push_back(
           {screen_from_camera.linear(), screen_from_camera.translation(),
            sc.pixel_pitch_mm.x(), sc.pixel_pitch_mm.y(),
-           double(setup.DesktopOffset(s)), sc.width_px, sc.height_px});
+           double(setup.DesktopOffset(s)), sc.width_px, sc.height_px,
+           sc.HasShape()});
     }
     const int q = options.lobe_samples;
     for (int k = 0; k < q; ++k) {
@@ -81,12 +86,14 @@ class LobeModel {
       sin_phi_.push_back(std::sin(2 * M_PI * (k + 0.5) / q));
     }
     GaussLegendre(q, &u_, &u_weight_);
-    for (double p : periods_)
-      angular_.push_back(static_cast<float>(2 * M_PI / p));
-    for (int f = 0; f < static_cast<int>(periods_.size()); ++f)
-      coarse_to_fine_.push_back(f);
-    std::sort(coarse_to_fine_.begin(), coarse_to_fine_.end(),
-              [&](int u, int v) { return periods_[u] > periods_[v]; });
+    for (int a = 0; a < 2; ++a) {
+      for (double p : periods_[a])
+        angular_[a].push_back(static_cast<float>(2 * M_PI / p));
+      for (int f = 0; f < static_cast<int>(periods_[a].size()); ++f)
+        coarse_to_fine_[a].push_back(f);
+      std::sort(coarse_to_fine_[a].begin(), coarse_to_fine_[a].end(),
+                [&](int u, int v) { return periods_[a][u] > periods_[a][v]; });
+    }
   }
 
   // The camera-frame point of desktop position (x, y); false off the screens.
@@ -104,7 +111,6 @@ class LobeModel {
     const Eigen::Vector3d normal = (r - p.normalized()).normalized();
     Eigen::Vector3d t1, t2;
     FrameAbout(r, &t1, &t2);
-    const int nf = static_cast<int>(periods_.size());
     // Each screen's view of the lobe frame, so that a direction costs a few
     // multiply-adds per screen.
     struct View {
@@ -144,9 +150,22 @@ class LobeModel {
           const View& v = views[s];
           const Eigen::Vector3d d = cos_a * v.r + a1 * v.t1 + a2 * v.t2;
           double sx, sy, t;
-          if (HitScreenFrame<double>(v.o, d, f.pitch_x, f.pitch_y, f.width,
-                                     f.height, &sx, &sy, &t) &&
-              t < best_t) {
+          bool hit = false;
+          if (f.shaped) {
+            // A measured screen shape: the exact (iterative) trace.
+            const Screen& sc = setup_.screens[s];
+            const std::optional<Eigen::Vector2d> h = sc.Trace(
+                p, sc.camera_from_screen.linear() * d, &t);
+            if (h) {
+              hit = true;
+              sx = h->x();
+              sy = h->y();
+            }
+          } else {
+            hit = HitScreenFrame<double>(v.o, d, f.pitch_x, f.pitch_y, f.width,
+                                         f.height, &sx, &sy, &t);
+          }
+          if (hit && t < best_t) {
             best_t = t;
             hx = f.offset + sx;
             hy = sy;
@@ -167,9 +186,9 @@ class LobeModel {
     // P = 32 is still 5e-5 rad).
     std::complex<double> sums[2][16] = {};
     for (int a = 0; a < 2; ++a)
-      for (int f = 0; f < nf; ++f)
+      for (int f = 0; f < static_cast<int>(periods_[a].size()); ++f)
         if (used >> (16 * a + f) & 1) {
-          phases = hits[a].head(m) * angular_[f];
+          phases = hits[a].head(m) * angular_[a][f];
           cosines = phases.cos();
           sines = phases.sin();
           sums[a][f] = {(weights.head(m) * cosines).sum(),
@@ -182,9 +201,9 @@ class LobeModel {
       // The decoder's unwrapping of the used periods, coarse to fine.
       double position = target[a], sum_w = 0, sum_wx = 0;
       int coarse = -1, fine = -1;
-      for (int f : coarse_to_fine_) {
+      for (int f : coarse_to_fine_[a]) {
         if (!(used >> (16 * a + f) & 1)) continue;
-        const double period = periods_[f];
+        const double period = periods_[a][f];
         const double wrapped = std::arg(sums[a][f]) / (2 * M_PI) * period;
         const double w = UnwrapWeight(std::abs(sums[a][f]) / total, period);
         sum_w += w;
@@ -196,8 +215,8 @@ class LobeModel {
       if (coarse < 0) return false;
       out->position[a] = position;
       const double sigma =
-          LobeSigma(periods_[coarse], std::abs(sums[a][coarse]) / total,
-                    periods_[fine], std::abs(sums[a][fine]) / total);
+          LobeSigma(periods_[a][coarse], std::abs(sums[a][coarse]) / total,
+                    periods_[a][fine], std::abs(sums[a][fine]) / total);
       out->sigma = std::max(out->sigma, sigma);
       out->sigma_min = std::min(out->sigma_min, sigma);
     }
@@ -206,14 +225,14 @@ class LobeModel {
 
  private:
   const Setup& setup_;
-  const std::vector<double>& periods_;
+  const std::vector<double> periods_[2];  // desktop pixels, per axis
   const LobeCorrectionOptions& options_;
   const double lcd_falloff_;
   std::vector<ScreenFrame> frames_;
   std::vector<double> cos_phi_, sin_phi_;
   std::vector<double> u_, u_weight_;
-  std::vector<float> angular_;       // 2 pi / period
-  std::vector<int> coarse_to_fine_;  // period indices, longest first
+  std::vector<float> angular_[2];       // 2 pi / period
+  std::vector<int> coarse_to_fine_[2];  // period indices, longest first
 };
 
 }  // namespace
@@ -276,7 +295,8 @@ Plane<float> CorrectLobeCentres(const Model& model, const Setup& setup,
                                 const LobeCorrectionOptions& options,
                                 PhaseMap* map, double* lcd_falloff) {
   options.Check();
-  MESO_CHECK(model.IsPhaseShift() && model.phase.periods.size() <= 16);
+  MESO_CHECK(model.IsPhaseShift() && model.phase.NumPeriods(0) <= 16 &&
+             model.phase.NumPeriods(1) <= 16);
   const int width = map->x.width(), height = map->x.height();
   MESO_CHECK(points.width() == width && points.height() == height);
   Plane<float> exponent(width, height, kNaN);

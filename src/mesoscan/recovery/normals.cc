@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <vector>
 
 #include "mesoscan/util/check.h"
@@ -199,6 +200,70 @@ long RejectIsolatedNormals(const NeighbourOptions& options,
       ++rejected;
     }
   return rejected;
+}
+
+ScreenPointMap::ScreenPointMap(int width, int height)
+    : point(width, height, NoNormal()), screen(width, height, 0) {}
+
+ScreenPointMap ScreenPointsFromPositions(const Setup& setup,
+                                         const PhaseMap& map,
+                                         const NormalMap& normals) {
+  ScreenPointMap out(map.x.width(), map.x.height());
+  ParallelFor(0, map.x.height(), [&](long y0, long y1) {
+    for (long yl = y0; yl < y1; ++yl) {
+      const int y = static_cast<int>(yl);
+      for (int x = 0; x < map.x.width(); ++x) {
+        if (!HasNormal(normals(x, y)) || !std::isfinite(map.x(x, y))) continue;
+        Eigen::Vector3d q;
+        const int s = DesktopPointInCamera(setup, map.x(x, y), map.y(x, y), &q);
+        if (s < 0) continue;
+        out.point(x, y) = q.cast<float>();
+        out.screen(x, y) = static_cast<uint8_t>(s + 1);
+      }
+    }
+  });
+  return out;
+}
+
+ScreenPointMap ScreenPointsByTracing(const Setup& setup,
+                                     const SurfacePoints& points,
+                                     const NormalMap& normals) {
+  ScreenPointMap out(normals.width(), normals.height());
+  ParallelFor(0, normals.height(), [&](long y0, long y1) {
+    for (long yl = y0; yl < y1; ++yl) {
+      const int y = static_cast<int>(yl);
+      for (int x = 0; x < normals.width(); ++x) {
+        const Eigen::Vector3f n = normals(x, y);
+        const Eigen::Vector3f p = points(x, y);
+        if (!HasNormal(n) || !p.allFinite()) continue;
+        const Eigen::Vector3d pd = p.cast<double>(), nd = n.cast<double>();
+        const Eigen::Vector3d v = -pd.normalized();  // toward the camera
+        const Eigen::Vector3d r = 2 * nd.dot(v) * nd - v;
+        const std::optional<ScreenHit> hit = setup.TraceToScreens(pd, r);
+        if (!hit) continue;
+        out.point(x, y) =
+            setup.screens[hit->screen].PointInCamera(hit->sx, hit->sy).cast<float>();
+        out.screen(x, y) = static_cast<uint8_t>(hit->screen + 1);
+      }
+    }
+  });
+  return out;
+}
+
+std::vector<float> SlopesInSampleFrame(const Setup& setup,
+                                       const NormalMap& normals) {
+  const Eigen::Matrix3f sample_from_camera =
+      setup.SampleFromCamera().cast<float>();
+  std::vector<float> out(normals.size() * 2,
+                         std::numeric_limits<float>::quiet_NaN());
+  for (std::size_t i = 0; i < normals.size(); ++i) {
+    if (!HasNormal(normals.data()[i])) continue;
+    const Eigen::Vector3f n = sample_from_camera * normals.data()[i];
+    if (!(n.z() > 0)) continue;
+    out[2 * i] = -n.x() / n.z();
+    out[2 * i + 1] = -n.y() / n.z();
+  }
+  return out;
 }
 
 }  // namespace mesoscan

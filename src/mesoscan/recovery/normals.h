@@ -70,4 +70,27 @@ long RejectIsolatedNormals(const NeighbourOptions& options, NormalMap* normals);
 NormalMap NormalsFromLights(const LightGrid& grid, const SurfacePoints& points,
                             const LightMap& map);
 
+// The camera-frame point on a screen that each pixel sees (NaN where none),
+// and that screen's index + 1 (0: none): what deflectometry tools compare.
+struct ScreenPointMap {
+  Plane<Eigen::Vector3f> point;
+  Plane<uint8_t> screen;
+  ScreenPointMap() = default;
+  ScreenPointMap(int width, int height);
+};
+// From decoded desktop positions (PHASESHIFT), where `normals` has one.
+ScreenPointMap ScreenPointsFromPositions(const Setup& setup,
+                                         const PhaseMap& map,
+                                         const NormalMap& normals);
+// By tracing each normal's mirror ray from its base-plane point: for the
+// light-grid methods, whose normals point at the decoded light.
+ScreenPointMap ScreenPointsByTracing(const Setup& setup,
+                                     const SurfacePoints& points,
+                                     const NormalMap& normals);
+
+// Surface slopes dz/dx, dz/dy of each normal in the sample frame
+// (Setup::SampleFromCamera), H x W x 2 interleaved; NaN where none.
+std::vector<float> SlopesInSampleFrame(const Setup& setup,
+                                       const NormalMap& normals);
+
 }  // namespace mesoscan

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <optional>
 #include <limits>
 #include <random>
 
@@ -243,6 +244,7 @@ struct ScreenFrame {
   Eigen::Vector3f translation;
   float pitch_x, pitch_y;
   int width, height;
+  bool shaped;  // a measured shape: traced by Screen::Trace
 };
 
 }  // namespace
@@ -258,7 +260,7 @@ std::vector<Plane<float>> Renderer::RenderScreenImages(
                       screen_from_camera.translation().cast<float>(),
                       static_cast<float>(s.pixel_pitch_mm.x()),
                       static_cast<float>(s.pixel_pitch_mm.y()), s.width_px,
-                      s.height_px});
+                      s.height_px, s.HasShape()});
   }
   for (const auto& per_screen : images) {
     MESO_CHECK(static_cast<int>(per_screen.size()) == num_screens);
@@ -267,8 +269,13 @@ std::vector<Plane<float>> Renderer::RenderScreenImages(
                  per_screen[s].height() == frames[s].height);
   }
   std::array<float, 256> lut;
+  // The setup's measured response, if it has one, else the options' gamma.
   for (int v = 0; v < 256; ++v)
-    lut[v] = static_cast<float>(Emission(v / 255.0));
+    lut[v] = static_cast<float>(
+        setup_.response.empty()
+            ? Emission(v / 255.0)
+            : options_.black_level + (1 - options_.black_level) *
+                                         setup_.response.ShareOfValue(v));
   std::vector<Plane<float>> out;
   for (int j = 0; j < m; ++j) out.emplace_back(width_, height_, 0.f);
   const int f = options_.footprint_samples;
@@ -323,9 +330,23 @@ std::vector<Plane<float>> Renderer::RenderScreenImages(
                 const Eigen::Vector3f o = fr.rotation * pf + fr.translation;
                 const Eigen::Vector3f d = fr.rotation * df;
                 float sx, sy, tt;
-                if (HitScreenFrame<float>(o, d, fr.pitch_x, fr.pitch_y,
-                                          fr.width, fr.height, &sx, &sy, &tt) &&
-                    tt < best_t) {
+                bool hit = false;
+                if (fr.shaped) {
+                  double t = 0;
+                  const std::optional<Eigen::Vector2d> h =
+                      setup_.screens[s].Trace(p, dir, &t);
+                  hit = h.has_value();
+                  if (hit) {
+                    sx = static_cast<float>(h->x());
+                    sy = static_cast<float>(h->y());
+                    tt = static_cast<float>(t);
+                  }
+                } else {
+                  hit = HitScreenFrame<float>(o, d, fr.pitch_x, fr.pitch_y,
+                                              fr.width, fr.height, &sx, &sy,
+                                              &tt);
+                }
+                if (hit && tt < best_t) {
                   best = s;
                   best_t = tt;
                   bx = sx;
