@@ -54,6 +54,8 @@ int RunMain(int argc, char** argv) {
        "show a test chart or a pattern full screen; list the monitors"},
       {"measure-display", RunMeasureDisplay,
        "settle time and response curve of the display, through the camera"},
+      {"import", RunImport,
+       "another system's measurement as a capture folder (OpenCSP SOFAST)"},
       {"recover", RunRecover, "decode a capture folder into a normal map"},
       {"filter", RunFilter, "bilateral-filter a normal map"},
       {"integrate", RunIntegrate,

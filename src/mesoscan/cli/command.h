@@ -22,6 +22,7 @@ int RunIntegrate(int argc, char** argv);
 int RunCapture(int argc, char** argv);
 int RunDisplay(int argc, char** argv);
 int RunMeasureDisplay(int argc, char** argv);
+int RunImport(int argc, char** argv);
 
 // Dispatches argv[1] to its RunX; prints usage for none or an unknown one.
 int RunMain(int argc, char** argv);

@@ -82,6 +82,12 @@ void AddRecoverOptions(CLI::App* app, RecoverOptions* o, RecoverFlags* f) {
                 "keep glossy spill off the screens");
   app->add_flag("--no-black", f->no_black,
                 "do not subtract the capture's black frame");
+  app->add_option("--mask", f->mask,
+                  "pixels that may get a normal: lit (white frame above the "
+                  "dark background), largest (the largest lit region: one "
+                  "facet), all, or a mask image (nonzero: may); a capture's "
+                  "own mask.png always applies")
+      ->capture_default_str();
   app->add_flag("--filter", o->filter, "bilateral-filter the normal map");
   app->add_option("--refine-height", o->refine_height,
                   "phase: integrate, move surface points to that height and "
@@ -190,6 +196,13 @@ void FinishRecoverOptions(const RecoverFlags& f, RecoverOptions* o) {
   if (f.no_spill_rejection) o->spill.min_lobe_fraction = 0;
   o->subtract_black = !f.no_black;
   o->correct_lobes = !f.no_lobe_correction;
+  if (f.mask == "lit" || f.mask == "largest" || f.mask == "all") {
+    o->mask = ParseMaskMode(f.mask);
+  } else {
+    Require(std::filesystem::exists(f.mask), "--mask",
+            "'" + f.mask + "' is neither lit, largest, all nor an image file");
+    o->mask_image = f.mask;
+  }
   o->Check();
 }
 

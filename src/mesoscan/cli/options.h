@@ -29,6 +29,7 @@ struct RecoverFlags {
   bool no_spill_rejection = false;
   bool no_black = false;
   bool no_lobe_correction = false;
+  std::string mask = "lit";  // lit, largest, all, or a mask image
 };
 void AddRecoverOptions(CLI::App* app, RecoverOptions* o, RecoverFlags* flags);
 void FinishRecoverOptions(const RecoverFlags& flags, RecoverOptions* o);

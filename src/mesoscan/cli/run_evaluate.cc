@@ -4,6 +4,8 @@
 #include "mesoscan/cli/command.h"
 #include "mesoscan/cli/options.h"
 #include "mesoscan/evaluation/metrics.h"
+#include "mesoscan/interop/sofast_compare.h"
+#include "mesoscan/util/error.h"
 #include "mesoscan/io/image_io.h"
 #include "mesoscan/io/normal_map_io.h"
 
@@ -17,17 +19,38 @@ int RunEvaluate(int argc, char** argv) {
         "pixels, average and highest vector distance, eq. 6.1) and angular "
         "errors.",
         "mesoscan evaluate");
-    std::string normals, truth, sees;
+    std::string normals, truth, sees, capture;
+    std::vector<std::string> sofast;
     double wrong_deg = 5;
-    app.add_option("--normals", normals, "recovered normals.npy")->required();
+    RecoverOptions recover;
+    RecoverFlags flags;
+    app.add_option("--normals", normals, "recovered normals.npy");
     app.add_option("--truth", truth,
-                   "ground-truth normals.npy (a simulated capture's truth/)")
-        ->required();
+                   "ground-truth normals.npy (a simulated capture's truth/)");
+    app.add_option("--sofast-expected", sofast,
+                   "OpenCSP results (.h5, one or more): recover --capture and "
+                   "compare coverage, screen points and normals with them");
+    app.add_option("--capture", capture,
+                   "with --sofast-expected: a capture folder from `import "
+                   "sofast` (recovered with the recover options below)");
+    AddRecoverOptions(&app, &recover, &flags);
     app.add_option("--sees-screen", sees,
                    "truth/sees_screen.png, for coverage");
     app.add_option("--wrong-deg", wrong_deg, "errors above this count as wrong")
         ->capture_default_str();
     if (const int rc = ParseArgs(app, argc, argv); rc >= 0) return rc;
+    if (!sofast.empty()) {
+      Require(!capture.empty(), "--sofast-expected", "needs --capture DIR");
+      FinishRecoverOptions(flags, &recover);
+      std::printf("%s\n", FormatSofastHeader().c_str());
+      for (const std::string& expected : sofast)
+        std::printf("%s\n",
+                    FormatSofastRow(CompareWithSofast(capture, expected, recover))
+                        .c_str());
+      return 0;
+    }
+    Require(!normals.empty() && !truth.empty(), "evaluate",
+            "needs --normals and --truth (or --sofast-expected and --capture)");
     const NormalMap recovered = ReadNormalsNpy(normals);
     const NormalMap truth_map = ReadNormalsNpy(truth);
     const Plane<uint8_t> mask =

@@ -15,6 +15,8 @@ namespace {
 
 constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 constexpr double kMinLobePx = 2.0;  // narrower lobes need no edge margin
+// Pixels sampled for the capture-wide statistics (noise, best contrast).
+constexpr double kLatticePixels = 20000;
 
 struct AxisResult {
   double position = kNaN;            // desktop pixels
@@ -211,7 +213,7 @@ double AmplitudeNoise(const Model& model,
   const bool by_mean = steps == 3;
   if (by_mean && white.empty()) return 0;
   const int step = std::max(
-      1, static_cast<int>(std::sqrt(double(width) * height / 20000.0)));
+      1, static_cast<int>(std::sqrt(double(width) * height / kLatticePixels)));
   constexpr double kScale = 1.0 / 65535.0;
   std::vector<double> variances;
   for (int y = step / 2; y < height; y += step)
@@ -242,6 +244,49 @@ double AmplitudeNoise(const Model& model,
   auto mid = variances.begin() + variances.size() / 2;
   std::nth_element(variances.begin(), mid, variances.end());
   return std::sqrt(*mid * 2.0 / steps);
+}
+
+// The best contrast this capture shows under its screen-wide periods: the
+// 95th percentile, over a lattice of lit pixels, of their contrast
+// (relative to a full swing of the model's values), at most 1. A real
+// display and camera fall short of their calibration by a few tenths
+// everywhere; diffuse light lowers only the pixels it mixes into.
+double CoarseContrastReference(
+    const Model& model, const std::vector<PlaneView<const uint16_t>>& patterns,
+    const std::vector<double>& cos_d, const std::vector<double>& sin_d,
+    const PhaseAxisOnDesktop axes[2], PlaneView<const uint16_t> black,
+    PlaneView<const uint16_t> white, double min_white) {
+  if (white.empty()) return 1;
+  const int width = patterns[0].width, height = patterns[0].height;
+  const int step = std::max(
+      1, static_cast<int>(std::sqrt(double(width) * height / kLatticePixels)));
+  const double full = model.phase.FullContrast();
+  constexpr double kScale = 1.0 / 65535.0;
+  int coarse[2];
+  for (int a = 0; a < 2; ++a) {
+    coarse[a] = static_cast<int>(
+        std::max_element(axes[a].periods.begin(), axes[a].periods.end()) -
+        axes[a].periods.begin());
+    if (axes[a].periods[coarse[a]] < 0.5 * axes[a].extent) coarse[a] = -1;
+  }
+  std::vector<double> contrasts;
+  for (int y = step / 2; y < height; y += step)
+    for (int x = step / 2; x < width; x += step) {
+      const double b = black.empty() ? 0.0 : black(x, y) * kScale;
+      const double level = white(x, y) * kScale - b;
+      if (level < min_white) continue;
+      for (int a = 0; a < 2; ++a) {
+        if (coarse[a] < 0) continue;
+        const PeriodSums p =
+            SumPeriod(model, patterns, cos_d, sin_d, a, coarse[a], x, y);
+        contrasts.push_back(2.0 / model.phase.steps * std::hypot(p.c, p.s) /
+                            (0.5 * level * full));
+      }
+    }
+  if (contrasts.empty()) return 1;
+  auto at = contrasts.begin() + static_cast<long>(0.95 * (contrasts.size() - 1));
+  std::nth_element(contrasts.begin(), at, contrasts.end());
+  return std::min(1.0, *at);
 }
 
 // A lobe cut by a screen edge (or the gap) loses part of its light: its white
@@ -402,9 +447,14 @@ PhaseMap DecodePhaseShift(
     if (axes[0].periods[f] > axes[0].periods[coarsest]) coarsest = f;
   const double amplitude_noise = AmplitudeNoise(
       model, patterns, cos_d, sin_d, black, white, options.min_white);
+  PhaseMap map(width, height);
+  map.coarse_contrast_reference = CoarseContrastReference(
+      model, patterns, cos_d, sin_d, axes, black, white, options.min_white);
+  // The diffuse-light test counts against the capture's best contrast.
+  PhaseDecodeOptions effective = options;
+  effective.min_coarse_contrast *= map.coarse_contrast_reference;
   const double min_amplitude =
       std::max(options.min_amplitude, options.noise_factor * amplitude_noise);
-  PhaseMap map(width, height);
   // 1: decoded within the edge margin, to be tested against its neighbours.
   Plane<uint8_t> near_edge(width, height, 0);
   constexpr double kScale = 1.0 / 65535.0;
@@ -436,11 +486,11 @@ PhaseMap DecodePhaseShift(
         const double amplitude_level = level * full_contrast;
         const AxisResult ax = DecodeAxis(
             axes[0].periods, w.data(), r.data(), amplitude_level,
-            min_amplitude, amplitude_noise, axes[0].extent, options, &scratch);
+            min_amplitude, amplitude_noise, axes[0].extent, effective, &scratch);
         const AxisResult ay = DecodeAxis(
             axes[1].periods, w.data() + nfs[0], r.data() + nfs[0],
             amplitude_level, min_amplitude, amplitude_noise, axes[1].extent,
-            options, &scratch);
+            effective, &scratch);
         low_rows[y] += ax.low_coarse_contrast || ay.low_coarse_contrast;
         if (!std::isfinite(ax.position) || !std::isfinite(ay.position))
           continue;
@@ -484,13 +534,16 @@ std::string CoarseContrastWarning(const PhaseMap& map,
   std::snprintf(
       text, sizeof(text),
       "%.0f %% of the lit pixels have less than %.2f contrast under the "
-      "screen-wide sinusoids (--min-coarse-contrast) and got no normal: "
+      "screen-wide sinusoids (--min-coarse-contrast %.2f of the capture's "
+      "best, %.2f) and got no normal: "
       "either diffuse light from the sample (plastic, tape, skin: use a "
       "model of short periods only, e.g. model create --type PHASESHIFT "
       "--periods 523,457,389 --steps 4) or a camera or display response the "
       "patterns were not made for (run mesoscan measure-display and make "
       "the model with --display-profile)",
-      100.0 * map.low_coarse_contrast / map.lit, options.min_coarse_contrast);
+      100.0 * map.low_coarse_contrast / map.lit,
+      options.min_coarse_contrast * map.coarse_contrast_reference,
+      options.min_coarse_contrast, map.coarse_contrast_reference);
   return text;
 }
 

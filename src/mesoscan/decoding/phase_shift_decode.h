@@ -27,9 +27,11 @@ struct PhaseDecodeOptions {
                             // amplitude noise (estimated from the fits'
                             // residuals; pure noise exceeds 4 sigma in 3e-4
                             // of the fits); 0: off
-  // A period of at least half the desktop needs this contrast: below it,
-  // diffuse light from the lit half of the screen (a dielectric) is mixed
-  // in and has shifted the phase.
+  // A period of at least half the desktop needs this share of the best
+  // contrast the capture shows under such periods (its 95th percentile over
+  // the lit pixels, at most a full swing): below it, diffuse light from the
+  // lit half of the screen (a dielectric) is mixed in and has shifted the
+  // phase.
   double min_coarse_contrast = 0.85;  // 0: off
   double trusted_modulation = 0.5;    // a period this contrasty (share of
                                       // the best period's) that
@@ -77,6 +79,9 @@ struct PhaseMap {
                             // that placed the pixel
   long lit = 0;             // pixels with white - black >= min_white
   long low_coarse_contrast = 0;  // ... refused by min_coarse_contrast
+  // The capture's best contrast under screen-wide periods, which
+  // min_coarse_contrast counts against (1 without a white frame).
+  double coarse_contrast_reference = 1;
   PhaseMap() = default;
   PhaseMap(int width, int height);
 };

@@ -1,0 +1,5 @@
+#include "mesoscan/interop/sofast_import.h"
+
+#include <gtest/gtest.h>
+
+TEST(SofastImportTest, Placeholder) {}
