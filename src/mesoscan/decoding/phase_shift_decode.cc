@@ -247,7 +247,7 @@ double AmplitudeNoise(const Model& model,
 }
 
 // The best contrast this capture shows under its screen-wide periods: the
-// 95th percentile, over a lattice of lit pixels, of their contrast
+// 95th percentile, over a lattice of lit pixels in the mask, of their contrast
 // (relative to a full swing of the model's values), at most 1. A real
 // display and camera fall short of their calibration by a few tenths
 // everywhere; diffuse light lowers only the pixels it mixes into.
@@ -255,7 +255,8 @@ double CoarseContrastReference(
     const Model& model, const std::vector<PlaneView<const uint16_t>>& patterns,
     const std::vector<double>& cos_d, const std::vector<double>& sin_d,
     const PhaseAxisOnDesktop axes[2], PlaneView<const uint16_t> black,
-    PlaneView<const uint16_t> white, double min_white) {
+    PlaneView<const uint16_t> white, PlaneView<const uint8_t> mask,
+    double min_white) {
   if (white.empty()) return 1;
   const int width = patterns[0].width, height = patterns[0].height;
   const int step = std::max(
@@ -272,6 +273,7 @@ double CoarseContrastReference(
   std::vector<double> contrasts;
   for (int y = step / 2; y < height; y += step)
     for (int x = step / 2; x < width; x += step) {
+      if (!mask.empty() && !mask(x, y)) continue;
       const double b = black.empty() ? 0.0 : black(x, y) * kScale;
       const double level = white(x, y) * kScale - b;
       if (level < min_white) continue;
@@ -421,8 +423,10 @@ PhaseMap DecodePhaseShift(
     const Model& model, const Setup& setup,
     const std::vector<PlaneView<const uint16_t>>& patterns,
     PlaneView<const uint16_t> black, PlaneView<const uint16_t> white,
-    const PhaseDecodeOptions& options) {
+    const PhaseDecodeOptions& options, PlaneView<const uint8_t> mask) {
   options.Check();
+  MESO_CHECK(mask.empty() || (mask.width == patterns[0].width &&
+                              mask.height == patterns[0].height));
   MESO_CHECK(model.IsPhaseShift());
   MESO_CHECK(static_cast<int>(patterns.size()) == model.num_patterns());
   const int width = patterns[0].width, height = patterns[0].height;
@@ -449,7 +453,8 @@ PhaseMap DecodePhaseShift(
       model, patterns, cos_d, sin_d, black, white, options.min_white);
   PhaseMap map(width, height);
   map.coarse_contrast_reference = CoarseContrastReference(
-      model, patterns, cos_d, sin_d, axes, black, white, options.min_white);
+      model, patterns, cos_d, sin_d, axes, black, white, mask,
+      options.min_white);
   // The diffuse-light test counts against the capture's best contrast.
   PhaseDecodeOptions effective = options;
   effective.min_coarse_contrast *= map.coarse_contrast_reference;
@@ -465,6 +470,7 @@ PhaseMap DecodePhaseShift(
     for (long yl = y0; yl < y1; ++yl) {
       const int y = static_cast<int>(yl);
       for (int x = 0; x < width; ++x) {
+        if (!mask.empty() && !mask(x, y)) continue;
         const double b = black.empty() ? 0.0 : black(x, y) * kScale;
         // Per axis and period: N-step least squares phase and amplitude.
         double mean_coarse = 0;

@@ -87,12 +87,14 @@ struct PhaseMap {
 };
 
 // `patterns` in the model's order (16-bit scale). `black` and `white` may be
-// empty views: then 0 and twice the mean of the coarsest period's images.
+// empty views: then 0 and the level the coarsest x period's mean implies.
+// Pixels where `mask` (optional) is 0 are not decoded nor counted as lit.
 PhaseMap DecodePhaseShift(
     const Model& model, const Setup& setup,
     const std::vector<PlaneView<const uint16_t>>& patterns,
     PlaneView<const uint16_t> black, PlaneView<const uint16_t> white,
-    const PhaseDecodeOptions& options);
+    const PhaseDecodeOptions& options,
+    PlaneView<const uint8_t> mask = PlaneView<const uint8_t>());
 
 // Empty, or a one-line warning when a quarter of the lit pixels or more
 // were refused by the coarse-contrast test: diffuse light (a dielectric) or a

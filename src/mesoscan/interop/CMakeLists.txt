@@ -12,5 +12,8 @@ mesoscan_add_test(interop_test
   LINKS mesoscan_interop mesoscan_recovery mesoscan_io)
 if(MESOSCAN_BUILD_TESTS)
   target_compile_definitions(interop_test PRIVATE
-    MESOSCAN_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data")
+    MESOSCAN_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data" ${HDF5_CXX_DEFINITIONS})
+  # The bad-input tests edit copies of the real files with HDF5's API.
+  target_include_directories(interop_test PRIVATE ${HDF5_INCLUDE_DIRS})
+  target_link_libraries(interop_test PRIVATE ${HDF5_CXX_LIBRARIES})
 endif()

@@ -697,6 +697,7 @@ SofastImport ImportSofast(const SofastFiles& files,
         out.facet_mask(x, y) =
             lit(x, y) && InsideConvex(outline, Eigen::Vector2d(x, y)) ? 255 : 0;
   }
+  if (!out.facet_fitted) out.facet_mask = lit.Clone();  // SOFAST's active pixels
   Eigen::Vector3d n = out.camera_from_facet.linear().col(2);
   const Eigen::Vector3d p = out.camera_from_facet * facet_point;
   if (n.dot(p) > 0) n = -n;  // toward the camera

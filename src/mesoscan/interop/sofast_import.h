@@ -55,8 +55,8 @@ struct SofastImport {
   Model model;
   std::vector<Plane<uint16_t>> patterns;  // mesoscan's order
   Plane<uint16_t> black, white;
-  // 255 where the optic is: inside the fitted facet outline and above
-  // SOFAST's active-pixel level (empty without a facet fit).
+  // 255 where the optic is: above SOFAST's active-pixel level in the
+  // largest such region, and inside the fitted facet outline if fitted.
   Plane<uint8_t> facet_mask;
   // The sample plane's frame: the facet's pose from its corners (or the
   // expected pose of an undefined mirror), metres in the facet frame mapped
@@ -75,8 +75,8 @@ SofastImport ImportSofast(const SofastFiles& files,
                           const SofastImportOptions& options);
 
 // Writes the capture folder: pattern_NNNN.png, black.png, white.png,
-// setup.json, model.xml, manifest.json (with mask.png when the facet was
-// fitted) and import.json (what was derived). Built beside `dir` and renamed
+// mask.png (the optic), setup.json, model.xml, manifest.json and import.json
+// (what was derived). Built beside `dir` and renamed
 // into place; `dir` must not exist or be empty.
 void WriteSofastCapture(const std::filesystem::path& dir,
                         const SofastImport& import);

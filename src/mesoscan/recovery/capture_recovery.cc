@@ -123,12 +123,8 @@ void RecoverPhaseShift(const std::vector<PlaneView<const uint16_t>>& images,
                        PlaneView<const uint16_t> white,
                        const RecoverOptions& options, Recovery* out) {
   Recovery& r = *out;
-  r.positions =
-      DecodePhaseShift(r.model, r.setup, images, black, white, options.phase);
-  for (std::size_t i = 0; i < r.mask.size(); ++i)
-    if (!r.mask.data()[i])
-      r.positions.x.data()[i] = r.positions.y.data()[i] =
-          std::numeric_limits<float>::quiet_NaN();
+  r.positions = DecodePhaseShift(r.model, r.setup, images, black, white,
+                                 options.phase, r.mask.View());
   const SurfacePoints points(r.setup);
   Plane<float> exponent;
   if (options.correct_lobes)
