@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <nlohmann/json.hpp>
+#include <random>
 
 #include "mesoscan/geometry/default_setups.h"
 #include "mesoscan/util/error.h"
@@ -26,6 +28,87 @@ TEST(SetupTest, JsonRoundTrip) {
   EXPECT_TRUE(back.screens[0].camera_from_screen.matrix().isApprox(
       s.screens[0].camera_from_screen.matrix()));
   EXPECT_TRUE(back.sample.point.isApprox(s.sample.point));
+}
+
+// A screen bent toward its centre by `bulge_mm`, as a shape grid.
+ScreenShape BentShape(const Screen& s, double bulge_mm, int n) {
+  ScreenShape shape;
+  shape.nx = shape.ny = n;
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      const double fx = double(i) / (n - 1), fy = double(j) / (n - 1);
+      shape.points.emplace_back(fx * s.width_px * s.pixel_pitch_mm.x(),
+                                fy * s.height_px * s.pixel_pitch_mm.y(),
+                                -bulge_mm * std::sin(M_PI * fx) *
+                                    std::sin(M_PI * fy));
+    }
+  return shape;
+}
+
+TEST(SetupTest, ShapedScreensTraceBackToTheirPoints) {
+  mesoscan::Setup s = MakeTwoScreenSetup({});
+  const Screen flat = s.screens[1];
+  // A flat grid is the flat screen: the same points and hits.
+  s.screens[1].shape = BentShape(flat, 0, 5);
+  EXPECT_TRUE(s.screens[1].PointInCamera(333.3, 777.7).isApprox(
+      flat.PointInCamera(333.3, 777.7), 1e-12));
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> ux(1, flat.width_px - 1),
+      uy(1, flat.height_px - 1), jitter(-20, 20);
+  for (double bulge : {0.0, 15.0}) {
+    s.screens[1].shape = BentShape(flat, bulge, 9);
+    for (int trial = 0; trial < 200; ++trial) {
+      const double sx = ux(rng), sy = uy(rng);
+      const Eigen::Vector3d target = s.screens[1].PointInCamera(sx, sy);
+      const Eigen::Vector3d from(jitter(rng), jitter(rng), 250);
+      double t = 0;
+      const auto hit = s.screens[1].Trace(from, target - from, &t);
+      ASSERT_TRUE(hit.has_value()) << bulge;
+      EXPECT_NEAR(hit->x(), sx, 1e-6);
+      EXPECT_NEAR(hit->y(), sy, 1e-6);
+      EXPECT_NEAR(t, 1, 1e-9);
+      // From behind (the unlit side) there is no hit.
+      EXPECT_FALSE(s.screens[1].Trace(target + (target - from), from - target));
+    }
+  }
+  // A bent screen is hit where its surface is, not where the flat one is.
+  s.screens[1].shape = BentShape(flat, 15, 9);
+  const Eigen::Vector3d centre = s.screens[1].PointInCamera(960, 540);
+  EXPECT_GT((centre - flat.PointInCamera(960, 540)).norm(), 14.9);
+}
+
+TEST(SetupTest, ShapesAndResponsesRoundTripThroughJson) {
+  const auto dir = FreshTempDir("setup_shape");
+  mesoscan::Setup s = MakeTwoScreenSetup({});
+  s.screens[0].shape = BentShape(s.screens[0], 7, 4);
+  s.response.values = {0, 64, 128, 255};
+  s.response.light = {0.01, 0.05, 0.22, 1};
+  WriteSetup(dir / "setup.json", s);
+  const mesoscan::Setup back = ReadSetup(dir / "setup.json");
+  ASSERT_TRUE(back.screens[0].HasShape());
+  EXPECT_FALSE(back.screens[1].HasShape());
+  EXPECT_EQ(back.screens[0].shape.nx, 4);
+  for (std::size_t i = 0; i < s.screens[0].shape.points.size(); ++i)
+    EXPECT_TRUE(back.screens[0].shape.points[i].isApprox(
+        s.screens[0].shape.points[i]));
+  EXPECT_EQ(back.response.values, s.response.values);
+  EXPECT_EQ(back.response.light, s.response.light);
+}
+
+TEST(DisplayResponseTest, ShareAndValueAreInverse) {
+  DisplayResponse r;
+  for (int v = 0; v <= 255; v += 15) {
+    r.values.push_back(v);
+    r.light.push_back(0.002 + std::pow(v / 255.0, 2.2));
+  }
+  r.Check("test");
+  EXPECT_DOUBLE_EQ(r.ShareOfValue(0), 0);
+  EXPECT_DOUBLE_EQ(r.ShareOfValue(255), 1);
+  for (double v = 0; v <= 255; v += 3.7)
+    EXPECT_NEAR(r.ValueOfShare(r.ShareOfValue(v)), v, 1e-9);
+  // Between entries the response is linear: half way in light, half way in
+  // value.
+  EXPECT_NEAR(r.ShareOfValue(7.5), 0.5 * r.ShareOfValue(15), 1e-12);
 }
 
 TEST(SetupTest, TwoScreenGeometry) {
@@ -132,6 +215,21 @@ TEST_F(BadSetupTest, MissingFieldsAndNaN) {
   text.replace(text.find("\"width\":640"), 11, "\"width\":NaN");
   WriteTextFile(dir / "s.json", text);
   EXPECT_THROW(ReadSetup(dir / "s.json"), InputError);
+}
+
+TEST_F(BadSetupTest, ShapeAndResponse) {
+  auto j = Good();
+  j["screens"][0]["shape"] = {{"nx", 3}, {"ny", 3}, {"points_mm", {{0, 0, 0}}}};
+  ExpectRejected(j, "nx x ny");
+  j = Good();
+  j["display_response"] = {{"values", {0, 128, 255}}, {"light", {0, 0.5}}};
+  ExpectRejected(j, "differ in length");
+  j = Good();
+  j["display_response"] = {{"values", {0, 128, 255}}, {"light", {0, 0.6, 0.5}}};
+  ExpectRejected(j, "not monotonic");
+  j = Good();
+  j["display_response"] = {{"values", {0, 300}}, {"light", {0, 1}}};
+  ExpectRejected(j, "[0, 255]");
 }
 
 TEST_F(BadSetupTest, SampleBehindCamera) {

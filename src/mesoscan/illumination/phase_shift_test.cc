@@ -107,6 +107,127 @@ TEST(PhaseShiftModelTest, PatternImagesAreGammaCompensatedSinusoids) {
   }
 }
 
+// A model of what another system showed: periods per axis in cycles across
+// the desktop, phase origins and directions, a value range, no gamma
+// pre-compensation.
+Model ShownModel() {
+  Model m = CreatePhaseShiftModel({512, 64}, 4, 1.0, "shown");
+  m.phase.periods = {0.9, 3.9, 15.9};
+  m.phase.periods_y = {0.9, 7.5};
+  m.phase.cycles = true;
+  m.phase.origin[0] = 0.25;
+  m.phase.direction[0] = -1;
+  m.phase.origin[1] = 1;
+  m.phase.value_min = 50;
+  m.phase.value_max = 230;
+  m.Check();
+  return m;
+}
+
+TEST(PhaseShiftModelTest, ModelsOfWhatWasShownRoundTrip) {
+  const fs::path dir = FreshTempDir("phase_shown");
+  const Model m = ShownModel();
+  EXPECT_EQ(m.num_patterns(), (3 + 2) * 4);
+  WriteModel(dir / "shown.xml", m);
+  const Model back = ReadModel(dir / "shown.xml");
+  EXPECT_EQ(back.phase.periods, m.phase.periods);
+  EXPECT_EQ(back.phase.periods_y, m.phase.periods_y);
+  EXPECT_TRUE(back.phase.cycles);
+  EXPECT_DOUBLE_EQ(back.phase.origin[0], 0.25);
+  EXPECT_DOUBLE_EQ(back.phase.origin[1], 1);
+  EXPECT_EQ(back.phase.direction[0], -1);
+  EXPECT_EQ(back.phase.direction[1], 1);
+  EXPECT_DOUBLE_EQ(back.phase.value_min, 50);
+  EXPECT_DOUBLE_EQ(back.phase.value_max, 230);
+  EXPECT_DOUBLE_EQ(back.phase.gamma, 1);
+  // Every pattern index maps to its axis's own periods.
+  for (int p = 0; p < m.num_patterns(); ++p) {
+    const PhasePattern pp = PhasePatternOf(m, p);
+    EXPECT_LT(pp.period, m.phase.NumPeriods(pp.axis));
+    EXPECT_EQ(PhasePatternIndex(m, pp.axis, pp.period, pp.step), p);
+  }
+  EXPECT_EQ(PhasePatternOf(m, 12).axis, 1);
+}
+
+TEST(PhaseShiftModelTest, BadShownModelsAreRejectedNamingTheFile) {
+  const fs::path dir = FreshTempDir("phase_shown_bad");
+  WriteModel(dir / "good.xml", ShownModel());
+  const std::string good = ReadTextFile(dir / "good.xml");
+  auto rejected = [&](const std::string& from, const std::string& to,
+                      const std::string& fragment) {
+    std::string text = good;
+    ASSERT_NE(text.find(from), std::string::npos) << from;
+    text.replace(text.find(from), from.size(), to);
+    WriteTextFile(dir / "bad.xml", text);
+    try {
+      ReadModel(dir / "bad.xml");
+      ADD_FAILURE() << "accepted " << to;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos)
+          << e.what();
+      EXPECT_NE(std::string(e.what()).find("bad.xml"), std::string::npos);
+    }
+  };
+  rejected("<direction>-1 1</direction>", "<direction>2 1</direction>",
+           "1 or -1");
+  rejected("<direction>-1 1</direction>", "<direction>1</direction>",
+           "two numbers");
+  rejected("<values>50 230</values>", "<values>230 50</values>",
+           "value range");
+  rejected("<values>50 230</values>", "<values>0 300</values>",
+           "value range");
+  rejected("unit=\"cycles\"", "unit=\"mm\"", "pixels or cycles");
+  rejected("<origin>0.25 1</origin>", "<origin>x 1</origin>", "not a number");
+  rejected("<periods_y>0.9 7.5</periods_y>", "<periods_y>0.9 -1</periods_y>",
+           "positive");
+}
+
+TEST(PhaseShiftModelTest, PeriodsInCyclesAndOriginsLandOnTheDesktop) {
+  TwoScreenOptions o;
+  o.screen_width_px = 200;
+  o.screen_height_px = 120;
+  const mesoscan::Setup setup = MakeTwoScreenSetup(o);
+  const Model m = ShownModel();
+  const PhaseAxisOnDesktop x = PhaseAxisOf(m, setup, 0);
+  const PhaseAxisOnDesktop y = PhaseAxisOf(m, setup, 1);
+  EXPECT_DOUBLE_EQ(x.extent, 400);
+  EXPECT_DOUBLE_EQ(x.periods[1], 400 / 3.9);
+  EXPECT_DOUBLE_EQ(x.origin, 100);
+  EXPECT_DOUBLE_EQ(y.periods[1], 120 / 7.5);
+  EXPECT_DOUBLE_EQ(y.origin, 120);
+  // The pattern shown at u has the phase Wrapped() turns back into u.
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> position(0, 400);
+  for (int trial = 0; trial < 100; ++trial) {
+    const double u = position(rng);
+    for (int f = 0; f < 3; ++f) {
+      const double phase =
+          2 * M_PI * x.direction * (u - x.origin) / x.periods[f];
+      const double wrapped = x.Wrapped(f, phase);
+      const double d = std::remainder(wrapped - u, x.periods[f]);
+      EXPECT_NEAR(d, 0, 1e-9);
+    }
+  }
+  // Shown values span the range, linear in the weight (gamma 1), under
+  // periods much shorter than a screen.
+  for (int p : {8, 16}) {
+    const Plane<uint8_t> image = RenderPatternImage(m, nullptr, setup, p, 0);
+    int lo = 255, hi = 0;
+    for (std::size_t i = 0; i < image.size(); ++i) {
+      lo = std::min<int>(lo, image.data()[i]);
+      hi = std::max<int>(hi, image.data()[i]);
+    }
+    // Pixel centres miss a 16-px period's extremes by up to half a pixel:
+    // 180 (1 - cos(pi / 16)) / 2 = 1.7 values.
+    EXPECT_NEAR(lo, 50, 2.5);
+    EXPECT_NEAR(hi, 230, 2.5);
+  }
+  // Too many cycles for the desktop: periods of 2 pixels or less.
+  Model fine = m;
+  fine.phase.periods = {300};
+  EXPECT_THROW(PhaseAxisOf(fine, setup, 0), InputError);
+}
+
 TEST(XorCodeTest, CodesRoundTripAndEveryPatternIsFine) {
   for (auto [h, v] : {std::pair{64, 64}, std::pair{32, 8}, std::pair{5, 3}}) {
     const Model m = CreateModel(ModelType::kXorComplements, h, v);
