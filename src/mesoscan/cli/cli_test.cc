@@ -464,5 +464,43 @@ TEST(CliTest, BadInputExitsNonZeroAndWritesNothing) {
   EXPECT_FALSE(fs::exists(dir / "s.json"));
 }
 
+TEST(CliTest, ImportSofastThenRecoverWithDefaults) {
+  const fs::path data =
+      fs::path(MESOSCAN_SHARED_DATA) / "opencsp-sofast-facet";
+  if (!fs::exists(data)) GTEST_SKIP() << "no shared data";
+  const fs::path dir = FreshTempDir("cli_sofast");
+  const std::string d = dir.string(), s = data.string();
+  std::vector<std::string> args = {
+      "import",        "sofast",
+      "--measurement", s + "/measurement_facet.h5",
+      "--camera",      s + "/camera_sofast_downsampled.h5",
+      "--display",     s + "/display_distorted_2d.h5",
+      "--orientation", s + "/spatial_orientation.h5",
+      "--calibration", s + "/image_calibration.h5",
+      "--facet",       s + "/Facet_NSTTF.json",
+      "--out",         d + "/capture"};
+  ASSERT_EQ(Mesoscan(args), 0);
+  ASSERT_EQ(Mesoscan({"recover", "--captures", d + "/capture", "--out",
+                      d + "/result"}),
+            0);
+  for (const char* f : {"normals.npy", "slopes.npy", "screen_points.npy",
+                        "screen_index.png", "mask.png"})
+    EXPECT_TRUE(fs::exists(dir / "result" / f)) << f;
+  EXPECT_EQ(Mesoscan({"evaluate", "--sofast-expected", s + "/expected/data.h5",
+                      "--capture", d + "/capture"}),
+            0);
+  // A bad file: exit 1, nothing written.
+  WriteTextFile(dir / "not.h5", "not hdf5\n");
+  args[3] = (dir / "not.h5").string();
+  args.back() = d + "/bad";
+  EXPECT_EQ(Mesoscan(args), 1);
+  EXPECT_FALSE(fs::exists(dir / "bad"));
+  // A mask that is not an image file or mode.
+  EXPECT_NE(Mesoscan({"recover", "--captures", d + "/capture", "--out",
+                      d + "/r2", "--mask", "biggest"}),
+            0);
+  EXPECT_FALSE(fs::exists(dir / "r2"));
+}
+
 }  // namespace
 }  // namespace mesoscan

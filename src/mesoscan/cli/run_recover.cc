@@ -12,9 +12,11 @@ int RunRecover(int argc, char** argv) {
   return Guarded("recover", [&] {
     CLI::App app(
         "Decode a capture folder into normals.npy (HxWx3 float32, camera "
-        "frame, NaN "
-        "where none), normals.png (16-bit, sample frame, eq. 5.7), mask.png, "
-        "confidence.png and, for phase shifting, gloss.npy.",
+        "frame, NaN where none), normals.png (16-bit, sample frame, eq. 5.7), "
+        "mask.png, confidence.png, slopes.npy (HxWx2: dz/dx, dz/dy in the "
+        "sample frame), screen_points.npy (HxWx3: the camera-frame screen "
+        "point each pixel sees, mm), screen_index.png (screen + 1; 0: none) "
+        "and, for phase shifting, gloss.npy.",
         "mesoscan recover");
     std::string captures, out;
     int threads = 0;
@@ -36,6 +38,8 @@ int RunRecover(int argc, char** argv) {
               CoarseContrastWarning(r.positions, options.phase);
           !w.empty())
         std::fprintf(stderr, "recover: warning: %s\n", w.c_str());
+    if (r.linearised)
+      std::printf("photos linearised with the setup's display response\n");
     if (r.method == RecoveryMethod::kPhase && options.correct_lobes)
       std::printf("lobe fit: display falloff cos^%.2f (%s)\n", r.lcd_falloff,
                   options.lobe.lcd_falloff < 0
@@ -49,7 +53,7 @@ int RunRecover(int argc, char** argv) {
     std::printf(
         "%s: %ld of %zu pixels have a normal (%.1f %%, %ld from the diffuse "
         "fallback); wrote %s/normals.npy, normals.png, mask.png, "
-        "confidence.png%s\n",
+        "confidence.png, slopes.npy, screen_points.npy, screen_index.png%s\n",
         RecoveryMethodName(r.method).c_str(), found, r.normals.size(),
         100.0 * found / r.normals.size(), diffuse, out.c_str(),
         r.gloss.empty() ? "" : ", gloss.npy");

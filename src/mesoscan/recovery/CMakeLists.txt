@@ -6,5 +6,5 @@ target_link_libraries(mesoscan_recovery
 
 mesoscan_add_test(recovery_test
   SOURCES normals_test.cc bilateral_filter_test.cc capture_recovery_test.cc
-    spill_rejection_test.cc
+    spill_rejection_test.cc pixel_mask_test.cc
   LINKS mesoscan_recovery mesoscan_simulation)

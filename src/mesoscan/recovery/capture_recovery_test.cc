@@ -11,6 +11,8 @@
 #include "mesoscan/io/capture_manifest.h"
 #include "mesoscan/io/image_io.h"
 #include "mesoscan/io/normal_map_io.h"
+#include "mesoscan/io/npy.h"
+#include "mesoscan/geometry/light_grid.h"
 #include "mesoscan/simulation/simulated_capture.h"
 #include "mesoscan/util/error.h"
 #include "mesoscan/util/file.h"
@@ -572,6 +574,281 @@ TEST(DiffuseFallbackTest, MatteBumpsGetPhotometricStereoNormals) {
   EXPECT_EQ(HasNormalCount(RecoverCapture(dir, plain).normals), 0);
   plain.codify.min_strong_share = 0;  // the test can fail: without it
   EXPECT_GT(HasNormalCount(RecoverCapture(dir, plain).normals), 96 * 72 / 2);
+}
+
+// Mirror captures rendered with `setup` and `model` (perfect mirror,
+// point-sampled footprints, 96x72): what another system showed, on the
+// screens it has.
+fs::path SimulateShown(const std::string& name, const Setup& setup,
+                       const Model& model, const std::string& sample) {
+  SimulateOptions options;
+  options.render.perfect_mirror = true;
+  options.render.footprint_samples = 1;
+  options.render.noise_sigma = 0.002;
+  const fs::path dir = FreshTempDir(name);
+  WriteSimulatedCapture(dir, setup, model, *MakeBuiltInSample(sample),
+                        options);
+  return dir;
+}
+
+Setup SmallTwoScreens() {
+  TwoScreenOptions o;
+  o.camera_width = 96;
+  o.camera_height = 72;
+  return MakeTwoScreenSetup(o);
+}
+
+// Periods in cycles per axis, a phase origin and direction of its own per
+// axis, a value range of 40..240 (pre-compensated for the gamma 2.2 the
+// renderer's display has).
+Model ShownPhaseModel() {
+  Model m = CreatePhaseShiftModel({4096, 256, 32}, 4);
+  m.phase.periods = {0.9, 15, 120};  // 4267, 256 and 32 px of 3840
+  m.phase.periods_y = {0.9, 4.2, 33.75};  // 1200, 257 and 32 px of 1080
+  m.phase.cycles = true;
+  m.phase.origin[0] = 0.3;
+  m.phase.direction[0] = -1;
+  m.phase.origin[1] = 1;
+  m.phase.direction[1] = -1;
+  m.phase.value_min = 40;
+  m.phase.value_max = 240;
+  m.Check();
+  return m;
+}
+
+TEST(PhaseRecoveryTest, ModelsOfWhatWasShownDecodeAsTheDefaultDoes) {
+  // The bound of MirrorNormalsAreNotQuantised: the model's origins,
+  // directions, separate periods and narrower range change nothing but the
+  // contrast, which counts against the range.
+  for (const char* sample : {"flat", "bumps"}) {
+    const fs::path dir = SimulateShown(std::string("shown_") + sample,
+                                       SmallTwoScreens(), ShownPhaseModel(),
+                                       sample);
+    const Recovery r = RecoverCapture(dir, RecoverOptions());
+    double mean, coverage;
+    Score(dir, r, &mean, &coverage);
+    EXPECT_LT(mean, 0.03) << sample;
+    EXPECT_GT(coverage, 0.85) << sample;
+    EXPECT_FALSE(r.linearised);
+    EXPECT_GT(r.positions.coarse_contrast_reference, 0.95) << sample;
+  }
+}
+
+TEST(PhaseRecoveryTest, ScreenPointsAndSlopesAreWrittenForEveryMethod) {
+  // Phase: the decoded screen point against the truth's mirror ray from the
+  // pixel's base-plane point (flat mirror: the truth's own point); 0.03 deg
+  // of normal at ~500 mm of path is ~0.5 mm, the bound.
+  const fs::path dir = SimulateShown("points_phase", SmallTwoScreens(),
+                                     ShownPhaseModel(), "flat");
+  const Recovery r = RecoverCapture(dir, RecoverOptions());
+  const NormalMap truth = ReadNormalsNpy(dir / "truth" / "normals.npy");
+  const ScreenPointMap expected =
+      ScreenPointsByTracing(r.setup, SurfacePoints(r.setup), truth);
+  std::vector<double> distance;
+  for (std::size_t i = 0; i < r.normals.size(); ++i) {
+    if (!HasNormal(r.normals.data()[i])) continue;
+    ASSERT_NE(r.screen_points.screen.data()[i], 0);
+    ASSERT_EQ(r.screen_points.screen.data()[i], expected.screen.data()[i]);
+    distance.push_back((r.screen_points.point.data()[i] -
+                        expected.point.data()[i])
+                           .norm());
+  }
+  ASSERT_GT(distance.size(), 1000u);
+  std::nth_element(distance.begin(), distance.begin() + distance.size() / 2,
+                   distance.end());
+  EXPECT_LT(distance[distance.size() / 2], 0.5);
+  // The files: slopes follow the normals in the sample frame; screen points
+  // are NaN exactly where there is no normal.
+  WriteRecovery(dir / "result", r);
+  const NpyArray slopes = ReadNpy(dir / "result" / "slopes.npy");
+  const NpyArray points = ReadNpy(dir / "result" / "screen_points.npy");
+  ASSERT_EQ(slopes.shape, (std::vector<std::size_t>{72, 96, 2}));
+  ASSERT_EQ(points.shape, (std::vector<std::size_t>{72, 96, 3}));
+  const Eigen::Matrix3f sample_from_camera =
+      r.setup.SampleFromCamera().cast<float>();
+  for (std::size_t i = 0; i < r.normals.size(); ++i) {
+    const bool has = HasNormal(r.normals.data()[i]);
+    EXPECT_EQ(std::isfinite(points.values[3 * i]), has);
+    if (!has) continue;
+    const Eigen::Vector3f n = sample_from_camera * r.normals.data()[i];
+    EXPECT_NEAR(slopes.values[2 * i], -n.x() / n.z(), 1e-6);
+    EXPECT_NEAR(slopes.values[2 * i + 1], -n.y() / n.z(), 1e-6);
+  }
+  // A light-grid capture: the screen point is its light's centre.
+  const fs::path gray = SimulateSmall("points_gray", ModelType::kGrayComplements);
+  const Recovery g = RecoverCapture(gray, RecoverOptions());
+  const Model model = ReadModel(gray / "model.xml");
+  const LightGrid grid(g.setup, model.horizontal_lights, model.vertical_lights);
+  long checked = 0;
+  for (std::size_t i = 0; i < g.normals.size(); ++i) {
+    const int light = g.lights.light.data()[i];
+    if (!HasNormal(g.normals.data()[i]) || light < 0) continue;
+    bool refined = false;
+    for (const auto& f : g.lights.refined) refined |= f.pixel == long(i);
+    if (refined) continue;
+    EXPECT_LT((g.screen_points.point.data()[i].cast<double>() -
+               grid.Position(light))
+                  .norm(),
+              1e-2);
+    ++checked;
+  }
+  EXPECT_GT(checked, 500);
+}
+
+TEST(PhaseRecoveryTest, UncompensatedPatternsAreLinearisedByTheResponse) {
+  // SOFAST's way: values 50..255 linear in the cosine (gamma 1), shown on a
+  // display of gamma 2.2 whose response the setup holds. Linearised, the
+  // sinusoids are sinusoids again (the mirror bound); read as light, three
+  // steps see the second harmonic in their phase and means that no sinusoid
+  // over the range has (the noise estimate then refuses the pixels).
+  mesoscan::Setup setup = SmallTwoScreens();
+  for (int v = 0; v <= 255; v += 15) {
+    setup.response.values.push_back(v);
+    setup.response.light.push_back(0.002 + std::pow(v / 255.0, 2.2));
+  }
+  Model model = CreatePhaseShiftModel({4096, 256, 32}, 3, 1.0);
+  model.phase.value_min = 50;
+  const fs::path dir = SimulateShown("linearised", setup, model, "bumps");
+  const Recovery r = RecoverCapture(dir, RecoverOptions());
+  EXPECT_TRUE(r.linearised);
+  double mean, coverage;
+  Score(dir, r, &mean, &coverage);
+  EXPECT_LT(mean, 0.03);
+  EXPECT_GT(coverage, 0.85);
+  // The same photos with no response to linearise them.
+  const CaptureManifest m = ReadCaptureManifest(dir);
+  std::vector<Plane<uint16_t>> patterns;
+  for (const fs::path& p : m.images) patterns.push_back(ReadIntensity(p));
+  mesoscan::Setup without = setup;
+  without.response = DisplayResponse();
+  const Recovery raw = RecoverImages(without, model, std::move(patterns),
+                                     ReadIntensity(m.black),
+                                     ReadIntensity(m.white), RecoverOptions());
+  EXPECT_FALSE(raw.linearised);
+  double raw_mean, raw_coverage;
+  Score(dir, raw, &raw_mean, &raw_coverage);
+  EXPECT_TRUE(raw_coverage < 0.5 * coverage || raw_mean > 3 * mean)
+      << raw_coverage << " " << raw_mean;
+  // Without black and white frames nothing can be linearised.
+  std::vector<Plane<uint16_t>> again;
+  for (const fs::path& p : m.images) again.push_back(ReadIntensity(p));
+  EXPECT_THROW(RecoverImages(setup, model, std::move(again), Plane<uint16_t>(),
+                             Plane<uint16_t>(), RecoverOptions()),
+               InputError);
+}
+
+TEST(PhaseRecoveryTest, LinearisationRecoversTheShownValues) {
+  // Photos of a response of gamma 2.2 plus a black level, each pixel with
+  // its own gain: per pixel between black and white, each photo maps back to
+  // the value shown, within the 16-bit scale and the table's linear pieces
+  // (15 values apart: 0.3 % of full scale).
+  DisplayResponse response;
+  for (int v = 0; v <= 255; v += 15) {
+    response.values.push_back(v);
+    response.light.push_back(0.01 + std::pow(v / 255.0, 2.2));
+  }
+  const int w = 16, h = 8;
+  Plane<uint16_t> black(w, h), white(w, h);
+  std::vector<double> shown = {50, 90, 128, 200, 255, 0};
+  std::vector<Plane<uint16_t>> photos;
+  for (std::size_t k = 0; k < shown.size(); ++k) photos.emplace_back(w, h);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const double gain = 20000 + 2500 * x + 1000 * y, offset = 300 + 10 * x;
+      black(x, y) = static_cast<uint16_t>(offset);
+      white(x, y) = static_cast<uint16_t>(offset + gain);
+      for (std::size_t k = 0; k < shown.size(); ++k)
+        photos[k](x, y) = static_cast<uint16_t>(
+            std::lround(offset + gain * response.ShareOfValue(shown[k])));
+    }
+  LinearisePhotos(response, "test", &photos, &black, &white);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      EXPECT_EQ(black(x, y), 0);
+      EXPECT_EQ(white(x, y), 65535);
+      for (std::size_t k = 0; k < shown.size(); ++k)
+        EXPECT_NEAR(photos[k](x, y) / 65535.0, shown[k] / 255, 3e-3)
+            << x << "," << y << " shown " << shown[k];
+    }
+}
+
+TEST(PhaseRecoveryTest, AMeasuredScreenShapeIsUsedByRendererAndDecoder) {
+  // The left screen bows 10 mm toward the sample at its centre. Rendered and
+  // recovered with the shape: the mirror bound. Recovered as if flat: the
+  // light directions are off by up to ~10 mm at ~500 mm (~0.6 degree of
+  // normal), far above it.
+  mesoscan::Setup shaped = SmallTwoScreens();
+  Screen& left = shaped.screens[0];
+  left.shape.nx = left.shape.ny = 9;
+  for (int j = 0; j < 9; ++j)
+    for (int i = 0; i < 9; ++i) {
+      const double fx = i / 8.0, fy = j / 8.0;
+      left.shape.points.emplace_back(
+          fx * left.width_px * left.pixel_pitch_mm.x(),
+          fy * left.height_px * left.pixel_pitch_mm.y(),
+          -10 * std::sin(M_PI * fx) * std::sin(M_PI * fy));
+    }
+  const Model model = CreatePhaseShiftModel({4096, 256, 32}, 4);
+  const fs::path dir = SimulateShown("shaped", shaped, model, "bumps");
+  const Recovery r = RecoverCapture(dir, RecoverOptions());
+  double mean, coverage;
+  Score(dir, r, &mean, &coverage);
+  EXPECT_LT(mean, 0.03);
+  EXPECT_GT(coverage, 0.85);
+  long on_left = 0;
+  for (std::size_t i = 0; i < r.normals.size(); ++i)
+    on_left += r.screen_points.screen.data()[i] == 1;
+  EXPECT_GT(on_left, 500);
+  const CaptureManifest m = ReadCaptureManifest(dir);
+  std::vector<Plane<uint16_t>> patterns;
+  for (const fs::path& p : m.images) patterns.push_back(ReadIntensity(p));
+  mesoscan::Setup flat = shaped;
+  flat.screens[0].shape = ScreenShape();
+  const Recovery as_flat =
+      RecoverImages(flat, model, std::move(patterns), ReadIntensity(m.black),
+                    ReadIntensity(m.white), RecoverOptions());
+  // Over the pixels that see the bent screen.
+  NormalMap left_only = as_flat.normals.Clone(), left_shaped = r.normals.Clone();
+  for (std::size_t i = 0; i < r.normals.size(); ++i)
+    if (r.screen_points.screen.data()[i] != 1)
+      left_only.data()[i] = left_shaped.data()[i] = NoNormal();
+  const NormalMap truth = ReadNormalsNpy(dir / "truth" / "normals.npy");
+  long count = 0;
+  EXPECT_LT(MeanDegrees(left_shaped, truth, &count), 0.03);
+  EXPECT_GT(MeanDegrees(left_only, truth, &count), 0.1);
+}
+
+TEST(CaptureRecoveryTest, AMaskImageLimitsTheNormals) {
+  const fs::path dir = SimulateSmall("mask_image", ModelType::kGrayComplements);
+  const Recovery all = RecoverCapture(dir, RecoverOptions());
+  Plane<uint8_t> half(64, 48, 0);
+  for (int y = 0; y < 48; ++y)
+    for (int x = 32; x < 64; ++x) half(x, y) = 255;
+  WriteGray8(dir / "half.png", half);
+  RecoverOptions o;
+  o.mask_image = dir / "half.png";
+  const Recovery masked = RecoverCapture(dir, o);
+  long kept = 0;
+  for (int y = 0; y < 48; ++y)
+    for (int x = 0; x < 64; ++x) {
+      if (x < 32) {
+        EXPECT_FALSE(HasNormal(masked.normals(x, y)));
+      } else {
+        EXPECT_EQ(HasNormal(masked.normals(x, y)), HasNormal(all.normals(x, y)));
+        kept += HasNormal(masked.normals(x, y));
+      }
+    }
+  EXPECT_GT(kept, 200);
+  // A mask of another size is refused, naming it.
+  WriteGray8(dir / "small.png", Plane<uint8_t>(32, 24, 255));
+  o.mask_image = dir / "small.png";
+  try {
+    RecoverCapture(dir, o);
+    ADD_FAILURE() << "accepted a 32x24 mask";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("small.png"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("32x24"), std::string::npos);
+  }
 }
 
 }  // namespace
