@@ -1,13 +1,19 @@
-// End to end: `mesoscan recover` on 13 16-bit 4500x3000 PNG files, against
-// merely decoding those files with the same threads (the floor).
+// End to end: `mesoscan recover` on 16-bit 4500x3000 PNG files, against
+// merely decoding those files with the same threads (the floor): 13 files of
+// a Gray model, and 34 of a SOFAST-like phase capture (4 + 4 periods in
+// cycles x 4 steps, values 50..255 not pre-compensated, linearised by the
+// setup's display response).
 #include <benchmark/benchmark.h>
 
+#include <cmath>
 #include <cstdio>
+#include <random>
 #include <filesystem>
 
 #include "bench/bench_common.h"
 #include "mesoscan/geometry/default_setups.h"
 #include "mesoscan/illumination/model_io.h"
+#include "mesoscan/illumination/phase_shift.h"
 #include "mesoscan/io/capture_manifest.h"
 #include "mesoscan/io/image_io.h"
 #include "mesoscan/recovery/capture_recovery.h"
@@ -42,6 +48,103 @@ const fs::path& CaptureDir() {
   return dir;
 }
 
+// A perfect mirror seen by every pixel at a random screen position, gain
+// and black level, through a display of gamma 2.2 that the setup's response
+// table describes.
+const fs::path& PhaseCaptureDir() {
+  static const fs::path dir = [] {
+    const fs::path d = fs::temp_directory_path() / "mesoscan_bench_recover_phase";
+    Setup setup = ThesisCameraSetup();
+    for (int v = 0; v <= 255; v += 15) {
+      setup.response.values.push_back(v);
+      setup.response.light.push_back(0.002 + std::pow(v / 255.0, 2.2));
+    }
+    Model model = CreatePhaseShiftModel({4096}, 4, 1.0, "sofast_like");
+    model.phase.periods = {0.9, 3.9, 15.9, 63.9};
+    model.phase.cycles = true;
+    model.phase.value_min = 50;
+    model.Check();
+    CaptureManifest m;
+    m.model = d / "model.xml";
+    m.setup = d / "setup.json";
+    for (int j = 0; j < model.num_patterns(); ++j) {
+      char name[32];
+      std::snprintf(name, sizeof(name), "pattern_%04d.png", j);
+      m.images.push_back(d / name);
+    }
+    m.black = d / "black.png";
+    m.white = d / "white.png";
+    if (fs::exists(d / "manifest.json")) return d;  // made by an earlier run
+    fs::create_directories(d);
+    WriteSetup(m.setup, setup);
+    WriteModel(m.model, model);
+    const PhaseAxisOnDesktop axes[2] = {PhaseAxisOf(model, setup, 0),
+                                        PhaseAxisOf(model, setup, 1)};
+    const int n = model.num_patterns();
+    std::vector<Plane<uint16_t>> images;
+    for (int j = 0; j < n + 2; ++j) images.emplace_back(kWidth, kHeight);
+    ParallelFor(0, kHeight, [&](long y0, long y1) {
+      std::mt19937 rng(static_cast<unsigned>(y0));
+      std::uniform_real_distribution<double> ux(0, axes[0].extent),
+          uy(0, axes[1].extent), gain(20000, 60000), black(500, 3000);
+      for (long yl = y0; yl < y1; ++yl) {
+        const int y = static_cast<int>(yl);
+        for (int x = 0; x < kWidth; ++x) {
+          const double u[2] = {ux(rng), uy(rng)}, g = gain(rng), b = black(rng);
+          for (int j = 0; j < n; ++j) {
+            const int a = PhasePatternOf(model, j).axis;
+            const double w = PhaseWeight(axes[a], model, j, u[a]);
+            const double v = model.phase.value_min +
+                             (model.phase.value_max - model.phase.value_min) * w;
+            images[j](x, y) = static_cast<uint16_t>(
+                std::lround(b + g * setup.response.ShareOfValue(v)));
+          }
+          images[n](x, y) = static_cast<uint16_t>(std::lround(b));
+          images[n + 1](x, y) = static_cast<uint16_t>(std::lround(b + g));
+        }
+      }
+    });
+    ParallelFor(0, n + 2, [&](long b, long e) {
+      for (long j = b; j < e; ++j)
+        WriteGray16(j < n ? m.images[j] : (j == n ? m.black : m.white),
+                    images[j]);
+    });
+    WriteCaptureManifest(d, m);
+    return d;
+  }();
+  return dir;
+}
+
+// Reads and decodes every file the manifest lists, with all threads.
+void DecodeFiles(const CaptureManifest& m) {
+  std::vector<fs::path> paths = m.images;
+  if (!m.black.empty()) paths.push_back(m.black);
+  if (!m.white.empty()) paths.push_back(m.white);
+  std::vector<Plane<uint16_t>> images(paths.size());
+  ParallelFor(0, static_cast<long>(paths.size()), [&](long b, long e) {
+    for (long i = b; i < e; ++i) images[i] = ReadIntensity(paths[i]);
+  });
+  benchmark::DoNotOptimize(images[0].data());
+}
+
+void BM_DecodePhasePngFiles(benchmark::State& state) {
+  const CaptureManifest m = ReadCaptureManifest(PhaseCaptureDir());
+  for (auto _ : state) DecodeFiles(m);
+}
+
+void BM_RecoverPhaseCapture(benchmark::State& state) {
+  const fs::path dir = PhaseCaptureDir();
+  long with_normal = 0;
+  for (auto _ : state) {
+    Recovery r = RecoverCapture(dir, RecoverOptions());
+    benchmark::DoNotOptimize(r.normals.data());
+    with_normal = 0;
+    for (std::size_t i = 0; i < r.normals.size(); ++i)
+      with_normal += HasNormal(r.normals.data()[i]);
+  }
+  state.counters["normals_share"] = double(with_normal) / (kWidth * kHeight);
+}
+
 void BM_DecodePngFiles(benchmark::State& state) {
   const CaptureManifest m = ReadCaptureManifest(CaptureDir());
   for (auto _ : state) {
@@ -66,6 +169,14 @@ BENCHMARK(BM_DecodePngFiles)
     ->UseRealTime()
     ->MinTime(5);
 BENCHMARK(BM_RecoverCapture)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MinTime(5);
+BENCHMARK(BM_DecodePhasePngFiles)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MinTime(5);
+BENCHMARK(BM_RecoverPhaseCapture)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->MinTime(5);

@@ -8,6 +8,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libsdl2-dev libx11-dev                # full-screen pattern display (acquisition)
   libgphoto2-dev                        # tethered DSLR / mirrorless cameras
+  libhdf5-dev                           # HDF5 C++ API: OpenCSP SOFAST measurements (import sofast)
   xvfb                                  # a private X server for the display test
 )
 missing=()

@@ -2,6 +2,8 @@
 // one-line errors for bad input.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include <chrono>
 #include <csignal>
 #include <filesystem>
@@ -273,6 +275,35 @@ TEST(CliTest, MeasureDisplayProfileFeedsModelAndCapture) {
   EXPECT_EQ(Mesoscan({"measure-display", "--setup", d + "/setup.json",
                       "--camera", "sim", "--levels", "1"}),
             1);
+  // The measured response into setup.json, and a model that leaves the
+  // values linear (recover linearises the photos with that response).
+  ASSERT_EQ(Mesoscan({"measure-display", "--setup", d + "/setup.json",
+                      "--camera", "sim", "--sample", "flat", "--perfect-mirror",
+                      "--gamma", "1.9", "--levels", "9", "--average", "1",
+                      "--out", d + "/display2.json", "--save-response"}),
+            0);
+  const mesoscan::Setup with = ReadSetup(dir / "setup.json");
+  ASSERT_EQ(with.response.values.size(), 9u);
+  EXPECT_NEAR(with.response.ShareOfValue(127.5), std::pow(0.5, 1.9), 0.02);
+  ASSERT_EQ(Mesoscan({"model", "create", "--type", "PHASESHIFT", "--periods",
+                      "0.9,15,120", "--periods-y", "0.9,4.2,33.75", "--cycles",
+                      "--values", "40,240", "--origin", "0.3,1", "--direction",
+                      "-1,-1", "--linear", "--out", d + "/shown.xml"}),
+            0);
+  const Model shown = ReadModel(dir / "shown.xml");
+  EXPECT_TRUE(shown.phase.cycles);
+  EXPECT_EQ(shown.phase.periods_y.size(), 3u);
+  EXPECT_DOUBLE_EQ(shown.phase.gamma, 1);
+  EXPECT_DOUBLE_EQ(shown.phase.value_min, 40);
+  EXPECT_EQ(shown.phase.direction[1], -1);
+  EXPECT_EQ(Mesoscan({"model", "create", "--type", "PHASESHIFT", "--periods",
+                      "0.9", "--cycles", "--direction", "2,1", "--out",
+                      d + "/bad.xml"}),
+            1);
+  EXPECT_EQ(Mesoscan({"model", "create", "--type", "PHASESHIFT", "--linear",
+                      "--gamma", "2.2", "--out", d + "/bad.xml"}),
+            1);
+  EXPECT_FALSE(fs::exists(dir / "bad.xml"));
 }
 
 // The full-screen display under a private X server: a chart, a pattern, the

@@ -117,6 +117,10 @@ int RunMeasureDisplay(int argc, char** argv) {
     RigFlags rig_flags;
     app.add_option("--setup", setup_path, "setup.json")->required();
     app.add_option("--out", out, "display profile")->capture_default_str();
+    bool save_response = false;
+    app.add_flag("--save-response", save_response,
+                 "also store the response in setup.json (display_response), "
+                 "for models made with `model create --linear`");
     app.add_option("--levels", options.levels, "grey levels measured")
         ->capture_default_str();
     app.add_option("--average", options.average, "photos per level")
@@ -133,6 +137,14 @@ int RunMeasureDisplay(int argc, char** argv) {
         MeasureResponse(rig.display(), rig.camera(), setup, settle, options);
     profile.settle_ms = static_cast<int>(settle.count());
     WriteDisplayProfile(out, profile);
+    if (save_response) {
+      Setup with = setup;
+      with.response.values.assign(profile.levels.begin(), profile.levels.end());
+      with.response.light = profile.response;
+      with.response.Check("measure-display: the measured response");
+      WriteSetup(setup_path, with);
+      std::printf("stored the response in %s\n", setup_path.c_str());
+    }
     std::printf(
         "settle %d ms, gamma %.3f, black/white %.4f over %ld camera pixels "
         "-> %s\n",

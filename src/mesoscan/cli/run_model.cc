@@ -53,6 +53,38 @@ int RunModel(int argc, char** argv) {
                      "PHASESHIFT: display gamma that the pattern values "
                      "pre-compensate")
         ->capture_default_str();
+    std::vector<double> periods_y, values, origin, direction;
+    bool cycles = false, linear = false;
+    create
+        ->add_option("--periods-y", periods_y,
+                     "PHASESHIFT: the y axis's own periods (default: --periods)")
+        ->delimiter(',');
+    create->add_flag("--cycles", cycles,
+                     "PHASESHIFT: periods are cycles across the desktop's "
+                     "width (x) or height (y), not pixels (OpenCSP's way)");
+    create
+        ->add_option("--values", values,
+                     "PHASESHIFT: MIN,MAX display values the patterns span "
+                     "(default 0,255)")
+        ->delimiter(',')
+        ->expected(2);
+    create
+        ->add_option("--origin", origin,
+                     "PHASESHIFT: X,Y where each phase is 0, as a fraction of "
+                     "the desktop's width and height (default 0,0)")
+        ->delimiter(',')
+        ->expected(2);
+    create
+        ->add_option("--direction", direction,
+                     "PHASESHIFT: X,Y, each 1 (phase grows with the position) "
+                     "or -1 (default 1,1)")
+        ->delimiter(',')
+        ->expected(2);
+    create->add_flag("--linear", linear,
+                     "PHASESHIFT: values linear in the cosine (gamma 1, not "
+                     "pre-compensated); recover linearises the photos with "
+                     "the setup's display response (measure-display "
+                     "--save-response)");
     std::string profile_path;
     create->add_option("--display-profile", profile_path,
                        "PHASESHIFT: take the gamma from this display.json "
@@ -71,11 +103,44 @@ int RunModel(int argc, char** argv) {
               "give it or --gamma, not both");
       gamma = ReadDisplayProfile(profile_path).gamma;
     }
+    if (linear) {
+      Require(create->count("--gamma") == 0 && profile_path.empty(),
+              "--linear", "means gamma 1: give no --gamma or --display-profile");
+      gamma = 1;
+    }
     if (model_type == ModelType::kPhaseShift) {
-      const Model model = CreatePhaseShiftModel(periods, steps, gamma, name);
+      Model model = CreatePhaseShiftModel(
+          cycles ? std::vector<double>{1e9} : periods, steps, gamma, name);
+      model.phase.periods = periods;
+      model.phase.periods_y = periods_y;
+      model.phase.cycles = cycles;
+      if (!values.empty()) {
+        model.phase.value_min = values[0];
+        model.phase.value_max = values[1];
+      }
+      for (int a = 0; a < 2; ++a) {
+        if (!origin.empty()) model.phase.origin[a] = origin[a];
+        if (!direction.empty()) {
+          Require(direction[a] == 1 || direction[a] == -1, "--direction",
+                  "each value must be 1 or -1");
+          model.phase.direction[a] = static_cast<int>(direction[a]);
+        }
+      }
+      if (name.empty() && cycles) {
+        char text[64];
+        model.name = "PHASESHIFT_cycles";
+        for (double p : periods) {
+          std::snprintf(text, sizeof(text), "_%g", p);
+          model.name += text;
+        }
+        model.name += "x" + std::to_string(steps);
+      }
+      model.Check("model create");
       WriteModel(out, model);
-      std::printf("wrote %s: PHASESHIFT, %zu periods x %d steps, %d patterns\n",
-                  out.c_str(), periods.size(), steps, model.num_patterns());
+      std::printf(
+          "wrote %s: PHASESHIFT, %d + %d periods%s x %d steps, %d patterns\n",
+          out.c_str(), model.phase.NumPeriods(0), model.phase.NumPeriods(1),
+          cycles ? " (cycles)" : "", steps, model.num_patterns());
       return 0;
     }
     Model model = CreateModel(model_type, horizontal, vertical, name);
