@@ -338,9 +338,26 @@ double OutlineThreshold(const Plane<float>& level) {
   for (std::size_t i = 0; i < level.size(); ++i)
     hist[std::min(kBins - 1, static_cast<int>((level.data()[i] - lo) /
                                               (hi - lo) * kBins))] += 1;
-  const double split = LitThreshold(level.View());
-  const int s = std::clamp(static_cast<int>((split - lo) / (hi - lo) * kBins),
-                           1, kBins - 1);
+  // Otsu's split of the histogram separates the dark and the lit peak.
+  double total = 0, sum = 0;
+  for (int b = 0; b < kBins; ++b) {
+    total += hist[b];
+    sum += b * hist[b];
+  }
+  double below = 0, below_sum = 0, best = -1;
+  int s = 1;
+  for (int b = 0; b + 1 < kBins; ++b) {
+    below += hist[b];
+    below_sum += b * hist[b];
+    if (below == 0 || below == total) continue;
+    const double m0 = below_sum / below;
+    const double m1 = (sum - below_sum) / (total - below);
+    const double between = below * (total - below) * (m0 - m1) * (m0 - m1);
+    if (between > best) {
+      best = between;
+      s = b + 1;
+    }
+  }
   const int dark = static_cast<int>(
       std::max_element(hist.begin(), hist.begin() + s) - hist.begin());
   const int lit = static_cast<int>(

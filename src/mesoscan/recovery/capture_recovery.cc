@@ -88,9 +88,9 @@ bool SearchesCandidates(const Model& model, const Setup& setup) {
   return false;
 }
 
-// 255 where a pixel may get a normal: PixelMask of white - black (all
-// pixels without a white frame), within the capture's and the user's mask
-// images.
+// 255 where a pixel may get a normal: PixelMask of white - black against
+// the black frame's noise (all pixels without a white frame), within the
+// capture's and the user's mask images.
 Plane<uint8_t> MaskOf(const Setup& setup, const RecoverOptions& options,
                       const fs::path& capture_mask,
                       PlaneView<const uint16_t> white,
@@ -102,7 +102,8 @@ Plane<uint8_t> MaskOf(const Setup& setup, const RecoverOptions& options,
     for (int y = 0; y < h; ++y)
       for (int x = 0; x < w; ++x)
         level(x, y) = float(white(x, y)) - (black.empty() ? 0.f : black(x, y));
-    mask = PixelMask(level.View(), options.mask);
+    mask = PixelMask(level.View(),
+                     black.empty() ? 0.0 : FrameNoise(black), options.mask);
   }
   for (const fs::path& path : {capture_mask, options.mask_image}) {
     if (path.empty()) continue;
