@@ -480,7 +480,7 @@ PhaseMap DecodePhaseShift(
                 SumPeriod(model, patterns, cos_d, sin_d, a, f, x, y);
             const int i = (a == 0 ? 0 : nfs[0]) + f;
             w[i] = axes[a].Wrapped(f, std::atan2(ps.s, ps.c));
-            r[i] = 2.0 / steps * std::hypot(ps.c, ps.s);
+            r[i] = 2.0 / steps * std::sqrt(ps.c * ps.c + ps.s * ps.s);
             if (a == 0 && f == coarsest) mean_coarse = ps.sum / steps - b;
           }
         const double level = white.empty() ? mean_coarse / mean_share

@@ -24,8 +24,8 @@ PhasePattern PhasePatternOf(const Model& model, int pattern) {
 double PhaseAxisOnDesktop::Wrapped(int f, double phase) const {
   const double p = periods[f];
   const double u = origin + direction * phase / (2 * M_PI) * p;
-  const double w = std::fmod(u, p);
-  return w < 0 ? w + p : w;
+  const double w = u - std::floor(u / p) * p;
+  return w < p ? w : 0.0;  // u / p rounding up to an integer
 }
 
 PhaseAxisOnDesktop PhaseAxisOf(const Model& model, const Setup& setup,

@@ -96,8 +96,8 @@ Plane<uint8_t> MaskOf(const Setup& setup, const RecoverOptions& options,
                       PlaneView<const uint16_t> white,
                       PlaneView<const uint16_t> black) {
   const int w = setup.camera.width, h = setup.camera.height;
-  Plane<uint8_t> mask(w, h, 255);
-  if (!white.empty()) {
+  Plane<uint8_t> mask;  // empty: every pixel
+  if (!white.empty() && options.mask != MaskMode::kAll) {
     Plane<float> level(w, h);
     for (int y = 0; y < h; ++y)
       for (int x = 0; x < w; ++x)
@@ -112,6 +112,7 @@ Plane<uint8_t> MaskOf(const Setup& setup, const RecoverOptions& options,
             "mask is " + std::to_string(given.width()) + "x" +
                 std::to_string(given.height()) + " but the camera is " +
                 std::to_string(w) + "x" + std::to_string(h));
+    if (mask.empty()) mask = Plane<uint8_t>(w, h, 255);
     for (std::size_t i = 0; i < mask.size(); ++i)
       if (!given.data()[i]) mask.data()[i] = 0;
   }
@@ -183,8 +184,9 @@ void RejectSpillByWhiteFrame(const LightGrid& grid, const SurfacePoints& points,
   RejectSpill(grid, r->setup, points, level.View(), options, &r->lights);
 }
 
-// Leaves no light where `mask` is 0.
+// Leaves no light where `mask` is 0 (an empty mask: every pixel may).
 void MaskLights(const Plane<uint8_t>& mask, LightMap* lights) {
+  if (mask.empty()) return;
   for (std::size_t i = 0; i < mask.size(); ++i)
     if (!mask.data()[i]) lights->light.data()[i] = -1;
   std::erase_if(lights->refined, [&](const LightMap::Refined& f) {
@@ -220,7 +222,7 @@ void RecoverLightGrid(std::vector<Plane<uint16_t>>* images,
     RejectSpillByWhiteFrame(grid, points, white, black, options.spill, &r);
   }
   r.normals = NormalsFromLights(grid, points, r.lights);
-  r.screen_points = ScreenPointsByTracing(r.setup, points, r.normals);
+  r.screen_points = ScreenPointsFromLights(grid, r.lights, r.normals);
   if (options.diffuse_fallback) {
     // Decoding subtracted black in place; codify read the raw images.
     const bool subtracted = r.method == RecoveryMethod::kDecode;
@@ -353,7 +355,7 @@ Recovery RecoverCapture(const fs::path& dir, const RecoverOptions& options) {
     RejectSpillByWhiteFrame(grid, points, white.View(), black.View(),
                             options.spill, &r);
     r.normals = NormalsFromLights(grid, points, r.lights);
-    r.screen_points = ScreenPointsByTracing(r.setup, points, r.normals);
+    r.screen_points = ScreenPointsFromLights(grid, r.lights, r.normals);
     if (options.filter)
       r.normals = BilateralFilterNormals(r.normals, options.bilateral);
     return r;
@@ -426,8 +428,8 @@ void LinearisePhotos(const DisplayResponse& response, const std::string& where,
           // Linear between the table's steps.
           const int k = std::min(static_cast<int>(t), kSteps - 1);
           const float a = t - k;
-          p(x, y) = static_cast<uint16_t>(
-              std::lround((1 - a) * lut[k] + a * lut[k + 1]));
+          p(x, y) = static_cast<uint16_t>((1 - a) * lut[k] + a * lut[k + 1] +
+                                          0.5f);
         }
       }
     }

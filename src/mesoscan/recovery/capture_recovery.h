@@ -81,7 +81,8 @@ struct Recovery {
   double lcd_falloff = 0;
   // With refine_height: the height (mm above the base plane) used last.
   Plane<float> height;
-  // 255 where a pixel could get a normal (PixelMask and the mask images).
+  // 255 where a pixel could get a normal (PixelMask and the mask images);
+  // empty where every pixel could.
   Plane<uint8_t> mask;
   // The screen point each normal came from (before filtering).
   ScreenPointMap screen_points;

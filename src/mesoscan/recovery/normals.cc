@@ -225,6 +225,29 @@ ScreenPointMap ScreenPointsFromPositions(const Setup& setup,
   return out;
 }
 
+ScreenPointMap ScreenPointsFromLights(const LightGrid& grid,
+                                      const LightMap& map,
+                                      const NormalMap& normals) {
+  ScreenPointMap out(normals.width(), normals.height());
+  ParallelFor(0, normals.height(), [&](long y0, long y1) {
+    for (long y = y0; y < y1; ++y)
+      for (int x = 0; x < normals.width(); ++x) {
+        const int light = map.light(x, static_cast<int>(y));
+        if (light < 0 || !HasNormal(normals(x, static_cast<int>(y)))) continue;
+        out.point(x, static_cast<int>(y)) = grid.Position(light).cast<float>();
+        out.screen(x, static_cast<int>(y)) =
+            static_cast<uint8_t>(grid.ScreenOf(light) + 1);
+      }
+  });
+  for (const LightMap::Refined& r : map.refined) {
+    Eigen::Vector3d position;
+    if (map.light.data()[r.pixel] >= 0 && HasNormal(normals.data()[r.pixel]) &&
+        grid.PositionAt(r.column, r.row, &position))
+      out.point.data()[r.pixel] = position.cast<float>();
+  }
+  return out;
+}
+
 ScreenPointMap ScreenPointsByTracing(const Setup& setup,
                                      const SurfacePoints& points,
                                      const NormalMap& normals) {

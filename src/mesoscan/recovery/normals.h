@@ -82,8 +82,14 @@ struct ScreenPointMap {
 ScreenPointMap ScreenPointsFromPositions(const Setup& setup,
                                          const PhaseMap& map,
                                          const NormalMap& normals);
-// By tracing each normal's mirror ray from its base-plane point: for the
-// light-grid methods, whose normals point at the decoded light.
+// From decoded lights (the light-grid methods): the light's block centre,
+// or the map's continuous position where it has one, where `normals` has a
+// normal.
+ScreenPointMap ScreenPointsFromLights(const LightGrid& grid,
+                                      const LightMap& map,
+                                      const NormalMap& normals);
+// By tracing each normal's mirror ray from its base-plane point (the screen
+// point a normal implies; for ground truth).
 ScreenPointMap ScreenPointsByTracing(const Setup& setup,
                                      const SurfacePoints& points,
                                      const NormalMap& normals);
