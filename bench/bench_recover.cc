@@ -22,18 +22,24 @@ namespace mesoscan::bench {
 namespace {
 namespace fs = std::filesystem;
 
+// The manifest of a capture folder `d` of `model`'s pattern_NNNN.png files.
+CaptureManifest PatternManifest(const fs::path& d, const Model& model) {
+  CaptureManifest m;
+  m.model = d / "model.xml";
+  m.setup = d / "setup.json";
+  for (int j = 0; j < model.num_patterns(); ++j) {
+    char name[32];
+    std::snprintf(name, sizeof(name), "pattern_%04d.png", j);
+    m.images.push_back(d / name);
+  }
+  return m;
+}
+
 const fs::path& CaptureDir() {
   static const fs::path dir = [] {
     const fs::path d = fs::temp_directory_path() / "mesoscan_bench_recover";
     const Model model = CreateModel(ModelType::kGray, 64, 64);
-    CaptureManifest m;
-    m.model = d / "model.xml";
-    m.setup = d / "setup.json";
-    for (int j = 0; j < model.num_patterns(); ++j) {
-      char name[32];
-      std::snprintf(name, sizeof(name), "pattern_%04d.png", j);
-      m.images.push_back(d / name);
-    }
+    CaptureManifest m = PatternManifest(d, model);
     if (fs::exists(d / "manifest.json")) return d;  // made by an earlier run
     fs::create_directories(d);
     WriteSetup(m.setup, ThesisCameraSetup());
@@ -64,14 +70,7 @@ const fs::path& PhaseCaptureDir() {
     model.phase.cycles = true;
     model.phase.value_min = 50;
     model.Check();
-    CaptureManifest m;
-    m.model = d / "model.xml";
-    m.setup = d / "setup.json";
-    for (int j = 0; j < model.num_patterns(); ++j) {
-      char name[32];
-      std::snprintf(name, sizeof(name), "pattern_%04d.png", j);
-      m.images.push_back(d / name);
-    }
+    CaptureManifest m = PatternManifest(d, model);
     m.black = d / "black.png";
     m.white = d / "white.png";
     if (fs::exists(d / "manifest.json")) return d;  // made by an earlier run

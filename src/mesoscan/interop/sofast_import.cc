@@ -571,23 +571,7 @@ SofastImport ImportSofast(const SofastFiles& files,
   Plane<uint8_t> lit(width, height, 0);
   for (std::size_t i = 0; i < level.size(); ++i)
     lit.data()[i] = level.data()[i] > outline_level ? 255 : 0;
-  {
-    cv::Mat m(height, width, CV_8U, lit.data());
-    std::vector<std::vector<cv::Point>> contours;
-    cv::findContours(m.clone(), contours, cv::RETR_EXTERNAL,
-                     cv::CHAIN_APPROX_NONE);
-    if (!contours.empty()) {
-      const auto largest = std::max_element(
-          contours.begin(), contours.end(), [](const auto& a, const auto& b) {
-            return cv::contourArea(a) < cv::contourArea(b);
-          });
-      cv::Mat filled = cv::Mat::zeros(m.size(), CV_8U);
-      cv::drawContours(filled, contours,
-                       static_cast<int>(largest - contours.begin()), 255,
-                       cv::FILLED);
-      cv::bitwise_and(m, filled, m);
-    }
-  }
+  KeepLargestRegion(&lit);
   Eigen::Vector2d centroid = Eigen::Vector2d::Zero();
   double lit_count = 0;
   for (int y = 0; y < height; ++y)

@@ -51,12 +51,17 @@ Plane<uint8_t> PixelMask(PlaneView<const float> level, double noise,
     for (int x = 0; x < level.width; ++x)
       mask(x, y) = level(x, y) > threshold ? 255 : 0;
   if (mode == MaskMode::kLit) return mask;
-  // The largest region, its holes filled, and of it the lit pixels.
-  cv::Mat m(mask.height(), mask.width(), CV_8U, mask.data());
+  KeepLargestRegion(&mask);
+  return mask;
+}
+
+void KeepLargestRegion(Plane<uint8_t>* mask) {
+  // The largest outer contour, filled, and of it the pixels that were set.
+  cv::Mat m(mask->height(), mask->width(), CV_8U, mask->data());
   std::vector<std::vector<cv::Point>> contours;
   cv::findContours(m.clone(), contours, cv::RETR_EXTERNAL,
                    cv::CHAIN_APPROX_NONE);
-  if (contours.empty()) return mask;
+  if (contours.empty()) return;
   const auto largest = std::max_element(
       contours.begin(), contours.end(), [](const auto& a, const auto& b) {
         return cv::contourArea(a) < cv::contourArea(b);
@@ -66,7 +71,6 @@ Plane<uint8_t> PixelMask(PlaneView<const float> level, double noise,
                    static_cast<int>(largest - contours.begin()), 255,
                    cv::FILLED);
   cv::bitwise_and(m, filled, m);
-  return mask;
 }
 
 }  // namespace mesoscan

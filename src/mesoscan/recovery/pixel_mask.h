@@ -31,4 +31,8 @@ constexpr double kLitSigmas = 4;
 Plane<uint8_t> PixelMask(PlaneView<const float> level, double noise,
                          MaskMode mode);
 
+// Clears every nonzero pixel of `mask` outside its largest region (holes in
+// it stay as they are).
+void KeepLargestRegion(Plane<uint8_t>* mask);
+
 }  // namespace mesoscan
