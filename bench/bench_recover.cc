@@ -7,8 +7,8 @@
 
 #include <cmath>
 #include <cstdio>
-#include <random>
 #include <filesystem>
+#include <random>
 
 #include "bench/bench_common.h"
 #include "mesoscan/geometry/default_setups.h"
@@ -59,7 +59,8 @@ const fs::path& CaptureDir() {
 // table describes.
 const fs::path& PhaseCaptureDir() {
   static const fs::path dir = [] {
-    const fs::path d = fs::temp_directory_path() / "mesoscan_bench_recover_phase";
+    const fs::path d =
+        fs::temp_directory_path() / "mesoscan_bench_recover_phase";
     Setup setup = ThesisCameraSetup();
     for (int v = 0; v <= 255; v += 15) {
       setup.response.values.push_back(v);
@@ -93,8 +94,9 @@ const fs::path& PhaseCaptureDir() {
           for (int j = 0; j < n; ++j) {
             const int a = PhasePatternOf(model, j).axis;
             const double w = PhaseWeight(axes[a], model, j, u[a]);
-            const double v = model.phase.value_min +
-                             (model.phase.value_max - model.phase.value_min) * w;
+            const double v =
+                model.phase.value_min +
+                (model.phase.value_max - model.phase.value_min) * w;
             images[j](x, y) = static_cast<uint16_t>(
                 std::lround(b + g * setup.response.ShareOfValue(v)));
           }

@@ -2,9 +2,8 @@
 // one-line errors for bad input.
 #include <gtest/gtest.h>
 
-#include <cmath>
-
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <filesystem>
 #include <thread>
@@ -296,10 +295,10 @@ TEST(CliTest, MeasureDisplayProfileFeedsModelAndCapture) {
   EXPECT_DOUBLE_EQ(shown.phase.gamma, 1);
   EXPECT_DOUBLE_EQ(shown.phase.value_min, 40);
   EXPECT_EQ(shown.phase.direction[1], -1);
-  EXPECT_EQ(Mesoscan({"model", "create", "--type", "PHASESHIFT", "--periods",
-                      "0.9", "--cycles", "--direction", "2,1", "--out",
-                      d + "/bad.xml"}),
-            1);
+  EXPECT_EQ(
+      Mesoscan({"model", "create", "--type", "PHASESHIFT", "--periods", "0.9",
+                "--cycles", "--direction", "2,1", "--out", d + "/bad.xml"}),
+      1);
   EXPECT_EQ(Mesoscan({"model", "create", "--type", "PHASESHIFT", "--linear",
                       "--gamma", "2.2", "--out", d + "/bad.xml"}),
             1);
@@ -496,8 +495,7 @@ TEST(CliTest, BadInputExitsNonZeroAndWritesNothing) {
 }
 
 TEST(CliTest, ImportSofastThenRecoverWithDefaults) {
-  const fs::path data =
-      fs::path(MESOSCAN_SHARED_DATA) / "opencsp-sofast-facet";
+  const fs::path data = fs::path(MESOSCAN_SHARED_DATA) / "opencsp-sofast-facet";
   if (!fs::exists(data)) GTEST_SKIP() << "no shared data";
   const fs::path dir = FreshTempDir("cli_sofast");
   const std::string d = dir.string(), s = data.string();

@@ -5,9 +5,9 @@
 #include "mesoscan/cli/options.h"
 #include "mesoscan/evaluation/metrics.h"
 #include "mesoscan/interop/sofast_compare.h"
-#include "mesoscan/util/error.h"
 #include "mesoscan/io/image_io.h"
 #include "mesoscan/io/normal_map_io.h"
+#include "mesoscan/util/error.h"
 
 namespace mesoscan {
 
@@ -44,9 +44,9 @@ int RunEvaluate(int argc, char** argv) {
       FinishRecoverOptions(flags, &recover);
       std::printf("%s\n", FormatSofastHeader().c_str());
       for (const std::string& expected : sofast)
-        std::printf("%s\n",
-                    FormatSofastRow(CompareWithSofast(capture, expected, recover))
-                        .c_str());
+        std::printf("%s\n", FormatSofastRow(
+                                CompareWithSofast(capture, expected, recover))
+                                .c_str());
       return 0;
     }
     Require(!normals.empty() && !truth.empty(), "evaluate",

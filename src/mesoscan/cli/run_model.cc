@@ -56,8 +56,9 @@ int RunModel(int argc, char** argv) {
     std::vector<double> periods_y, values, origin, direction;
     bool cycles = false, linear = false;
     create
-        ->add_option("--periods-y", periods_y,
-                     "PHASESHIFT: the y axis's own periods (default: --periods)")
+        ->add_option(
+            "--periods-y", periods_y,
+            "PHASESHIFT: the y axis's own periods (default: --periods)")
         ->delimiter(',');
     create->add_flag("--cycles", cycles,
                      "PHASESHIFT: periods are cycles across the desktop's "
@@ -104,8 +105,8 @@ int RunModel(int argc, char** argv) {
       gamma = ReadDisplayProfile(profile_path).gamma;
     }
     if (linear) {
-      Require(create->count("--gamma") == 0 && profile_path.empty(),
-              "--linear", "means gamma 1: give no --gamma or --display-profile");
+      Require(create->count("--gamma") == 0 && profile_path.empty(), "--linear",
+              "means gamma 1: give no --gamma or --display-profile");
       gamma = 1;
     }
     if (model_type == ModelType::kPhaseShift) {

@@ -209,7 +209,8 @@ double AmplitudeNoise(const Model& model,
   const int width = patterns[0].width, height = patterns[0].height;
   const int steps = model.phase.steps;
   // A period's mean, in units of white - black above black.
-  const double mean_share = model.phase.Light(0) + 0.5 * model.phase.FullContrast();
+  const double mean_share =
+      model.phase.Light(0) + 0.5 * model.phase.FullContrast();
   const bool by_mean = steps == 3;
   if (by_mean && white.empty()) return 0;
   const int step = std::max(
@@ -286,7 +287,8 @@ double CoarseContrastReference(
       }
     }
   if (contrasts.empty()) return 1;
-  auto at = contrasts.begin() + static_cast<long>(0.95 * (contrasts.size() - 1));
+  auto at =
+      contrasts.begin() + static_cast<long>(0.95 * (contrasts.size() - 1));
   std::nth_element(contrasts.begin(), at, contrasts.end());
   return std::min(1.0, *at);
 }
@@ -452,9 +454,9 @@ PhaseMap DecodePhaseShift(
   const double amplitude_noise = AmplitudeNoise(
       model, patterns, cos_d, sin_d, black, white, options.min_white);
   PhaseMap map(width, height);
-  map.coarse_contrast_reference = CoarseContrastReference(
-      model, patterns, cos_d, sin_d, axes, black, white, mask,
-      options.min_white);
+  map.coarse_contrast_reference =
+      CoarseContrastReference(model, patterns, cos_d, sin_d, axes, black, white,
+                              mask, options.min_white);
   // The diffuse-light test counts against the capture's best contrast.
   PhaseDecodeOptions effective = options;
   effective.min_coarse_contrast *= map.coarse_contrast_reference;
@@ -483,20 +485,20 @@ PhaseMap DecodePhaseShift(
             r[i] = 2.0 / steps * std::sqrt(ps.c * ps.c + ps.s * ps.s);
             if (a == 0 && f == coarsest) mean_coarse = ps.sum / steps - b;
           }
-        const double level = white.empty() ? mean_coarse / mean_share
-                                            : white(x, y) * kScale - b;
+        const double level =
+            white.empty() ? mean_coarse / mean_share : white(x, y) * kScale - b;
         map.white(x, y) = static_cast<float>(std::max(0.0, level));
         if (level < options.min_white) continue;
         ++lit_rows[y];
         for (double& v : r) v /= 0.5 * level * full_contrast;
         const double amplitude_level = level * full_contrast;
         const AxisResult ax = DecodeAxis(
-            axes[0].periods, w.data(), r.data(), amplitude_level,
-            min_amplitude, amplitude_noise, axes[0].extent, effective, &scratch);
-        const AxisResult ay = DecodeAxis(
-            axes[1].periods, w.data() + nfs[0], r.data() + nfs[0],
-            amplitude_level, min_amplitude, amplitude_noise, axes[1].extent,
-            effective, &scratch);
+            axes[0].periods, w.data(), r.data(), amplitude_level, min_amplitude,
+            amplitude_noise, axes[0].extent, effective, &scratch);
+        const AxisResult ay =
+            DecodeAxis(axes[1].periods, w.data() + nfs[0], r.data() + nfs[0],
+                       amplitude_level, min_amplitude, amplitude_noise,
+                       axes[1].extent, effective, &scratch);
         low_rows[y] += ax.low_coarse_contrast || ay.low_coarse_contrast;
         if (!std::isfinite(ax.position) || !std::isfinite(ay.position))
           continue;

@@ -75,7 +75,8 @@ void DisplayResponse::Check(const std::string& where) const {
               "display response values must increase");
       Require(light[i] > light[i - 1], where,
               "display response is not monotonic: light falls or stays at "
-              "value " + std::to_string(values[i]));
+              "value " +
+                  std::to_string(values[i]));
     }
   }
 }
@@ -207,8 +208,8 @@ std::optional<Eigen::Vector2d> Screen::Trace(const Eigen::Vector3d& origin,
     Eigen::Matrix<double, 3, 2> j;
     j.col(0) = d_fx - d_fx.dot(u) * u;
     j.col(1) = d_fy - d_fy.dot(u) * u;
-    const Eigen::Vector2d step = (j.transpose() * j).ldlt().solve(
-        -j.transpose() * r);
+    const Eigen::Vector2d step =
+        (j.transpose() * j).ldlt().solve(-j.transpose() * r);
     if (!step.allFinite()) return std::nullopt;
     f += step;
     if (step.norm() < 1e-12) {
@@ -304,10 +305,13 @@ Setup ReadSetup(const fs::path& path) {
           s.at("camera_from_screen"), where, w + " camera_from_screen");
       if (s.contains("shape")) {
         const json& sh = s["shape"];
-        screen.shape.nx = static_cast<int>(Number(sh.at("nx"), where, w + " shape nx"));
-        screen.shape.ny = static_cast<int>(Number(sh.at("ny"), where, w + " shape ny"));
+        screen.shape.nx =
+            static_cast<int>(Number(sh.at("nx"), where, w + " shape nx"));
+        screen.shape.ny =
+            static_cast<int>(Number(sh.at("ny"), where, w + " shape ny"));
         const json& pts = sh.at("points_mm");
-        Require(pts.is_array() && screen.shape.nx >= 2 && screen.shape.ny >= 2 &&
+        Require(pts.is_array() && screen.shape.nx >= 2 &&
+                    screen.shape.ny >= 2 &&
                     pts.size() == static_cast<std::size_t>(screen.shape.nx) *
                                       screen.shape.ny,
                 where,
@@ -325,7 +329,8 @@ Setup ReadSetup(const fs::path& path) {
                 std::string("display_response ") + key + " must be a list");
         for (const json& v : column)
           (key[0] == 'v' ? setup.response.values : setup.response.light)
-              .push_back(Number(v, where, std::string("display_response ") + key));
+              .push_back(
+                  Number(v, where, std::string("display_response ") + key));
       }
     }
     Require(j.contains("sample"), where, "missing 'sample'");

@@ -37,10 +37,10 @@ ScreenShape BentShape(const Screen& s, double bulge_mm, int n) {
   for (int j = 0; j < n; ++j)
     for (int i = 0; i < n; ++i) {
       const double fx = double(i) / (n - 1), fy = double(j) / (n - 1);
-      shape.points.emplace_back(fx * s.width_px * s.pixel_pitch_mm.x(),
-                                fy * s.height_px * s.pixel_pitch_mm.y(),
-                                -bulge_mm * std::sin(M_PI * fx) *
-                                    std::sin(M_PI * fy));
+      shape.points.emplace_back(
+          fx * s.width_px * s.pixel_pitch_mm.x(),
+          fy * s.height_px * s.pixel_pitch_mm.y(),
+          -bulge_mm * std::sin(M_PI * fx) * std::sin(M_PI * fy));
     }
   return shape;
 }
@@ -50,8 +50,9 @@ TEST(SetupTest, ShapedScreensTraceBackToTheirPoints) {
   const Screen flat = s.screens[1];
   // A flat grid is the flat screen: the same points and hits.
   s.screens[1].shape = BentShape(flat, 0, 5);
-  EXPECT_TRUE(s.screens[1].PointInCamera(333.3, 777.7).isApprox(
-      flat.PointInCamera(333.3, 777.7), 1e-12));
+  EXPECT_TRUE(s.screens[1]
+                  .PointInCamera(333.3, 777.7)
+                  .isApprox(flat.PointInCamera(333.3, 777.7), 1e-12));
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> ux(1, flat.width_px - 1),
       uy(1, flat.height_px - 1), jitter(-20, 20);
@@ -89,8 +90,8 @@ TEST(SetupTest, ShapesAndResponsesRoundTripThroughJson) {
   EXPECT_FALSE(back.screens[1].HasShape());
   EXPECT_EQ(back.screens[0].shape.nx, 4);
   for (std::size_t i = 0; i < s.screens[0].shape.points.size(); ++i)
-    EXPECT_TRUE(back.screens[0].shape.points[i].isApprox(
-        s.screens[0].shape.points[i]));
+    EXPECT_TRUE(
+        back.screens[0].shape.points[i].isApprox(s.screens[0].shape.points[i]));
   EXPECT_EQ(back.response.values, s.response.values);
   EXPECT_EQ(back.response.light, s.response.light);
 }

@@ -168,8 +168,8 @@ void Model::Check(const std::string& where) const {
                       "pixels");
       Require(std::isfinite(phase.origin[axis]), where,
               "phase origin (" + name + ") must be a number");
-      Require(phase.direction[axis] == 1 || phase.direction[axis] == -1,
-              where, "phase direction (" + name + ") must be 1 or -1");
+      Require(phase.direction[axis] == 1 || phase.direction[axis] == -1, where,
+              "phase direction (" + name + ") must be 1 or -1");
     }
     Require(phase.value_min >= 0 && phase.value_max <= 255 &&
                 phase.value_min < phase.value_max,

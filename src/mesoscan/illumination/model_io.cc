@@ -228,15 +228,15 @@ void WriteModel(const fs::path& path, const Model& model) {
     add("name", model.name);
     add("type", ModelTypeName(model.type));
     add("periods", numbers(c.periods));
-    if (c.cycles)
-      root.child("periods").append_attribute("unit") = "cycles";
+    if (c.cycles) root.child("periods").append_attribute("unit") = "cycles";
     if (!c.periods_y.empty()) add("periods_y", numbers(c.periods_y));
     add("steps", std::to_string(c.steps));
     add("gamma", numbers({c.gamma}));
     if (c.origin[0] != 0 || c.origin[1] != 0 || c.direction[0] != 1 ||
         c.direction[1] != 1) {
       add("origin", numbers({c.origin[0], c.origin[1]}));
-      add("direction", numbers({double(c.direction[0]), double(c.direction[1])}));
+      add("direction",
+          numbers({double(c.direction[0]), double(c.direction[1])}));
     }
     if (c.value_min != 0 || c.value_max != 255)
       add("values", numbers({c.value_min, c.value_max}));

@@ -172,10 +172,8 @@ TEST(PhaseShiftModelTest, BadShownModelsAreRejectedNamingTheFile) {
            "1 or -1");
   rejected("<direction>-1 1</direction>", "<direction>1</direction>",
            "two numbers");
-  rejected("<values>50 230</values>", "<values>230 50</values>",
-           "value range");
-  rejected("<values>50 230</values>", "<values>0 300</values>",
-           "value range");
+  rejected("<values>50 230</values>", "<values>230 50</values>", "value range");
+  rejected("<values>50 230</values>", "<values>0 300</values>", "value range");
   rejected("unit=\"cycles\"", "unit=\"mm\"", "pixels or cycles");
   rejected("<origin>0.25 1</origin>", "<origin>x 1</origin>", "not a number");
   rejected("<periods_y>0.9 7.5</periods_y>", "<periods_y>0.9 -1</periods_y>",

@@ -33,8 +33,8 @@ Hdf5File::Hdf5File(const std::filesystem::path& path) : path_(path) {
   }
   Require(is_hdf5, path.string(), "not an HDF5 file (or truncated)");
   try {
-    impl_ = std::make_unique<Impl>(
-        Impl{H5::H5File(path.string(), H5F_ACC_RDONLY)});
+    impl_ =
+        std::make_unique<Impl>(Impl{H5::H5File(path.string(), H5F_ACC_RDONLY)});
   } catch (const H5::Exception& e) {
     throw InputError(path.string() + ": cannot open as HDF5 (" +
                      e.getDetailMsg() + "); truncated?");
@@ -93,8 +93,8 @@ std::vector<T> ReadNumeric(const H5::H5File& file, const std::string& where,
 
 }  // namespace
 
-std::vector<double> Hdf5File::ReadDoubles(const std::string& dataset,
-                                          std::vector<std::size_t>* dims) const {
+std::vector<double> Hdf5File::ReadDoubles(
+    const std::string& dataset, std::vector<std::size_t>* dims) const {
   Require(Has(dataset), Where(dataset), "missing dataset");
   return ReadNumeric<double>(impl_->file, Where(dataset), dataset,
                              H5::PredType::NATIVE_DOUBLE, dims);

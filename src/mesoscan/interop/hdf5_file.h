@@ -22,8 +22,9 @@ class Hdf5File {
   const std::filesystem::path& path() const { return path_; }
   bool Has(const std::string& dataset) const;
   // A numeric dataset converted to double, C order; `dims` gets its shape.
-  std::vector<double> ReadDoubles(const std::string& dataset,
-                                  std::vector<std::size_t>* dims = nullptr) const;
+  std::vector<double> ReadDoubles(
+      const std::string& dataset,
+      std::vector<std::size_t>* dims = nullptr) const;
   // A numeric dataset of 8-bit unsigned values.
   std::vector<uint8_t> ReadBytes(const std::string& dataset,
                                  std::vector<std::size_t>* dims) const;

@@ -19,7 +19,8 @@ const char kFacet[] = "DataSofastCalculation/facet/facet_000/";
 
 double Quantile(std::vector<double> v, double q) {
   if (v.empty()) return NAN;
-  const std::size_t k = std::min(v.size() - 1, static_cast<std::size_t>(q * v.size()));
+  const std::size_t k =
+      std::min(v.size() - 1, static_cast<std::size_t>(q * v.size()));
   std::nth_element(v.begin(), v.begin() + k, v.end());
   return v[k];
 }
@@ -47,14 +48,15 @@ std::vector<double> Read(const Hdf5File& file, const std::string& name,
 }
 
 // Angles (mrad) between `normals` and the reference normals of `pixels`.
-std::vector<double> NormalErrors(const NormalMap& normals,
-                                 const std::vector<long>& pixels,
-                                 const std::vector<Eigen::Vector3d>& reference) {
+std::vector<double> NormalErrors(
+    const NormalMap& normals, const std::vector<long>& pixels,
+    const std::vector<Eigen::Vector3d>& reference) {
   std::vector<double> out;
   for (std::size_t k = 0; k < pixels.size(); ++k) {
     const Eigen::Vector3f n = normals.data()[pixels[k]];
     if (!HasNormal(n)) continue;
-    const double c = std::clamp(n.cast<double>().normalized().dot(reference[k]), -1.0, 1.0);
+    const double c =
+        std::clamp(n.cast<double>().normalized().dot(reference[k]), -1.0, 1.0);
     out.push_back(1000 * std::acos(c));
   }
   return out;
@@ -79,11 +81,11 @@ SofastComparison CompareWithSofast(const fs::path& capture_dir,
       std::string(kFacet) + "CalculationImageProcessingFacet/mask_processed";
   std::vector<std::size_t> dims;
   const std::vector<double> mask = file.ReadDoubles(mask_name, &dims);
-  Require(dims.size() == 2 && dims[0] == static_cast<std::size_t>(h) &&
-              dims[1] == static_cast<std::size_t>(w),
-          file.Where(mask_name),
-          "is not the capture's " + std::to_string(w) + "x" +
-              std::to_string(h));
+  Require(
+      dims.size() == 2 && dims[0] == static_cast<std::size_t>(h) &&
+          dims[1] == static_cast<std::size_t>(w),
+      file.Where(mask_name),
+      "is not the capture's " + std::to_string(w) + "x" + std::to_string(h));
   std::vector<long> pixels;
   std::vector<uint8_t> reference(mask.size(), 0);
   for (std::size_t i = 0; i < mask.size(); ++i)
@@ -93,16 +95,18 @@ SofastComparison CompareWithSofast(const fs::path& capture_dir,
     }
   const std::size_t n = pixels.size();
   c.reference_pixels = static_cast<long>(n);
-  const std::string geometry = std::string(kFacet) + "CalculationDataGeometryFacet/";
+  const std::string geometry =
+      std::string(kFacet) + "CalculationDataGeometryFacet/";
   const std::vector<double> fractions =
       Read(file, geometry + "v_screen_points_fractional_screens", 2 * n);
-  const std::vector<double> slopes =
-      Read(file, std::string(kFacet) + "SlopeSolverData/slopes_facet_xy", 2 * n);
+  const std::vector<double> slopes = Read(
+      file, std::string(kFacet) + "SlopeSolverData/slopes_facet_xy", 2 * n);
   const std::vector<double> align =
       Read(file, std::string(kFacet) + "SlopeSolverData/trans_alignment", 16);
   const Eigen::Matrix3d r_cam_optic = RotationOfVector(
       Read(file, geometry + "SpatialOrientation/r_cam_optic", 3));
-  const std::vector<double> v_optic = Read(file, geometry + "SpatialOrientation/v_cam_optic_cam", 3);
+  const std::vector<double> v_optic =
+      Read(file, geometry + "SpatialOrientation/v_cam_optic_cam", 3);
   Eigen::Matrix3d t_align;
   for (int r = 0; r < 3; ++r)
     for (int k = 0; k < 3; ++k) t_align(r, k) = align[r * 4 + k];
@@ -125,10 +129,12 @@ SofastComparison CompareWithSofast(const fs::path& capture_dir,
   const Model model = ReadModel(manifest.model);
   auto recover = [&](const Setup& s) {
     std::vector<Plane<uint16_t>> images;
-    for (const fs::path& p : manifest.images) images.push_back(ReadIntensity(p));
+    for (const fs::path& p : manifest.images)
+      images.push_back(ReadIntensity(p));
     RecoverOptions o = options;
     if (o.mask_image.empty()) o.mask_image = manifest.mask;
-    return RecoverImages(s, model, std::move(images), ReadIntensity(manifest.black),
+    return RecoverImages(s, model, std::move(images),
+                         ReadIntensity(manifest.black),
                          ReadIntensity(manifest.white), o);
   };
   const Recovery own = recover(setup);
@@ -144,15 +150,17 @@ SofastComparison CompareWithSofast(const fs::path& capture_dir,
     if (!HasNormal(own.normals.data()[i])) continue;
     ++c.covered;
     const Eigen::Vector3f mine = own.screen_points.point.data()[i];
-    const Eigen::Vector3d ref = screen.PointInCamera(
-        fractions[k] * screen.width_px, (1 - fractions[n + k]) * screen.height_px);
+    const Eigen::Vector3d ref =
+        screen.PointInCamera(fractions[k] * screen.width_px,
+                             (1 - fractions[n + k]) * screen.height_px);
     screen_mm.push_back((mine.cast<double>() - ref).norm());
   }
   for (std::size_t i = 0; i < reference.size(); ++i)
     c.extra += !reference[i] && HasNormal(own.normals.data()[i]);
   c.screen_median_mm = Quantile(screen_mm, 0.5);
   c.screen_p95_mm = Quantile(screen_mm, 0.95);
-  const std::vector<double> e_theirs = NormalErrors(theirs.normals, pixels, normals);
+  const std::vector<double> e_theirs =
+      NormalErrors(theirs.normals, pixels, normals);
   c.normal_mean_mrad = Mean(e_theirs);
   c.normal_median_mrad = Quantile(e_theirs, 0.5);
   c.normal_p95_mrad = Quantile(e_theirs, 0.95);
@@ -161,7 +169,8 @@ SofastComparison CompareWithSofast(const fs::path& capture_dir,
   c.own_median_mrad = Quantile(e_own, 0.5);
   c.own_p95_mrad = Quantile(e_own, 0.95);
   c.plane_angle_mrad =
-      1000 * std::acos(std::clamp(setup.sample.normal.dot(opencsp.normal), -1.0, 1.0));
+      1000 *
+      std::acos(std::clamp(setup.sample.normal.dot(opencsp.normal), -1.0, 1.0));
   c.plane_offset_mm = opencsp.normal.dot(setup.sample.point - opencsp.point);
   return c;
 }
@@ -180,11 +189,11 @@ std::string FormatSofastRow(const SofastComparison& c) {
   std::snprintf(row, sizeof(row),
                 "| %s | %ld | %.2f | %.2f | %.3f | %.3f | %.4f | %.4f | %.4f | "
                 "%.3f | %.3f | %.3f | %.2f | %.1f |",
-                c.display_model.c_str(), c.reference_pixels, 100 * c.covered / n,
-                100 * c.extra / n, c.screen_median_mm, c.screen_p95_mm,
-                c.normal_mean_mrad, c.normal_median_mrad, c.normal_p95_mrad,
-                c.own_mean_mrad, c.own_median_mrad, c.own_p95_mrad,
-                c.plane_angle_mrad, c.plane_offset_mm);
+                c.display_model.c_str(), c.reference_pixels,
+                100 * c.covered / n, 100 * c.extra / n, c.screen_median_mm,
+                c.screen_p95_mm, c.normal_mean_mrad, c.normal_median_mrad,
+                c.normal_p95_mrad, c.own_mean_mrad, c.own_median_mrad,
+                c.own_p95_mrad, c.plane_angle_mrad, c.plane_offset_mm);
   return row;
 }
 

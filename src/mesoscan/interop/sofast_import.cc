@@ -119,11 +119,10 @@ Display ReadDisplay(const fs::path& path) {
   display.fractions =
       PointsOf(file, std::string(kDisplay) + "xy_screen_fraction", 2);
   const bool three = display.model == "distorted3D";
-  const std::string coords =
-      std::string(kDisplay) + (three ? "xyz_screen_coords" : "xy_screen_coords");
+  const std::string coords = std::string(kDisplay) +
+                             (three ? "xyz_screen_coords" : "xy_screen_coords");
   display.points = PointsOf(file, coords, three ? 3 : 2);
-  Require(display.points.size() == display.fractions.size(),
-          file.Where(coords),
+  Require(display.points.size() == display.fractions.size(), file.Where(coords),
           "has " + std::to_string(display.points.size()) +
               " points but xy_screen_fraction has " +
               std::to_string(display.fractions.size()));
@@ -142,8 +141,8 @@ class ScatteredInterpolant {
     cv::Subdiv2D subdiv(cv::Rect2f(-1, -1, 3, 3));
     std::vector<cv::Point2f> points;
     for (const Eigen::Vector3d& f : fractions) {
-      Require(f.x() > -0.5 && f.x() < 1.5 && f.y() > -0.5 && f.y() < 1.5,
-              where, "screen fractions must lie near [0, 1]");
+      Require(f.x() > -0.5 && f.x() < 1.5 && f.y() > -0.5 && f.y() < 1.5, where,
+              "screen fractions must lie near [0, 1]");
       points.emplace_back(static_cast<float>(f.x()), static_cast<float>(f.y()));
       fractions_.emplace_back(f.x(), f.y());
     }
@@ -277,7 +276,8 @@ std::optional<std::vector<Eigen::Vector2d>> FitQuadrilateral(
     std::vector<cv::Point2f> inliers;
     for (const Eigen::Vector2d& e : near)
       if (std::abs(best_n.dot(e) - best_c) < kInlierPx)
-        inliers.emplace_back(static_cast<float>(e.x()), static_cast<float>(e.y()));
+        inliers.emplace_back(static_cast<float>(e.x()),
+                             static_cast<float>(e.y()));
     cv::Vec4f line;
     cv::fitLine(inliers, line, cv::DIST_L2, 0, 0.01, 0.01);
     const Eigen::Vector2d normal(-line[1], line[0]);
@@ -370,8 +370,8 @@ double OutlineThreshold(const Plane<float>& level) {
   return low_edge + 0.5 * (peak - low_edge);
 }
 
-Plane<uint16_t> Frame(const std::vector<uint8_t>& images, int width,
-                      int height, int frames, int k) {
+Plane<uint16_t> Frame(const std::vector<uint8_t>& images, int width, int height,
+                      int frames, int k) {
   Plane<uint16_t> out(width, height);
   for (int y = 0; y < height; ++y)
     for (int x = 0; x < width; ++x)
@@ -425,16 +425,20 @@ SofastImport ImportSofast(const SofastFiles& files,
   const std::vector<double> periods_y =
       meas.ReadDoubles(prefix + "fringe_periods_y");
   for (const auto* p : {&periods_x, &periods_y})
-    Require(!p->empty() && p->size() <= 16, meas.Where(prefix + "fringe_periods_x/y"),
+    Require(!p->empty() && p->size() <= 16,
+            meas.Where(prefix + "fringe_periods_x/y"),
             "needs 1 to 16 periods per axis");
   std::vector<std::size_t> dims;
   const std::string fringe = prefix + "fringe_images";
   const std::vector<uint8_t> images = meas.ReadBytes(fringe, &dims);
-  Require(dims.size() == 3, meas.Where(fringe), "must be rows x columns x frames");
-  const int height = static_cast<int>(dims[0]), width = static_cast<int>(dims[1]);
+  Require(dims.size() == 3, meas.Where(fringe),
+          "must be rows x columns x frames");
+  const int height = static_cast<int>(dims[0]),
+            width = static_cast<int>(dims[1]);
   const int frames = static_cast<int>(dims[2]);
   constexpr int kSteps = 4;  // SOFAST shows four shifts of pi / 2
-  const int needed = kSteps * static_cast<int>(periods_x.size() + periods_y.size());
+  const int needed =
+      kSteps * static_cast<int>(periods_x.size() + periods_y.size());
   Require(frames == needed, meas.Where(fringe),
           "has " + std::to_string(frames) + " frames but " +
               std::to_string(periods_y.size()) + " y + " +
@@ -510,17 +514,20 @@ SofastImport ImportSofast(const SofastFiles& files,
   }
   Screen screen;
   screen.name = "sofast";
-  screen.width_px = std::max(2, static_cast<int>(std::lround(w_m * kMm / options.pixel_pitch_mm)));
-  screen.height_px = std::max(2, static_cast<int>(std::lround(h_m * kMm / options.pixel_pitch_mm)));
-  screen.pixel_pitch_mm = {w_m * kMm / screen.width_px, h_m * kMm / screen.height_px};
+  screen.width_px = std::max(
+      2, static_cast<int>(std::lround(w_m * kMm / options.pixel_pitch_mm)));
+  screen.height_px = std::max(
+      2, static_cast<int>(std::lround(h_m * kMm / options.pixel_pitch_mm)));
+  screen.pixel_pitch_mm = {w_m * kMm / screen.width_px,
+                           h_m * kMm / screen.height_px};
   const double w_mm = w_m * kMm, h_mm = h_m * kMm;
   // mesoscan screen point -> OpenCSP screen point: (x - W/2, H/2 - y, -z).
   Eigen::Isometry3d sofast_from_screen = Eigen::Isometry3d::Identity();
   sofast_from_screen.linear() = Eigen::Vector3d(1, -1, -1).asDiagonal();
   sofast_from_screen.translation() = Eigen::Vector3d(-w_mm / 2, h_mm / 2, 0);
   const Hdf5File ori(files.orientation);
-  const Eigen::Matrix3d screen_from_camera_rotation =
-      RotationOfVector(Vector3Of(ori, std::string(kOrientation) + "r_cam_screen"));
+  const Eigen::Matrix3d screen_from_camera_rotation = RotationOfVector(
+      Vector3Of(ori, std::string(kOrientation) + "r_cam_screen"));
   const Eigen::Vector3d screen_origin =
       Vector3Of(ori, std::string(kOrientation) + "v_cam_screen_cam") * kMm;
   Eigen::Isometry3d camera_from_sofast = Eigen::Isometry3d::Identity();
@@ -532,8 +539,11 @@ SofastImport ImportSofast(const SofastFiles& files,
                                            files.display.string());
     const int m = options.shape_refine;
     // Nodes every 1 / (10 m) of the screen, at least as fine as the points.
-    const int cells = std::max(2, static_cast<int>(std::ceil(
-                                      std::sqrt(double(display.points.size())))) - 1) * m;
+    const int cells =
+        std::max(2, static_cast<int>(
+                        std::ceil(std::sqrt(double(display.points.size())))) -
+                        1) *
+        m;
     screen.shape.nx = screen.shape.ny = cells + 1;
     const Eigen::Isometry3d screen_from_sofast = sofast_from_screen.inverse();
     for (int j = 0; j <= cells; ++j)
@@ -583,8 +593,9 @@ SofastImport ImportSofast(const SofastFiles& files,
   Require(lit_count >= 16, meas.Where(mask),
           "the white frame lights no region of the image");
   centroid /= lit_count;
-  const std::optional<Eigen::Vector3d> expected = AtDistanceFrom(
-      setup.camera.PixelRay(centroid.x(), centroid.y()), screen_origin, distance);
+  const std::optional<Eigen::Vector3d> expected =
+      AtDistanceFrom(setup.camera.PixelRay(centroid.x(), centroid.y()),
+                     screen_origin, distance);
   Require(expected.has_value(), meas.Where(prefix + "dist_optic_screen"),
           "no point along the lit region's ray lies that far from the screen");
   const Eigen::Vector3d normal =
@@ -629,7 +640,8 @@ SofastImport ImportSofast(const SofastFiles& files,
                 std::to_string(corners.size()) + ")");
     // Expected corners in the image, matched to the lit outline's.
     out.camera_from_facet.translation() = *expected - rotation * centre * kMm;
-    const std::optional<std::vector<Eigen::Vector2d>> found = FitQuadrilateral(lit);
+    const std::optional<std::vector<Eigen::Vector2d>> found =
+        FitQuadrilateral(lit);
     Require(found.has_value(), meas.Where(mask),
             "the lit region is not a quadrilateral, so the facet's corners "
             "cannot be found (import without --facet for an undefined mirror)");
@@ -652,7 +664,8 @@ SofastImport ImportSofast(const SofastFiles& files,
     cv::Mat k_cv(3, 3, CV_64F), d_cv(1, 5, CV_64F);
     for (int r = 0; r < 3; ++r)
       for (int c = 0; c < 3; ++c) k_cv.at<double>(r, c) = setup.camera.K(r, c);
-    for (int i = 0; i < 5; ++i) d_cv.at<double>(0, i) = setup.camera.distortion[i];
+    for (int i = 0; i < 5; ++i)
+      d_cv.at<double>(0, i) = setup.camera.distortion[i];
     cv::Mat rvec, tvec;
     {
       const Eigen::AngleAxisd aa(out.camera_from_facet.linear());
@@ -668,7 +681,8 @@ SofastImport ImportSofast(const SofastFiles& files,
     cv::Rodrigues(rvec, r_cv);
     for (int r = 0; r < 3; ++r)
       for (int c = 0; c < 3; ++c) rotation(r, c) = r_cv.at<double>(r, c);
-    Eigen::Vector3d t(tvec.at<double>(0), tvec.at<double>(1), tvec.at<double>(2));
+    Eigen::Vector3d t(tvec.at<double>(0), tvec.at<double>(1),
+                      tvec.at<double>(2));
     // The measured distance fixes the range, as SOFAST does: scale the
     // facet's position so that its measure point lies `distance` from the
     // screen origin.
@@ -698,7 +712,8 @@ SofastImport ImportSofast(const SofastFiles& files,
         out.facet_mask(x, y) =
             lit(x, y) && InsideConvex(outline, Eigen::Vector2d(x, y)) ? 255 : 0;
   }
-  if (!out.facet_fitted) out.facet_mask = lit.Clone();  // SOFAST's active pixels
+  if (!out.facet_fitted)
+    out.facet_mask = lit.Clone();  // SOFAST's active pixels
   Eigen::Vector3d n = out.camera_from_facet.linear().col(2);
   const Eigen::Vector3d p = out.camera_from_facet * facet_point;
   if (n.dot(p) > 0) n = -n;  // toward the camera
@@ -714,8 +729,7 @@ void WriteSofastCapture(const fs::path& dir, const SofastImport& import) {
   fs::path parent = dir.parent_path();
   if (parent.empty()) parent = ".";
   EnsureDirectory(parent);
-  const fs::path temp =
-      parent / (dir.filename().string() + ".partial-import");
+  const fs::path temp = parent / (dir.filename().string() + ".partial-import");
   fs::remove_all(temp);
   try {
     EnsureDirectory(temp);

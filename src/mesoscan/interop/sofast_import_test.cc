@@ -1,8 +1,7 @@
 #include "mesoscan/interop/sofast_import.h"
 
-#include <gtest/gtest.h>
-
 #include <H5Cpp.h>
+#include <gtest/gtest.h>
 
 #include <cmath>
 #include <fstream>
@@ -47,9 +46,10 @@ TEST(SofastImportTest, DefaultsReproduceOpenCspOnARealFacet) {
     const char* display;
     const char* expected;
   };
-  for (const Case& c : {Case{"display_rectangular.h5", "data_rectangular.h5"},
-                        Case{"display_distorted_2d.h5", "data.h5"},
-                        Case{"display_distorted_3d.h5", "data_distorted_3d.h5"}}) {
+  for (const Case& c :
+       {Case{"display_rectangular.h5", "data_rectangular.h5"},
+        Case{"display_distorted_2d.h5", "data.h5"},
+        Case{"display_distorted_3d.h5", "data_distorted_3d.h5"}}) {
     const fs::path dir = FreshTempDir(std::string("sofast_") + c.display);
     const SofastImport import =
         ImportSofast(Files(d, c.display), SofastImportOptions());
@@ -57,8 +57,8 @@ TEST(SofastImportTest, DefaultsReproduceOpenCspOnARealFacet) {
     EXPECT_EQ(import.patterns.size(), 32u);
     EXPECT_DOUBLE_EQ(import.model.phase.value_min, 50);
     WriteSofastCapture(dir / "cap", import);
-    const SofastComparison r =
-        CompareWithSofast(dir / "cap", d / "expected" / c.expected, RecoverOptions());
+    const SofastComparison r = CompareWithSofast(
+        dir / "cap", d / "expected" / c.expected, RecoverOptions());
     SCOPED_TRACE(FormatSofastRow(r));
     EXPECT_EQ(r.reference_pixels, 7105);
     EXPECT_GE(r.covered, 0.995 * r.reference_pixels);
@@ -118,9 +118,8 @@ class SofastBadInputTest : public ::testing::Test {
  protected:
   void SetUp() override {
     if (!fs::exists(DataDir())) GTEST_SKIP() << "no shared data";
-    dir_ = FreshTempDir(::testing::UnitTest::GetInstance()
-                            ->current_test_info()
-                            ->name());
+    dir_ = FreshTempDir(
+        ::testing::UnitTest::GetInstance()->current_test_info()->name());
     for (const auto& e : fs::directory_iterator(DataDir()))
       if (e.is_regular_file()) {
         fs::copy_file(e.path(), dir_ / e.path().filename());
@@ -181,8 +180,8 @@ TEST_F(SofastBadInputTest, MissingDataset) {
 TEST_F(SofastBadInputTest, FrameCountDoesNotMatchThePeriods) {
   Replace(files_.measurement, "MeasurementSofastFringe/fringe_periods_x", {3},
           {0.9, 3.9, 15.9});
-  ExpectFails({files_.measurement.string(), "fringe_images", "32 frames",
-               "need 28"});
+  ExpectFails(
+      {files_.measurement.string(), "fringe_images", "32 frames", "need 28"});
 }
 
 TEST_F(SofastBadInputTest, MaskImagesDoNotMatchTheFringes) {
@@ -193,24 +192,25 @@ TEST_F(SofastBadInputTest, MaskImagesDoNotMatchTheFringes) {
 
 TEST_F(SofastBadInputTest, ImagesDoNotMatchTheCamera) {
   Replace(files_.camera, "Camera/image_shape_xy", {2}, {200, 154});
-  ExpectFails({files_.measurement.string(), "fringe_images", "203x154",
-               "200x154"});
+  ExpectFails(
+      {files_.measurement.string(), "fringe_images", "203x154", "200x154"});
 }
 
 TEST_F(SofastBadInputTest, DisplayShapeDoesNotMatchItsFractions) {
   files_.display = dir_ / "display_distorted_2d.h5";
   Replace(files_.display, "DisplayShape/xy_screen_coords", {2, 100},
           std::vector<double>(200, 0.5));
-  ExpectFails({files_.display.string(), "xy_screen_coords", "100 points",
-               "121"});
+  ExpectFails(
+      {files_.display.string(), "xy_screen_coords", "100 points", "121"});
 }
 
 TEST_F(SofastBadInputTest, ResponseThatIsNotMonotonic) {
   std::vector<double> camera =
-      Hdf5File(files_.calibration).ReadDoubles("ImageCalibration/camera_values");
+      Hdf5File(files_.calibration)
+          .ReadDoubles("ImageCalibration/camera_values");
   camera[5] = camera[4] - 1;
-  Replace(files_.calibration, "ImageCalibration/camera_values",
-          {camera.size()}, camera);
+  Replace(files_.calibration, "ImageCalibration/camera_values", {camera.size()},
+          camera);
   ExpectFails({files_.calibration.string(), "camera_values", "not monotonic"});
 }
 

@@ -15,9 +15,9 @@ struct CaptureManifest {
   std::filesystem::path model;  // relative to the manifest's folder
   std::filesystem::path setup;  // relative to the manifest's folder
   std::vector<std::filesystem::path> images;
-  std::filesystem::path black;          // optional: all lights off
-  std::filesystem::path white;          // optional: all lights on
-  std::filesystem::path mask;  // optional: 8-bit image, 0 = no normal here
+  std::filesystem::path black;  // optional: all lights off
+  std::filesystem::path white;  // optional: all lights on
+  std::filesystem::path mask;   // optional: 8-bit image, 0 = no normal here
   std::filesystem::path truth_normals;  // optional: simulator ground truth
   std::filesystem::path
       truth_sees_screen;  // optional: 255 where a screen is seen

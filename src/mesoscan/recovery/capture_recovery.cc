@@ -7,9 +7,9 @@
 #include "mesoscan/decoding/single_source.h"
 #include "mesoscan/geometry/light_grid.h"
 #include "mesoscan/illumination/model_io.h"
+#include "mesoscan/illumination/phase_shift.h"
 #include "mesoscan/io/capture_manifest.h"
 #include "mesoscan/io/image_io.h"
-#include "mesoscan/illumination/phase_shift.h"
 #include "mesoscan/io/npy.h"
 #include "mesoscan/recovery/normals.h"
 #include "mesoscan/surface/integrate.h"
@@ -102,8 +102,8 @@ Plane<uint8_t> MaskOf(const Setup& setup, const RecoverOptions& options,
     for (int y = 0; y < h; ++y)
       for (int x = 0; x < w; ++x)
         level(x, y) = float(white(x, y)) - (black.empty() ? 0.f : black(x, y));
-    mask = PixelMask(level.View(),
-                     black.empty() ? 0.0 : FrameNoise(black), options.mask);
+    mask = PixelMask(level.View(), black.empty() ? 0.0 : FrameNoise(black),
+                     options.mask);
   }
   for (const fs::path& path : {capture_mask, options.mask_image}) {
     if (path.empty()) continue;
@@ -428,8 +428,8 @@ void LinearisePhotos(const DisplayResponse& response, const std::string& where,
           // Linear between the table's steps.
           const int k = std::min(static_cast<int>(t), kSteps - 1);
           const float a = t - k;
-          p(x, y) = static_cast<uint16_t>((1 - a) * lut[k] + a * lut[k + 1] +
-                                          0.5f);
+          p(x, y) =
+              static_cast<uint16_t>((1 - a) * lut[k] + a * lut[k + 1] + 0.5f);
         }
       }
     }

@@ -7,12 +7,12 @@
 #include <nlohmann/json.hpp>
 
 #include "mesoscan/geometry/default_setups.h"
+#include "mesoscan/geometry/light_grid.h"
 #include "mesoscan/illumination/model_io.h"
 #include "mesoscan/io/capture_manifest.h"
 #include "mesoscan/io/image_io.h"
 #include "mesoscan/io/normal_map_io.h"
 #include "mesoscan/io/npy.h"
-#include "mesoscan/geometry/light_grid.h"
 #include "mesoscan/simulation/simulated_capture.h"
 #include "mesoscan/util/error.h"
 #include "mesoscan/util/file.h"
@@ -586,8 +586,7 @@ fs::path SimulateShown(const std::string& name, const Setup& setup,
   options.render.footprint_samples = 1;
   options.render.noise_sigma = 0.002;
   const fs::path dir = FreshTempDir(name);
-  WriteSimulatedCapture(dir, setup, model, *MakeBuiltInSample(sample),
-                        options);
+  WriteSimulatedCapture(dir, setup, model, *MakeBuiltInSample(sample), options);
   return dir;
 }
 
@@ -603,7 +602,7 @@ Setup SmallTwoScreens() {
 // renderer's display has).
 Model ShownPhaseModel() {
   Model m = CreatePhaseShiftModel({4096, 256, 32}, 4);
-  m.phase.periods = {0.9, 15, 120};  // 4267, 256 and 32 px of 3840
+  m.phase.periods = {0.9, 15, 120};       // 4267, 256 and 32 px of 3840
   m.phase.periods_y = {0.9, 4.2, 33.75};  // 1200, 257 and 32 px of 1080
   m.phase.cycles = true;
   m.phase.origin[0] = 0.3;
@@ -621,9 +620,9 @@ TEST(PhaseRecoveryTest, ModelsOfWhatWasShownDecodeAsTheDefaultDoes) {
   // directions, separate periods and narrower range change nothing but the
   // contrast, which counts against the range.
   for (const char* sample : {"flat", "bumps"}) {
-    const fs::path dir = SimulateShown(std::string("shown_") + sample,
-                                       SmallTwoScreens(), ShownPhaseModel(),
-                                       sample);
+    const fs::path dir =
+        SimulateShown(std::string("shown_") + sample, SmallTwoScreens(),
+                      ShownPhaseModel(), sample);
     const Recovery r = RecoverCapture(dir, RecoverOptions());
     double mean, coverage;
     Score(dir, r, &mean, &coverage);
@@ -649,9 +648,8 @@ TEST(PhaseRecoveryTest, ScreenPointsAndSlopesAreWrittenForEveryMethod) {
     if (!HasNormal(r.normals.data()[i])) continue;
     ASSERT_NE(r.screen_points.screen.data()[i], 0);
     ASSERT_EQ(r.screen_points.screen.data()[i], expected.screen.data()[i]);
-    distance.push_back((r.screen_points.point.data()[i] -
-                        expected.point.data()[i])
-                           .norm());
+    distance.push_back(
+        (r.screen_points.point.data()[i] - expected.point.data()[i]).norm());
   }
   ASSERT_GT(distance.size(), 1000u);
   std::nth_element(distance.begin(), distance.begin() + distance.size() / 2,
@@ -675,7 +673,8 @@ TEST(PhaseRecoveryTest, ScreenPointsAndSlopesAreWrittenForEveryMethod) {
     EXPECT_NEAR(slopes.values[2 * i + 1], -n.y() / n.z(), 1e-6);
   }
   // A light-grid capture: the screen point is its light's centre.
-  const fs::path gray = SimulateSmall("points_gray", ModelType::kGrayComplements);
+  const fs::path gray =
+      SimulateSmall("points_gray", ModelType::kGrayComplements);
   const Recovery g = RecoverCapture(gray, RecoverOptions());
   const Model model = ReadModel(gray / "model.xml");
   const LightGrid grid(g.setup, model.horizontal_lights, model.vertical_lights);
@@ -686,10 +685,10 @@ TEST(PhaseRecoveryTest, ScreenPointsAndSlopesAreWrittenForEveryMethod) {
     bool refined = false;
     for (const auto& f : g.lights.refined) refined |= f.pixel == long(i);
     if (refined) continue;
-    EXPECT_LT((g.screen_points.point.data()[i].cast<double>() -
-               grid.Position(light))
-                  .norm(),
-              1e-2);
+    EXPECT_LT(
+        (g.screen_points.point.data()[i].cast<double>() - grid.Position(light))
+            .norm(),
+        1e-2);
     ++checked;
   }
   EXPECT_GT(checked, 500);
@@ -721,9 +720,9 @@ TEST(PhaseRecoveryTest, UncompensatedPatternsAreLinearisedByTheResponse) {
   for (const fs::path& p : m.images) patterns.push_back(ReadIntensity(p));
   mesoscan::Setup without = setup;
   without.response = DisplayResponse();
-  const Recovery raw = RecoverImages(without, model, std::move(patterns),
-                                     ReadIntensity(m.black),
-                                     ReadIntensity(m.white), RecoverOptions());
+  const Recovery raw =
+      RecoverImages(without, model, std::move(patterns), ReadIntensity(m.black),
+                    ReadIntensity(m.white), RecoverOptions());
   EXPECT_FALSE(raw.linearised);
   double raw_mean, raw_coverage;
   Score(dir, raw, &raw_mean, &raw_coverage);
@@ -808,7 +807,8 @@ TEST(PhaseRecoveryTest, AMeasuredScreenShapeIsUsedByRendererAndDecoder) {
       RecoverImages(flat, model, std::move(patterns), ReadIntensity(m.black),
                     ReadIntensity(m.white), RecoverOptions());
   // Over the pixels that see the bent screen.
-  NormalMap left_only = as_flat.normals.Clone(), left_shaped = r.normals.Clone();
+  NormalMap left_only = as_flat.normals.Clone(),
+            left_shaped = r.normals.Clone();
   for (std::size_t i = 0; i < r.normals.size(); ++i)
     if (r.screen_points.screen.data()[i] != 1)
       left_only.data()[i] = left_shaped.data()[i] = NoNormal();
@@ -834,7 +834,8 @@ TEST(CaptureRecoveryTest, AMaskImageLimitsTheNormals) {
       if (x < 32) {
         EXPECT_FALSE(HasNormal(masked.normals(x, y)));
       } else {
-        EXPECT_EQ(HasNormal(masked.normals(x, y)), HasNormal(all.normals(x, y)));
+        EXPECT_EQ(HasNormal(masked.normals(x, y)),
+                  HasNormal(all.normals(x, y)));
         kept += HasNormal(masked.normals(x, y));
       }
     }

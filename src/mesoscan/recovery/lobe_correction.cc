@@ -74,11 +74,11 @@ class LobeModel {
       const Screen& sc = setup.screens[s];
       const Eigen::Isometry3d screen_from_camera =
           sc.camera_from_screen.inverse();
-      frames_.push_back(
-          {screen_from_camera.linear(), screen_from_camera.translation(),
-           sc.pixel_pitch_mm.x(), sc.pixel_pitch_mm.y(),
-           double(setup.DesktopOffset(s)), sc.width_px, sc.height_px,
-           sc.HasShape()});
+      frames_.push_back({screen_from_camera.linear(),
+                         screen_from_camera.translation(),
+                         sc.pixel_pitch_mm.x(), sc.pixel_pitch_mm.y(),
+                         double(setup.DesktopOffset(s)), sc.width_px,
+                         sc.height_px, sc.HasShape()});
     }
     const int q = options.lobe_samples;
     for (int k = 0; k < q; ++k) {
@@ -154,8 +154,8 @@ class LobeModel {
           if (f.shaped) {
             // A measured screen shape: the exact (iterative) trace.
             const Screen& sc = setup_.screens[s];
-            const std::optional<Eigen::Vector2d> h = sc.Trace(
-                p, sc.camera_from_screen.linear() * d, &t);
+            const std::optional<Eigen::Vector2d> h =
+                sc.Trace(p, sc.camera_from_screen.linear() * d, &t);
             if (h) {
               hit = true;
               sx = h->x();

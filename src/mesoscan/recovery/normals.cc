@@ -264,8 +264,9 @@ ScreenPointMap ScreenPointsByTracing(const Setup& setup,
         const Eigen::Vector3d r = 2 * nd.dot(v) * nd - v;
         const std::optional<ScreenHit> hit = setup.TraceToScreens(pd, r);
         if (!hit) continue;
-        out.point(x, y) =
-            setup.screens[hit->screen].PointInCamera(hit->sx, hit->sy).cast<float>();
+        out.point(x, y) = setup.screens[hit->screen]
+                              .PointInCamera(hit->sx, hit->sy)
+                              .cast<float>();
         out.screen(x, y) = static_cast<uint8_t>(hit->screen + 1);
       }
     }

@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <optional>
 #include <limits>
+#include <optional>
 #include <random>
 
 #include "mesoscan/util/check.h"
@@ -271,11 +271,11 @@ std::vector<Plane<float>> Renderer::RenderScreenImages(
   std::array<float, 256> lut;
   // The setup's measured response, if it has one, else the options' gamma.
   for (int v = 0; v < 256; ++v)
-    lut[v] = static_cast<float>(
-        setup_.response.empty()
-            ? Emission(v / 255.0)
-            : options_.black_level + (1 - options_.black_level) *
-                                         setup_.response.ShareOfValue(v));
+    lut[v] = static_cast<float>(setup_.response.empty()
+                                    ? Emission(v / 255.0)
+                                    : options_.black_level +
+                                          (1 - options_.black_level) *
+                                              setup_.response.ShareOfValue(v));
   std::vector<Plane<float>> out;
   for (int j = 0; j < m; ++j) out.emplace_back(width_, height_, 0.f);
   const int f = options_.footprint_samples;
@@ -342,9 +342,9 @@ std::vector<Plane<float>> Renderer::RenderScreenImages(
                     tt = static_cast<float>(t);
                   }
                 } else {
-                  hit = HitScreenFrame<float>(o, d, fr.pitch_x, fr.pitch_y,
-                                              fr.width, fr.height, &sx, &sy,
-                                              &tt);
+                  hit =
+                      HitScreenFrame<float>(o, d, fr.pitch_x, fr.pitch_y,
+                                            fr.width, fr.height, &sx, &sy, &tt);
                 }
                 if (hit && tt < best_t) {
                   best = s;
