@@ -529,6 +529,23 @@ TEST(CliTest, ImportSofastThenRecoverWithDefaults) {
                       d + "/r2", "--mask", "biggest"}),
             0);
   EXPECT_FALSE(fs::exists(dir / "r2"));
+  EXPECT_NE(Mesoscan({"recover", "--captures", d + "/capture", "--out",
+                      d + "/r3", "--mask-polygon", "1,2,3"}),
+            0);
+  EXPECT_FALSE(fs::exists(dir / "r3"));
+  // A polygon around the facet's left half: normals only there.
+  ASSERT_EQ(Mesoscan({"recover", "--captures", d + "/capture", "--out",
+                      d + "/r4", "--mask-polygon", "0,0,110,0,110,153,0,153"}),
+            0);
+  const NormalMap left = ReadNormalsNpy(dir / "r4" / "normals.npy");
+  long right = 0, kept = 0;
+  for (int y = 0; y < left.height(); ++y)
+    for (int x = 0; x < left.width(); ++x) {
+      right += x > 110 && HasNormal(left(x, y));
+      kept += HasNormal(left(x, y));
+    }
+  EXPECT_EQ(right, 0);
+  EXPECT_GT(kept, 3000);
 }
 
 }  // namespace

@@ -88,6 +88,10 @@ void AddRecoverOptions(CLI::App* app, RecoverOptions* o, RecoverFlags* f) {
                   "facet), all, or a mask image (nonzero: may); a capture's "
                   "own mask.png always applies")
       ->capture_default_str();
+  app->add_option("--mask-polygon", f->mask_polygon,
+                  "x0,y0,x1,y1,...: only pixels inside this polygon (image "
+                  "pixels) may get a normal")
+      ->delimiter(',');
   app->add_flag("--filter", o->filter, "bilateral-filter the normal map");
   app->add_option("--refine-height", o->refine_height,
                   "phase: integrate, move surface points to that height and "
@@ -203,6 +207,10 @@ void FinishRecoverOptions(const RecoverFlags& f, RecoverOptions* o) {
             "'" + f.mask + "' is neither lit, largest, all nor an image file");
     o->mask_image = f.mask;
   }
+  Require(f.mask_polygon.size() % 2 == 0, "--mask-polygon", "needs x,y pairs");
+  o->mask_polygon.clear();
+  for (std::size_t i = 0; i + 1 < f.mask_polygon.size(); i += 2)
+    o->mask_polygon.emplace_back(f.mask_polygon[i], f.mask_polygon[i + 1]);
   o->Check();
 }
 

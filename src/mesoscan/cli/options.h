@@ -2,6 +2,8 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <string>
+#include <vector>
 
 #include "mesoscan/acquisition/rig.h"
 #include "mesoscan/recovery/capture_recovery.h"
@@ -29,7 +31,8 @@ struct RecoverFlags {
   bool no_spill_rejection = false;
   bool no_black = false;
   bool no_lobe_correction = false;
-  std::string mask = "lit";  // lit, largest, all, or a mask image
+  std::string mask = "lit";          // lit, largest, all, or a mask image
+  std::vector<double> mask_polygon;  // x0,y0,x1,y1,... image pixels
 };
 void AddRecoverOptions(CLI::App* app, RecoverOptions* o, RecoverFlags* flags);
 void FinishRecoverOptions(const RecoverFlags& flags, RecoverOptions* o);

@@ -116,6 +116,12 @@ Plane<uint8_t> MaskOf(const Setup& setup, const RecoverOptions& options,
     for (std::size_t i = 0; i < mask.size(); ++i)
       if (!given.data()[i]) mask.data()[i] = 0;
   }
+  if (!options.mask_polygon.empty()) {
+    if (mask.empty()) mask = Plane<uint8_t>(w, h, 255);
+    const Plane<uint8_t> inside = PolygonMask(options.mask_polygon, w, h);
+    for (std::size_t i = 0; i < mask.size(); ++i)
+      if (!inside.data()[i]) mask.data()[i] = 0;
+  }
   return mask;
 }
 
@@ -290,6 +296,10 @@ RecoveryMethod ParseRecoveryMethod(const std::string& name) {
 }
 
 void RecoverOptions::Check() const {
+  Require(mask_polygon.empty() || mask_polygon.size() >= 3, "--mask-polygon",
+          "needs at least 3 points");
+  for (const Eigen::Vector2d& p : mask_polygon)
+    Require(p.allFinite(), "--mask-polygon", "has a non-finite point");
   threshold.Check();
   codify.Check();
   phase.Check();

@@ -58,6 +58,9 @@ struct RecoverOptions {
   // `mask_image` (nonzero: may) narrow it further.
   MaskMode mask = MaskMode::kLit;
   std::filesystem::path mask_image;
+  // A polygon in image pixels (x, y; pixel centres at integers): only the
+  // pixels whose centre lies inside may get a normal. Empty: none.
+  std::vector<Eigen::Vector2d> mask_polygon;
   void Check() const;
 };
 

@@ -840,6 +840,16 @@ TEST(CaptureRecoveryTest, AMaskImageLimitsTheNormals) {
       }
     }
   EXPECT_GT(kept, 200);
+  // The same half as a polygon: pixel centres x >= 32 (31.5 .. 63.5).
+  RecoverOptions polygon;
+  polygon.mask_polygon = {
+      {31.5, -0.5}, {63.5, -0.5}, {63.5, 47.5}, {31.5, 47.5}};
+  const Recovery by_polygon = RecoverCapture(dir, polygon);
+  for (std::size_t i = 0; i < masked.normals.size(); ++i)
+    EXPECT_EQ(HasNormal(by_polygon.normals.data()[i]),
+              HasNormal(masked.normals.data()[i]));
+  polygon.mask_polygon.resize(2);
+  EXPECT_THROW(RecoverCapture(dir, polygon), InputError);
   // A mask of another size is refused, naming it.
   WriteGray8(dir / "small.png", Plane<uint8_t>(32, 24, 255));
   o.mask_image = dir / "small.png";

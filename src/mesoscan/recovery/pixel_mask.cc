@@ -55,6 +55,25 @@ Plane<uint8_t> PixelMask(PlaneView<const float> level, double noise,
   return mask;
 }
 
+Plane<uint8_t> PolygonMask(const std::vector<Eigen::Vector2d>& polygon,
+                           int width, int height) {
+  Plane<uint8_t> out(width, height, 0);
+  const std::size_t n = polygon.size();
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x) {
+      bool inside = false;
+      for (std::size_t i = 0, j = n - 1; i < n; j = i++) {
+        const Eigen::Vector2d& a = polygon[i];
+        const Eigen::Vector2d& b = polygon[j];
+        if ((a.y() > y) != (b.y() > y) &&
+            x < (b.x() - a.x()) * (y - a.y()) / (b.y() - a.y()) + a.x())
+          inside = !inside;
+      }
+      out(x, y) = inside ? 255 : 0;
+    }
+  return out;
+}
+
 void KeepLargestRegion(Plane<uint8_t>* mask) {
   // The largest outer contour, filled, and of it the pixels that were set.
   cv::Mat m(mask->height(), mask->width(), CV_8U, mask->data());

@@ -3,8 +3,10 @@
 // gives.
 #pragma once
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "mesoscan/util/image.h"
 
@@ -30,6 +32,11 @@ double FrameNoise(PlaneView<const uint16_t> frame);
 constexpr double kLitSigmas = 4;
 Plane<uint8_t> PixelMask(PlaneView<const float> level, double noise,
                          MaskMode mode);
+
+// 255 where a pixel centre (x, y) of a width x height image lies inside
+// `polygon` (image pixels, any winding; even-odd rule), else 0.
+Plane<uint8_t> PolygonMask(const std::vector<Eigen::Vector2d>& polygon,
+                           int width, int height);
 
 // Clears every nonzero pixel of `mask` outside its largest region (holes in
 // it stay as they are).
