@@ -108,10 +108,6 @@ void AddRecoverOptions(CLI::App* app, RecoverOptions* o, RecoverFlags* f) {
                   "phase: ... and at least this many times the amplitude "
                   "noise estimated from the capture (0: off)")
       ->capture_default_str();
-  app->add_option("--min-amplitude", o->phase.min_amplitude,
-                  "phase: smallest amplitude a period needs, fraction of full "
-                  "scale")
-      ->capture_default_str();
   app->add_option("--min-modulation", o->phase.min_modulation,
                   "phase: a period counts when its contrast is at least this "
                   "share of the best period's")
@@ -144,21 +140,12 @@ void AddRecoverOptions(CLI::App* app, RecoverOptions* o, RecoverFlags* f) {
                   "share of the brightest around it (3x3 blocks of 1/16 of the "
                   "image side; 0: off)")
       ->capture_default_str();
-  app->add_option("--edge-window", o->phase.edge_window,
-                  "phase: ... among neighbours within this many pixels")
-      ->capture_default_str();
   app->add_flag("--no-lobe-correction", f->no_lobe_correction,
                 "phase: report glossy lobes' decoded centroids instead of the "
                 "fitted mirror points");
   app->add_option("--lobe-min-blur", o->lobe.min_blur,
                   "phase: lobes narrower than this (sigma, screen pixels) are "
                   "not corrected")
-      ->capture_default_str();
-  app->add_option("--lobe-samples", o->lobe.lobe_samples,
-                  "phase: traced lobe directions per axis")
-      ->capture_default_str();
-  app->add_option("--lobe-iterations", o->lobe.iterations,
-                  "phase: fixed-point steps of the lobe fit")
       ->capture_default_str();
   app->add_option("--lobe-max-residual", o->lobe.max_residual,
                   "phase: reject lobes whose fit misses the decoded position "

@@ -361,8 +361,6 @@ void PhaseDecodeOptions::Check() const {
           "min coarse contrast must be in [0, 1]");
   Require(noise_factor >= 0 && noise_factor <= 100, w,
           "noise factor must be 0 to 100");
-  Require(min_amplitude >= 0 && min_amplitude < 1, w,
-          "min amplitude must be in [0, 1)");
   Require(min_modulation > 0 && min_modulation <= 1, w,
           "min modulation must be in (0, 1]");
   Require(trusted_modulation >= min_modulation && trusted_modulation <= 1, w,
@@ -460,8 +458,8 @@ PhaseMap DecodePhaseShift(
   // The diffuse-light test counts against the capture's best contrast.
   PhaseDecodeOptions effective = options;
   effective.min_coarse_contrast *= map.coarse_contrast_reference;
-  const double min_amplitude =
-      std::max(options.min_amplitude, options.noise_factor * amplitude_noise);
+  // The amplitude floor is the capture's own noise.
+  const double min_amplitude = options.noise_factor * amplitude_noise;
   // 1: decoded within the edge margin, to be tested against its neighbours.
   Plane<uint8_t> near_edge(width, height, 0);
   constexpr double kScale = 1.0 / 65535.0;

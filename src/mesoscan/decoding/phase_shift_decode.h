@@ -19,14 +19,12 @@ namespace mesoscan {
 struct PhaseDecodeOptions {
   double min_white = 0.01;       // white - black below this (fraction of full
                                  // scale): no highlight
-  double min_modulation = 0.2;   // a period counts when its contrast is at
-                                 // least this share of the best period's
-  double min_amplitude = 0.003;  // ... and its amplitude at least this
-                                 // (fraction of full scale: above noise)
-  double noise_factor = 4;  // ... and at least this many times the capture's
-                            // amplitude noise (estimated from the fits'
-                            // residuals; pure noise exceeds 4 sigma in 3e-4
-                            // of the fits); 0: off
+  double min_modulation = 0.2;  // a period counts when its contrast is at
+                                // least this share of the best period's
+  double noise_factor = 4;  // ... and its amplitude at least this many times
+                            // the capture's amplitude noise (estimated from
+                            // the fits' residuals; pure noise exceeds 4 sigma
+                            // in 3e-4 of the fits); 0: off
   // A period of at least half the desktop needs this share of the best
   // contrast the capture shows under such periods (its 95th percentile over
   // the lit pixels, at most a full swing): below it, diffuse light from the

@@ -162,17 +162,20 @@ void RecoverPhaseShift(const std::vector<PlaneView<const uint16_t>>& images,
   const int w = r.setup.camera.width, h = r.setup.camera.height;
   r.confidence = Plane<float>(w, h, 0.f);
   r.gloss = Plane<float>(w, h, std::numeric_limits<float>::quiet_NaN());
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) {
-      if (!HasNormal(r.normals(x, y))) continue;
-      if (!r.diffuse.empty() && r.diffuse(x, y)) continue;
-      r.confidence(x, y) = std::clamp(r.positions.modulation(x, y), 0.f, 1.f);
-      r.gloss(x, y) =
-          !exponent.empty() && std::isfinite(exponent(x, y))
-              ? exponent(x, y)
-              : GlossFromBlur(r.setup, points(x, y), r.positions.x(x, y),
-                              r.positions.y(x, y), r.positions.blur(x, y));
-    }
+  ParallelFor(0, h, [&](long y0, long y1) {
+    for (int y = static_cast<int>(y0); y < y1; ++y)
+      for (int x = 0; x < w; ++x) {
+        if (!HasNormal(r.normals(x, y))) continue;
+        if (!r.diffuse.empty() && r.diffuse(x, y)) continue;
+        r.confidence(x, y) =
+            std::clamp(r.positions.modulation(x, y), 0.f, 1.f);
+        r.gloss(x, y) =
+            !exponent.empty() && std::isfinite(exponent(x, y))
+                ? exponent(x, y)
+                : GlossFromBlur(r.setup, points(x, y), r.positions.x(x, y),
+                                r.positions.y(x, y), r.positions.blur(x, y));
+      }
+  });
 }
 
 // Spill rejection against the white frame's level (white - black) for the
