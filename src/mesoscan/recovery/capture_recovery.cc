@@ -167,8 +167,7 @@ void RecoverPhaseShift(const std::vector<PlaneView<const uint16_t>>& images,
       for (int x = 0; x < w; ++x) {
         if (!HasNormal(r.normals(x, y))) continue;
         if (!r.diffuse.empty() && r.diffuse(x, y)) continue;
-        r.confidence(x, y) =
-            std::clamp(r.positions.modulation(x, y), 0.f, 1.f);
+        r.confidence(x, y) = std::clamp(r.positions.modulation(x, y), 0.f, 1.f);
         r.gloss(x, y) =
             !exponent.empty() && std::isfinite(exponent(x, y))
                 ? exponent(x, y)
@@ -429,19 +428,28 @@ void LinearisePhotos(const DisplayResponse& response, const std::string& where,
     lut[k] = static_cast<uint16_t>(
         std::lround(65535.0 * response.ValueOfShare(double(k) / kSteps) / 255));
   const int w = black->width(), h = black->height();
+  // Row by row: each pixel's offset and scale once, then each photo's row
+  // in one contiguous pass.
   ParallelFor(0, h, [&](long y0, long y1) {
+    std::vector<float> offset(w), scale(w);
     for (long yl = y0; yl < y1; ++yl) {
       const int y = static_cast<int>(yl);
+      const uint16_t* b = black->Row(y);
+      const uint16_t* wh = white->Row(y);
       for (int x = 0; x < w; ++x) {
-        const float b = (*black)(x, y);
-        const float range = float((*white)(x, y)) - b;
-        const float scale = range > 0 ? kSteps / range : 0.f;
-        for (Plane<uint16_t>& p : *photos) {
-          const float t = std::clamp((p(x, y) - b) * scale, 0.f, float(kSteps));
+        const float range = float(wh[x]) - float(b[x]);
+        scale[x] = range > 0 ? kSteps / range : 0.f;
+        offset[x] = b[x];
+      }
+      for (Plane<uint16_t>& photo : *photos) {
+        uint16_t* row = photo.Row(y);
+        for (int x = 0; x < w; ++x) {
+          const float t =
+              std::clamp((row[x] - offset[x]) * scale[x], 0.f, float(kSteps));
           // Linear between the table's steps.
           const int k = std::min(static_cast<int>(t), kSteps - 1);
           const float a = t - k;
-          p(x, y) =
+          row[x] =
               static_cast<uint16_t>((1 - a) * lut[k] + a * lut[k + 1] + 0.5f);
         }
       }
