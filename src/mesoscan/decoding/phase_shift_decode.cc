@@ -15,8 +15,12 @@ namespace {
 
 constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 constexpr double kMinLobePx = 2.0;  // narrower lobes need no edge margin
-// Pixels sampled for the capture-wide statistics (noise, best contrast).
-constexpr double kLatticePixels = 20000;
+// The spacing of the lattice of about 20000 pixels that the capture-wide
+// statistics (noise, best contrast) sample.
+int LatticeStep(int width, int height) {
+  return std::max(1,
+                  static_cast<int>(std::sqrt(double(width) * height / 20000)));
+}
 
 struct AxisResult {
   double position = kNaN;            // desktop pixels
@@ -213,8 +217,7 @@ double AmplitudeNoise(const Model& model,
       model.phase.Light(0) + 0.5 * model.phase.FullContrast();
   const bool by_mean = steps == 3;
   if (by_mean && white.empty()) return 0;
-  const int step = std::max(
-      1, static_cast<int>(std::sqrt(double(width) * height / kLatticePixels)));
+  const int step = LatticeStep(width, height);
   constexpr double kScale = 1.0 / 65535.0;
   std::vector<double> variances;
   for (int y = step / 2; y < height; y += step)
@@ -260,8 +263,7 @@ double CoarseContrastReference(
     double min_white) {
   if (white.empty()) return 1;
   const int width = patterns[0].width, height = patterns[0].height;
-  const int step = std::max(
-      1, static_cast<int>(std::sqrt(double(width) * height / kLatticePixels)));
+  const int step = LatticeStep(width, height);
   const double full = model.phase.FullContrast();
   constexpr double kScale = 1.0 / 65535.0;
   int coarse[2];

@@ -81,28 +81,31 @@ void DisplayResponse::Check(const std::string& where) const {
   }
 }
 
+namespace {
+
+// y at x of the polyline through (xs, ys), xs increasing; clamped to its
+// ends.
+double Interpolate(const std::vector<double>& xs, const std::vector<double>& ys,
+                   double x) {
+  if (x <= xs.front()) return ys.front();
+  if (x >= xs.back()) return ys.back();
+  const std::size_t k = std::upper_bound(xs.begin(), xs.end(), x) - xs.begin();
+  const double a = (x - xs[k - 1]) / (xs[k] - xs[k - 1]);
+  return ys[k - 1] + a * (ys[k] - ys[k - 1]);
+}
+
+}  // namespace
+
 double DisplayResponse::ValueOfShare(double t) const {
   MESO_CHECK(values.size() >= 2);
-  const double target = light.front() + t * (light.back() - light.front());
-  if (target <= light.front()) return values.front();
-  if (target >= light.back()) return values.back();
-  const std::size_t k =
-      std::upper_bound(light.begin(), light.end(), target) - light.begin();
-  const double a = (target - light[k - 1]) / (light[k] - light[k - 1]);
-  return values[k - 1] + a * (values[k] - values[k - 1]);
+  return Interpolate(light, values,
+                     light.front() + t * (light.back() - light.front()));
 }
 
 double DisplayResponse::ShareOfValue(double v) const {
   MESO_CHECK(values.size() >= 2);
-  auto share = [&](double l) {
-    return (l - light.front()) / (light.back() - light.front());
-  };
-  if (v <= values.front()) return 0;
-  if (v >= values.back()) return 1;
-  const std::size_t k =
-      std::upper_bound(values.begin(), values.end(), v) - values.begin();
-  const double a = (v - values[k - 1]) / (values[k] - values[k - 1]);
-  return share(light[k - 1] + a * (light[k] - light[k - 1]));
+  return (Interpolate(values, light, v) - light.front()) /
+         (light.back() - light.front());
 }
 
 void Setup::Check(const std::string& where) const {

@@ -7,6 +7,7 @@
 
 #include "mesoscan/illumination/model_io.h"
 #include "mesoscan/interop/hdf5_file.h"
+#include "mesoscan/interop/sofast_import.h"
 #include "mesoscan/io/capture_manifest.h"
 #include "mesoscan/io/image_io.h"
 #include "mesoscan/util/error.h"
@@ -29,13 +30,6 @@ double Mean(const std::vector<double>& v) {
   double s = 0;
   for (double x : v) s += x;
   return v.empty() ? NAN : s / v.size();
-}
-
-Eigen::Matrix3d RotationOfVector(const std::vector<double>& r) {
-  const Eigen::Vector3d v(r[0], r[1], r[2]);
-  const double angle = v.norm();
-  if (angle < 1e-15) return Eigen::Matrix3d::Identity();
-  return Eigen::AngleAxisd(angle, v / angle).toRotationMatrix();
 }
 
 std::vector<double> Read(const Hdf5File& file, const std::string& name,
@@ -103,8 +97,10 @@ SofastComparison CompareWithSofast(const fs::path& capture_dir,
       file, std::string(kFacet) + "SlopeSolverData/slopes_facet_xy", 2 * n);
   const std::vector<double> align =
       Read(file, std::string(kFacet) + "SlopeSolverData/trans_alignment", 16);
-  const Eigen::Matrix3d r_cam_optic = RotationOfVector(
-      Read(file, geometry + "SpatialOrientation/r_cam_optic", 3));
+  const std::vector<double> r_optic =
+      Read(file, geometry + "SpatialOrientation/r_cam_optic", 3);
+  const Eigen::Matrix3d r_cam_optic =
+      RotationOfVector(Eigen::Vector3d(r_optic[0], r_optic[1], r_optic[2]));
   const std::vector<double> v_optic =
       Read(file, geometry + "SpatialOrientation/v_cam_optic_cam", 3);
   Eigen::Matrix3d t_align;
@@ -125,17 +121,18 @@ SofastComparison CompareWithSofast(const fs::path& capture_dir,
   for (auto& nk : normals)
     if (nk.dot(opencsp.normal) < 0) nk = -nk;
 
-  // Recover as imported (mesoscan's plane), then with OpenCSP's.
+  // Recover as imported (mesoscan's plane), then with OpenCSP's; the files
+  // are read once.
   const Model model = ReadModel(manifest.model);
+  std::vector<Plane<uint16_t>> images;
+  for (const fs::path& p : manifest.images) images.push_back(ReadIntensity(p));
+  const Plane<uint16_t> black = ReadIntensity(manifest.black);
+  const Plane<uint16_t> white = ReadIntensity(manifest.white);
   auto recover = [&](const Setup& s) {
-    std::vector<Plane<uint16_t>> images;
-    for (const fs::path& p : manifest.images)
-      images.push_back(ReadIntensity(p));
-    RecoverOptions o = options;
-    if (o.mask_image.empty()) o.mask_image = manifest.mask;
-    return RecoverImages(s, model, std::move(images),
-                         ReadIntensity(manifest.black),
-                         ReadIntensity(manifest.white), o);
+    std::vector<Plane<uint16_t>> copies;
+    for (const Plane<uint16_t>& image : images) copies.push_back(image.Clone());
+    return RecoverImages(s, model, std::move(copies), black.Clone(),
+                         white.Clone(), options, manifest.mask);
   };
   const Recovery own = recover(setup);
   Setup with_opencsp = setup;
@@ -150,9 +147,10 @@ SofastComparison CompareWithSofast(const fs::path& capture_dir,
     if (!HasNormal(own.normals.data()[i])) continue;
     ++c.covered;
     const Eigen::Vector3f mine = own.screen_points.point.data()[i];
+    const Eigen::Vector2d f =
+        SofastFractions(Eigen::Vector2d(fractions[k], fractions[n + k]));
     const Eigen::Vector3d ref =
-        screen.PointInCamera(fractions[k] * screen.width_px,
-                             (1 - fractions[n + k]) * screen.height_px);
+        screen.PointInCamera(f.x() * screen.width_px, f.y() * screen.height_px);
     screen_mm.push_back((mine.cast<double>() - ref).norm());
   }
   for (std::size_t i = 0; i < reference.size(); ++i)

@@ -30,12 +30,6 @@ const char kDisplay[] = "DisplayShape/";
 const char kOrientation[] = "SpatialOrientation/";
 const char kCalibration[] = "ImageCalibration/";
 
-Eigen::Matrix3d RotationOfVector(const Eigen::Vector3d& r) {
-  const double angle = r.norm();
-  if (angle < 1e-15) return Eigen::Matrix3d::Identity();
-  return Eigen::AngleAxisd(angle, r / angle).toRotationMatrix();
-}
-
 Eigen::Vector3d Vector3Of(const Hdf5File& file, const std::string& dataset) {
   const std::vector<double> v = file.ReadDoubles(dataset);
   Require(v.size() == 3, file.Where(dataset), "must hold 3 numbers");
@@ -382,6 +376,12 @@ Plane<uint16_t> Frame(const std::vector<uint8_t>& images, int width, int height,
 
 }  // namespace
 
+Eigen::Matrix3d RotationOfVector(const Eigen::Vector3d& r) {
+  const double angle = r.norm();
+  if (angle < 1e-15) return Eigen::Matrix3d::Identity();
+  return Eigen::AngleAxisd(angle, r / angle).toRotationMatrix();
+}
+
 void SofastImportOptions::Check() const {
   const std::string w = "import sofast";
   Require(std::isfinite(pixel_pitch_mm) && pixel_pitch_mm > 0, w,
@@ -548,7 +548,8 @@ SofastImport ImportSofast(const SofastFiles& files,
     const Eigen::Isometry3d screen_from_sofast = sofast_from_screen.inverse();
     for (int j = 0; j <= cells; ++j)
       for (int i = 0; i <= cells; ++i) {
-        const Eigen::Vector2d f(double(i) / cells, 1 - double(j) / cells);
+        const Eigen::Vector2d f = SofastFractions(
+            Eigen::Vector2d(double(i) / cells, double(j) / cells));
         screen.shape.points.push_back(screen_from_sofast *
                                       (interpolant.At(f) * kMm));
       }

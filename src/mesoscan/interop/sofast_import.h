@@ -81,6 +81,15 @@ SofastImport ImportSofast(const SofastFiles& files,
 void WriteSofastCapture(const std::filesystem::path& dir,
                         const SofastImport& import);
 
+// The rotation of an OpenCSP rotation vector (axis times angle, radians).
+Eigen::Matrix3d RotationOfVector(const Eigen::Vector3d& r);
+
+// OpenCSP's screen fractions of mesoscan's screen fractions (sx / width,
+// sy / height), and back: the map is its own inverse.
+inline Eigen::Vector2d SofastFractions(const Eigen::Vector2d& f) {
+  return {f.x(), 1 - f.y()};
+}
+
 // SOFAST's display-value range rule on a calibration (values, camera
 // values): with both axes normalised by their maxima, the display value
 // after the last step whose slope is below `min_slope` (the first value

@@ -105,6 +105,12 @@ Plane<uint8_t> MaskOf(const Setup& setup, const RecoverOptions& options,
     mask = PixelMask(level.View(), black.empty() ? 0.0 : FrameNoise(black),
                      options.mask);
   }
+  // Narrows the mask to where `allowed` is nonzero.
+  auto narrow = [&](const Plane<uint8_t>& allowed) {
+    if (mask.empty()) mask = Plane<uint8_t>(w, h, 255);
+    for (std::size_t i = 0; i < mask.size(); ++i)
+      if (!allowed.data()[i]) mask.data()[i] = 0;
+  };
   for (const fs::path& path : {capture_mask, options.mask_image}) {
     if (path.empty()) continue;
     const Plane<uint8_t> given = ReadGray8(path);
@@ -112,16 +118,10 @@ Plane<uint8_t> MaskOf(const Setup& setup, const RecoverOptions& options,
             "mask is " + std::to_string(given.width()) + "x" +
                 std::to_string(given.height()) + " but the camera is " +
                 std::to_string(w) + "x" + std::to_string(h));
-    if (mask.empty()) mask = Plane<uint8_t>(w, h, 255);
-    for (std::size_t i = 0; i < mask.size(); ++i)
-      if (!given.data()[i]) mask.data()[i] = 0;
+    narrow(given);
   }
-  if (!options.mask_polygon.empty()) {
-    if (mask.empty()) mask = Plane<uint8_t>(w, h, 255);
-    const Plane<uint8_t> inside = PolygonMask(options.mask_polygon, w, h);
-    for (std::size_t i = 0; i < mask.size(); ++i)
-      if (!inside.data()[i]) mask.data()[i] = 0;
-  }
+  if (!options.mask_polygon.empty())
+    narrow(PolygonMask(options.mask_polygon, w, h));
   return mask;
 }
 
@@ -270,6 +270,25 @@ RecoveryMethod ResolveMethod(RecoveryMethod requested, const Model& model,
   return method;
 }
 
+// The steps RecoverCapture and RecoverImages share once the pattern images
+// are in memory and `r` has its setup, model, method and mask: linearise the
+// photos where the model and setup call for it, then decode. `where` names
+// the capture in messages.
+void RecoverPatterns(std::vector<Plane<uint16_t>>* images,
+                     Plane<uint16_t>* black, Plane<uint16_t>* white,
+                     const RecoverOptions& options, const std::string& where,
+                     Recovery* r) {
+  if (LinearisesByResponse(r->model, r->setup)) {
+    LinearisePhotos(r->setup.response, where, images, black, white);
+    r->linearised = true;
+  }
+  if (r->model.IsPhaseShift())
+    RecoverPhaseShift(ViewsOf(*images), black->View(), white->View(), options,
+                      r);
+  else
+    RecoverLightGrid(images, black->View(), white->View(), options, r);
+}
+
 }  // namespace
 
 std::string RecoveryMethodName(RecoveryMethod method) {
@@ -373,21 +392,15 @@ Recovery RecoverCapture(const fs::path& dir, const RecoverOptions& options) {
     return r;
   }
   std::vector<Plane<uint16_t>> images = ReadAll(manifest.images, r.setup);
-  if (LinearisesByResponse(r.model, r.setup)) {
-    LinearisePhotos(r.setup.response, where, &images, &black, &white);
-    r.linearised = true;
-  }
-  if (phase)
-    RecoverPhaseShift(ViewsOf(images), black.View(), white.View(), options, &r);
-  else
-    RecoverLightGrid(&images, black.View(), white.View(), options, &r);
+  RecoverPatterns(&images, &black, &white, options, where, &r);
   return r;
 }
 
 Recovery RecoverImages(const Setup& setup, const Model& model,
                        std::vector<Plane<uint16_t>> patterns,
                        Plane<uint16_t> black, Plane<uint16_t> white,
-                       const RecoverOptions& options) {
+                       const RecoverOptions& options,
+                       const fs::path& capture_mask) {
   options.Check();
   MESO_CHECK(static_cast<int>(patterns.size()) == model.num_patterns());
   Recovery r;
@@ -396,17 +409,8 @@ Recovery RecoverImages(const Setup& setup, const Model& model,
   r.method =
       ResolveMethod(options.method, model, false, "patterns", "recover images");
   if (!options.subtract_black) black = Plane<uint16_t>();
-  const Plane<uint16_t>& b = black;
-  r.mask = MaskOf(setup, options, {}, white.View(), b.View());
-  if (LinearisesByResponse(model, setup)) {
-    LinearisePhotos(setup.response, "recover images", &patterns, &black,
-                    &white);
-    r.linearised = true;
-  }
-  if (model.IsPhaseShift())
-    RecoverPhaseShift(ViewsOf(patterns), b.View(), white.View(), options, &r);
-  else
-    RecoverLightGrid(&patterns, b.View(), white.View(), options, &r);
+  r.mask = MaskOf(setup, options, capture_mask, white.View(), black.View());
+  RecoverPatterns(&patterns, &black, &white, options, "recover images", &r);
   return r;
 }
 

@@ -102,10 +102,12 @@ Recovery RecoverCapture(const std::filesystem::path& capture_dir,
 // The same from images in memory (a simulation, the model comparison):
 // `patterns` in the model's order (consumed: decoding subtracts black in
 // place), black and white empty when there are none.
+// `capture_mask` plays manifest.json's "mask" (empty: none).
 Recovery RecoverImages(const Setup& setup, const Model& model,
                        std::vector<Plane<uint16_t>> patterns,
                        Plane<uint16_t> black, Plane<uint16_t> white,
-                       const RecoverOptions& options);
+                       const RecoverOptions& options,
+                       const std::filesystem::path& capture_mask = {});
 
 // True when recovery linearises a capture's photos with the setup's display
 // response: a PHASESHIFT model whose values were not pre-compensated

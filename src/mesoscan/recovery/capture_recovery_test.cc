@@ -4,6 +4,7 @@
 
 #include <functional>
 #include <limits>
+#include <optional>
 #include <nlohmann/json.hpp>
 
 #include "mesoscan/geometry/default_setups.h"
@@ -16,6 +17,7 @@
 #include "mesoscan/simulation/simulated_capture.h"
 #include "mesoscan/util/error.h"
 #include "mesoscan/util/file.h"
+#include "mesoscan/util/parallel.h"
 #include "mesoscan/util/test_util.h"
 
 namespace mesoscan {
@@ -631,6 +633,34 @@ TEST(PhaseRecoveryTest, ModelsOfWhatWasShownDecodeAsTheDefaultDoes) {
     EXPECT_FALSE(r.linearised);
     EXPECT_GT(r.positions.coarse_contrast_reference, 0.95) << sample;
   }
+}
+
+// The screen point each normal implies: its mirror ray from the pixel's
+// base-plane point, traced to the screens.
+ScreenPointMap ScreenPointsByTracing(const Setup& setup,
+                                     const SurfacePoints& points,
+                                     const NormalMap& normals) {
+  ScreenPointMap out(normals.width(), normals.height());
+  ParallelFor(0, normals.height(), [&](long y0, long y1) {
+    for (long yl = y0; yl < y1; ++yl) {
+      const int y = static_cast<int>(yl);
+      for (int x = 0; x < normals.width(); ++x) {
+        const Eigen::Vector3f n = normals(x, y);
+        const Eigen::Vector3f p = points(x, y);
+        if (!HasNormal(n) || !p.allFinite()) continue;
+        const Eigen::Vector3d pd = p.cast<double>(), nd = n.cast<double>();
+        const Eigen::Vector3d v = -pd.normalized();  // toward the camera
+        const Eigen::Vector3d r = 2 * nd.dot(v) * nd - v;
+        const std::optional<ScreenHit> hit = setup.TraceToScreens(pd, r);
+        if (!hit) continue;
+        out.point(x, y) = setup.screens[hit->screen]
+                              .PointInCamera(hit->sx, hit->sy)
+                              .cast<float>();
+        out.screen(x, y) = static_cast<uint8_t>(hit->screen + 1);
+      }
+    }
+  });
+  return out;
 }
 
 TEST(PhaseRecoveryTest, ScreenPointsAndSlopesAreWrittenForEveryMethod) {

@@ -2,7 +2,6 @@
 
 #include <cmath>
 #include <limits>
-#include <optional>
 #include <vector>
 
 #include "mesoscan/util/check.h"
@@ -245,32 +244,6 @@ ScreenPointMap ScreenPointsFromLights(const LightGrid& grid,
         grid.PositionAt(r.column, r.row, &position))
       out.point.data()[r.pixel] = position.cast<float>();
   }
-  return out;
-}
-
-ScreenPointMap ScreenPointsByTracing(const Setup& setup,
-                                     const SurfacePoints& points,
-                                     const NormalMap& normals) {
-  ScreenPointMap out(normals.width(), normals.height());
-  ParallelFor(0, normals.height(), [&](long y0, long y1) {
-    for (long yl = y0; yl < y1; ++yl) {
-      const int y = static_cast<int>(yl);
-      for (int x = 0; x < normals.width(); ++x) {
-        const Eigen::Vector3f n = normals(x, y);
-        const Eigen::Vector3f p = points(x, y);
-        if (!HasNormal(n) || !p.allFinite()) continue;
-        const Eigen::Vector3d pd = p.cast<double>(), nd = n.cast<double>();
-        const Eigen::Vector3d v = -pd.normalized();  // toward the camera
-        const Eigen::Vector3d r = 2 * nd.dot(v) * nd - v;
-        const std::optional<ScreenHit> hit = setup.TraceToScreens(pd, r);
-        if (!hit) continue;
-        out.point(x, y) = setup.screens[hit->screen]
-                              .PointInCamera(hit->sx, hit->sy)
-                              .cast<float>();
-        out.screen(x, y) = static_cast<uint8_t>(hit->screen + 1);
-      }
-    }
-  });
   return out;
 }
 

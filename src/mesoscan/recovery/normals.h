@@ -88,11 +88,6 @@ ScreenPointMap ScreenPointsFromPositions(const Setup& setup,
 ScreenPointMap ScreenPointsFromLights(const LightGrid& grid,
                                       const LightMap& map,
                                       const NormalMap& normals);
-// By tracing each normal's mirror ray from its base-plane point (the screen
-// point a normal implies; for ground truth).
-ScreenPointMap ScreenPointsByTracing(const Setup& setup,
-                                     const SurfacePoints& points,
-                                     const NormalMap& normals);
 
 // Surface slopes dz/dx, dz/dy of each normal in the sample frame
 // (Setup::SampleFromCamera), H x W x 2 interleaved; NaN where none.
