@@ -4,7 +4,9 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <optional>
 
+#include "mesoscan/decoding/photo_linearisation.h"
 #include "mesoscan/illumination/phase_shift.h"
 #include "mesoscan/util/check.h"
 #include "mesoscan/util/error.h"
@@ -30,77 +32,109 @@ struct AxisResult {
   bool low_coarse_contrast = false;  // refused by min_coarse_contrast
 };
 
-// Per-thread buffers of DecodeAxis, so that no pixel allocates.
-struct AxisScratch {
-  std::vector<int> order;
-  std::vector<double> unwrapped;
-  // Consistent candidates: position and worst disagreement (in periods).
-  std::vector<std::pair<double, double>> consistent;
+constexpr int kMaxPeriods = 16;  // per axis (the model's limit)
+
+// What decoding one axis shares between pixels: the periods (desktop
+// pixels, model order), their order from coarse to fine, the extent, and
+// the fades a Gaussian lobe gives each period relative to each coarser one.
+struct AxisPlan {
+  std::vector<double> periods;
+  std::vector<int> coarse_to_fine;
+  double extent = 0;
+  // fade[c * n + f] = 2 pi^2 (1 / P_f^2 - 1 / P_c^2): r_f = r_c exp(-sigma^2
+  // fade) for a lobe of sigma pixels.
+  std::vector<double> fade;
+  explicit AxisPlan(const PhaseAxisOnDesktop& axis)
+      : periods(axis.periods), extent(axis.extent) {
+    const int n = static_cast<int>(periods.size());
+    for (int f = 0; f < n; ++f) coarse_to_fine.push_back(f);
+    std::stable_sort(coarse_to_fine.begin(), coarse_to_fine.end(),
+                     [&](int a, int b) { return periods[a] > periods[b]; });
+    fade.resize(static_cast<std::size_t>(n) * n);
+    for (int c = 0; c < n; ++c)
+      for (int f = 0; f < n; ++f)
+        fade[c * n + f] =
+            2 * M_PI * M_PI *
+            (1 / (periods[f] * periods[f]) - 1 / (periods[c] * periods[c]));
+  }
+};
+
+// What one pixel's axis needs besides its fits: the amplitude level its
+// contrasts are relative to, the capture's amplitude floor and noise.
+struct PixelLevels {
+  double level = 0;            // full-swing amplitude level
+  double min_amplitude = 0;    // the capture's amplitude floor
+  double amplitude_noise = 0;  // the capture's amplitude noise
 };
 
 // One axis of one pixel: wrapped positions w[f] and relative amplitudes
-// r[f] of every period.
-AxisResult DecodeAxis(const std::vector<double>& periods, const double* w,
-                      const double* r, double level, double min_amplitude,
-                      double amplitude_noise, double extent,
-                      const PhaseDecodeOptions& options, AxisScratch* scratch) {
+// r[f] of every period. `consistent` is per-thread scratch.
+AxisResult DecodeAxis(const AxisPlan& plan, const double* w, const double* r,
+                      const PixelLevels& levels,
+                      const PhaseDecodeOptions& options,
+                      std::vector<std::pair<double, double>>* consistent) {
   AxisResult out;
+  const std::vector<double>& periods = plan.periods;
   const int nf = static_cast<int>(periods.size());
   // Levels with contrast, coarse to fine. Contrast counts relative to the
   // best period's: a dielectric's white level is mostly diffuse light.
   const double best_r = *std::max_element(r, r + nf);
-  const double min_r =
-      std::max(options.min_modulation * best_r, min_amplitude / (0.5 * level));
-  std::vector<int>& order = scratch->order;
-  order.clear();
-  for (int f = 0; f < nf; ++f)
-    if (r[f] >= min_r) order.push_back(f);
-  if (order.empty()) return out;
-  std::sort(order.begin(), order.end(),
-            [&](int a, int b) { return periods[a] > periods[b]; });
+  const double min_r = std::max(options.min_modulation * best_r,
+                                levels.min_amplitude / (0.5 * levels.level));
+  int order[kMaxPeriods];
+  int num = 0;
+  for (int f : plan.coarse_to_fine)
+    if (r[f] >= min_r) order[num++] = f;
+  if (num == 0) return out;
   const int coarse = order[0];
   const double pc = periods[coarse];
   // A period of half the desktop or more modulates the diffuse light the
   // whole screen casts, and that light shifts its phase; a highlight alone
   // (any lobe much narrower than the period) keeps nearly full contrast.
-  if (pc >= 0.5 * extent && r[coarse] < options.min_coarse_contrast) {
+  if (pc >= 0.5 * plan.extent && r[coarse] < options.min_coarse_contrast) {
     out.low_coarse_contrast = true;
     return out;
   }
   const int candidates =
-      pc >= extent ? 1 : static_cast<int>(std::ceil(extent / pc)) + 1;
+      pc >= plan.extent ? 1 : static_cast<int>(std::ceil(plan.extent / pc)) + 1;
   // Agreement the chosen place needs, in periods. Among the tens of
   // candidates of a search the loose bound lets a wrong place agree by chance
   // (a footprint that sees two places offers one): there it is the pixel's
   // phase noise (noise_factor sigmas), at least search_disagreement. Rivals
   // are still every candidate within the loose bound.
-  auto tolerance = [&](int f) {
-    if (candidates == 1) return options.max_disagreement;
-    const double phase_sigma =
-        amplitude_noise / (2 * M_PI * std::max(1e-9, r[f] * 0.5 * level));
-    return std::clamp(options.noise_factor * phase_sigma,
-                      options.search_disagreement, options.max_disagreement);
-  };
-  auto& consistent = scratch->consistent;
-  consistent.clear();
+  double tolerance[kMaxPeriods];
+  for (int u = 0; u < num; ++u) {
+    const int f = order[u];
+    if (candidates == 1) {
+      tolerance[u] = options.max_disagreement;
+    } else {
+      const double phase_sigma =
+          levels.amplitude_noise /
+          (2 * M_PI * std::max(1e-9, r[f] * 0.5 * levels.level));
+      tolerance[u] =
+          std::clamp(options.noise_factor * phase_sigma,
+                     options.search_disagreement, options.max_disagreement);
+    }
+  }
+  consistent->clear();
   double best_cost = std::numeric_limits<double>::infinity(), best = kNaN;
   int best_fine = coarse;
   uint32_t best_mask = 0;
   bool best_tight = false;
-  std::vector<double>& unwrapped = scratch->unwrapped;
-  unwrapped.resize(nf);
+  double unwrapped[kMaxPeriods];
   for (int k = candidates == 1 ? 0 : -1; k < candidates; ++k) {
     double x = w[coarse] + k * pc;
-    if (x < -0.5 || x > extent + 0.5) continue;
+    if (x < -0.5 || x > plan.extent + 0.5) continue;
     // Successive unwrapping; the running estimate weighs each level by its
     // precision (amplitude / period)^2. A faint level that disagrees is too
     // fine for this pixel's footprint or lobe: it and finer ones are left
     // out. A contrasty one that disagrees rules the candidate out.
-    double sum_w = 0, sum_wx = 0, cost = 0;
+    double sum_w = 0, sum_wx = 0;
     bool ok = true;
     int used = 0, fine = coarse;
     uint32_t mask = 0;
-    for (int f : order) {
+    for (int u = 0; u < num; ++u) {
+      const int f = order[u];
       const double p = periods[f];
       const double xf = UnwrapNear(w[f], p, x);
       if (sum_w > 0 && std::abs(xf - x) > options.max_disagreement * p) {
@@ -122,16 +156,16 @@ AxisResult DecodeAxis(const std::vector<double>& periods, const double* w,
     if (!ok) continue;
     // In search mode a lone coarse level says nothing about which candidate.
     if (candidates > 1 && used < std::min(3, nf)) continue;
-    double worst = 0;
+    double worst = 0, cost = 0;
     bool tight = true;
     for (int u = 0; u < used; ++u) {
       const int f = order[u];
       const double d = (unwrapped[u] - x) / periods[f];
       cost += r[f] * r[f] * d * d;
       worst = std::max(worst, std::abs(d));
-      tight = tight && std::abs(d) <= tolerance(f);
+      tight = tight && std::abs(d) <= tolerance[u];
     }
-    consistent.push_back({x, worst});
+    consistent->push_back({x, worst});
     if (cost < best_cost) {
       best_cost = cost;
       best = x;
@@ -140,34 +174,32 @@ AxisResult DecodeAxis(const std::vector<double>& periods, const double* w,
       best_tight = tight;
     }
   }
-  if (consistent.empty() || !best_tight || best < 0 || best >= extent)
+  if (consistent->empty() || !best_tight || best < 0 || best >= plan.extent)
     return out;
   // Unique: no other place agrees nearly as well (twice the best's worst
   // disagreement, at least a third of the allowed one).
   double best_worst = 1;
-  for (const auto& c : consistent)
+  for (const auto& c : *consistent)
     if (std::abs(c.first - best) < 1)
       best_worst = std::min(best_worst, c.second);
   const double rival = std::max(2 * best_worst, options.max_disagreement / 3);
-  for (const auto& c : consistent)
+  for (const auto& c : *consistent)
     if (std::abs(c.first - best) >= 1 && c.second < rival) return out;
   out.position = best;
   out.modulation = r[best_fine];
   out.used = best_mask;
   // One lobe must explain every level's contrast (a Gaussian fades as r =
-  // r_c exp(-2 pi^2 sigma^2 (1/P^2 - 1/P_c^2))); a footprint that straddles
-  // two distant screen positions (a crease, an edge) gives contrasts none
-  // does, and the midpoint it decodes to is no normal.
-  if (order.size() >= 2) {
-    const int finest = order.back();
-    auto fade = [&](int f) {
-      return 2 * M_PI * M_PI * (1 / (periods[f] * periods[f]) - 1 / (pc * pc));
-    };
+  // r_c exp(-sigma^2 fade)); a footprint that straddles two distant screen
+  // positions (a crease, an edge) gives contrasts none does, and the
+  // midpoint it decodes to is no normal.
+  const double* fade = &plan.fade[static_cast<std::size_t>(coarse) * nf];
+  if (num >= 2) {
+    const int finest = order[num - 1];
     const double sigma2 =
-        std::log(std::max(1.0, r[coarse] / r[finest])) / fade(finest);
-    for (std::size_t u = 1; u + 1 < order.size(); ++u) {
+        std::log(std::max(1.0, r[coarse] / r[finest])) / fade[finest];
+    for (int u = 1; u + 1 < num; ++u) {
       const int f = order[u];
-      if (std::abs(r[f] - r[coarse] * std::exp(-sigma2 * fade(f))) >
+      if (std::abs(r[f] - r[coarse] * std::exp(-sigma2 * fade[f])) >
           options.lobe_tolerance * best_r)
         return AxisResult{};
     }
@@ -176,21 +208,46 @@ AxisResult DecodeAxis(const std::vector<double>& periods, const double* w,
   return out;
 }
 
-// One period's N-step sums at a pixel, v in fractions of full scale: v cos
-// and v sin (phase and amplitude), v and v^2 (mean and residual).
+// The photos as the decoder reads them: samples in fractions of full scale
+// above 0, or, linearised by the display response, shown value / 255 (black
+// 0, white 1).
+struct Photos {
+  const std::vector<PlaneView<const uint16_t>>& patterns;
+  PlaneView<const uint16_t> black, white;
+  const PhotoLinearisation* linearisation;  // null: photos are linear
+
+  static constexpr double kScale = 1.0 / 65535.0;
+  double Black(int x, int y) const {
+    return black.empty() || linearisation ? 0.0 : black(x, y) * kScale;
+  }
+  // White minus black (white must not be empty).
+  double Level(int x, int y) const {
+    if (linearisation) return white(x, y) > black(x, y) ? 1.0 : 0.0;
+    return white(x, y) * kScale - Black(x, y);
+  }
+  double Sample(int pattern, int x, int y) const {
+    const uint16_t v = patterns[pattern](x, y);
+    if (!linearisation) return v * kScale;
+    float offset, scale;
+    PhotoLinearisation::PixelConstants(black(x, y), white(x, y), &offset,
+                                       &scale);
+    return linearisation->Linearise(v, offset, scale);
+  }
+};
+
+// One period's N-step sums at a pixel: v cos and v sin (phase and
+// amplitude), v and v^2 (mean and residual).
 struct PeriodSums {
   double c = 0, s = 0, sum = 0, sq = 0;
 };
 
-PeriodSums SumPeriod(const Model& model,
-                     const std::vector<PlaneView<const uint16_t>>& patterns,
+PeriodSums SumPeriod(const Model& model, const Photos& photos,
                      const std::vector<double>& cos_d,
                      const std::vector<double>& sin_d, int axis, int f, int x,
                      int y) {
   PeriodSums p;
   for (int k = 0; k < model.phase.steps; ++k) {
-    const double v =
-        patterns[PhasePatternIndex(model, axis, f, k)](x, y) * (1.0 / 65535.0);
+    const double v = photos.Sample(PhasePatternIndex(model, axis, f, k), x, y);
     p.c += v * cos_d[k];
     p.s += v * sin_d[k];
     p.sum += v;
@@ -199,38 +256,193 @@ PeriodSums SumPeriod(const Model& model,
   return p;
 }
 
+// atan2 in float to within 5e-7 radian (a degree-13 odd minimax polynomial
+// on [0, 1] with octant folding), branch-free so that rows vectorise.
+inline float FastAtan2(float y, float x) {
+  const float ax = std::abs(x), ay = std::abs(y);
+  const float hi = std::max(ax, ay), lo = std::min(ax, ay);
+  const float a = lo / std::max(hi, 1e-30f);  // 0 / tiny: 0
+  const float q = a * a;
+  float t = 6.811776485e-03f;
+  t = t * q - 3.360417548e-02f;
+  t = t * q + 7.962363082e-02f;
+  t = t * q - 1.323334076e-01f;
+  t = t * q + 1.980781565e-01f;
+  t = t * q - 3.331736816e-01f;
+  t = t * q + 9.999961117e-01f;
+  t *= a;
+  t = ay > ax ? static_cast<float>(M_PI / 2) - t : t;
+  t = x < 0 ? static_cast<float>(M_PI) - t : t;
+  return y < 0 ? -t : t;
+}
+
+// The row loops of the fits, cloned for AVX2 where the CPU has it.
+#define MESOSCAN_ROW_KERNEL __attribute__((target_clones("avx2", "default")))
+
+// Samples in fractions of full scale.
+MESOSCAN_ROW_KERNEL void ScaleRow(const uint16_t* __restrict row, int n,
+                                  float* __restrict out) {
+  for (int x = 0; x < n; ++x)
+    out[x] = row[x] * static_cast<float>(1.0 / 65535.0);
+}
+
+// One step's samples v into a period's sums.
+MESOSCAN_ROW_KERNEL void AccumulateStep(const float* __restrict v, float ck,
+                                        float sk, int n, float* __restrict c,
+                                        float* __restrict s,
+                                        float* __restrict sum) {
+  for (int x = 0; x < n; ++x) {
+    c[x] += v[x] * ck;
+    s[x] += v[x] * sk;
+    sum[x] += v[x];
+  }
+}
+
+// A period's amplitude and the position its phase shows, folded into [0, p).
+MESOSCAN_ROW_KERNEL void PhaseAndAmplitude(const float* __restrict c,
+                                           const float* __restrict s, int n,
+                                           float to_amplitude, float p,
+                                           float origin, float per_radian,
+                                           float* __restrict wrapped,
+                                           float* __restrict amplitude) {
+  for (int x = 0; x < n; ++x) {
+    amplitude[x] = to_amplitude * std::sqrt(c[x] * c[x] + s[x] * s[x]);
+    float u = origin + per_radian * FastAtan2(s[x], c[x]);
+    u = u < 0 ? u + p : u;
+    wrapped[x] = u >= p ? u - p : u;
+  }
+}
+
+#undef MESOSCAN_ROW_KERNEL
+
+// One row's N-step fits, per thread: for every period (x axis then y),
+// the wrapped desktop position and the amplitude (full-scale units), and the
+// coarsest x period's mean above black.
+class RowFits {
+ public:
+  RowFits(const Model& model, const Photos& photos,
+          const PhaseAxisOnDesktop axes[2], int coarsest)
+      : model_(model), photos_(photos), coarsest_(coarsest) {
+    width_ = photos.patterns[0].width;
+    const int steps = model.phase.steps;
+    for (int k = 0; k < steps; ++k) {
+      cos_.push_back(static_cast<float>(std::cos(2 * M_PI * k / steps)));
+      sin_.push_back(static_cast<float>(std::sin(2 * M_PI * k / steps)));
+    }
+    for (int a = 0; a < 2; ++a)
+      for (int f = 0; f < static_cast<int>(axes[a].periods.size()); ++f) {
+        const double p = axes[a].periods[f];
+        Period q;
+        q.axis = a;
+        q.index = f;
+        q.period = static_cast<float>(p);
+        const double origin =
+            axes[a].origin - std::floor(axes[a].origin / p) * p;
+        q.origin = static_cast<float>(origin);
+        q.per_radian = static_cast<float>(axes[a].direction * p / (2 * M_PI));
+        periods_.push_back(q);
+      }
+    const std::size_t n = periods_.size() * width_;
+    wrapped_.resize(n);
+    amplitude_.resize(n);
+    for (auto* v :
+         {&offset_, &scale_, &base_, &sample_, &c_, &s_, &sum_, &mean_coarse_})
+      v->resize(width_);
+  }
+
+  void Fit(int y) {
+    const int w = width_;
+    const Photos& ph = photos_;
+    if (ph.linearisation) {
+      const uint16_t* b = ph.black.Row(y);
+      const uint16_t* wh = ph.white.Row(y);
+      for (int x = 0; x < w; ++x)
+        PhotoLinearisation::PixelConstants(b[x], wh[x], &offset_[x],
+                                           &scale_[x]);
+    }
+    for (int x = 0; x < w; ++x) base_[x] = static_cast<float>(ph.Black(x, y));
+    const int steps = model_.phase.steps;
+    for (std::size_t i = 0; i < periods_.size(); ++i) {
+      const Period& q = periods_[i];
+      float* c = c_.data();
+      float* s = s_.data();
+      float* sum = sum_.data();
+      std::fill(c, c + w, 0.f);
+      std::fill(s, s + w, 0.f);
+      std::fill(sum, sum + w, 0.f);
+      for (int k = 0; k < steps; ++k) {
+        const uint16_t* row =
+            ph.patterns[PhasePatternIndex(model_, q.axis, q.index, k)].Row(y);
+        float* v = sample_.data();
+        if (ph.linearisation)
+          ph.linearisation->LineariseRow(row, offset_.data(), scale_.data(), w,
+                                         v);
+        else
+          ScaleRow(row, w, v);
+        AccumulateStep(v, cos_[k], sin_[k], w, c, s, sum);
+      }
+      PhaseAndAmplitude(c, s, w, 2.0f / steps, q.period, q.origin, q.per_radian,
+                        wrapped_.data() + i * w, amplitude_.data() + i * w);
+      if (q.axis == 0 && q.index == coarsest_) {
+        const float inv_steps = 1.0f / steps;
+        for (int x = 0; x < w; ++x)
+          mean_coarse_[x] = sum[x] * inv_steps - base_[x];
+      }
+    }
+  }
+
+  int num_periods() const { return static_cast<int>(periods_.size()); }
+  float wrapped(int i, int x) const { return wrapped_[i * width_ + x]; }
+  float amplitude(int i, int x) const { return amplitude_[i * width_ + x]; }
+  float base(int x) const { return base_[x]; }
+  float mean_coarse(int x) const { return mean_coarse_[x]; }
+
+ private:
+  struct Period {
+    int axis = 0, index = 0;
+    float period = 0, origin = 0, per_radian = 0;
+  };
+  const Model& model_;
+  const Photos& photos_;
+  const int coarsest_;
+  int width_ = 0;
+  std::vector<float> cos_, sin_;
+  std::vector<Period> periods_;
+  std::vector<float> offset_, scale_, base_, sample_, c_, s_, sum_,
+      mean_coarse_;
+  std::vector<float> wrapped_, amplitude_;
+};
+
 // Standard deviation of a period's amplitude (fraction of full scale) from
 // noise alone: the median over a lattice of lit pixels of what the N-step
 // fits leave unexplained (N > 3), or, with 3 steps, of how far each
 // period's mean lies from half of white + black, which a sinusoid of full
 // swing has.
-double AmplitudeNoise(const Model& model,
-                      const std::vector<PlaneView<const uint16_t>>& patterns,
+double AmplitudeNoise(const Model& model, const Photos& photos,
                       const std::vector<double>& cos_d,
-                      const std::vector<double>& sin_d,
-                      PlaneView<const uint16_t> black,
-                      PlaneView<const uint16_t> white, double min_white) {
-  const int width = patterns[0].width, height = patterns[0].height;
+                      const std::vector<double>& sin_d, double min_white) {
+  const int width = photos.patterns[0].width;
+  const int height = photos.patterns[0].height;
+  const bool has_white = !photos.white.empty();
   const int steps = model.phase.steps;
   // A period's mean, in units of white - black above black.
   const double mean_share =
       model.phase.Light(0) + 0.5 * model.phase.FullContrast();
   const bool by_mean = steps == 3;
-  if (by_mean && white.empty()) return 0;
+  if (by_mean && !has_white) return 0;
   const int step = LatticeStep(width, height);
-  constexpr double kScale = 1.0 / 65535.0;
   std::vector<double> variances;
   for (int y = step / 2; y < height; y += step)
     for (int x = step / 2; x < width; x += step) {
-      const double b = black.empty() ? 0.0 : black(x, y) * kScale;
-      const double level = white.empty() ? 1.0 : white(x, y) * kScale - b;
-      if (!white.empty() && level < min_white) continue;
+      const double b = photos.Black(x, y);
+      const double level = has_white ? photos.Level(x, y) : 1.0;
+      if (has_white && level < min_white) continue;
       double sum_sq = 0;
       int dof = 0;
       for (int a = 0; a < 2; ++a)
         for (int f = 0; f < model.phase.NumPeriods(a); ++f) {
           const PeriodSums p =
-              SumPeriod(model, patterns, cos_d, sin_d, a, f, x, y);
+              SumPeriod(model, photos, cos_d, sin_d, a, f, x, y);
           const double mean = p.sum / steps;
           if (by_mean) {
             const double d = mean - (b + mean_share * level);
@@ -255,17 +467,17 @@ double AmplitudeNoise(const Model& model,
 // (relative to a full swing of the model's values), at most 1. A real
 // display and camera fall short of their calibration by a few tenths
 // everywhere; diffuse light lowers only the pixels it mixes into.
-double CoarseContrastReference(
-    const Model& model, const std::vector<PlaneView<const uint16_t>>& patterns,
-    const std::vector<double>& cos_d, const std::vector<double>& sin_d,
-    const PhaseAxisOnDesktop axes[2], PlaneView<const uint16_t> black,
-    PlaneView<const uint16_t> white, PlaneView<const uint8_t> mask,
-    double min_white) {
-  if (white.empty()) return 1;
-  const int width = patterns[0].width, height = patterns[0].height;
+double CoarseContrastReference(const Model& model, const Photos& photos,
+                               const std::vector<double>& cos_d,
+                               const std::vector<double>& sin_d,
+                               const PhaseAxisOnDesktop axes[2],
+                               PlaneView<const uint8_t> mask,
+                               double min_white) {
+  if (photos.white.empty()) return 1;
+  const int width = photos.patterns[0].width;
+  const int height = photos.patterns[0].height;
   const int step = LatticeStep(width, height);
   const double full = model.phase.FullContrast();
-  constexpr double kScale = 1.0 / 65535.0;
   int coarse[2];
   for (int a = 0; a < 2; ++a) {
     coarse[a] = static_cast<int>(
@@ -277,13 +489,12 @@ double CoarseContrastReference(
   for (int y = step / 2; y < height; y += step)
     for (int x = step / 2; x < width; x += step) {
       if (!mask.empty() && !mask(x, y)) continue;
-      const double b = black.empty() ? 0.0 : black(x, y) * kScale;
-      const double level = white(x, y) * kScale - b;
+      const double level = photos.Level(x, y);
       if (level < min_white) continue;
       for (int a = 0; a < 2; ++a) {
         if (coarse[a] < 0) continue;
         const PeriodSums p =
-            SumPeriod(model, patterns, cos_d, sin_d, a, coarse[a], x, y);
+            SumPeriod(model, photos, cos_d, sin_d, a, coarse[a], x, y);
         contrasts.push_back(2.0 / model.phase.steps * std::hypot(p.c, p.s) /
                             (0.5 * level * full));
       }
@@ -436,8 +647,16 @@ PhaseMap DecodePhaseShift(
     MESO_CHECK(p.width == width && p.height == height);
   MESO_CHECK(black.empty() || (black.width == width && black.height == height));
   MESO_CHECK(white.empty() || (white.width == width && white.height == height));
+  std::optional<PhotoLinearisation> linearisation;
+  if (options.linearise) {
+    MESO_CHECK(!black.empty() && !white.empty() && !setup.response.empty());
+    linearisation.emplace(setup.response);
+  }
+  const Photos photos{patterns, black, white,
+                      linearisation ? &*linearisation : nullptr};
   const PhaseAxisOnDesktop axes[2] = {PhaseAxisOf(model, setup, 0),
                                       PhaseAxisOf(model, setup, 1)};
+  const AxisPlan plans[2] = {AxisPlan(axes[0]), AxisPlan(axes[1])};
   const int nfs[2] = {model.phase.NumPeriods(0), model.phase.NumPeriods(1)};
   const int steps = model.phase.steps;
   // Contrasts count against what a perfect mirror shows (the value range).
@@ -451,54 +670,51 @@ PhaseMap DecodePhaseShift(
   int coarsest = 0;
   for (int f = 1; f < nfs[0]; ++f)
     if (axes[0].periods[f] > axes[0].periods[coarsest]) coarsest = f;
-  const double amplitude_noise = AmplitudeNoise(
-      model, patterns, cos_d, sin_d, black, white, options.min_white);
+  PixelLevels levels;
+  levels.amplitude_noise =
+      AmplitudeNoise(model, photos, cos_d, sin_d, options.min_white);
   PhaseMap map(width, height);
-  map.coarse_contrast_reference =
-      CoarseContrastReference(model, patterns, cos_d, sin_d, axes, black, white,
-                              mask, options.min_white);
+  map.coarse_contrast_reference = CoarseContrastReference(
+      model, photos, cos_d, sin_d, axes, mask, options.min_white);
   // The diffuse-light test counts against the capture's best contrast.
   PhaseDecodeOptions effective = options;
   effective.min_coarse_contrast *= map.coarse_contrast_reference;
   // The amplitude floor is the capture's own noise.
-  const double min_amplitude = options.noise_factor * amplitude_noise;
+  levels.min_amplitude = options.noise_factor * levels.amplitude_noise;
   // 1: decoded within the edge margin, to be tested against its neighbours.
   Plane<uint8_t> near_edge(width, height, 0);
-  constexpr double kScale = 1.0 / 65535.0;
   std::vector<long> lit_rows(height, 0), low_rows(height, 0);
   ParallelFor(0, height, [&](long y0, long y1) {
-    std::vector<double> w(nfs[0] + nfs[1]), r(nfs[0] + nfs[1]);
-    AxisScratch scratch;
+    RowFits fits(model, photos, axes, coarsest);
+    const int nf = fits.num_periods();
+    std::vector<double> w(nf), r(nf);
+    std::vector<std::pair<double, double>> consistent;
     for (long yl = y0; yl < y1; ++yl) {
       const int y = static_cast<int>(yl);
+      const uint8_t* mask_row = mask.empty() ? nullptr : mask.Row(y);
+      if (mask_row && std::none_of(mask_row, mask_row + width,
+                                   [](uint8_t m) { return m != 0; }))
+        continue;
+      // Per axis and period: N-step least squares phase and amplitude.
+      fits.Fit(y);
       for (int x = 0; x < width; ++x) {
-        if (!mask.empty() && !mask(x, y)) continue;
-        const double b = black.empty() ? 0.0 : black(x, y) * kScale;
-        // Per axis and period: N-step least squares phase and amplitude.
-        double mean_coarse = 0;
-        for (int a = 0; a < 2; ++a)
-          for (int f = 0; f < nfs[a]; ++f) {
-            const PeriodSums ps =
-                SumPeriod(model, patterns, cos_d, sin_d, a, f, x, y);
-            const int i = (a == 0 ? 0 : nfs[0]) + f;
-            w[i] = axes[a].Wrapped(f, std::atan2(ps.s, ps.c));
-            r[i] = 2.0 / steps * std::sqrt(ps.c * ps.c + ps.s * ps.s);
-            if (a == 0 && f == coarsest) mean_coarse = ps.sum / steps - b;
-          }
-        const double level =
-            white.empty() ? mean_coarse / mean_share : white(x, y) * kScale - b;
+        if (mask_row && !mask_row[x]) continue;
+        const double level = white.empty() ? fits.mean_coarse(x) / mean_share
+                                           : photos.Level(x, y);
         map.white(x, y) = static_cast<float>(std::max(0.0, level));
         if (level < options.min_white) continue;
         ++lit_rows[y];
-        for (double& v : r) v /= 0.5 * level * full_contrast;
-        const double amplitude_level = level * full_contrast;
-        const AxisResult ax = DecodeAxis(
-            axes[0].periods, w.data(), r.data(), amplitude_level, min_amplitude,
-            amplitude_noise, axes[0].extent, effective, &scratch);
+        const double to_relative = 1 / (0.5 * level * full_contrast);
+        for (int i = 0; i < nf; ++i) {
+          w[i] = fits.wrapped(i, x);
+          r[i] = fits.amplitude(i, x) * to_relative;
+        }
+        levels.level = level * full_contrast;
+        const AxisResult ax = DecodeAxis(plans[0], w.data(), r.data(), levels,
+                                         effective, &consistent);
         const AxisResult ay =
-            DecodeAxis(axes[1].periods, w.data() + nfs[0], r.data() + nfs[0],
-                       amplitude_level, min_amplitude, amplitude_noise,
-                       axes[1].extent, effective, &scratch);
+            DecodeAxis(plans[1], w.data() + nfs[0], r.data() + nfs[0], levels,
+                       effective, &consistent);
         low_rows[y] += ax.low_coarse_contrast || ay.low_coarse_contrast;
         if (!std::isfinite(ax.position) || !std::isfinite(ay.position))
           continue;

@@ -17,8 +17,8 @@
 namespace mesoscan {
 
 struct PhaseDecodeOptions {
-  double min_white = 0.01;       // white - black below this (fraction of full
-                                 // scale): no highlight
+  double min_white = 0.01;      // white - black below this (fraction of full
+                                // scale): no highlight
   double min_modulation = 0.2;  // a period counts when its contrast is at
                                 // least this share of the best period's
   double noise_factor = 4;  // ... and its amplitude at least this many times
@@ -62,7 +62,11 @@ struct PhaseDecodeOptions {
   // around it: a footprint that mostly reflects no screen (a facet tilted
   // away) decodes the facet that does, maybe not its centre's.
   double min_white_share = 0.7;  // 0: off
-  void Check() const;            // throws InputError
+  // The photos are of patterns shown without pre-compensation: map each
+  // sample through the setup's display response between the pixel's black
+  // and white levels (both needed) before fitting.
+  bool linearise = false;
+  void Check() const;  // throws InputError
 };
 
 struct PhaseMap {
@@ -106,7 +110,12 @@ std::string CoarseContrastWarning(const PhaseMap& map,
 // place nearest the running estimate x, and the weight it gets in that
 // estimate, its precision (contrast / period)^2.
 inline double UnwrapNear(double wrapped, double period, double x) {
-  return wrapped + std::round((x - wrapped) / period) * period;
+  // Nearest whole number of periods, half away from zero (std::round is a
+  // library call on baseline x86-64).
+  const double n = (x - wrapped) / period;
+  return wrapped + static_cast<double>(
+                       static_cast<long long>(n + (n >= 0 ? 0.5 : -0.5))) *
+                       period;
 }
 inline double UnwrapWeight(double contrast, double period) {
   return (contrast / period) * (contrast / period);

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "mesoscan/decoding/photo_linearisation.h"
 #include "mesoscan/decoding/single_source.h"
 #include "mesoscan/geometry/light_grid.h"
 #include "mesoscan/illumination/model_io.h"
@@ -270,6 +271,16 @@ RecoveryMethod ResolveMethod(RecoveryMethod requested, const Model& model,
   return method;
 }
 
+// Throws InputError naming `where` when a capture that the display response
+// linearises lacks its black or white frame.
+void RequireBlackAndWhite(const Plane<uint16_t>& black,
+                          const Plane<uint16_t>& white,
+                          const std::string& where) {
+  Require(!black.empty() && !white.empty(), where,
+          "the setup's display response linearises photos between their "
+          "black and white frames, and the capture lacks one");
+}
+
 // The steps RecoverCapture and RecoverImages share once the pattern images
 // are in memory and `r` has its setup, model, method and mask: linearise the
 // photos where the model and setup call for it, then decode. `where` names
@@ -278,12 +289,20 @@ void RecoverPatterns(std::vector<Plane<uint16_t>>* images,
                      Plane<uint16_t>* black, Plane<uint16_t>* white,
                      const RecoverOptions& options, const std::string& where,
                      Recovery* r) {
+  RecoverOptions effective = options;
   if (LinearisesByResponse(r->model, r->setup)) {
-    LinearisePhotos(r->setup.response, where, images, black, white);
     r->linearised = true;
+    // The decoder linearises as it fits (one pass over the photos); the
+    // diffuse fallback reads the photos themselves, so they change in place.
+    if (options.diffuse_fallback) {
+      LinearisePhotos(r->setup.response, where, images, black, white);
+    } else {
+      RequireBlackAndWhite(*black, *white, where);
+      effective.phase.linearise = true;
+    }
   }
   if (r->model.IsPhaseShift())
-    RecoverPhaseShift(ViewsOf(*images), black->View(), white->View(), options,
+    RecoverPhaseShift(ViewsOf(*images), black->View(), white->View(), effective,
                       r);
   else
     RecoverLightGrid(images, black->View(), white->View(), options, r);
@@ -422,40 +441,25 @@ bool LinearisesByResponse(const Model& model, const Setup& setup) {
 void LinearisePhotos(const DisplayResponse& response, const std::string& where,
                      std::vector<Plane<uint16_t>>* photos,
                      Plane<uint16_t>* black, Plane<uint16_t>* white) {
-  Require(!black->empty() && !white->empty(), where,
-          "the setup's display response linearises photos between their "
-          "black and white frames, and the capture lacks one");
-  // Share of the way from black to white (in 1/4096) -> display value.
-  constexpr int kSteps = 4096;
-  std::vector<uint16_t> lut(kSteps + 1);
-  for (int k = 0; k <= kSteps; ++k)
-    lut[k] = static_cast<uint16_t>(
-        std::lround(65535.0 * response.ValueOfShare(double(k) / kSteps) / 255));
+  RequireBlackAndWhite(*black, *white, where);
+  const PhotoLinearisation linearisation(response);
   const int w = black->width(), h = black->height();
   // Row by row: each pixel's offset and scale once, then each photo's row
   // in one contiguous pass.
   ParallelFor(0, h, [&](long y0, long y1) {
-    std::vector<float> offset(w), scale(w);
+    std::vector<float> offset(w), scale(w), shown(w);
     for (long yl = y0; yl < y1; ++yl) {
       const int y = static_cast<int>(yl);
       const uint16_t* b = black->Row(y);
       const uint16_t* wh = white->Row(y);
-      for (int x = 0; x < w; ++x) {
-        const float range = float(wh[x]) - float(b[x]);
-        scale[x] = range > 0 ? kSteps / range : 0.f;
-        offset[x] = b[x];
-      }
+      for (int x = 0; x < w; ++x)
+        PhotoLinearisation::PixelConstants(b[x], wh[x], &offset[x], &scale[x]);
       for (Plane<uint16_t>& photo : *photos) {
         uint16_t* row = photo.Row(y);
-        for (int x = 0; x < w; ++x) {
-          const float t =
-              std::clamp((row[x] - offset[x]) * scale[x], 0.f, float(kSteps));
-          // Linear between the table's steps.
-          const int k = std::min(static_cast<int>(t), kSteps - 1);
-          const float a = t - k;
-          row[x] =
-              static_cast<uint16_t>((1 - a) * lut[k] + a * lut[k + 1] + 0.5f);
-        }
+        linearisation.LineariseRow(row, offset.data(), scale.data(), w,
+                                   shown.data());
+        for (int x = 0; x < w; ++x)
+          row[x] = static_cast<uint16_t>(65535 * shown[x] + 0.5f);
       }
     }
   });

@@ -299,7 +299,6 @@ Plane<float> CorrectLobeCentres(const Model& model, const Setup& setup,
              model.phase.NumPeriods(1) <= 16);
   const int width = map->x.width(), height = map->x.height();
   MESO_CHECK(points.width() == width && points.height() == height);
-  Plane<float> exponent(width, height, kNaN);
   double falloff = options.lcd_falloff;
   if (falloff < 0) {
     double explained = 0;
@@ -329,6 +328,11 @@ Plane<float> CorrectLobeCentres(const Model& model, const Setup& setup,
       }
     }
   });
+  // A capture without wide lobes (a mirror) has nothing to fit.
+  if (std::none_of(glossy.data(), glossy.data() + glossy.size(),
+                   [](uint8_t g) { return g != 0; }))
+    return Plane<float>();
+  Plane<float> exponent(width, height, kNaN);
   // Fixed-point steps from (tx, ty, n) toward the mirror point whose lobe
   // decodes to the measured place and, unless n is fixed, width. Returns
   // the last step's residual (screen pixels; infinite when a trace failed)

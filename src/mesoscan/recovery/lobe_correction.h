@@ -43,7 +43,8 @@ struct LobeCorrectionOptions {
 
 // Moves `map`'s positions of pixels with lobes of at least min_blur to the
 // fitted mirror points (NaN where the fit fails) and returns the fitted Phong
-// exponent per pixel (NaN where none was fitted). `points`: the surface
+// exponent per pixel (NaN where none was fitted; an empty plane when no
+// pixel has such a lobe). `points`: the surface
 // point of each pixel. `lcd_falloff` (optional) gets the k used.
 Plane<float> CorrectLobeCentres(const Model& model, const Setup& setup,
                                 const SurfacePoints& points,
