@@ -6,6 +6,7 @@
 
 #include "mesoscan/acquisition/exposure.h"
 #include "mesoscan/illumination/patterns.h"
+#include "mesoscan/io/json_file.h"
 #include "mesoscan/util/error.h"
 #include "mesoscan/util/file.h"
 
@@ -142,7 +143,7 @@ void WriteDisplayProfile(const std::filesystem::path& path,
 DisplayProfile ReadDisplayProfile(const std::filesystem::path& path) {
   DisplayProfile p;
   try {
-    const nlohmann::json j = nlohmann::json::parse(ReadTextFile(path));
+    const nlohmann::json j = ReadJsonFile(path);
     p.levels = j.at("levels").get<std::vector<int>>();
     p.response = j.at("response").get<std::vector<double>>();
     p.gamma = j.at("gamma").get<double>();

@@ -17,11 +17,13 @@ namespace {
 
 constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 constexpr double kMinLobePx = 2.0;  // narrower lobes need no edge margin
-// The spacing of the lattice of about 20000 pixels that the capture-wide
-// statistics (noise, best contrast) sample.
+// The capture-wide statistics (noise, best contrast) sample a lattice of
+// about this many pixels: a median or a 95th percentile of 20000 values is
+// good to about 1 %, and costs nothing beside the decoding.
+constexpr double kStatisticsSamples = 20000;
 int LatticeStep(int width, int height) {
-  return std::max(1,
-                  static_cast<int>(std::sqrt(double(width) * height / 20000)));
+  return std::max(1, static_cast<int>(std::sqrt(double(width) * height /
+                                                kStatisticsSamples)));
 }
 
 struct AxisResult {
@@ -41,8 +43,7 @@ struct AxisPlan {
   std::vector<double> periods;
   std::vector<int> coarse_to_fine;
   double extent = 0;
-  // fade[c * n + f] = 2 pi^2 (1 / P_f^2 - 1 / P_c^2): r_f = r_c exp(-sigma^2
-  // fade) for a lobe of sigma pixels.
+  // fade[c * n + f] = GaussianFade(P_c, P_f).
   std::vector<double> fade;
   explicit AxisPlan(const PhaseAxisOnDesktop& axis)
       : periods(axis.periods), extent(axis.extent) {
@@ -53,9 +54,7 @@ struct AxisPlan {
     fade.resize(static_cast<std::size_t>(n) * n);
     for (int c = 0; c < n; ++c)
       for (int f = 0; f < n; ++f)
-        fade[c * n + f] =
-            2 * M_PI * M_PI *
-            (1 / (periods[f] * periods[f]) - 1 / (periods[c] * periods[c]));
+        fade[c * n + f] = GaussianFade(periods[c], periods[f]);
   }
 };
 
@@ -603,33 +602,12 @@ PhaseMap::PhaseMap(int width, int height)
 double LobeSigma(double coarse_period, double coarse_contrast,
                  double fine_period, double fine_contrast) {
   if (fine_period < coarse_period) {
-    const double fade =
-        2 * M_PI * M_PI *
-        (1 / (fine_period * fine_period) - 1 / (coarse_period * coarse_period));
+    const double fade = GaussianFade(coarse_period, fine_period);
     return std::sqrt(std::log(std::max(1.0, coarse_contrast / fine_contrast)) /
                      fade);
   }
   return coarse_period / (std::sqrt(2.0) * M_PI) *
          std::sqrt(-std::log(std::clamp(coarse_contrast, 1e-9, 1.0)));
-}
-
-int ScreenAtDesktopX(const Setup& setup, double x, double* sx) {
-  for (int s = 0; s < static_cast<int>(setup.screens.size()); ++s) {
-    const double local = x - setup.DesktopOffset(s);
-    if (local >= 0 && local < setup.screens[s].width_px) {
-      *sx = local;
-      return s;
-    }
-  }
-  return -1;
-}
-
-int DesktopPointInCamera(const Setup& setup, double x, double y,
-                         Eigen::Vector3d* point) {
-  double sx = 0;
-  const int s = ScreenAtDesktopX(setup, x, &sx);
-  if (s >= 0) *point = setup.screens[s].PointInCamera(sx, y);
-  return s;
 }
 
 PhaseMap DecodePhaseShift(
@@ -670,8 +648,8 @@ PhaseMap DecodePhaseShift(
   int coarsest = 0;
   for (int f = 1; f < nfs[0]; ++f)
     if (axes[0].periods[f] > axes[0].periods[coarsest]) coarsest = f;
-  PixelLevels levels;
-  levels.amplitude_noise =
+  PixelLevels capture_levels;  // each thread copies it and sets its level
+  capture_levels.amplitude_noise =
       AmplitudeNoise(model, photos, cos_d, sin_d, options.min_white);
   PhaseMap map(width, height);
   map.coarse_contrast_reference = CoarseContrastReference(
@@ -680,7 +658,8 @@ PhaseMap DecodePhaseShift(
   PhaseDecodeOptions effective = options;
   effective.min_coarse_contrast *= map.coarse_contrast_reference;
   // The amplitude floor is the capture's own noise.
-  levels.min_amplitude = options.noise_factor * levels.amplitude_noise;
+  capture_levels.min_amplitude =
+      options.noise_factor * capture_levels.amplitude_noise;
   // 1: decoded within the edge margin, to be tested against its neighbours.
   Plane<uint8_t> near_edge(width, height, 0);
   std::vector<long> lit_rows(height, 0), low_rows(height, 0);
@@ -689,6 +668,7 @@ PhaseMap DecodePhaseShift(
     const int nf = fits.num_periods();
     std::vector<double> w(nf), r(nf);
     std::vector<std::pair<double, double>> consistent;
+    PixelLevels levels = capture_levels;
     for (long yl = y0; yl < y1; ++yl) {
       const int y = static_cast<int>(yl);
       const uint8_t* mask_row = mask.empty() ? nullptr : mask.Row(y);

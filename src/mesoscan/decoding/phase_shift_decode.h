@@ -121,19 +121,20 @@ inline double UnwrapWeight(double contrast, double period) {
   return (contrast / period) * (contrast / period);
 }
 
+// How much more a Gaussian lobe of sigma pixels fades the fine period's
+// contrast than the coarse one's: r_fine / r_coarse = exp(-sigma^2 fade),
+// fade = 2 pi^2 (1 / P_fine^2 - 1 / P_coarse^2).
+inline double GaussianFade(double coarse_period, double fine_period) {
+  return 2 * M_PI * M_PI *
+         (1 / (fine_period * fine_period) -
+          1 / (coarse_period * coarse_period));
+}
+
 // Sigma (pixels) of the Gaussian lobe whose contrast fades from the coarse
 // to the fine period as measured (contrasts relative to a full swing); with
 // one period (fine_period >= coarse_period), from how far the coarse
 // contrast falls short of 1.
 double LobeSigma(double coarse_period, double coarse_contrast,
                  double fine_period, double fine_contrast);
-
-// Desktop x (pixels) -> screen index and that screen's column coordinate; -1
-// off the desktop.
-int ScreenAtDesktopX(const Setup& setup, double x, double* sx);
-// Desktop position (x, y) -> screen index (-1: off the desktop) and that
-// screen point in the camera frame.
-int DesktopPointInCamera(const Setup& setup, double x, double y,
-                         Eigen::Vector3d* point);
 
 }  // namespace mesoscan

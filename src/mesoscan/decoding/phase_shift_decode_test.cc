@@ -3,11 +3,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <random>
 
 #include "mesoscan/geometry/default_setups.h"
 #include "mesoscan/illumination/phase_shift.h"
 #include "mesoscan/util/error.h"
+#include "mesoscan/util/parallel.h"
 
 namespace mesoscan {
 namespace {
@@ -323,6 +325,41 @@ TEST(PhaseShiftDecodeTest, BadOptionsAreInputErrors) {
   o = PhaseDecodeOptions();
   o.search_disagreement = 0.2;  // above max_disagreement
   EXPECT_THROW(o.Check(), InputError);
+}
+
+TEST(PhaseDecodeTest, ResultsDoNotDependOnTheThreadCount) {
+  // Rows decode independently: one thread and four give the same bits, on
+  // a scene of micro periods (a candidate search, whose tolerances follow
+  // each pixel's level) with lobes and noise.
+  const mesoscan::Setup setup = SmallDesktop();
+  const Model m = CreatePhaseShiftModel({97, 89, 83, 79}, 3);
+  Scene s = MakeScene(m, setup, 200, 150, 1.0, 0.01, 11);
+  // Each pixel its own gain, so that pixels' levels differ widely.
+  std::mt19937 rng(12);
+  std::uniform_real_distribution<double> gain(0.2, 1.0);
+  for (std::size_t i = 0; i < s.white.size(); ++i) {
+    const double g = gain(rng), b = s.black.data()[i];
+    auto scaled = [&](uint16_t v) {
+      return static_cast<uint16_t>(std::lround(b + g * (v - b)));
+    };
+    for (auto& image : s.images) image.data()[i] = scaled(image.data()[i]);
+    s.white.data()[i] = scaled(s.white.data()[i]);
+  }
+  SetNumThreads(1);
+  const PhaseMap one = DecodeScene(m, setup, s);
+  SetNumThreads(4);
+  const PhaseMap four = DecodeScene(m, setup, s);
+  SetNumThreads(0);
+  long decoded = 0;
+  for (std::size_t i = 0; i < one.x.size(); ++i) {
+    decoded += std::isfinite(one.x.data()[i]);
+    // NaN == NaN is false: compare the bits.
+    EXPECT_EQ(std::memcmp(&one.x.data()[i], &four.x.data()[i], 4), 0) << i;
+    EXPECT_EQ(std::memcmp(&one.y.data()[i], &four.y.data()[i], 4), 0) << i;
+    EXPECT_EQ(one.modulation.data()[i], four.modulation.data()[i]) << i;
+    EXPECT_EQ(one.used.data()[i], four.used.data()[i]) << i;
+  }
+  EXPECT_GT(decoded, 0.3 * one.x.size());  // dim pixels and edges aside
 }
 
 }  // namespace

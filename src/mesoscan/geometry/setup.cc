@@ -4,6 +4,7 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "mesoscan/io/json_file.h"
 #include "mesoscan/util/check.h"
 #include "mesoscan/util/error.h"
 #include "mesoscan/util/file.h"
@@ -262,14 +263,28 @@ Eigen::Matrix3d Setup::SampleFromCamera() const {
   return m;
 }
 
+int ScreenAtDesktopX(const Setup& setup, double x, double* sx) {
+  for (int s = 0; s < static_cast<int>(setup.screens.size()); ++s) {
+    const double local = x - setup.DesktopOffset(s);
+    if (local >= 0 && local < setup.screens[s].width_px) {
+      *sx = local;
+      return s;
+    }
+  }
+  return -1;
+}
+
+int DesktopPointInCamera(const Setup& setup, double x, double y,
+                         Eigen::Vector3d* point) {
+  double sx = 0;
+  const int s = ScreenAtDesktopX(setup, x, &sx);
+  if (s >= 0) *point = setup.screens[s].PointInCamera(sx, y);
+  return s;
+}
+
 Setup ReadSetup(const fs::path& path) {
   const std::string where = path.string();
-  json j;
-  try {
-    j = json::parse(ReadTextFile(path));
-  } catch (const json::exception& e) {
-    throw InputError(where + ": not valid JSON (" + e.what() + ")");
-  }
+  const json j = ReadJsonFile(path);
   Setup setup;
   try {
     Require(j.is_object(), where, "top level must be an object");

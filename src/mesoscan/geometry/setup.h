@@ -147,6 +147,40 @@ struct Setup {
   int DesktopHeight() const;
 };
 
+// Desktop x (pixels) -> screen index and that screen's column coordinate; -1
+// off the desktop.
+int ScreenAtDesktopX(const Setup& setup, double x, double* sx);
+// Desktop position (x, y) -> screen index (-1: off the desktop) and that
+// screen point in the camera frame.
+int DesktopPointInCamera(const Setup& setup, double x, double y,
+                         Eigen::Vector3d* point);
+
+// A screen's pose and size in precision T, for tracing many rays with
+// HitScreenFrame (a shaped screen must go through Screen::Trace instead).
+template <typename T>
+struct ScreenFrame {
+  using Vector3 = Eigen::Matrix<T, 3, 1>;
+  Eigen::Matrix<T, 3, 3> screen_from_camera;  // rotation
+  Vector3 translation;                        // ... and translation
+  T pitch_x, pitch_y;                         // mm per pixel
+  int width, height;                          // pixels
+  bool shaped;                                // has a measured shape
+  explicit ScreenFrame(const Screen& screen) {
+    const Eigen::Isometry3d inverse = screen.camera_from_screen.inverse();
+    screen_from_camera = inverse.linear().cast<T>();
+    translation = inverse.translation().cast<T>();
+    pitch_x = static_cast<T>(screen.pixel_pitch_mm.x());
+    pitch_y = static_cast<T>(screen.pixel_pitch_mm.y());
+    width = screen.width_px;
+    height = screen.height_px;
+    shaped = screen.HasShape();
+  }
+  // A camera-frame point in the screen's frame.
+  Vector3 PointInScreen(const Vector3& x_in_camera) const {
+    return screen_from_camera * x_in_camera + translation;
+  }
+};
+
 // setup.json (see README "File formats"). Throws InputError naming `path`.
 Setup ReadSetup(const std::filesystem::path& path);
 void WriteSetup(const std::filesystem::path& path, const Setup& setup);

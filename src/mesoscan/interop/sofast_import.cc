@@ -12,6 +12,7 @@
 #include "mesoscan/interop/hdf5_file.h"
 #include "mesoscan/io/capture_manifest.h"
 #include "mesoscan/io/image_io.h"
+#include "mesoscan/io/json_file.h"
 #include "mesoscan/recovery/pixel_mask.h"
 #include "mesoscan/util/error.h"
 #include "mesoscan/util/file.h"
@@ -613,12 +614,7 @@ SofastImport ImportSofast(const SofastFiles& files,
 
   if (!files.facet.empty() && options.fit_facet) {
     const std::string where = files.facet.string();
-    json j;
-    try {
-      j = json::parse(ReadTextFile(files.facet));
-    } catch (const json::exception& e) {
-      throw InputError(where + ": not valid JSON (" + e.what() + ")");
-    }
+    const json j = ReadJsonFile(files.facet);
     std::vector<Eigen::Vector3d> corners;
     Eigen::Vector3d centre = Eigen::Vector3d::Zero();
     try {
@@ -747,7 +743,7 @@ void WriteSofastCapture(const fs::path& dir, const SofastImport& import) {
       return out;
     };
     for (std::size_t k = 0; k < import.patterns.size(); ++k) {
-      char name[32];
+      char name[40];
       std::snprintf(name, sizeof(name), "pattern_%04zu.png", k);
       WriteGray8(temp / name, eight(import.patterns[k]));
       manifest.images.push_back(temp / name);

@@ -2,6 +2,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "mesoscan/io/json_file.h"
 #include "mesoscan/util/error.h"
 #include "mesoscan/util/file.h"
 
@@ -24,12 +25,7 @@ fs::path Relative(const fs::path& p, const fs::path& dir) {
 CaptureManifest ReadCaptureManifest(const fs::path& dir) {
   const fs::path path = dir / "manifest.json";
   const std::string where = path.string();
-  json j;
-  try {
-    j = json::parse(ReadTextFile(path));
-  } catch (const json::exception& e) {
-    throw InputError(where + ": not valid JSON (" + e.what() + ")");
-  }
+  const json j = ReadJsonFile(path);
   CaptureManifest m;
   try {
     Require(j.is_object(), where, "top level must be an object");

@@ -58,8 +58,7 @@ float GlossFromBlur(const Setup& setup, const Eigen::Vector3f& p, double dx,
   Eigen::Vector3d q;
   const int s = DesktopPointInCamera(setup, dx, dy, &q);
   if (s < 0 || !(sigma_px > 0)) return std::numeric_limits<float>::quiet_NaN();
-  return static_cast<float>(std::min(
-      1e6,
+  return static_cast<float>(ClampPhongExponent(
       PhongExponentOfWidth(setup.screens[s], q, p.cast<double>(), sigma_px)));
 }
 

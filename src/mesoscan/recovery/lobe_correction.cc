@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "mesoscan/illumination/phase_shift.h"
-#include "mesoscan/recovery/spill_rejection.h"
+#include "mesoscan/recovery/falloff_fit.h"
 #include "mesoscan/util/check.h"
 #include "mesoscan/util/error.h"
 #include "mesoscan/util/parallel.h"
@@ -18,6 +18,16 @@ namespace {
 
 constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 constexpr double kConverged = 0.2;  // screen pixels: a fit this close stops
+// ... once the fitted width also changes by less than this share a step
+// (0.3 %: the exponent to 0.6 %, far below a pixel's own spread).
+constexpr double kWidthConverged = 3e-3;
+
+// What the lobe fit made of a pixel.
+enum class LobeFit : uint8_t {
+  kRejected = 0,  // the fit failed: no normal
+  kFitted = 1,    // moved to the fitted mirror point
+  kAsDecoded = 2  // no Phong lobe to trace: left where it decoded
+};
 
 // Gauss-Legendre nodes and weights of order q on (0, 1): Newton on the
 // Legendre polynomial's roots.
@@ -44,14 +54,6 @@ void GaussLegendre(int q, std::vector<double>* nodes,
   }
 }
 
-struct ScreenFrame {
-  Eigen::Matrix3d screen_from_camera;
-  Eigen::Vector3d translation;
-  double pitch_x, pitch_y, offset;
-  int width, height;
-  bool shaped;  // a measured shape: traced by Screen::Trace
-};
-
 // What the decoder would report for a lobe: per axis the position, and the
 // larger axis's lobe sigma (screen pixels).
 struct Decoded {
@@ -71,14 +73,8 @@ class LobeModel {
         options_(options),
         lcd_falloff_(lcd_falloff) {
     for (int s = 0; s < static_cast<int>(setup.screens.size()); ++s) {
-      const Screen& sc = setup.screens[s];
-      const Eigen::Isometry3d screen_from_camera =
-          sc.camera_from_screen.inverse();
-      frames_.push_back({screen_from_camera.linear(),
-                         screen_from_camera.translation(),
-                         sc.pixel_pitch_mm.x(), sc.pixel_pitch_mm.y(),
-                         double(setup.DesktopOffset(s)), sc.width_px,
-                         sc.height_px, sc.HasShape()});
+      frames_.emplace_back(setup.screens[s]);
+      offsets_.push_back(setup.DesktopOffset(s));
     }
     const int q = options.lobe_samples;
     for (int k = 0; k < q; ++k) {
@@ -120,10 +116,9 @@ class LobeModel {
     const int num_frames = static_cast<int>(frames_.size());
     views.resize(num_frames);
     for (int s = 0; s < num_frames; ++s) {
-      const ScreenFrame& f = frames_[s];
-      views[s] = {f.screen_from_camera * p + f.translation,
-                  f.screen_from_camera * r, f.screen_from_camera * t1,
-                  f.screen_from_camera * t2};
+      const ScreenFrame<double>& f = frames_[s];
+      views[s] = {f.PointInScreen(p), f.screen_from_camera * r,
+                  f.screen_from_camera * t1, f.screen_from_camera * t2};
     }
     const double rn = r.dot(normal), t1n = t1.dot(normal), t2n = t2.dot(normal);
     const int samples = options_.lobe_samples;
@@ -146,7 +141,7 @@ class LobeModel {
         double best_t = std::numeric_limits<double>::infinity(), hx = 0, hy = 0,
                weight = 0;
         for (int s = 0; s < num_frames; ++s) {
-          const ScreenFrame& f = frames_[s];
+          const ScreenFrame<double>& f = frames_[s];
           const View& v = views[s];
           const Eigen::Vector3d d = cos_a * v.r + a1 * v.t1 + a2 * v.t2;
           double sx, sy, t;
@@ -167,7 +162,7 @@ class LobeModel {
           }
           if (hit && t < best_t) {
             best_t = t;
-            hx = f.offset + sx;
+            hx = offsets_[s] + sx;
             hy = sy;
             weight = u_weight_[i] *
                      (lcd_falloff_ > 0 ? std::pow(d.z(), lcd_falloff_) : 1.0);
@@ -228,7 +223,8 @@ class LobeModel {
   const std::vector<double> periods_[2];  // desktop pixels, per axis
   const LobeCorrectionOptions& options_;
   const double lcd_falloff_;
-  std::vector<ScreenFrame> frames_;
+  std::vector<ScreenFrame<double>> frames_;
+  std::vector<double> offsets_;  // each screen's desktop column offset
   std::vector<double> cos_phi_, sin_phi_;
   std::vector<double> u_, u_weight_;
   std::vector<float> angular_[2];       // 2 pi / period
@@ -263,8 +259,7 @@ double PhongExponentOfWidth(const Screen& screen, const Eigen::Vector3d& q,
 double EstimateLcdFalloff(const Setup& setup, const SurfacePoints& points,
                           const PhaseMap& map, double* explained) {
   const int width = map.x.width(), height = map.x.height();
-  const long pixels = static_cast<long>(width) * height;
-  const int step = std::max(1, static_cast<int>(std::sqrt(pixels / 250000.0)));
+  const int step = FalloffLatticeStep(width, height);
   std::vector<double> log_cos, log_white;
   for (int y = 0; y < height; y += step)
     for (int x = 0; x < width; x += step) {
@@ -353,15 +348,15 @@ Plane<float> CorrectLobeCentres(const Model& model, const Setup& setup,
       *ty += ey;
       // sigma ~ n^-1/2 for a lobe seen square-on.
       const double ratio = fixed_n ? 1 : d.sigma / sigma;
-      if (d.sigma > 0) *n = std::clamp(*n * ratio * ratio, 1.0, 1e6);
-      if (residual < kConverged && std::abs(ratio - 1) < 3e-3) break;
+      if (d.sigma > 0) *n = ClampPhongExponent(*n * ratio * ratio);
+      if (residual < kConverged && std::abs(ratio - 1) < kWidthConverged) break;
     }
     return residual;
   };
   // Pass 1: each glossy pixel's mirror point and exponent from its own
-  // width. 1: fitted, 2: left as decoded (not a Phong lobe), 0: rejected.
+  // width.
   Plane<float> fx(width, height, kNaN), fy(width, height, kNaN);
-  Plane<uint8_t> state(width, height, 0);
+  Plane<LobeFit> state(width, height, LobeFit::kRejected);
   ParallelFor(0, height, [&](long y0, long y1) {
     for (long yl = y0; yl < y1; ++yl) {
       const int y = static_cast<int>(yl);
@@ -372,7 +367,7 @@ Plane<float> CorrectLobeCentres(const Model& model, const Setup& setup,
       for (int x = 0; x < width; ++x) {
         const double sigma = map->blur(x, y);
         const double mx = map->x(x, y), my = map->y(x, y);
-        state(x, y) = 2;
+        state(x, y) = LobeFit::kAsDecoded;
         if (!std::isfinite(mx) || !glossy(x, y)) continue;
         const Eigen::Vector3d p = points(x, y).cast<double>();
         Eigen::Vector3d q;
@@ -380,8 +375,8 @@ Plane<float> CorrectLobeCentres(const Model& model, const Setup& setup,
         if (!p.allFinite() || screen < 0) continue;
         // Start: the decoded place, and the exponent of a lobe of that
         // width seen square-on.
-        double n = std::clamp(
-            PhongExponentOfWidth(setup.screens[screen], q, p, sigma), 1.0, 1e6);
+        double n = ClampPhongExponent(
+            PhongExponentOfWidth(setup.screens[screen], q, p, sigma));
         double tx = mx, ty = my, sigma_min = 0;
         if (warm && lobe.DesktopPoint(mx + shift_x, my + shift_y, &q)) {
           tx += shift_x;
@@ -397,11 +392,11 @@ Plane<float> CorrectLobeCentres(const Model& model, const Setup& setup,
             std::abs(sigma_min - measured_min) >
                 options.max_width_error * measured_min)
           continue;
-        state(x, y) = 0;
+        state(x, y) = LobeFit::kRejected;
         if (!(residual <= options.max_residual) ||
             !lobe.DesktopPoint(tx, ty, &q))
           continue;
-        state(x, y) = 1;
+        state(x, y) = LobeFit::kFitted;
         fx(x, y) = static_cast<float>(tx);
         fy(x, y) = static_cast<float>(ty);
         exponent(x, y) = static_cast<float>(n);
@@ -421,11 +416,12 @@ Plane<float> CorrectLobeCentres(const Model& model, const Setup& setup,
     for (long yl = y0; yl < y1; ++yl) {
       const int y = static_cast<int>(yl);
       for (int x = 0; x < width; ++x) {
-        if (state(x, y) != 1) continue;
+        if (state(x, y) != LobeFit::kFitted) continue;
         values.clear();
         for (int v = std::max(0, y - k); v <= std::min(height - 1, y + k); ++v)
           for (int u = std::max(0, x - k); u <= std::min(width - 1, x + k); ++u)
-            if (state(u, v) == 1) values.push_back(exponent(u, v));
+            if (state(u, v) == LobeFit::kFitted)
+              values.push_back(exponent(u, v));
         auto mid = values.begin() + values.size() / 2;
         std::nth_element(values.begin(), mid, values.end());
         median_n(x, y) = *mid;
@@ -436,8 +432,8 @@ Plane<float> CorrectLobeCentres(const Model& model, const Setup& setup,
     for (long yl = y0; yl < y1; ++yl) {
       const int y = static_cast<int>(yl);
       for (int x = 0; x < width; ++x) {
-        if (state(x, y) == 2) continue;
-        if (state(x, y) == 1) {
+        if (state(x, y) == LobeFit::kAsDecoded) continue;
+        if (state(x, y) == LobeFit::kFitted) {
           const Eigen::Vector3d p = points(x, y).cast<double>();
           double tx = fx(x, y), ty = fy(x, y), n = median_n(x, y),
                  sigma_min = 0;

@@ -6,6 +6,8 @@
 // gives the measured position and lobe width.
 #pragma once
 
+#include <algorithm>
+
 #include "mesoscan/decoding/phase_shift_decode.h"
 #include "mesoscan/geometry/setup.h"
 #include "mesoscan/illumination/model.h"
@@ -50,6 +52,14 @@ Plane<float> CorrectLobeCentres(const Model& model, const Setup& setup,
                                 const SurfacePoints& points,
                                 const LobeCorrectionOptions& options,
                                 PhaseMap* map, double* lcd_falloff = nullptr);
+
+// The Phong exponents the lobe fit and the gloss map report: from 1 (a
+// cosine lobe, the widest a Phong lobe gets) to 1e6 (a lobe of 1 mrad, below
+// what a camera pixel resolves at desk distances).
+constexpr double kMinPhongExponent = 1, kMaxPhongExponent = 1e6;
+inline double ClampPhongExponent(double n) {
+  return std::clamp(n, kMinPhongExponent, kMaxPhongExponent);
+}
 
 // Phong exponent of a lobe of `sigma_px` pixels on `screen`, seen square-on
 // from surface point p through screen point q: cos^n a ~ exp(-n a^2 / 2), so

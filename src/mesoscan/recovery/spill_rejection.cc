@@ -4,6 +4,7 @@
 #include <cmath>
 #include <vector>
 
+#include "mesoscan/recovery/falloff_fit.h"
 #include "mesoscan/util/check.h"
 #include "mesoscan/util/error.h"
 #include "mesoscan/util/parallel.h"
@@ -47,30 +48,6 @@ void SpillOptions::Check() const {
           "edge margin must be in [0, 0.5) and reference pixels >= 1");
 }
 
-double FitCosineExponent(const std::vector<double>& log_cos,
-                         const std::vector<double>& log_level,
-                         double* explained) {
-  const double n = static_cast<double>(log_cos.size());
-  if (explained) *explained = 0;
-  if (n < 2) return 0;
-  double mc = 0, ml = 0;
-  for (std::size_t i = 0; i < log_cos.size(); ++i) {
-    mc += log_cos[i] / n;
-    ml += log_level[i] / n;
-  }
-  double cov = 0, var = 0, var_level = 0;
-  for (std::size_t i = 0; i < log_cos.size(); ++i) {
-    cov += (log_cos[i] - mc) * (log_level[i] - ml);
-    var += (log_cos[i] - mc) * (log_cos[i] - mc);
-    var_level += (log_level[i] - ml) * (log_level[i] - ml);
-  }
-  if (!(var > 1e-4 * n)) return 0;
-  const double k = std::clamp(cov / var, 0.0, 20.0);
-  if (explained && var_level > 0)
-    *explained = std::min(1.0, k * k * var / var_level);
-  return k;
-}
-
 long RejectSpill(const LightGrid& grid, const Setup& setup,
                  const SurfacePoints& points, PlaneView<const float> white,
                  const SpillOptions& options, LightMap* map) {
@@ -94,8 +71,7 @@ long RejectSpill(const LightGrid& grid, const Setup& setup,
   };
   // The reference from interior-light pixels; a sparse lattice of pixels is
   // plenty for a median and keeps this off the recovery's critical path.
-  const long pixels = static_cast<long>(w) * h;
-  const int step = std::max(1, static_cast<int>(std::sqrt(pixels / 250000.0)));
+  const int step = FalloffLatticeStep(w, h);
   std::vector<double> log_ratio, log_cos;
   for (int y = 0; y < h; y += step)
     for (int x = 0; x < w; x += step) {

@@ -36,13 +36,6 @@ struct SpillOptions {
   void Check() const;                  // throws InputError
 };
 
-// k of level ~ cos^k by least squares on logarithms (0 to 20; 0 when the
-// cosines do not vary); `explained` (optional) gets the share of the levels'
-// variance that k explains.
-double FitCosineExponent(const std::vector<double>& log_cos,
-                         const std::vector<double>& log_level,
-                         double* explained = nullptr);
-
 // `white` is the white level per pixel (fraction of full scale); pixels of
 // `map` that fail get light -1. Returns the number of pixels rejected.
 long RejectSpill(const LightGrid& grid, const Setup& setup,

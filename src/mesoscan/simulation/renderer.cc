@@ -238,30 +238,14 @@ uint64_t SplitMix64(uint64_t x) {
 
 double UnitFromBits(uint64_t bits) { return (bits >> 11) * 0x1.0p-53; }
 
-// A screen in float, for tracing many rays.
-struct ScreenFrame {
-  Eigen::Matrix3f rotation;  // screen_from_camera
-  Eigen::Vector3f translation;
-  float pitch_x, pitch_y;
-  int width, height;
-  bool shaped;  // a measured shape: traced by Screen::Trace
-};
-
 }  // namespace
 
 std::vector<Plane<float>> Renderer::RenderScreenImages(
     const std::vector<std::vector<Plane<uint8_t>>>& images) const {
   const int m = static_cast<int>(images.size());
   const int num_screens = static_cast<int>(setup_.screens.size());
-  std::vector<ScreenFrame> frames;
-  for (const Screen& s : setup_.screens) {
-    const Eigen::Isometry3d screen_from_camera = s.camera_from_screen.inverse();
-    frames.push_back({screen_from_camera.linear().cast<float>(),
-                      screen_from_camera.translation().cast<float>(),
-                      static_cast<float>(s.pixel_pitch_mm.x()),
-                      static_cast<float>(s.pixel_pitch_mm.y()), s.width_px,
-                      s.height_px, s.HasShape()});
-  }
+  std::vector<ScreenFrame<float>> frames;
+  for (const Screen& s : setup_.screens) frames.emplace_back(s);
   for (const auto& per_screen : images) {
     MESO_CHECK(static_cast<int>(per_screen.size()) == num_screens);
     for (int s = 0; s < num_screens; ++s)
@@ -326,9 +310,9 @@ std::vector<Plane<float>> Renderer::RenderScreenImages(
               float best_t = std::numeric_limits<float>::infinity(), bx = 0,
                     by = 0, bz = 0;
               for (int s = 0; s < num_screens; ++s) {
-                const ScreenFrame& fr = frames[s];
-                const Eigen::Vector3f o = fr.rotation * pf + fr.translation;
-                const Eigen::Vector3f d = fr.rotation * df;
+                const ScreenFrame<float>& fr = frames[s];
+                const Eigen::Vector3f o = fr.PointInScreen(pf);
+                const Eigen::Vector3f d = fr.screen_from_camera * df;
                 float sx, sy, tt;
                 bool hit = false;
                 if (fr.shaped) {

@@ -1,4 +1,4 @@
-#include "mesoscan/recovery/spill_rejection.h"
+#include "mesoscan/recovery/falloff_fit.h"
 
 #include <gtest/gtest.h>
 
@@ -44,6 +44,18 @@ TEST(FitCosineExponentTest, NoFalloffOrNoSpreadGivesZero) {
   EXPECT_EQ(FitCosineExponent(same_cos, log_level, &explained), 0);
   EXPECT_EQ(explained, 0);
   EXPECT_EQ(FitCosineExponent({}, {}, &explained), 0);
+}
+
+TEST(FalloffLatticeStepTest, SamplesAboutTheTargetCount) {
+  for (const auto& [w, h] : {std::pair{320, 240}, {640, 480}, {4500, 3000}}) {
+    const int step = FalloffLatticeStep(w, h);
+    const double samples =
+        double((w + step - 1) / step) * ((h + step - 1) / step);
+    EXPECT_GE(step, 1);
+    // Small images: every pixel; large ones: within a factor of the target.
+    EXPECT_LE(samples, std::max(double(w) * h, 2 * kFalloffSamples)) << w;
+    EXPECT_GE(samples, std::min(double(w) * h, kFalloffSamples / 2)) << w;
+  }
 }
 
 }  // namespace
