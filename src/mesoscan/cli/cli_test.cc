@@ -476,10 +476,10 @@ TEST(CliTest, BadInputExitsNonZeroAndWritesNothing) {
             0);
   // The lobe fit's and the neighbour test's options are checked too.
   EXPECT_NE(Mesoscan({"recover", "--captures", d, "--out", d + "/o",
-                      "--lobe-samples", "1"}),
+                      "--lobe-max-residual", "0"}),
             0);
   EXPECT_NE(Mesoscan({"recover", "--captures", d, "--out", d + "/o",
-                      "--lcd-falloff", "-3"}),
+                      "--lobe-falloff", "-3"}),
             0);
   EXPECT_NE(Mesoscan({"recover", "--captures", d, "--out", d + "/o",
                       "--min-neighbours", "9"}),

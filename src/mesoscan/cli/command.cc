@@ -22,6 +22,16 @@ int Guarded(const std::string& command, const std::function<int()>& body) {
   }
 }
 
+int RunParsed(const std::string& command, CLI::App* app, int argc, char** argv,
+              const std::function<int()>& body) {
+  try {
+    app->parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app->exit(e);
+  }
+  return Guarded(command, body);
+}
+
 void ParseSize(const std::string& text, const std::string& option, int* width,
                int* height) {
   int w = 0, h = 0;
@@ -63,9 +73,12 @@ int RunMain(int argc, char** argv) {
       {"evaluate", RunEvaluate, "compare a normal map with ground truth"},
       {"experiments", RunExperiments,
        "reproduce the thesis's chapter-6 tables on the simulator"},
-      {"setup", RunSetup, "write setup.json for a measured setup (two-screen)"},
+      {"setup", RunSetup,
+       "write setup.json from tape-measure numbers (two screens, or a camera "
+       "above one screen)"},
       {"calibrate", RunCalibrate,
-       "camera intrinsics from target photos, or import OpenCV's"},
+       "camera, sample plane and screen poses (mirror, chrome ball); import "
+       "OpenCV or tclcalib results; merges into setup.json"},
   };
   if (argc >= 2) {
     for (const Command& c : commands)

@@ -6,6 +6,10 @@
 #include <functional>
 #include <string>
 
+namespace CLI {
+class App;
+}
+
 namespace mesoscan {
 
 int RunDemo(int argc, char** argv);
@@ -28,8 +32,13 @@ int RunImport(int argc, char** argv);
 int RunMain(int argc, char** argv);
 
 // Runs `body`, turning an InputError into one line on stderr and exit code 1.
-// (Commands parse with ParseArgs, which prints --help and option errors.)
 int Guarded(const std::string& command, const std::function<int()>& body);
+
+// The shape of every command once `app` has its options: parses argv (--help
+// and option errors print as CLI11 does, with its exit code), then runs
+// `body` under Guarded.
+int RunParsed(const std::string& command, CLI::App* app, int argc, char** argv,
+              const std::function<int()>& body);
 
 // "640x480" -> (640, 480); throws InputError naming `option`.
 void ParseSize(const std::string& text, const std::string& option, int* width,

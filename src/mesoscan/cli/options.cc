@@ -155,7 +155,7 @@ void AddRecoverOptions(CLI::App* app, RecoverOptions* o, RecoverFlags* f) {
                   "phase: the fitted lobe must explain the narrower axis's "
                   "width within this share, else the pixel stays as decoded")
       ->capture_default_str();
-  app->add_option("--lcd-falloff", o->lobe.lcd_falloff,
+  app->add_option("--lobe-falloff", o->lobe.lcd_falloff,
                   "phase: the display's emission falloff cos^k for the lobe "
                   "fit; -1: fitted to the white levels")
       ->capture_default_str();

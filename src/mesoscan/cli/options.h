@@ -11,15 +11,13 @@
 
 namespace mesoscan {
 
-// Parses argv into `app`. On --help, or a parse error, prints as CLI11 does
-// and returns the exit code; returns -1 when the command should run.
-inline int ParseArgs(CLI::App& app, int argc, char** argv) {
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e);
-  }
-  return -1;
+// A subcommand of `app` whose options `flags` declares (flags->Add(sub)).
+template <typename Flags>
+CLI::App* AddSubcommand(CLI::App* app, const std::string& name,
+                        const std::string& help, Flags* flags) {
+  CLI::App* sub = app->add_subcommand(name, help);
+  flags->Add(sub);
+  return sub;
 }
 
 void AddRenderOptions(CLI::App* app, RenderOptions* o);

@@ -2,6 +2,9 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
+#include <utility>
+#include <vector>
 
 #include "mesoscan/calibration/ball_calibration.h"
 #include "mesoscan/calibration/camera_calibration.h"
@@ -77,297 +80,348 @@ std::vector<std::filesystem::path> SortedImages(
   return files;
 }
 
+// `calibrate camera`: intrinsics and distortion from target photos.
+struct CameraFlags {
+  std::vector<std::string> photos;
+  std::string target = "asymmetric-circles", setup;
+  CameraCalibrationOptions options;
+  bool k3 = false;
+  void Add(CLI::App* app) {
+    app->add_option("photos", photos, "photos of the target")->required();
+    app->add_option("--target", target,
+                    "chessboard, circles, asymmetric-circles or charuco "
+                    "(DICT_5X5_1000, squares as columns x rows)")
+        ->capture_default_str();
+    app->add_option("--marker-ratio", options.target.marker_ratio,
+                    "ChArUco marker side / square side")
+        ->capture_default_str();
+    app->add_option("--columns", options.target.columns,
+                    "points per row (inner corners or circles)")
+        ->capture_default_str();
+    app->add_option("--rows", options.target.rows, "points per column")
+        ->capture_default_str();
+    app->add_option("--spacing-mm", options.target.spacing_mm,
+                    "square size / circle spacing (OpenCV's square_size)")
+        ->capture_default_str();
+    app->add_flag("--k3", k3, "also estimate k3");
+    app->add_option("--setup", setup, "setup.json whose camera is replaced");
+  }
+};
+
+int RunCalibrateCamera(CameraFlags f) {
+  f.options.target.type = ParseTargetType(f.target);
+  f.options.fix_k3 = !f.k3;
+  const std::vector<std::filesystem::path> paths(f.photos.begin(),
+                                                 f.photos.end());
+  const CameraCalibration c = CalibrateCamera(paths, f.options);
+  int found = 0;
+  for (const CalibrationImage& image : c.images) {
+    found += image.found;
+    if (image.found)
+      std::printf("  %-40s rms %.3f px\n", image.path.string().c_str(),
+                  image.rms_px);
+    else
+      std::printf("  %-40s target not found, skipped\n",
+                  image.path.string().c_str());
+  }
+  std::printf("%d of %zu photos used, rms %.3f px\n", found, c.images.size(),
+              c.rms_px);
+  PrintCamera(c.camera);
+  if (!f.setup.empty()) {
+    MergeCameraIntoSetup(f.setup, c.camera);
+    std::printf("merged into %s\n", f.setup.c_str());
+  }
+  return 0;
+}
+
+// `calibrate import-opencv`: K and distortion from a FileStorage file.
+struct ImportOpenCvFlags {
+  std::string file, setup;
+  void Add(CLI::App* app) {
+    app->add_option("--file", file, "FileStorage file with camera_matrix etc.")
+        ->required();
+    app->add_option("--setup", setup, "setup.json whose camera is replaced")
+        ->required();
+  }
+};
+
+int RunCalibrateImportOpenCv(const ImportOpenCvFlags& f) {
+  const Camera c = ReadOpenCvCalibration(f.file);
+  PrintCamera(c);
+  MergeCameraIntoSetup(f.setup, c);
+  std::printf("merged into %s\n", f.setup.c_str());
+  return 0;
+}
+
+// `calibrate sample`: the base plane from a target photographed in place.
+struct SampleFlags {
+  std::string photo, setup, target = "chessboard";
+  TargetOptions options;
+  double thickness = 0;
+  SampleFlags() {
+    options.type = TargetType::kChessboard;
+    options.columns = 9;
+    options.rows = 6;
+    options.spacing_mm = 10;
+  }
+  void Add(CLI::App* app) {
+    app->add_option("--photo", photo, "photo of the target on the sample area")
+        ->required();
+    app->add_option("--setup", setup,
+                    "setup.json (calibrated camera) to update")
+        ->required();
+    app->add_option("--target", target,
+                    "chessboard, circles or asymmetric-circles")
+        ->capture_default_str();
+    app->add_option("--columns", options.columns, "points per row")
+        ->capture_default_str();
+    app->add_option("--rows", options.rows, "points per column")
+        ->capture_default_str();
+    app->add_option("--spacing-mm", options.spacing_mm,
+                    "square size / circle spacing")
+        ->capture_default_str();
+    app->add_option("--thickness-mm", thickness,
+                    "target thickness above the base plane")
+        ->capture_default_str();
+  }
+};
+
+int RunCalibrateSample(SampleFlags f) {
+  f.options.type = ParseTargetType(f.target);
+  Setup s = ReadSetup(f.setup);
+  const SamplePoseResult r =
+      EstimateSamplePlane(s.camera, f.photo, f.options, f.thickness);
+  s.sample.point = r.point;
+  s.sample.normal = r.normal;
+  std::printf(
+      "base plane: point [%.3f, %.3f, %.3f] mm, normal [%.5f, %.5f, %.5f], "
+      "rms %.3f px\n",
+      r.point.x(), r.point.y(), r.point.z(), r.normal.x(), r.normal.y(),
+      r.normal.z(), r.rms_px);
+  WriteMergedSetup(f.setup, s);
+  return 0;
+}
+
+// `calibrate import-tclcalib`: a tclcalib result file (thesis fig. 5.4).
+struct TclcalibFlags {
+  std::string file, setup;
+  bool radians = false, sample_from_pose = false;
+  double thickness = 0;
+  void Add(CLI::App* app) {
+    app->add_option("--file", file, "tclcalib result file")->required();
+    app->add_option("--setup", setup, "setup.json to update")->required();
+    app->add_flag("--radians", radians,
+                  "Rx Ry Rz are radians (default: degrees, as in fig. 5.4)");
+    app->add_flag("--sample-from-pose", sample_from_pose,
+                  "the file's target lay where the sample goes: set the base "
+                  "plane from its pose");
+    app->add_option("--thickness-mm", thickness,
+                    "target thickness above the base plane")
+        ->capture_default_str();
+  }
+};
+
+int RunCalibrateImportTclcalib(const TclcalibFlags& f) {
+  TclcalibOptions to;
+  to.angles_in_degrees = !f.radians;
+  Require(f.thickness >= 0, "--thickness-mm", "must be >= 0");
+  const TclcalibCalibration c = ReadTclcalib(f.file, to);
+  Setup s = ReadSetup(f.setup);
+  s.camera = c.camera;
+  PrintCamera(c.camera);
+  PrintPose("target pose (camera_from_target)", c.camera_from_target);
+  if (f.sample_from_pose)
+    s.sample = SamplePlaneFromTargetPose(c.camera_from_target, f.thickness);
+  WriteMergedSetup(f.setup, s);
+  return 0;
+}
+
+// `calibrate screen-pattern`: what screen calibration shows and prints.
+struct ScreenPatternFlags {
+  std::string setup, screen, out;
+  double print_dpi = 600;
+  void Add(CLI::App* app) {
+    app->add_option("--setup", setup, "setup.json")->required();
+    app->add_option("--screen", screen, "screen name")->required();
+    app->add_option("--out", out, "output folder")->required();
+    app->add_option("--print-dpi", print_dpi,
+                    "resolution of the printable mirror board")
+        ->capture_default_str();
+  }
+};
+
+int RunCalibrateScreenPattern(const ScreenPatternFlags& f) {
+  const Setup s = ReadSetup(f.setup);
+  const Screen& screen = s.screens[FindScreen(s, f.screen, f.setup)];
+  Require(f.print_dpi >= 72, "--print-dpi", "must be >= 72");
+  const std::filesystem::path out = f.out;
+  EnsureDirectory(out);
+  WriteGray8(out / "screen-board.png",
+             DrawScreenBoard(screen, MakeScreenBoard(screen)));
+  const TargetOptions mirror_board = DefaultMirrorTarget();
+  WriteGray8(out / "mirror-board.png",
+             DrawTarget(mirror_board, f.print_dpi / 25.4));
+  const std::vector<Plane<uint8_t>> code = ScreenCodePatterns(screen);
+  for (std::size_t i = 0; i < code.size(); ++i) {
+    char name[32];
+    std::snprintf(name, sizeof(name), "code-%02zu.png", i);
+    WriteGray8(out / name, code[i]);
+  }
+  std::printf(
+      "wrote %s/screen-board.png (show full screen on '%s'), "
+      "mirror-board.png (print at %.0f dpi, 100 %%: %d x %d squares of "
+      "%.0f mm) and %zu code-NN.png (show in order for the ball)\n",
+      out.string().c_str(), screen.name.c_str(), f.print_dpi,
+      mirror_board.columns, mirror_board.rows, mirror_board.spacing_mm,
+      code.size());
+  return 0;
+}
+
+// `calibrate screen-mirror`: the screen's pose through a planar mirror.
+struct ScreenMirrorFlags {
+  std::vector<std::string> photos;
+  std::string setup, screen;
+  MirrorCalibrationOptions options;
+  bool bare = false;
+  void Add(CLI::App* app) {
+    app->add_option("photos", photos, "mirror photos")->required();
+    AddScreenOptions(app, &setup, &screen);
+    app->add_flag("--bare-mirror", bare,
+                  "no board on the mirror (3 or more tilts needed)");
+    app->add_option("--mirror-offset-mm", options.mirror_offset_mm,
+                    "reflecting plane behind the mirror's board (glass)")
+        ->capture_default_str();
+  }
+};
+
+int RunCalibrateScreenMirror(ScreenMirrorFlags f) {
+  Setup s = ReadSetup(f.setup);
+  Screen& screen = s.screens[FindScreen(s, f.screen, f.setup)];
+  f.options.mirror_target = !f.bare;
+  std::vector<Plane<uint8_t>> images;
+  std::vector<std::filesystem::path> names;
+  for (const std::string& p : f.photos) {
+    images.push_back(ReadGray8(p));
+    names.push_back(p);
+  }
+  const MirrorCalibration c = CalibrateScreenWithMirror(
+      s.camera, screen, MakeScreenBoard(screen), images, names, f.options);
+  for (const MirrorPhotoResult& p : c.photos)
+    std::printf(
+        "  %-40s %3d screen + %3d mirror corners, rms %.3f px, mirror "
+        "normal [%.4f, %.4f, %.4f] at %.2f mm\n",
+        p.path.string().c_str(), p.screen_points, p.mirror_points, p.rms_px,
+        p.mirror_normal.x(), p.mirror_normal.y(), p.mirror_normal.z(),
+        p.mirror_distance_mm);
+  std::printf(
+      "%zu photos, rms %.3f px, spread between poses %.3f deg / %.2f mm\n",
+      c.photos.size(), c.rms_px, c.spread_deg, c.spread_mm);
+  PrintPose("camera_from_screen", c.camera_from_screen);
+  screen.camera_from_screen = c.camera_from_screen;
+  WriteMergedSetup(f.setup, s);
+  return 0;
+}
+
+// `calibrate screen-ball`: the screen's pose from a chrome ball's places.
+struct ScreenBallFlags {
+  std::vector<std::string> places;
+  std::string setup, screen;
+  BallCalibrationOptions options;
+  void Add(CLI::App* app) {
+    app->add_option("places", places, "one folder of photos per place")
+        ->required();
+    AddScreenOptions(app, &setup, &screen);
+    app->add_option("--radius-mm", options.radius_mm, "ball radius")
+        ->required();
+  }
+};
+
+int RunCalibrateScreenBall(const ScreenBallFlags& f) {
+  Setup s = ReadSetup(f.setup);
+  Screen& screen = s.screens[FindScreen(s, f.screen, f.setup)];
+  std::vector<BallCapture> places;
+  for (const std::string& dir : f.places) {
+    BallCapture place;
+    place.name = dir;
+    for (const auto& file : SortedImages(dir))
+      place.photos.push_back(ReadGray8(file));
+    places.push_back(std::move(place));
+  }
+  const BallCalibration c =
+      CalibrateScreenWithBall(s.camera, screen, places, f.options);
+  for (const BallPlaceResult& p : c.places)
+    std::printf(
+        "  %-30s ball at [%.2f, %.2f, %.2f] mm, outline %d/%d edge "
+        "points, %d rays, rms %.2f mm\n",
+        p.name.c_str(), p.fit.centre_in_camera.x(), p.fit.centre_in_camera.y(),
+        p.fit.centre_in_camera.z(), p.fit.inliers, p.fit.edge_points, p.rays,
+        p.rms_mm);
+  std::printf("%zu places, rms %.2f mm (%.3f deg)\n", c.places.size(), c.rms_mm,
+              c.rms_deg);
+  PrintPose("camera_from_screen", c.camera_from_screen);
+  screen.camera_from_screen = c.camera_from_screen;
+  WriteMergedSetup(f.setup, s);
+  return 0;
+}
+
 }  // namespace
 
 int RunCalibrate(int argc, char** argv) {
-  return Guarded("calibrate", [&] {
-    CLI::App app(
-        "Calibrate the camera, the sample plane and the screens; results "
-        "merge into setup.json.",
-        "mesoscan calibrate");
-    app.require_subcommand(1);
-    CLI::App* camera = app.add_subcommand(
-        "camera",
-        "intrinsics and distortion from photos of a chessboard or circle grid");
-    std::vector<std::string> photos;
-    std::string target = "asymmetric-circles", setup;
-    CameraCalibrationOptions options;
-    bool k3 = false;
-    camera->add_option("photos", photos, "photos of the target")->required();
-    camera
-        ->add_option("--target", target,
-                     "chessboard, circles, asymmetric-circles or charuco "
-                     "(DICT_5X5_1000, squares as columns x rows)")
-        ->capture_default_str();
-    camera
-        ->add_option("--marker-ratio", options.target.marker_ratio,
-                     "ChArUco marker side / square side")
-        ->capture_default_str();
-    camera
-        ->add_option("--columns", options.target.columns,
-                     "points per row (inner corners or circles)")
-        ->capture_default_str();
-    camera->add_option("--rows", options.target.rows, "points per column")
-        ->capture_default_str();
-    camera
-        ->add_option("--spacing-mm", options.target.spacing_mm,
-                     "square size / circle spacing (OpenCV's square_size)")
-        ->capture_default_str();
-    camera->add_flag("--k3", k3, "also estimate k3");
-    camera->add_option("--setup", setup, "setup.json whose camera is replaced");
-    CLI::App* import = app.add_subcommand(
-        "import-opencv",
-        "take K and distortion from an OpenCV calibration file (XML/YAML)");
-    std::string file, import_setup;
-    import
-        ->add_option("--file", file, "FileStorage file with camera_matrix etc.")
-        ->required();
-    import
-        ->add_option("--setup", import_setup,
-                     "setup.json whose camera is replaced")
-        ->required();
-    CLI::App* sample =
-        app.add_subcommand("sample",
-                           "the sample's base plane from a photo of a target "
-                           "laid where the sample goes");
-    std::string sample_photo, sample_setup, sample_target = "chessboard";
-    TargetOptions sample_options;
-    sample_options.type = TargetType::kChessboard;
-    sample_options.columns = 9;
-    sample_options.rows = 6;
-    sample_options.spacing_mm = 10;
-    double thickness = 0;
-    sample
-        ->add_option("--photo", sample_photo,
-                     "photo of the target on the sample area")
-        ->required();
-    sample
-        ->add_option("--setup", sample_setup,
-                     "setup.json (calibrated camera) to update")
-        ->required();
-    sample
-        ->add_option("--target", sample_target,
-                     "chessboard, circles or asymmetric-circles")
-        ->capture_default_str();
-    sample->add_option("--columns", sample_options.columns, "points per row")
-        ->capture_default_str();
-    sample->add_option("--rows", sample_options.rows, "points per column")
-        ->capture_default_str();
-    sample
-        ->add_option("--spacing-mm", sample_options.spacing_mm,
-                     "square size / circle spacing")
-        ->capture_default_str();
-    sample
-        ->add_option("--thickness-mm", thickness,
-                     "target thickness above the base plane")
-        ->capture_default_str();
-    CLI::App* tcl = app.add_subcommand(
-        "import-tclcalib",
-        "take K, distortion (and the target's pose) from a tclcalib result "
-        "file (thesis fig. 5.4)");
-    std::string tcl_file, tcl_setup;
-    bool tcl_radians = false, tcl_sample = false;
-    double tcl_thickness = 0;
-    tcl->add_option("--file", tcl_file, "tclcalib result file")->required();
-    tcl->add_option("--setup", tcl_setup, "setup.json to update")->required();
-    tcl->add_flag("--radians", tcl_radians,
-                  "Rx Ry Rz are radians (default: degrees, as in fig. 5.4)");
-    tcl->add_flag("--sample-from-pose", tcl_sample,
-                  "the file's target lay where the sample goes: set the base "
-                  "plane from its pose");
-    tcl->add_option("--thickness-mm", tcl_thickness,
-                    "target thickness above the base plane")
-        ->capture_default_str();
-
-    CLI::App* pattern = app.add_subcommand(
-        "screen-pattern",
-        "write what screen calibration shows and prints: the screen's "
-        "ChArUco board, the mirror's board and the ball's Gray codes");
-    std::string pattern_setup, pattern_screen, pattern_out;
-    double print_dpi = 600;
-    pattern->add_option("--setup", pattern_setup, "setup.json")->required();
-    pattern->add_option("--screen", pattern_screen, "screen name")->required();
-    pattern->add_option("--out", pattern_out, "output folder")->required();
-    pattern
-        ->add_option("--print-dpi", print_dpi,
-                     "resolution of the printable mirror board")
-        ->capture_default_str();
-
-    CLI::App* mirror = app.add_subcommand(
-        "screen-mirror",
-        "the screen's pose from photos of a planar mirror reflecting the "
-        "screen board (thesis 2.2.1)");
-    std::vector<std::string> mirror_photos;
-    std::string mirror_setup, mirror_screen;
-    MirrorCalibrationOptions mirror_options;
-    bool bare = false;
-    mirror->add_option("photos", mirror_photos, "mirror photos")->required();
-    AddScreenOptions(mirror, &mirror_setup, &mirror_screen);
-    mirror->add_flag("--bare-mirror", bare,
-                     "no board on the mirror (3 or more tilts needed)");
-    mirror
-        ->add_option("--mirror-offset-mm", mirror_options.mirror_offset_mm,
-                     "reflecting plane behind the mirror's board (glass)")
-        ->capture_default_str();
-
-    CLI::App* ball = app.add_subcommand(
-        "screen-ball",
-        "the screen's pose from a chrome ball at several places, each a "
-        "folder of the Gray-code photos (thesis 2.2.2)");
-    std::vector<std::string> ball_dirs;
-    std::string ball_setup, ball_screen;
-    BallCalibrationOptions ball_options;
-    ball->add_option("places", ball_dirs, "one folder of photos per place")
-        ->required();
-    AddScreenOptions(ball, &ball_setup, &ball_screen);
-    ball->add_option("--radius-mm", ball_options.radius_mm, "ball radius")
-        ->required();
-
-    if (const int rc = ParseArgs(app, argc, argv); rc >= 0) return rc;
-    if (*tcl) {
-      TclcalibOptions to;
-      to.angles_in_degrees = !tcl_radians;
-      Require(tcl_thickness >= 0, "--thickness-mm", "must be >= 0");
-      const TclcalibCalibration c = ReadTclcalib(tcl_file, to);
-      Setup s = ReadSetup(tcl_setup);
-      s.camera = c.camera;
-      PrintCamera(c.camera);
-      PrintPose("target pose (camera_from_target)", c.camera_from_target);
-      if (tcl_sample)
-        s.sample =
-            SamplePlaneFromTargetPose(c.camera_from_target, tcl_thickness);
-      WriteMergedSetup(tcl_setup, s);
-      return 0;
-    }
-    if (*pattern) {
-      const Setup s = ReadSetup(pattern_setup);
-      const Screen& screen =
-          s.screens[FindScreen(s, pattern_screen, pattern_setup)];
-      Require(print_dpi >= 72, "--print-dpi", "must be >= 72");
-      const std::filesystem::path out = pattern_out;
-      EnsureDirectory(out);
-      WriteGray8(out / "screen-board.png",
-                 DrawScreenBoard(screen, MakeScreenBoard(screen)));
-      const TargetOptions mirror_board = DefaultMirrorTarget();
-      WriteGray8(out / "mirror-board.png",
-                 DrawTarget(mirror_board, print_dpi / 25.4));
-      const std::vector<Plane<uint8_t>> code = ScreenCodePatterns(screen);
-      for (std::size_t i = 0; i < code.size(); ++i) {
-        char name[32];
-        std::snprintf(name, sizeof(name), "code-%02zu.png", i);
-        WriteGray8(out / name, code[i]);
-      }
-      std::printf(
-          "wrote %s/screen-board.png (show full screen on '%s'), "
-          "mirror-board.png (print at %.0f dpi, 100 %%: %d x %d squares of "
-          "%.0f mm) and %zu code-NN.png (show in order for the ball)\n",
-          out.string().c_str(), screen.name.c_str(), print_dpi,
-          mirror_board.columns, mirror_board.rows, mirror_board.spacing_mm,
-          code.size());
-      return 0;
-    }
-    if (*mirror) {
-      Setup s = ReadSetup(mirror_setup);
-      const int index = FindScreen(s, mirror_screen, mirror_setup);
-      Screen& screen = s.screens[index];
-      mirror_options.mirror_target = !bare;
-      std::vector<Plane<uint8_t>> images;
-      std::vector<std::filesystem::path> names;
-      for (const std::string& p : mirror_photos) {
-        images.push_back(ReadGray8(p));
-        names.push_back(p);
-      }
-      const MirrorCalibration c =
-          CalibrateScreenWithMirror(s.camera, screen, MakeScreenBoard(screen),
-                                    images, names, mirror_options);
-      for (const MirrorPhotoResult& p : c.photos)
-        std::printf(
-            "  %-40s %3d screen + %3d mirror corners, rms %.3f px, mirror "
-            "normal [%.4f, %.4f, %.4f] at %.2f mm\n",
-            p.path.string().c_str(), p.screen_points, p.mirror_points, p.rms_px,
-            p.mirror_normal.x(), p.mirror_normal.y(), p.mirror_normal.z(),
-            p.mirror_distance_mm);
-      std::printf(
-          "%zu photos, rms %.3f px, spread between poses %.3f deg / "
-          "%.2f mm\n",
-          c.photos.size(), c.rms_px, c.spread_deg, c.spread_mm);
-      PrintPose("camera_from_screen", c.camera_from_screen);
-      screen.camera_from_screen = c.camera_from_screen;
-      WriteMergedSetup(mirror_setup, s);
-      return 0;
-    }
-    if (*ball) {
-      Setup s = ReadSetup(ball_setup);
-      const int index = FindScreen(s, ball_screen, ball_setup);
-      Screen& screen = s.screens[index];
-      std::vector<BallCapture> places;
-      for (const std::string& dir : ball_dirs) {
-        BallCapture place;
-        place.name = dir;
-        for (const auto& f : SortedImages(dir))
-          place.photos.push_back(ReadGray8(f));
-        places.push_back(std::move(place));
-      }
-      const BallCalibration c =
-          CalibrateScreenWithBall(s.camera, screen, places, ball_options);
-      for (const BallPlaceResult& p : c.places)
-        std::printf(
-            "  %-30s ball at [%.2f, %.2f, %.2f] mm, outline %d/%d edge "
-            "points, %d rays, rms %.2f mm\n",
-            p.name.c_str(), p.fit.centre_in_camera.x(),
-            p.fit.centre_in_camera.y(), p.fit.centre_in_camera.z(),
-            p.fit.inliers, p.fit.edge_points, p.rays, p.rms_mm);
-      std::printf("%zu places, rms %.2f mm (%.3f deg)\n", c.places.size(),
-                  c.rms_mm, c.rms_deg);
-      PrintPose("camera_from_screen", c.camera_from_screen);
-      screen.camera_from_screen = c.camera_from_screen;
-      WriteMergedSetup(ball_setup, s);
-      return 0;
-    }
-    if (*sample) {
-      sample_options.type = ParseTargetType(sample_target);
-      Setup s = ReadSetup(sample_setup);
-      const SamplePoseResult r = EstimateSamplePlane(s.camera, sample_photo,
-                                                     sample_options, thickness);
-      s.sample.point = r.point;
-      s.sample.normal = r.normal;
-      std::printf(
-          "base plane: point [%.3f, %.3f, %.3f] mm, normal [%.5f, %.5f, %.5f], "
-          "rms %.3f px\n",
-          r.point.x(), r.point.y(), r.point.z(), r.normal.x(), r.normal.y(),
-          r.normal.z(), r.rms_px);
-      WriteMergedSetup(sample_setup, s);
-      return 0;
-    }
-    if (*import) {
-      const Camera c = ReadOpenCvCalibration(file);
-      PrintCamera(c);
-      MergeCameraIntoSetup(import_setup, c);
-      std::printf("merged into %s\n", import_setup.c_str());
-      return 0;
-    }
-    options.target.type = ParseTargetType(target);
-    options.fix_k3 = !k3;
-    std::vector<std::filesystem::path> paths(photos.begin(), photos.end());
-    const CameraCalibration c = CalibrateCamera(paths, options);
-    int found = 0;
-    for (const CalibrationImage& image : c.images) {
-      found += image.found;
-      if (image.found)
-        std::printf("  %-40s rms %.3f px\n", image.path.string().c_str(),
-                    image.rms_px);
-      else
-        std::printf("  %-40s target not found, skipped\n",
-                    image.path.string().c_str());
-    }
-    std::printf("%d of %zu photos used, rms %.3f px\n", found, c.images.size(),
-                c.rms_px);
-    PrintCamera(c.camera);
-    if (!setup.empty()) {
-      MergeCameraIntoSetup(setup, c.camera);
-      std::printf("merged into %s\n", setup.c_str());
-    }
-    return 0;
+  CLI::App app(
+      "Calibrate the camera, the sample plane and the screens; results "
+      "merge into setup.json.",
+      "mesoscan calibrate");
+  app.require_subcommand(1);
+  CameraFlags camera;
+  ImportOpenCvFlags opencv;
+  SampleFlags sample;
+  TclcalibFlags tclcalib;
+  ScreenPatternFlags pattern;
+  ScreenMirrorFlags mirror;
+  ScreenBallFlags ball;
+  // Each subcommand with its flags and what runs it.
+  const std::vector<std::pair<CLI::App*, std::function<int()>>> subcommands = {
+      {AddSubcommand(&app, "camera",
+                     "intrinsics and distortion from photos of a chessboard "
+                     "or circle grid",
+                     &camera),
+       [&] { return RunCalibrateCamera(camera); }},
+      {AddSubcommand(&app, "import-opencv",
+                     "take K and distortion from an OpenCV calibration file "
+                     "(XML/YAML)",
+                     &opencv),
+       [&] { return RunCalibrateImportOpenCv(opencv); }},
+      {AddSubcommand(&app, "sample",
+                     "the sample's base plane from a photo of a target laid "
+                     "where the sample goes",
+                     &sample),
+       [&] { return RunCalibrateSample(sample); }},
+      {AddSubcommand(&app, "import-tclcalib",
+                     "take K, distortion (and the target's pose) from a "
+                     "tclcalib result file (thesis fig. 5.4)",
+                     &tclcalib),
+       [&] { return RunCalibrateImportTclcalib(tclcalib); }},
+      {AddSubcommand(&app, "screen-pattern",
+                     "write what screen calibration shows and prints: the "
+                     "screen's ChArUco board, the mirror's board and the "
+                     "ball's Gray codes",
+                     &pattern),
+       [&] { return RunCalibrateScreenPattern(pattern); }},
+      {AddSubcommand(&app, "screen-mirror",
+                     "the screen's pose from photos of a planar mirror "
+                     "reflecting the screen board (thesis 2.2.1)",
+                     &mirror),
+       [&] { return RunCalibrateScreenMirror(mirror); }},
+      {AddSubcommand(&app, "screen-ball",
+                     "the screen's pose from a chrome ball at several places, "
+                     "each a folder of the Gray-code photos (thesis 2.2.2)",
+                     &ball),
+       [&] { return RunCalibrateScreenBall(ball); }},
+  };
+  return RunParsed("calibrate", &app, argc, argv, [&] {
+    for (const auto& [sub, run] : subcommands)
+      if (*sub) return run();
+    return 2;  // require_subcommand(1) leaves no other case
   });
 }
 

@@ -35,40 +35,39 @@ struct InterruptGuard {
 }  // namespace
 
 int RunCapture(int argc, char** argv) {
-  return Guarded("capture", [&] {
-    CLI::App app(
-        "Show every pattern full screen and photograph it into a capture "
-        "folder that `mesoscan recover` reads (black, white, patterns). "
-        "Ctrl-C or Escape stops; the same command resumes.",
-        "mesoscan capture");
-    std::string model_path, setup_path, out, settle = "200", profile_path;
-    CaptureOptions options;
-    RigOptions rig_options;
-    RigFlags rig_flags;
-    app.add_option("--model", model_path, "model XML")->required();
-    app.add_option("--setup", setup_path, "setup.json")->required();
-    app.add_option("--out", out, "capture folder (an unfinished one resumes)")
-        ->required();
-    AddRigOptions(&app, &rig_options, &rig_flags, true);
-    app.add_option("--average", options.average, "photos averaged per pattern")
-        ->capture_default_str();
-    app.add_option("--settle-ms", settle,
-                   "wait after showing a pattern before the photo, in ms, or "
-                   "'auto' to measure it first (needs a mirror-like sample)")
-        ->capture_default_str();
-    app.add_option("--display-profile", profile_path,
-                   "display.json from `mesoscan measure-display`: its settle "
-                   "time unless --settle-ms is given");
-    app.add_flag("--auto-exposure", options.auto_exposure,
-                 "step the camera's exposure until the white frame's "
-                 "highlights sit at 60-90 % (webcam, gphoto2, sim)");
-    app.add_option("--bracket", options.bracket,
-                   "exposures per frame, merged linearly (linear cameras)")
-        ->capture_default_str();
-    app.add_option("--bracket-stops", options.bracket_stops,
-                   "stops between bracketed exposures")
-        ->capture_default_str();
-    if (const int rc = ParseArgs(app, argc, argv); rc >= 0) return rc;
+  CLI::App app(
+      "Show every pattern full screen and photograph it into a capture "
+      "folder that `mesoscan recover` reads (black, white, patterns). "
+      "Ctrl-C or Escape stops; the same command resumes.",
+      "mesoscan capture");
+  std::string model_path, setup_path, out, settle = "200", profile_path;
+  CaptureOptions options;
+  RigOptions rig_options;
+  RigFlags rig_flags;
+  app.add_option("--model", model_path, "model XML")->required();
+  app.add_option("--setup", setup_path, "setup.json")->required();
+  app.add_option("--out", out, "capture folder (an unfinished one resumes)")
+      ->required();
+  AddRigOptions(&app, &rig_options, &rig_flags, true);
+  app.add_option("--average", options.average, "photos averaged per pattern")
+      ->capture_default_str();
+  app.add_option("--settle-ms", settle,
+                 "wait after showing a pattern before the photo, in ms, or "
+                 "'auto' to measure it first (needs a mirror-like sample)")
+      ->capture_default_str();
+  app.add_option("--display-profile", profile_path,
+                 "display.json from `mesoscan measure-display`: its settle "
+                 "time unless --settle-ms is given");
+  app.add_flag("--auto-exposure", options.auto_exposure,
+               "step the camera's exposure until the white frame's "
+               "highlights sit at 60-90 % (webcam, gphoto2, sim)");
+  app.add_option("--bracket", options.bracket,
+                 "exposures per frame, merged linearly (linear cameras)")
+      ->capture_default_str();
+  app.add_option("--bracket-stops", options.bracket_stops,
+                 "stops between bracketed exposures")
+      ->capture_default_str();
+  return RunParsed("capture", &app, argc, argv, [&] {
     const bool settle_given = app.count("--settle-ms") > 0;
     FinishRigOptions(rig_flags, &rig_options);
     rig_options.stop = &g_stop;

@@ -21,32 +21,30 @@ namespace mesoscan {
 namespace fs = std::filesystem;
 
 int RunDemo(int argc, char** argv) {
-  return Guarded("demo", [&] {
-    CLI::App app(
-        "Simulate a scan of a built-in sample in the thesis's two-screen "
-        "setup, recover "
-        "its normal map, and report the accuracy against ground truth. No "
-        "hardware.",
-        "mesoscan demo");
-    std::string out = "mesoscan-demo", sample = "coin", size = "640x480",
-                type = "CODEDILLUMINATION_GRAY_COMPLEMENTS";
-    int lights = 64;
-    std::string rig = "two-screen";
-    SimulateOptions sim;
-    app.add_option("--out", out, "output folder")->capture_default_str();
-    app.add_option("--sample", sample, "wall, bumps, coin or flat")
-        ->capture_default_str();
-    app.add_option("--size", size, "camera size")->capture_default_str();
-    app.add_option("--lights", lights,
-                   "lights per side (lights x lights in all)")
-        ->capture_default_str();
-    app.add_option("--type", type, "model type")->capture_default_str();
-    app.add_option(
-           "--rig", rig,
-           "two-screen (thesis fig. 5.1b-c) or camera-above-screen (5.1a)")
-        ->capture_default_str();
-    AddRenderOptions(&app, &sim.render);
-    if (const int rc = ParseArgs(app, argc, argv); rc >= 0) return rc;
+  CLI::App app(
+      "Simulate a scan of a built-in sample in the thesis's two-screen "
+      "setup, recover "
+      "its normal map, and report the accuracy against ground truth. No "
+      "hardware.",
+      "mesoscan demo");
+  std::string out = "mesoscan-demo", sample = "coin", size = "640x480",
+              type = "CODEDILLUMINATION_GRAY_COMPLEMENTS";
+  int lights = 64;
+  std::string rig = "two-screen";
+  SimulateOptions sim;
+  app.add_option("--out", out, "output folder")->capture_default_str();
+  app.add_option("--sample", sample, "wall, bumps, coin or flat")
+      ->capture_default_str();
+  app.add_option("--size", size, "camera size")->capture_default_str();
+  app.add_option("--lights", lights, "lights per side (lights x lights in all)")
+      ->capture_default_str();
+  app.add_option("--type", type, "model type")->capture_default_str();
+  app.add_option(
+         "--rig", rig,
+         "two-screen (thesis fig. 5.1b-c) or camera-above-screen (5.1a)")
+      ->capture_default_str();
+  AddRenderOptions(&app, &sim.render);
+  return RunParsed("demo", &app, argc, argv, [&] {
     const auto start = std::chrono::steady_clock::now();
     Require(rig == "two-screen" || rig == "camera-above-screen", "--rig",
             "'" + rig + "': use two-screen or camera-above-screen");

@@ -15,35 +15,34 @@
 namespace mesoscan {
 
 int RunDisplay(int argc, char** argv) {
-  return Guarded("display", [&] {
-    CLI::App app(
-        "Show a test chart or one pattern full screen on the setup's "
-        "monitors (check the 1:1 mapping, aim the camera, focus), or list "
-        "the monitors. Escape or q closes.",
-        "mesoscan display");
-    std::string setup_path, chart = "ids", model_path, image_path, screen_name;
-    int pattern = -1;
-    double seconds = 0;
-    bool list = false;
-    RigOptions rig_options;
-    RigFlags rig_flags;
-    app.add_flag("--list", list, "list the monitors SDL sees and exit");
-    app.add_option("--setup", setup_path, "setup.json");
-    app.add_option("--chart", chart,
-                   "ids | checker | ramp | white | black | grey:V")
-        ->capture_default_str();
-    app.add_option("--model", model_path, "model XML (with --pattern)");
-    app.add_option("--pattern", pattern, "show this pattern of --model");
-    app.add_option("--image", image_path,
-                   "show this image (e.g. calibrate screen-pattern's "
-                   "screen-board.png), of the screen's exact size");
-    app.add_option("--screen", screen_name,
-                   "with --image: the screen to show it on (others black; "
-                   "default: every screen)");
-    app.add_option("--seconds", seconds, "close after this long (0: on a key)")
-        ->capture_default_str();
-    AddRigOptions(&app, &rig_options, &rig_flags, false);
-    if (const int rc = ParseArgs(app, argc, argv); rc >= 0) return rc;
+  CLI::App app(
+      "Show a test chart or one pattern full screen on the setup's "
+      "monitors (check the 1:1 mapping, aim the camera, focus), or list "
+      "the monitors. Escape or q closes.",
+      "mesoscan display");
+  std::string setup_path, chart = "ids", model_path, image_path, screen_name;
+  int pattern = -1;
+  double seconds = 0;
+  bool list = false;
+  RigOptions rig_options;
+  RigFlags rig_flags;
+  app.add_flag("--list", list, "list the monitors SDL sees and exit");
+  app.add_option("--setup", setup_path, "setup.json");
+  app.add_option("--chart", chart,
+                 "ids | checker | ramp | white | black | grey:V")
+      ->capture_default_str();
+  app.add_option("--model", model_path, "model XML (with --pattern)");
+  app.add_option("--pattern", pattern, "show this pattern of --model");
+  app.add_option("--image", image_path,
+                 "show this image (e.g. calibrate screen-pattern's "
+                 "screen-board.png), of the screen's exact size");
+  app.add_option("--screen", screen_name,
+                 "with --image: the screen to show it on (others black; "
+                 "default: every screen)");
+  app.add_option("--seconds", seconds, "close after this long (0: on a key)")
+      ->capture_default_str();
+  AddRigOptions(&app, &rig_options, &rig_flags, false);
+  return RunParsed("display", &app, argc, argv, [&] {
     if (list) {
       for (const MonitorInfo& m : ListMonitors())
         std::printf("monitor %d: %dx%d at (%d,%d) %s\n", m.index, m.width,
@@ -103,30 +102,29 @@ int RunDisplay(int argc, char** argv) {
 }
 
 int RunMeasureDisplay(int argc, char** argv) {
-  return Guarded("measure-display", [&] {
-    CLI::App app(
-        "Measure the display through the camera, with a mirror (or the "
-        "sample) reflecting the screens: the settle time after a pattern "
-        "change, and the response curve (black level, gamma) into "
-        "display.json, for `capture --display-profile` and `model create "
-        "--display-profile`.",
-        "mesoscan measure-display");
-    std::string setup_path, out = "display.json";
-    DisplayCheckOptions options;
-    RigOptions rig_options;
-    RigFlags rig_flags;
-    app.add_option("--setup", setup_path, "setup.json")->required();
-    app.add_option("--out", out, "display profile")->capture_default_str();
-    bool save_response = false;
-    app.add_flag("--save-response", save_response,
-                 "also store the response in setup.json (display_response), "
-                 "for models made with `model create --linear`");
-    app.add_option("--levels", options.levels, "grey levels measured")
-        ->capture_default_str();
-    app.add_option("--average", options.average, "photos per level")
-        ->capture_default_str();
-    AddRigOptions(&app, &rig_options, &rig_flags, true);
-    if (const int rc = ParseArgs(app, argc, argv); rc >= 0) return rc;
+  CLI::App app(
+      "Measure the display through the camera, with a mirror (or the "
+      "sample) reflecting the screens: the settle time after a pattern "
+      "change, and the response curve (black level, gamma) into "
+      "display.json, for `capture --display-profile` and `model create "
+      "--display-profile`.",
+      "mesoscan measure-display");
+  std::string setup_path, out = "display.json";
+  DisplayCheckOptions options;
+  RigOptions rig_options;
+  RigFlags rig_flags;
+  app.add_option("--setup", setup_path, "setup.json")->required();
+  app.add_option("--out", out, "display profile")->capture_default_str();
+  bool save_response = false;
+  app.add_flag("--save-response", save_response,
+               "also store the response in setup.json (display_response), "
+               "for models made with `model create --linear`");
+  app.add_option("--levels", options.levels, "grey levels measured")
+      ->capture_default_str();
+  app.add_option("--average", options.average, "photos per level")
+      ->capture_default_str();
+  AddRigOptions(&app, &rig_options, &rig_flags, true);
+  return RunParsed("measure-display", &app, argc, argv, [&] {
     options.Check();
     FinishRigOptions(rig_flags, &rig_options);
     const Setup setup = ReadSetup(setup_path);

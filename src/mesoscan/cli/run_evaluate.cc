@@ -12,33 +12,31 @@
 namespace mesoscan {
 
 int RunEvaluate(int argc, char** argv) {
-  return Guarded("evaluate", [&] {
-    CLI::App app(
-        "Compare a recovered normal map with ground truth: the thesis's "
-        "measures (black "
-        "pixels, average and highest vector distance, eq. 6.1) and angular "
-        "errors.",
-        "mesoscan evaluate");
-    std::string normals, truth, sees, capture;
-    std::vector<std::string> sofast;
-    double wrong_deg = 5;
-    RecoverOptions recover;
-    RecoverFlags flags;
-    app.add_option("--normals", normals, "recovered normals.npy");
-    app.add_option("--truth", truth,
-                   "ground-truth normals.npy (a simulated capture's truth/)");
-    app.add_option("--sofast-expected", sofast,
-                   "OpenCSP results (.h5, one or more): recover --capture and "
-                   "compare coverage, screen points and normals with them");
-    app.add_option("--capture", capture,
-                   "with --sofast-expected: a capture folder from `import "
-                   "sofast` (recovered with the recover options below)");
-    AddRecoverOptions(&app, &recover, &flags);
-    app.add_option("--sees-screen", sees,
-                   "truth/sees_screen.png, for coverage");
-    app.add_option("--wrong-deg", wrong_deg, "errors above this count as wrong")
-        ->capture_default_str();
-    if (const int rc = ParseArgs(app, argc, argv); rc >= 0) return rc;
+  CLI::App app(
+      "Compare a recovered normal map with ground truth: the thesis's "
+      "measures (black "
+      "pixels, average and highest vector distance, eq. 6.1) and angular "
+      "errors.",
+      "mesoscan evaluate");
+  std::string normals, truth, sees, capture;
+  std::vector<std::string> sofast;
+  double wrong_deg = 5;
+  RecoverOptions recover;
+  RecoverFlags flags;
+  app.add_option("--normals", normals, "recovered normals.npy");
+  app.add_option("--truth", truth,
+                 "ground-truth normals.npy (a simulated capture's truth/)");
+  app.add_option("--sofast-expected", sofast,
+                 "OpenCSP results (.h5, one or more): recover --capture and "
+                 "compare coverage, screen points and normals with them");
+  app.add_option("--capture", capture,
+                 "with --sofast-expected: a capture folder from `import "
+                 "sofast` (recovered with the recover options below)");
+  AddRecoverOptions(&app, &recover, &flags);
+  app.add_option("--sees-screen", sees, "truth/sees_screen.png, for coverage");
+  app.add_option("--wrong-deg", wrong_deg, "errors above this count as wrong")
+      ->capture_default_str();
+  return RunParsed("evaluate", &app, argc, argv, [&] {
     if (!sofast.empty()) {
       Require(!capture.empty(), "--sofast-expected", "needs --capture DIR");
       FinishRecoverOptions(flags, &recover);

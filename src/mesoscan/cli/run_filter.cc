@@ -11,28 +11,27 @@
 namespace mesoscan {
 
 int RunFilter(int argc, char** argv) {
-  return Guarded("filter", [&] {
-    CLI::App app(
-        "Edge-preserving bilateral filter (Tomasi-Manduchi) for a normal map; "
-        "writes "
-        "normals.npy, normals.png and mask.png.",
-        "mesoscan filter");
-    std::string in, out, setup_path;
-    BilateralOptions o;
-    app.add_option("--normals", in, "normals.npy")->required();
-    app.add_option("--out", out, "output folder")->required();
-    app.add_option("--setup", setup_path,
-                   "setup.json, for the PNG's sample frame (default: camera "
-                   "frame flipped to face the viewer)");
-    app.add_option("--sigma-spatial", o.sigma_spatial, "pixels")
-        ->capture_default_str();
-    app.add_option("--sigma-range", o.sigma_range, "normal vector distance")
-        ->capture_default_str();
-    app.add_option("--radius", o.radius, "window half size, 0 = 2 sigma")
-        ->capture_default_str();
-    app.add_flag("--fill-holes", o.fill_holes,
-                 "fill pixels without a normal from their neighbours");
-    if (const int rc = ParseArgs(app, argc, argv); rc >= 0) return rc;
+  CLI::App app(
+      "Edge-preserving bilateral filter (Tomasi-Manduchi) for a normal map; "
+      "writes "
+      "normals.npy, normals.png and mask.png.",
+      "mesoscan filter");
+  std::string in, out, setup_path;
+  BilateralOptions o;
+  app.add_option("--normals", in, "normals.npy")->required();
+  app.add_option("--out", out, "output folder")->required();
+  app.add_option("--setup", setup_path,
+                 "setup.json, for the PNG's sample frame (default: camera "
+                 "frame flipped to face the viewer)");
+  app.add_option("--sigma-spatial", o.sigma_spatial, "pixels")
+      ->capture_default_str();
+  app.add_option("--sigma-range", o.sigma_range, "normal vector distance")
+      ->capture_default_str();
+  app.add_option("--radius", o.radius, "window half size, 0 = 2 sigma")
+      ->capture_default_str();
+  app.add_flag("--fill-holes", o.fill_holes,
+               "fill pixels without a normal from their neighbours");
+  return RunParsed("filter", &app, argc, argv, [&] {
     const NormalMap normals = ReadNormalsNpy(in);
     const NormalMap filtered = BilateralFilterNormals(normals, o);
     Eigen::Matrix3f png_from_camera = Eigen::Vector3f(1, -1, -1).asDiagonal();

@@ -15,35 +15,34 @@ namespace mesoscan {
 namespace fs = std::filesystem;
 
 int RunIntegrate(int argc, char** argv) {
-  return Guarded("integrate", [&] {
-    CLI::App app(
-        "Integrate a recovered normal map into a height map (mm), a mesh and "
-        "a relit picture; with --capture also the one-page scan figure.",
-        "mesoscan integrate");
-    std::string normals_path, setup_path, out, capture, method = "poisson";
-    bool no_mesh = false;
-    IntegrateOptions integrate;
-    RelightOptions relight;
-    std::vector<double> light{-1, 1, 1.5};
-    app.add_option("--normals", normals_path, "normals.npy from recover")
-        ->required();
-    app.add_option("--setup", setup_path,
-                   "setup.json (default: the capture's, with --capture)");
-    app.add_option("--out", out, "output folder")->required();
-    app.add_option("--capture", capture,
-                   "capture folder: its setup and white frame for the figure");
-    app.add_option("--method", method, "fc, poisson or robust")
-        ->capture_default_str();
-    app.add_option("--discontinuity-mm", integrate.discontinuity_mm,
-                   "robust: residual at which an edge's weight halves")
-        ->capture_default_str();
-    app.add_option("--light", light,
-                   "relighting: direction to the light, "
-                   "sample frame (x right, y up, z out)")
-        ->expected(3)
-        ->delimiter(',');
-    app.add_flag("--no-mesh", no_mesh, "skip mesh.ply and mesh.obj");
-    if (const int rc = ParseArgs(app, argc, argv); rc >= 0) return rc;
+  CLI::App app(
+      "Integrate a recovered normal map into a height map (mm), a mesh and "
+      "a relit picture; with --capture also the one-page scan figure.",
+      "mesoscan integrate");
+  std::string normals_path, setup_path, out, capture, method = "poisson";
+  bool no_mesh = false;
+  IntegrateOptions integrate;
+  RelightOptions relight;
+  std::vector<double> light{-1, 1, 1.5};
+  app.add_option("--normals", normals_path, "normals.npy from recover")
+      ->required();
+  app.add_option("--setup", setup_path,
+                 "setup.json (default: the capture's, with --capture)");
+  app.add_option("--out", out, "output folder")->required();
+  app.add_option("--capture", capture,
+                 "capture folder: its setup and white frame for the figure");
+  app.add_option("--method", method, "fc, poisson or robust")
+      ->capture_default_str();
+  app.add_option("--discontinuity-mm", integrate.discontinuity_mm,
+                 "robust: residual at which an edge's weight halves")
+      ->capture_default_str();
+  app.add_option("--light", light,
+                 "relighting: direction to the light, "
+                 "sample frame (x right, y up, z out)")
+      ->expected(3)
+      ->delimiter(',');
+  app.add_flag("--no-mesh", no_mesh, "skip mesh.ply and mesh.obj");
+  return RunParsed("integrate", &app, argc, argv, [&] {
     integrate.method = ParseIntegrationMethod(method);
     relight.light = Eigen::Vector3d(light[0], light[1], light[2]);
     relight.Check();

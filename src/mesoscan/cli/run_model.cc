@@ -12,90 +12,87 @@
 namespace mesoscan {
 
 int RunModel(int argc, char** argv) {
-  return Guarded("model", [&] {
-    CLI::App app(
-        "Create a multiplexed illumination model: the thesis's XML file (fig. "
-        "5.2) "
-        "with its multiplex and demultiplex matrices beside it.",
-        "mesoscan model");
-    app.require_subcommand(1);
-    CLI::App* create = app.add_subcommand("create", "create a model file");
-    std::string type = "CODEDILLUMINATION_GRAY_COMPLEMENTS", out, name;
-    int horizontal = 64, vertical = 64;
-    bool least_squares = false;
-    std::vector<double> periods{1024, 128, 16};
-    int steps = 4;
-    double gamma = 2.2;
-    create
-        ->add_option(
-            "--type", type,
-            "SINGLE, CODEDILLUMINATION, CODEDILLUMINATION_COMPLEMENTS, "
-            "CODEDILLUMINATION_GRAY, CODEDILLUMINATION_GRAY_COMPLEMENTS, "
-            "CODEDILLUMINATION_XOR_COMPLEMENTS, HADAMARD, PHASESHIFT")
-        ->capture_default_str();
-    create
-        ->add_option("--horizontal", horizontal, "lights across (all screens)")
-        ->capture_default_str();
-    create->add_option("--vertical", vertical, "lights down")
-        ->capture_default_str();
-    create->add_option("--name", name, "model name (default: type and size)");
-    create
-        ->add_option("--periods", periods,
-                     "PHASESHIFT: sinusoid periods in screen pixels, coarse "
-                     "to fine (a coarsest one at least the screens' width "
-                     "and height decodes directly; otherwise all are searched)")
-        ->delimiter(',')
-        ->capture_default_str();
-    create->add_option("--steps", steps, "PHASESHIFT: shifts per period")
-        ->capture_default_str();
-    create
-        ->add_option("--gamma", gamma,
-                     "PHASESHIFT: display gamma that the pattern values "
-                     "pre-compensate")
-        ->capture_default_str();
-    std::vector<double> periods_y, values, origin, direction;
-    bool cycles = false, linear = false;
-    create
-        ->add_option(
-            "--periods-y", periods_y,
-            "PHASESHIFT: the y axis's own periods (default: --periods)")
-        ->delimiter(',');
-    create->add_flag("--cycles", cycles,
-                     "PHASESHIFT: periods are cycles across the desktop's "
-                     "width (x) or height (y), not pixels (OpenCSP's way)");
-    create
-        ->add_option("--values", values,
-                     "PHASESHIFT: MIN,MAX display values the patterns span "
-                     "(default 0,255)")
-        ->delimiter(',')
-        ->expected(2);
-    create
-        ->add_option("--origin", origin,
-                     "PHASESHIFT: X,Y where each phase is 0, as a fraction of "
-                     "the desktop's width and height (default 0,0)")
-        ->delimiter(',')
-        ->expected(2);
-    create
-        ->add_option("--direction", direction,
-                     "PHASESHIFT: X,Y, each 1 (phase grows with the position) "
-                     "or -1 (default 1,1)")
-        ->delimiter(',')
-        ->expected(2);
-    create->add_flag("--linear", linear,
-                     "PHASESHIFT: values linear in the cosine (gamma 1, not "
-                     "pre-compensated); recover linearises the photos with "
-                     "the setup's display response (measure-display "
-                     "--save-response)");
-    std::string profile_path;
-    create->add_option("--display-profile", profile_path,
-                       "PHASESHIFT: take the gamma from this display.json "
-                       "(mesoscan measure-display)");
-    create->add_option("--out", out, "model XML file to write")->required();
-    create->add_flag("--least-squares", least_squares,
-                     "demultiplex by the thesis's per-row constrained least "
-                     "squares (eq. 4.13) "
-                     "instead of the closed form");
-    if (const int rc = ParseArgs(app, argc, argv); rc >= 0) return rc;
+  CLI::App app(
+      "Create a multiplexed illumination model: the thesis's XML file (fig. "
+      "5.2) "
+      "with its multiplex and demultiplex matrices beside it.",
+      "mesoscan model");
+  app.require_subcommand(1);
+  CLI::App* create = app.add_subcommand("create", "create a model file");
+  std::string type = "CODEDILLUMINATION_GRAY_COMPLEMENTS", out, name;
+  int horizontal = 64, vertical = 64;
+  bool least_squares = false;
+  std::vector<double> periods{1024, 128, 16};
+  int steps = 4;
+  double gamma = 2.2;
+  create
+      ->add_option(
+          "--type", type,
+          "SINGLE, CODEDILLUMINATION, CODEDILLUMINATION_COMPLEMENTS, "
+          "CODEDILLUMINATION_GRAY, CODEDILLUMINATION_GRAY_COMPLEMENTS, "
+          "CODEDILLUMINATION_XOR_COMPLEMENTS, HADAMARD, PHASESHIFT")
+      ->capture_default_str();
+  create->add_option("--horizontal", horizontal, "lights across (all screens)")
+      ->capture_default_str();
+  create->add_option("--vertical", vertical, "lights down")
+      ->capture_default_str();
+  create->add_option("--name", name, "model name (default: type and size)");
+  create
+      ->add_option("--periods", periods,
+                   "PHASESHIFT: sinusoid periods in screen pixels, coarse "
+                   "to fine (a coarsest one at least the screens' width "
+                   "and height decodes directly; otherwise all are searched)")
+      ->delimiter(',')
+      ->capture_default_str();
+  create->add_option("--steps", steps, "PHASESHIFT: shifts per period")
+      ->capture_default_str();
+  create
+      ->add_option("--gamma", gamma,
+                   "PHASESHIFT: display gamma that the pattern values "
+                   "pre-compensate")
+      ->capture_default_str();
+  std::vector<double> periods_y, values, origin, direction;
+  bool cycles = false, linear = false;
+  create
+      ->add_option("--periods-y", periods_y,
+                   "PHASESHIFT: the y axis's own periods (default: --periods)")
+      ->delimiter(',');
+  create->add_flag("--cycles", cycles,
+                   "PHASESHIFT: periods are cycles across the desktop's "
+                   "width (x) or height (y), not pixels (OpenCSP's way)");
+  create
+      ->add_option("--values", values,
+                   "PHASESHIFT: MIN,MAX display values the patterns span "
+                   "(default 0,255)")
+      ->delimiter(',')
+      ->expected(2);
+  create
+      ->add_option("--origin", origin,
+                   "PHASESHIFT: X,Y where each phase is 0, as a fraction of "
+                   "the desktop's width and height (default 0,0)")
+      ->delimiter(',')
+      ->expected(2);
+  create
+      ->add_option("--direction", direction,
+                   "PHASESHIFT: X,Y, each 1 (phase grows with the position) "
+                   "or -1 (default 1,1)")
+      ->delimiter(',')
+      ->expected(2);
+  create->add_flag("--linear", linear,
+                   "PHASESHIFT: values linear in the cosine (gamma 1, not "
+                   "pre-compensated); recover linearises the photos with "
+                   "the setup's display response (measure-display "
+                   "--save-response)");
+  std::string profile_path;
+  create->add_option("--display-profile", profile_path,
+                     "PHASESHIFT: take the gamma from this display.json "
+                     "(mesoscan measure-display)");
+  create->add_option("--out", out, "model XML file to write")->required();
+  create->add_flag("--least-squares", least_squares,
+                   "demultiplex by the thesis's per-row constrained least "
+                   "squares (eq. 4.13) "
+                   "instead of the closed form");
+  return RunParsed("model", &app, argc, argv, [&] {
     const ModelType model_type = ParseModelType(type);
     if (!profile_path.empty()) {
       Require(model_type == ModelType::kPhaseShift, "--display-profile",

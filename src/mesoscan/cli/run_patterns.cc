@@ -9,17 +9,16 @@
 namespace mesoscan {
 
 int RunPatterns(int argc, char** argv) {
-  return Guarded("patterns", [&] {
-    CLI::App app(
-        "Write every pattern of a model as one 8-bit PNG per screen at the "
-        "screen's "
-        "native resolution (MSB first), plus DIR/manifest.json.",
-        "mesoscan patterns");
-    std::string model_path, setup_path, out;
-    app.add_option("--model", model_path, "model XML")->required();
-    app.add_option("--setup", setup_path, "setup.json")->required();
-    app.add_option("--out", out, "output folder")->required();
-    if (const int rc = ParseArgs(app, argc, argv); rc >= 0) return rc;
+  CLI::App app(
+      "Write every pattern of a model as one 8-bit PNG per screen at the "
+      "screen's "
+      "native resolution (MSB first), plus DIR/manifest.json.",
+      "mesoscan patterns");
+  std::string model_path, setup_path, out;
+  app.add_option("--model", model_path, "model XML")->required();
+  app.add_option("--setup", setup_path, "setup.json")->required();
+  app.add_option("--out", out, "output folder")->required();
+  return RunParsed("patterns", &app, argc, argv, [&] {
     const Model model = ReadModel(model_path);
     const Setup setup = ReadSetup(setup_path);
     WritePatterns(out, model, setup);

@@ -9,26 +9,25 @@
 namespace mesoscan {
 
 int RunRecover(int argc, char** argv) {
-  return Guarded("recover", [&] {
-    CLI::App app(
-        "Decode a capture folder into normals.npy (HxWx3 float32, camera "
-        "frame, NaN where none), normals.png (16-bit, sample frame, eq. 5.7), "
-        "mask.png, confidence.png, slopes.npy (HxWx2: dz/dx, dz/dy in the "
-        "sample frame), screen_points.npy (HxWx3: the camera-frame screen "
-        "point each pixel sees, mm), screen_index.png (screen + 1; 0: none) "
-        "and, for phase shifting, gloss.npy.",
-        "mesoscan recover");
-    std::string captures, out;
-    int threads = 0;
-    RecoverOptions options;
-    RecoverFlags flags;
-    app.add_option("--captures", captures, "capture folder with manifest.json")
-        ->required();
-    app.add_option("--out", out, "output folder")->required();
-    app.add_option("--threads", threads, "worker threads (0 = all cores)")
-        ->capture_default_str();
-    AddRecoverOptions(&app, &options, &flags);
-    if (const int rc = ParseArgs(app, argc, argv); rc >= 0) return rc;
+  CLI::App app(
+      "Decode a capture folder into normals.npy (HxWx3 float32, camera "
+      "frame, NaN where none), normals.png (16-bit, sample frame, eq. 5.7), "
+      "mask.png, confidence.png, slopes.npy (HxWx2: dz/dx, dz/dy in the "
+      "sample frame), screen_points.npy (HxWx3: the camera-frame screen "
+      "point each pixel sees, mm), screen_index.png (screen + 1; 0: none) "
+      "and, for phase shifting, gloss.npy.",
+      "mesoscan recover");
+  std::string captures, out;
+  int threads = 0;
+  RecoverOptions options;
+  RecoverFlags flags;
+  app.add_option("--captures", captures, "capture folder with manifest.json")
+      ->required();
+  app.add_option("--out", out, "output folder")->required();
+  app.add_option("--threads", threads, "worker threads (0 = all cores)")
+      ->capture_default_str();
+  AddRecoverOptions(&app, &options, &flags);
+  return RunParsed("recover", &app, argc, argv, [&] {
     FinishRecoverOptions(flags, &options);
     SetNumThreads(threads);
     const Recovery r = RecoverCapture(captures, options);
@@ -43,8 +42,8 @@ int RunRecover(int argc, char** argv) {
     if (r.method == RecoveryMethod::kPhase && options.correct_lobes)
       std::printf("lobe fit: display falloff cos^%.2f (%s)\n", r.lcd_falloff,
                   options.lobe.lcd_falloff < 0
-                      ? "fitted; --lcd-falloff K to set"
-                      : "--lcd-falloff");
+                      ? "fitted; --lobe-falloff K to set"
+                      : "--lobe-falloff");
     long found = 0, diffuse = 0;
     for (std::size_t i = 0; i < r.normals.size(); ++i) {
       found += HasNormal(r.normals.data()[i]);

@@ -8,62 +8,61 @@
 namespace mesoscan {
 
 int RunSetup(int argc, char** argv) {
-  return Guarded("setup", [&] {
-    CLI::App app("Write setup.json for a measured setup.", "mesoscan setup");
-    app.require_subcommand(1);
-    CLI::App* two =
-        app.add_subcommand("two-screen",
-                           "two side-by-side screens facing the sample, camera "
-                           "in the gap (thesis fig. 5.1b-c)");
-    TwoScreenOptions o;
-    std::string out, camera = "640x480", screen = "1920x1080";
-    two->add_option("--out", out, "setup.json to write")->required();
-    two->add_option("--camera-px", camera, "camera image size")
-        ->capture_default_str();
-    two->add_option("--fov-mm", o.field_of_view_mm,
-                    "width of the sample area the camera sees")
-        ->capture_default_str();
-    two->add_option("--distance-mm", o.distance_mm,
-                    "camera centre to sample plane")
-        ->capture_default_str();
-    two->add_option("--gap-mm", o.gap_mm, "between the screens' inner edges")
-        ->capture_default_str();
-    two->add_option("--screen-px", screen, "each screen's resolution")
-        ->capture_default_str();
-    two->add_option("--pitch-mm", o.pixel_pitch_mm, "screen pixel pitch")
-        ->capture_default_str();
-    two->add_option("--screen-offset-mm", o.screen_offset_mm,
-                    "screen plane z (negative: behind the lens)")
-        ->capture_default_str();
-    CLI::App* above = app.add_subcommand(
-        "camera-above-screen",
-        "a webcam on top of one screen, sample in front (thesis fig. 5.1a)");
-    CameraAboveScreenOptions a;
-    std::string a_out, a_camera = "1280x720", a_screen = "1920x1080";
-    above->add_option("--out", a_out, "setup.json to write")->required();
-    above->add_option("--camera-px", a_camera, "camera image size")
-        ->capture_default_str();
-    above
-        ->add_option("--fov-mm", a.field_of_view_mm,
-                     "width of the sample area the camera sees")
-        ->capture_default_str();
-    above
-        ->add_option("--distance-mm", a.distance_mm,
-                     "screen plane to sample plane")
-        ->capture_default_str();
-    above
-        ->add_option("--sample-below-mm", a.sample_below_mm,
-                     "sample centre below the camera")
-        ->capture_default_str();
-    above
-        ->add_option("--screen-gap-mm", a.screen_gap_mm,
-                     "camera above the screen's top edge")
-        ->capture_default_str();
-    above->add_option("--screen-px", a_screen, "screen resolution")
-        ->capture_default_str();
-    above->add_option("--pitch-mm", a.pixel_pitch_mm, "screen pixel pitch")
-        ->capture_default_str();
-    if (const int rc = ParseArgs(app, argc, argv); rc >= 0) return rc;
+  CLI::App app("Write setup.json for a measured setup.", "mesoscan setup");
+  app.require_subcommand(1);
+  CLI::App* two =
+      app.add_subcommand("two-screen",
+                         "two side-by-side screens facing the sample, camera "
+                         "in the gap (thesis fig. 5.1b-c)");
+  TwoScreenOptions o;
+  std::string out, camera = "640x480", screen = "1920x1080";
+  two->add_option("--out", out, "setup.json to write")->required();
+  two->add_option("--camera-px", camera, "camera image size")
+      ->capture_default_str();
+  two->add_option("--fov-mm", o.field_of_view_mm,
+                  "width of the sample area the camera sees")
+      ->capture_default_str();
+  two->add_option("--distance-mm", o.distance_mm,
+                  "camera centre to sample plane")
+      ->capture_default_str();
+  two->add_option("--gap-mm", o.gap_mm, "between the screens' inner edges")
+      ->capture_default_str();
+  two->add_option("--screen-px", screen, "each screen's resolution")
+      ->capture_default_str();
+  two->add_option("--pitch-mm", o.pixel_pitch_mm, "screen pixel pitch")
+      ->capture_default_str();
+  two->add_option("--screen-offset-mm", o.screen_offset_mm,
+                  "screen plane z (negative: behind the lens)")
+      ->capture_default_str();
+  CLI::App* above = app.add_subcommand(
+      "camera-above-screen",
+      "a webcam on top of one screen, sample in front (thesis fig. 5.1a)");
+  CameraAboveScreenOptions a;
+  std::string a_out, a_camera = "1280x720", a_screen = "1920x1080";
+  above->add_option("--out", a_out, "setup.json to write")->required();
+  above->add_option("--camera-px", a_camera, "camera image size")
+      ->capture_default_str();
+  above
+      ->add_option("--fov-mm", a.field_of_view_mm,
+                   "width of the sample area the camera sees")
+      ->capture_default_str();
+  above
+      ->add_option("--distance-mm", a.distance_mm,
+                   "screen plane to sample plane")
+      ->capture_default_str();
+  above
+      ->add_option("--sample-below-mm", a.sample_below_mm,
+                   "sample centre below the camera")
+      ->capture_default_str();
+  above
+      ->add_option("--screen-gap-mm", a.screen_gap_mm,
+                   "camera above the screen's top edge")
+      ->capture_default_str();
+  above->add_option("--screen-px", a_screen, "screen resolution")
+      ->capture_default_str();
+  above->add_option("--pitch-mm", a.pixel_pitch_mm, "screen pixel pitch")
+      ->capture_default_str();
+  return RunParsed("setup", &app, argc, argv, [&] {
     if (*above) {
       ParseSize(a_camera, "--camera-px", &a.camera_width, &a.camera_height);
       ParseSize(a_screen, "--screen-px", &a.screen_width_px,
