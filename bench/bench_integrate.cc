@@ -1,4 +1,4 @@
-// Normal integration of a 4500x3000 map (issue 5: "in seconds"): the FFT
+// Normal integration of a 4500x3000 map (the aim: seconds): the FFT
 // (Frankot-Chellappa), the full-grid discrete Poisson by cosine transforms,
 // the masked least squares (conjugate gradients from the DCT start) and, as
 // the floor, one pass that only reads the gradients.

@@ -62,7 +62,7 @@ TEST(MirrorCalibrationTest, ExactCornersGiveTheExactPose) {
 
 // Rendered photos, detection included (ChArUco corners ~0.17 px RMS here).
 // Measured: board 3 poses 0.05 deg / 0.61 mm, bare 3 poses 0.09 / 0.93;
-// bounds at about twice that, within the aim for three poses at
+// bounds at about twice that, within the aim (0.2 deg, 1 mm) for three poses at
 // the board mode.
 TEST(MirrorCalibrationTest, RenderedPhotos) {
   for (bool board : {true, false}) {

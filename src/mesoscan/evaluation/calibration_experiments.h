@@ -1,5 +1,5 @@
 // How well the screen calibrations recover a known screen pose against
-// noise (issue: "proof without hardware"): the planar mirror on corner
+// noise (proof without hardware): the planar mirror on corner
 // positions with Gaussian noise (exact projections of the rig plus noise,
 // many seeds), and the chrome ball on rendered photos with image noise.
 #pragma once

@@ -60,7 +60,7 @@ ExperimentResult RunExperiment(const std::string& sample,
 Metrics FloorMetrics(const std::string& sample, int horizontal, int vertical,
                      const ExperimentOptions& options);
 
-// Normal error caused by a screen-pose error (issue 3): Gray code +
+// Normal error caused by a screen-pose error: Gray code +
 // complements, 64 x 64 lights, for rotations about each screen's vertical
 // axis and shifts along its rows, as a Markdown table.
 std::string ScreenPoseSensitivity(const std::string& sample,

@@ -14,13 +14,13 @@ ExperimentOptions Small() {
   return o;
 }
 
-// The target for the thesis's method done right: near the light
+// The target for the thesis's method done right: near the light
 // grid's floor (each true reflection snapped to its block centre), >= 95 % of
 // the pixels that see a screen, no normal more than 5 degrees off, and
 // glossy spill off the screens rejected. 4096 lights as in tables 6.4/6.5 on
-// a small image. The mean stays within 1.6x of the floor here; the issue's
-// 1.5x is met at 640 x 480 (1.45-1.48x, docs/experiments.md) but only just:
-// n = 200 lobes are about 4 light rows wide.
+// a small image. The mean stays within 1.6x of the floor here; the
+// target's 1.5x is met at 640 x 480 (1.45-1.48x, docs/experiments.md) but only
+// just: n = 200 lobes are about 4 light rows wide.
 TEST(ExperimentsTest, GrayComplementsNearTheLightGridFloor) {
   const ExperimentOptions o = Small();
   for (const char* sample : {"wall", "bumps", "coin"}) {

@@ -1,4 +1,4 @@
-// Issue 5's comparison: binary, Gray, Gray + complements and phase-shift
+// The model comparison: binary, Gray, Gray + complements and phase-shift
 // models at about equal image counts (at most 28 with black and white), on
 // mirror-like and glossy built-in samples, all rendered from the pattern
 // images as the screens show them (so no model gets the point-light

@@ -4,8 +4,8 @@
 
 #include <functional>
 #include <limits>
-#include <optional>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "mesoscan/geometry/default_setups.h"
 #include "mesoscan/geometry/light_grid.h"
@@ -253,8 +253,8 @@ void Score(const fs::path& dir, const Recovery& r, double* mean,
 TEST(PhaseRecoveryTest, MirrorNormalsAreNotQuantised) {
   // 24 patterns + black + white. One screen pixel (0.27 mm) at ~500 mm of
   // mirror path moves a normal by ~0.016 degrees; the decoder resolves a
-  // small fraction of that: the bound is the 0.03 degrees. Truth is
-  // the normal at the pixel centre, so the footprint is point-sampled here:
+  // small fraction of that: the bound is the 0.03-degree aim for mirrors. Truth
+  // is the normal at the pixel centre, so the footprint is point-sampled here:
   // a 96x72 pixel spans 0.5 mm of a curved bump, whose mean reflection is
   // not its centre's (the 320x240 runs in docs/ measure that).
   for (const char* sample : {"flat", "bumps"}) {
@@ -404,8 +404,9 @@ float MedianGloss(const Recovery& r) {
 TEST(PhaseRecoveryTest, GlossyLobeCentreAndGloss) {
   // Phong n = 200: the lobe (sigma ~ 1/sqrt(n) = 4 degrees of light
   // direction, ~70 screen pixels) wipes out the 32 px period; the lobe's
-  // centre from the coarser ones is within the 0.5 degrees on
-  // average, and its width gives back a Phong exponent of the right order.
+  // centre from the coarser ones is within the 0.5-degree aim for glossy
+  // samples on average, and its width gives back a Phong exponent of the right
+  // order.
   const fs::path dir = SimulatePhase("phase_glossy", "bumps", false, 200);
   const Recovery r = RecoverCapture(dir, RecoverOptions());
   double mean, coverage;
@@ -421,7 +422,7 @@ TEST(PhaseRecoveryTest, WideGlossyLobesAreTracedToTheirMirrorPoints) {
   // Phong n = 30: a lobe of ~10 degrees (sigma ~ 180 screen pixels) that
   // only the 4096 px period resolves. Its centroid on the oblique screens
   // lies ~1.4 degrees of normal off the mirror point (measured 1.42 on this
-  // capture); the fitted lobe puts it back within the 0.5 degrees
+  // capture); the fitted lobe puts it back within the 0.5-degree aim
   // (measured 0.27), and its exponent is the simulated one's order.
   const fs::path dir = SimulatePhase("phase_glossy30", "bumps", false, 30);
   RecoverOptions plain;

@@ -1,4 +1,4 @@
-// Normal integration (issue 5): a normal map and its mask -> a height map in
+// Normal integration: a normal map and its mask -> a height map in
 // mm over the base plane. Frankot-Chellappa (FFT, whole grid), a masked
 // least-squares (Poisson) solver that copes with holes and any domain, and a
 // discontinuity-preserving variant whose edge weights are re-estimated from
