@@ -102,14 +102,31 @@ inline uint16_t AbsDiff(uint16_t a, uint16_t b) {
   return ab | ba;
 }
 
+// What every tile of a row decides from: the photos, the row, the code
+// length, the all-on row and its reference (the complement, the black frame
+// or none), and the thresholds in 16-bit units (shares of the span in
+// 1/65536).
+struct TileInputs {
+  const std::vector<PlaneView<const uint16_t>>& patterns;
+  int y = 0, k = 0;
+  bool complements = false;
+  const uint16_t* on = nullptr;
+  const uint16_t* off = nullptr;  // may be null: a reference of 0
+  int t16 = 0, r16 = 0;
+  uint32_t amb_q = 0, strong_q = 0, weak_q = 0;
+};
+
 // The whole decision for codes of up to 16 bits (the common case: 4096
 // lights take 13), in 16-bit lanes from the white level to the code.
-// Returns nothing; fills code16, unsure16, valid and span of the tile.
-void FastTile16(const std::vector<PlaneView<const uint16_t>>& patterns, int y,
-                int k, bool complements, const uint16_t* __restrict on,
-                const uint16_t* __restrict off, int t16, uint32_t amb_q,
-                uint32_t strong_q, uint32_t weak_q, int x0, int x1,
-                RowScratch* s) {
+// Fills code16, unsure16, strong_count, valid and span of the tile.
+void FastTile16(const TileInputs& in, int x0, int x1, RowScratch* s) {
+  const std::vector<PlaneView<const uint16_t>>& patterns = in.patterns;
+  const int y = in.y, k = in.k;
+  const bool complements = in.complements;
+  const uint16_t* __restrict on = in.on;
+  const uint16_t* __restrict off = in.off;
+  const int t16 = in.t16;
+  const uint32_t amb_q = in.amb_q, strong_q = in.strong_q, weak_q = in.weak_q;
   uint16_t* __restrict code = s->code16.data();
   uint16_t* __restrict unsure = s->unsure16.data();
   uint16_t* __restrict half = s->half16.data();
@@ -173,6 +190,88 @@ void FastTile16(const std::vector<PlaneView<const uint16_t>>& patterns, int y,
                                           (AbsDiff(a[x], half[x]) < amb[x]));
         count[x] = static_cast<uint16_t>(count[x] +
                                          (AbsDiff(a[x], half[x]) >= strong[x]));
+      }
+    }
+  }
+}
+
+// The thesis's rule (eq. 5.9), any code length: a bit is on when its pattern
+// reaches the pixel's brightest response minus r, at least t. Fills code,
+// valid and span of the tile (unsure stays 0: the rule has no margin).
+void ThesisTile(const TileInputs& in, int x0, int x1, RowScratch* s) {
+  const std::vector<PlaneView<const uint16_t>>& patterns = in.patterns;
+  std::fill(s->code.begin() + x0, s->code.begin() + x1, 0u);
+  std::fill(s->unsure.begin() + x0, s->unsure.begin() + x1, 0u);
+  std::fill(s->limit.begin() + x0, s->limit.begin() + x1, 0);
+  for (int j = 0; j < in.k; ++j) {
+    const uint16_t* a = patterns[j].Row(in.y);
+    for (int x = x0; x < x1; ++x)
+      s->limit[x] = std::max<int32_t>(s->limit[x], a[x]);
+  }
+  for (int x = x0; x < x1; ++x) {
+    s->span[x] = s->limit[x];
+    s->limit[x] = std::max(in.t16, s->limit[x] - in.r16);
+    s->valid[x] = s->span[x] >= in.t16;
+  }
+  for (int j = 0; j < in.k; ++j) {
+    const uint16_t* a = patterns[j].Row(in.y);
+    for (int x = x0; x < x1; ++x)
+      s->code[x] =
+          (s->code[x] << 1) | static_cast<uint32_t>(a[x] >= s->limit[x]);
+  }
+}
+
+// The half-of-all-on rule for codes of 17 to 32 bits, in 32-bit lanes: a bit
+// is on above half of on + reference (or above its complement). Fills code,
+// unsure, strong_count, valid and span of the tile.
+void HalfRuleTile32(const TileInputs& in, int x0, int x1, RowScratch* s) {
+  const std::vector<PlaneView<const uint16_t>>& patterns = in.patterns;
+  const int y = in.y, k = in.k;
+  std::fill(s->code.begin() + x0, s->code.begin() + x1, 0u);
+  std::fill(s->unsure.begin() + x0, s->unsure.begin() + x1, 0u);
+  for (int x = x0; x < x1; ++x) {
+    const int32_t b = in.off ? in.off[x] : 0;
+    const int32_t span = in.on[x] - b;
+    s->span[x] = span;
+    s->limit[x] = in.on[x] + b;  // compare 2a >= on + black
+    s->valid[x] = span >= in.t16 && span > 0;
+    const uint32_t positive = static_cast<uint32_t>(std::max(span, 0));
+    // Complements compare a - c (range 2 span); without, 2a - on - b.
+    s->amb[x] = static_cast<int32_t>((positive * in.amb_q) >> 16);
+    s->strong[x] = static_cast<int32_t>((positive * in.strong_q) >> 16);
+    s->weak[x] = static_cast<int32_t>((positive * in.weak_q) >> 16);
+  }
+  std::fill(s->strong_count.begin() + x0, s->strong_count.begin() + x1,
+            uint16_t{0});
+  for (int j = 0; j < k; ++j) {
+    const uint16_t* a = patterns[j].Row(y);
+    uint32_t* __restrict code = s->code.data();
+    uint32_t* __restrict unsure = s->unsure.data();
+    const int32_t* __restrict amb = s->amb.data();
+    const int32_t* __restrict strong = s->strong.data();
+    uint16_t* __restrict count = s->strong_count.data();
+    if (in.complements) {
+      const uint16_t* c = patterns[j + k].Row(y);
+      for (int x = x0; x < x1; ++x) {
+        const int32_t d = int32_t(a[x]) - int32_t(c[x]);
+        const int32_t ad = d < 0 ? -d : d;
+        code[x] = (code[x] << 1) | static_cast<uint32_t>(d > 0);
+        unsure[x] = (unsure[x] << 1) | static_cast<uint32_t>(ad < amb[x]);
+        count[x] = static_cast<uint16_t>(count[x] + (ad >= strong[x]));
+      }
+      if (in.weak_q > 0)
+        for (int x = x0; x < x1; ++x) {
+          const int32_t d = int32_t(a[x]) - int32_t(c[x]);
+          if ((d < 0 ? -d : d) < s->weak[x]) s->valid[x] = 0;
+        }
+    } else {
+      const int32_t* __restrict limit = s->limit.data();
+      for (int x = x0; x < x1; ++x) {
+        const int32_t d = 2 * int32_t(a[x]) - limit[x];
+        const int32_t ad = d < 0 ? -d : d;
+        code[x] = (code[x] << 1) | static_cast<uint32_t>(d >= 0);
+        unsure[x] = (unsure[x] << 1) | static_cast<uint32_t>(ad < amb[x]);
+        count[x] = static_cast<uint16_t>(count[x] + (ad >= strong[x]));
       }
     }
   }
@@ -242,92 +341,25 @@ void Codify(const Model& model,
       const uint16_t* on = patterns[on_row].Row(y);
       const uint16_t* off = complements ? patterns[on_row + k].Row(y)
                                         : (has_black ? black.Row(y) : nullptr);
+      const TileInputs in{patterns, y,   k,     complements, on,    off,
+                          t16,      r16, amb_q, strong_q,    weak_q};
       // Tiles of a row keep the per-pixel state in L1 across the patterns.
       for (int x0 = 0; x0 < width; x0 += kTile) {
         const int x1 = std::min(width, x0 + kTile);
+        // Bits -> code, per the rule and the code's length.
         const bool fast = !thesis && k <= 16;
         if (fast) {
-          FastTile16(patterns, y, k, complements, on, off, t16, amb_q, strong_q,
-                     weak_q, x0, x1, &s);
+          FastTile16(in, x0, x1, &s);
+        } else if (thesis) {
+          ThesisTile(in, x0, x1, &s);
         } else {
-          std::fill(s.code.begin() + x0, s.code.begin() + x1, 0u);
-          std::fill(s.unsure.begin() + x0, s.unsure.begin() + x1, 0u);
-          if (thesis) {
-            std::fill(s.limit.begin() + x0, s.limit.begin() + x1, 0);
-            for (int j = 0; j < k; ++j) {
-              const uint16_t* a = patterns[j].Row(y);
-              for (int x = x0; x < x1; ++x)
-                s.limit[x] = std::max<int32_t>(s.limit[x], a[x]);
-            }
-            for (int x = x0; x < x1; ++x) {
-              s.span[x] = s.limit[x];
-              s.limit[x] = std::max(t16, s.limit[x] - r16);
-              s.valid[x] = s.span[x] >= t16;
-            }
-            for (int j = 0; j < k; ++j) {
-              const uint16_t* a = patterns[j].Row(y);
-              for (int x = x0; x < x1; ++x)
-                s.code[x] = (s.code[x] << 1) |
-                            static_cast<uint32_t>(a[x] >= s.limit[x]);
-            }
-          } else {
-            for (int x = x0; x < x1; ++x) {
-              const int32_t b = off ? off[x] : 0;
-              const int32_t span = on[x] - b;
-              s.span[x] = span;
-              s.limit[x] = on[x] + b;  // compare 2a >= on + black
-              s.valid[x] = span >= t16 && span > 0;
-              const uint32_t positive =
-                  static_cast<uint32_t>(std::max(span, 0));
-              // Complements compare a - c (range 2 span); without, 2a - on - b.
-              s.amb[x] = static_cast<int32_t>((positive * amb_q) >> 16);
-              s.strong[x] = static_cast<int32_t>((positive * strong_q) >> 16);
-              s.weak[x] = static_cast<int32_t>((positive * weak_q) >> 16);
-            }
-            std::fill(s.strong_count.begin() + x0, s.strong_count.begin() + x1,
-                      uint16_t{0});
-            for (int j = 0; j < k; ++j) {
-              const uint16_t* a = patterns[j].Row(y);
-              uint32_t* __restrict code = s.code.data();
-              uint32_t* __restrict unsure = s.unsure.data();
-              const int32_t* __restrict amb = s.amb.data();
-              const int32_t* __restrict strong = s.strong.data();
-              uint16_t* __restrict count = s.strong_count.data();
-              if (complements) {
-                const uint16_t* c = patterns[j + k].Row(y);
-                for (int x = x0; x < x1; ++x) {
-                  const int32_t d = int32_t(a[x]) - int32_t(c[x]);
-                  const int32_t ad = d < 0 ? -d : d;
-                  code[x] = (code[x] << 1) | static_cast<uint32_t>(d > 0);
-                  unsure[x] =
-                      (unsure[x] << 1) | static_cast<uint32_t>(ad < amb[x]);
-                  count[x] =
-                      static_cast<uint16_t>(count[x] + (ad >= strong[x]));
-                }
-                if (weak_q > 0)
-                  for (int x = x0; x < x1; ++x) {
-                    const int32_t d = int32_t(a[x]) - int32_t(c[x]);
-                    if ((d < 0 ? -d : d) < s.weak[x]) s.valid[x] = 0;
-                  }
-              } else {
-                const int32_t* __restrict limit = s.limit.data();
-                for (int x = x0; x < x1; ++x) {
-                  const int32_t d = 2 * int32_t(a[x]) - limit[x];
-                  const int32_t ad = d < 0 ? -d : d;
-                  code[x] = (code[x] << 1) | static_cast<uint32_t>(d >= 0);
-                  unsure[x] =
-                      (unsure[x] << 1) | static_cast<uint32_t>(ad < amb[x]);
-                  count[x] =
-                      static_cast<uint16_t>(count[x] + (ad >= strong[x]));
-                }
-              }
-            }
-          }
+          HalfRuleTile32(in, x0, x1, &s);
         }
         // Too few clearly lit-or-dark bits: diffuse light, not a highlight.
         if (min_strong > 0)
           for (int x = x0; x < x1; ++x)
             if (s.strong_count[x] < min_strong) s.valid[x] = 0;
+        // Code -> light through the code book.
         int32_t* light = map.light.Row(y);
         float* strength = map.strength.Row(y);
         if (fast && table) {
@@ -346,6 +378,7 @@ void Codify(const Model& model,
           for (int x = x0; x < x1; ++x)
             light[x] = s.valid[x] ? book.Lookup(s.code[x]) : -1;
         }
+        // Pixels with unsure bits: the centroid of the lights they allow.
         const uint16_t* unsure16 = s.unsure16.data();
         for (int x = x0; x < x1; ++x) {
           if (!s.valid[x] || !(fast ? unsure16[x] : s.unsure[x])) continue;

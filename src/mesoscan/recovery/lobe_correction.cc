@@ -22,6 +22,12 @@ constexpr double kConverged = 0.2;  // screen pixels: a fit this close stops
 // (0.3 %: the exponent to 0.6 %, far below a pixel's own spread).
 constexpr double kWidthConverged = 3e-3;
 
+// A lobe fit's state: the mirror point (desktop pixels), the Phong exponent,
+// and the narrower axis's width the last step decoded (screen pixels).
+struct LobeEstimate {
+  double tx = 0, ty = 0, n = 1, sigma_min = 0;
+};
+
 // What the lobe fit made of a pixel.
 enum class LobeFit : uint8_t {
   kRejected = 0,  // the fit failed: no normal
@@ -328,27 +334,28 @@ Plane<float> CorrectLobeCentres(const Model& model, const Setup& setup,
                    [](uint8_t g) { return g != 0; }))
     return Plane<float>();
   Plane<float> exponent(width, height, kNaN);
-  // Fixed-point steps from (tx, ty, n) toward the mirror point whose lobe
-  // decodes to the measured place and, unless n is fixed, width. Returns
-  // the last step's residual (screen pixels; infinite when a trace failed)
-  // and the fitted lobe's narrower-axis width.
+  // Fixed-point steps from `lobe_fit` (mirror point and exponent) toward
+  // the mirror point whose lobe decodes to the measured place and, unless n
+  // is fixed, width. Returns the last step's residual (screen pixels;
+  // infinite when a trace failed); `lobe_fit` ends with the fitted lobe's
+  // narrower-axis width.
   auto fit = [&](int x, int y, const Eigen::Vector3d& p, double sigma,
-                 bool fixed_n, double* tx, double* ty, double* n,
-                 double* sigma_min) {
+                 bool fixed_n, LobeEstimate* lobe_fit) {
+    LobeEstimate& e = *lobe_fit;
     const double mx = map->x(x, y), my = map->y(x, y);
     double residual = std::numeric_limits<double>::infinity();
     for (int it = 0; it < options.iterations; ++it) {
       Decoded d;
-      if (!lobe.Decode(p, *tx, *ty, *n, map->used(x, y), &d))
+      if (!lobe.Decode(p, e.tx, e.ty, e.n, map->used(x, y), &d))
         return std::numeric_limits<double>::infinity();
       const double ex = mx - d.position[0], ey = my - d.position[1];
-      *sigma_min = d.sigma_min;
+      e.sigma_min = d.sigma_min;
       residual = std::hypot(ex, ey);
-      *tx += ex;
-      *ty += ey;
+      e.tx += ex;
+      e.ty += ey;
       // sigma ~ n^-1/2 for a lobe seen square-on.
       const double ratio = fixed_n ? 1 : d.sigma / sigma;
-      if (d.sigma > 0) *n = ClampPhongExponent(*n * ratio * ratio);
+      if (d.sigma > 0) e.n = ClampPhongExponent(e.n * ratio * ratio);
       if (residual < kConverged && std::abs(ratio - 1) < kWidthConverged) break;
     }
     return residual;
@@ -375,35 +382,36 @@ Plane<float> CorrectLobeCentres(const Model& model, const Setup& setup,
         if (!p.allFinite() || screen < 0) continue;
         // Start: the decoded place, and the exponent of a lobe of that
         // width seen square-on.
-        double n = ClampPhongExponent(
+        LobeEstimate e;
+        e.n = ClampPhongExponent(
             PhongExponentOfWidth(setup.screens[screen], q, p, sigma));
-        double tx = mx, ty = my, sigma_min = 0;
+        e.tx = mx;
+        e.ty = my;
         if (warm && lobe.DesktopPoint(mx + shift_x, my + shift_y, &q)) {
-          tx += shift_x;
-          ty += shift_y;
-          n = warm_n;
+          e.tx += shift_x;
+          e.ty += shift_y;
+          e.n = warm_n;
         }
-        const double residual =
-            fit(x, y, p, sigma, false, &tx, &ty, &n, &sigma_min);
+        const double residual = fit(x, y, p, sigma, false, &e);
         // A lobe whose other axis the fit does not explain is not Phong's
         // (a mirror's footprint across a slope, brushed metal): as decoded.
         const double measured_min = map->blur_min(x, y);
         if (std::isfinite(residual) && std::isfinite(measured_min) &&
-            std::abs(sigma_min - measured_min) >
+            std::abs(e.sigma_min - measured_min) >
                 options.max_width_error * measured_min)
           continue;
         state(x, y) = LobeFit::kRejected;
         if (!(residual <= options.max_residual) ||
-            !lobe.DesktopPoint(tx, ty, &q))
+            !lobe.DesktopPoint(e.tx, e.ty, &q))
           continue;
         state(x, y) = LobeFit::kFitted;
-        fx(x, y) = static_cast<float>(tx);
-        fy(x, y) = static_cast<float>(ty);
-        exponent(x, y) = static_cast<float>(n);
+        fx(x, y) = static_cast<float>(e.tx);
+        fy(x, y) = static_cast<float>(e.ty);
+        exponent(x, y) = static_cast<float>(e.n);
         warm = true;
-        shift_x = tx - mx;
-        shift_y = ty - my;
-        warm_n = n;
+        shift_x = e.tx - mx;
+        shift_y = e.ty - my;
+        warm_n = e.n;
       }
     }
   });
@@ -435,16 +443,17 @@ Plane<float> CorrectLobeCentres(const Model& model, const Setup& setup,
         if (state(x, y) == LobeFit::kAsDecoded) continue;
         if (state(x, y) == LobeFit::kFitted) {
           const Eigen::Vector3d p = points(x, y).cast<double>();
-          double tx = fx(x, y), ty = fy(x, y), n = median_n(x, y),
-                 sigma_min = 0;
+          LobeEstimate e;
+          e.tx = fx(x, y);
+          e.ty = fy(x, y);
+          e.n = median_n(x, y);
           Eigen::Vector3d q;
-          const double residual =
-              fit(x, y, p, map->blur(x, y), true, &tx, &ty, &n, &sigma_min);
+          const double residual = fit(x, y, p, map->blur(x, y), true, &e);
           if (residual <= options.max_residual &&
-              lobe.DesktopPoint(tx, ty, &q)) {
-            map->x(x, y) = static_cast<float>(tx);
-            map->y(x, y) = static_cast<float>(ty);
-            exponent(x, y) = static_cast<float>(n);
+              lobe.DesktopPoint(e.tx, e.ty, &q)) {
+            map->x(x, y) = static_cast<float>(e.tx);
+            map->y(x, y) = static_cast<float>(e.ty);
+            exponent(x, y) = static_cast<float>(e.n);
             continue;
           }
         }
