@@ -119,14 +119,13 @@ struct TileInputs {
 // The whole decision for codes of up to 16 bits (the common case: 4096
 // lights take 13), in 16-bit lanes from the white level to the code.
 // Fills code16, unsure16, strong_count, valid and span of the tile.
-void FastTile16(const TileInputs& in, int x0, int x1, RowScratch* s) {
-  const std::vector<PlaneView<const uint16_t>>& patterns = in.patterns;
-  const int y = in.y, k = in.k;
-  const bool complements = in.complements;
-  const uint16_t* __restrict on = in.on;
-  const uint16_t* __restrict off = in.off;
-  const int t16 = in.t16;
-  const uint32_t amb_q = in.amb_q, strong_q = in.strong_q, weak_q = in.weak_q;
+// (Its inputs stay parameters: restrict-qualified, they keep the loops as
+// fast as they are.)
+void FastTile16(const std::vector<PlaneView<const uint16_t>>& patterns, int y,
+                int k, bool complements, const uint16_t* __restrict on,
+                const uint16_t* __restrict off, int t16, uint32_t amb_q,
+                uint32_t strong_q, uint32_t weak_q, int x0, int x1,
+                RowScratch* s) {
   uint16_t* __restrict code = s->code16.data();
   uint16_t* __restrict unsure = s->unsure16.data();
   uint16_t* __restrict half = s->half16.data();
@@ -198,7 +197,9 @@ void FastTile16(const TileInputs& in, int x0, int x1, RowScratch* s) {
 // The thesis's rule (eq. 5.9), any code length: a bit is on when its pattern
 // reaches the pixel's brightest response minus r, at least t. Fills code,
 // valid and span of the tile (unsure stays 0: the rule has no margin).
-void ThesisTile(const TileInputs& in, int x0, int x1, RowScratch* s) {
+// (Kept out of line: a cold path that would crowd the fast tile's registers.)
+__attribute__((noinline)) void ThesisTile(const TileInputs& in, int x0, int x1,
+                                          RowScratch* s) {
   const std::vector<PlaneView<const uint16_t>>& patterns = in.patterns;
   std::fill(s->code.begin() + x0, s->code.begin() + x1, 0u);
   std::fill(s->unsure.begin() + x0, s->unsure.begin() + x1, 0u);
@@ -224,7 +225,8 @@ void ThesisTile(const TileInputs& in, int x0, int x1, RowScratch* s) {
 // The half-of-all-on rule for codes of 17 to 32 bits, in 32-bit lanes: a bit
 // is on above half of on + reference (or above its complement). Fills code,
 // unsure, strong_count, valid and span of the tile.
-void HalfRuleTile32(const TileInputs& in, int x0, int x1, RowScratch* s) {
+__attribute__((noinline)) void HalfRuleTile32(const TileInputs& in, int x0,
+                                              int x1, RowScratch* s) {
   const std::vector<PlaneView<const uint16_t>>& patterns = in.patterns;
   const int y = in.y, k = in.k;
   std::fill(s->code.begin() + x0, s->code.begin() + x1, 0u);
@@ -349,7 +351,8 @@ void Codify(const Model& model,
         // Bits -> code, per the rule and the code's length.
         const bool fast = !thesis && k <= 16;
         if (fast) {
-          FastTile16(in, x0, x1, &s);
+          FastTile16(patterns, y, k, complements, on, off, t16, amb_q, strong_q,
+                     weak_q, x0, x1, &s);
         } else if (thesis) {
           ThesisTile(in, x0, x1, &s);
         } else {
