@@ -282,7 +282,7 @@ inline float FastAtan2(float y, float x) {
 MESOSCAN_ROW_KERNEL void ScaleRow(const uint16_t* __restrict row, int n,
                                   float* __restrict out) {
   for (int x = 0; x < n; ++x)
-    out[x] = row[x] * static_cast<float>(1.0 / 65535.0);
+    out[x] = row[x] * static_cast<float>(Photos::kScale);
 }
 
 // One step's samples v into a period's sums.
@@ -319,26 +319,24 @@ MESOSCAN_ROW_KERNEL void PhaseAndAmplitude(const float* __restrict c,
 // coarsest x period's mean above black.
 class RowFits {
  public:
+  // `cos_d` and `sin_d`: each step's shift, as the statistics use them.
   RowFits(const Model& model, const Photos& photos,
-          const PhaseAxisOnDesktop axes[2], int coarsest)
-      : model_(model), photos_(photos), coarsest_(coarsest) {
+          const PhaseAxisOnDesktop axes[2], int coarsest,
+          const std::vector<double>& cos_d, const std::vector<double>& sin_d)
+      : model_(model),
+        photos_(photos),
+        coarsest_(coarsest),
+        cos_(cos_d.begin(), cos_d.end()),
+        sin_(sin_d.begin(), sin_d.end()) {
     width_ = photos.patterns[0].width;
-    const int steps = model.phase.steps;
-    for (int k = 0; k < steps; ++k) {
-      cos_.push_back(static_cast<float>(std::cos(2 * M_PI * k / steps)));
-      sin_.push_back(static_cast<float>(std::sin(2 * M_PI * k / steps)));
-    }
     for (int a = 0; a < 2; ++a)
       for (int f = 0; f < static_cast<int>(axes[a].periods.size()); ++f) {
-        const double p = axes[a].periods[f];
         Period q;
         q.axis = a;
         q.index = f;
-        q.period = static_cast<float>(p);
-        const double origin =
-            axes[a].origin - std::floor(axes[a].origin / p) * p;
-        q.origin = static_cast<float>(origin);
-        q.per_radian = static_cast<float>(axes[a].direction * p / (2 * M_PI));
+        q.period = static_cast<float>(axes[a].periods[f]);
+        q.origin = static_cast<float>(axes[a].FoldedOrigin(f));
+        q.per_radian = static_cast<float>(axes[a].PixelsPerRadian(f));
         periods_.push_back(q);
       }
     const std::size_t n = periods_.size() * width_;
@@ -393,7 +391,6 @@ class RowFits {
   int num_periods() const { return static_cast<int>(periods_.size()); }
   float wrapped(int i, int x) const { return wrapped_[i * width_ + x]; }
   float amplitude(int i, int x) const { return amplitude_[i * width_ + x]; }
-  float base(int x) const { return base_[x]; }
   float mean_coarse(int x) const { return mean_coarse_[x]; }
 
  private:
@@ -664,7 +661,7 @@ PhaseMap DecodePhaseShift(
   Plane<uint8_t> near_edge(width, height, 0);
   std::vector<long> lit_rows(height, 0), low_rows(height, 0);
   ParallelFor(0, height, [&](long y0, long y1) {
-    RowFits fits(model, photos, axes, coarsest);
+    RowFits fits(model, photos, axes, coarsest, cos_d, sin_d);
     const int nf = fits.num_periods();
     std::vector<double> w(nf), r(nf);
     std::vector<std::pair<double, double>> consistent;

@@ -23,9 +23,18 @@ PhasePattern PhasePatternOf(const Model& model, int pattern) {
 
 double PhaseAxisOnDesktop::Wrapped(int f, double phase) const {
   const double p = periods[f];
-  const double u = origin + direction * phase / (2 * M_PI) * p;
+  const double u = FoldedOrigin(f) + PixelsPerRadian(f) * phase;
   const double w = u - std::floor(u / p) * p;
   return w < p ? w : 0.0;  // u / p rounding up to an integer
+}
+
+double PhaseAxisOnDesktop::FoldedOrigin(int f) const {
+  const double p = periods[f];
+  return origin - std::floor(origin / p) * p;
+}
+
+double PhaseAxisOnDesktop::PixelsPerRadian(int f) const {
+  return direction * periods[f] / (2 * M_PI);
 }
 
 PhaseAxisOnDesktop PhaseAxisOf(const Model& model, const Setup& setup,

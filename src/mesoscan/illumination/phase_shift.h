@@ -34,8 +34,13 @@ struct PhaseAxisOnDesktop {
   int direction = 1;            // +1: phase grows with u; -1: falls
   double extent = 0;            // desktop width (x) or height (y)
   // The desktop position, modulo period f, that shows phase `phase`
-  // (radians): in [0, P).
+  // (radians): in [0, P). It is FoldedOrigin(f) + PixelsPerRadian(f) * phase
+  // folded into [0, P) (the decoder's row kernels fold that sum themselves).
   double Wrapped(int f, double phase) const;
+  // Where period f's phase is 0, folded into [0, P).
+  double FoldedOrigin(int f) const;
+  // Desktop pixels per radian of period f's phase, signed by the direction.
+  double PixelsPerRadian(int f) const;
 };
 
 // Throws InputError naming the model when a period is 2 pixels or less on
