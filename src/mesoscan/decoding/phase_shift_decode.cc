@@ -350,13 +350,9 @@ class RowFits {
   void Fit(int y) {
     const int w = width_;
     const Photos& ph = photos_;
-    if (ph.linearisation) {
-      const uint16_t* b = ph.black.Row(y);
-      const uint16_t* wh = ph.white.Row(y);
-      for (int x = 0; x < w; ++x)
-        PhotoLinearisation::PixelConstants(b[x], wh[x], &offset_[x],
-                                           &scale_[x]);
-    }
+    if (ph.linearisation)
+      PhotoLinearisation::RowConstants(ph.black.Row(y), ph.white.Row(y), w,
+                                       offset_.data(), scale_.data());
     for (int x = 0; x < w; ++x) base_[x] = static_cast<float>(ph.Black(x, y));
     const int steps = model_.phase.steps;
     for (std::size_t i = 0; i < periods_.size(); ++i) {

@@ -1,7 +1,5 @@
 #include "mesoscan/decoding/photo_linearisation.h"
 
-#include <algorithm>
-
 namespace mesoscan {
 
 PhotoLinearisation::PhotoLinearisation(const DisplayResponse& response)
@@ -18,15 +16,19 @@ void PhotoLinearisation::PixelConstants(uint16_t black, uint16_t white,
   *offset = black;
 }
 
-float PhotoLinearisation::Linearise(uint16_t value, float offset,
-                                    float scale) const {
-  const float t = std::clamp((value - offset) * scale, 0.f, float(kSteps));
-  const int k = std::min(static_cast<int>(t), kSteps - 1);
-  const float a = t - k;
-  return table_[k] + a * (table_[k + 1] - table_[k]);
-}
-
 namespace {
+
+// One sample: linear between the table's steps, clamped to black .. white.
+inline float LineariseSample(const float* table, int steps, uint16_t value,
+                             float offset, float scale) {
+  float t = (value - offset) * scale;
+  t = t < 0.f ? 0.f : (t > float(steps) ? float(steps) : t);
+  int k = static_cast<int>(t);
+  k = k < steps - 1 ? k : steps - 1;
+  const float a = t - k;
+  const float lo = table[k], hi = table[k + 1];
+  return lo + a * (hi - lo);
+}
 
 // The row loop, cloned for AVX2 where the CPU has it (8 lanes of the
 // arithmetic around the table loads).
@@ -34,18 +36,23 @@ __attribute__((target_clones("avx2", "default"))) void LineariseRowKernel(
     const float* __restrict table, int steps, const uint16_t* __restrict row,
     const float* __restrict offset, const float* __restrict scale, int n,
     float* __restrict out) {
-  for (int x = 0; x < n; ++x) {
-    float t = (row[x] - offset[x]) * scale[x];
-    t = t < 0.f ? 0.f : (t > float(steps) ? float(steps) : t);
-    int k = static_cast<int>(t);
-    k = k < steps - 1 ? k : steps - 1;
-    const float a = t - k;
-    const float lo = table[k], hi = table[k + 1];
-    out[x] = lo + a * (hi - lo);
-  }
+  for (int x = 0; x < n; ++x)
+    out[x] = LineariseSample(table, steps, row[x], offset[x], scale[x]);
 }
 
 }  // namespace
+
+void PhotoLinearisation::RowConstants(const uint16_t* black,
+                                      const uint16_t* white, int n,
+                                      float* offset, float* scale) {
+  for (int x = 0; x < n; ++x)
+    PixelConstants(black[x], white[x], &offset[x], &scale[x]);
+}
+
+float PhotoLinearisation::Linearise(uint16_t value, float offset,
+                                    float scale) const {
+  return LineariseSample(table_.data(), kSteps, value, offset, scale);
+}
 
 void PhotoLinearisation::LineariseRow(const uint16_t* row, const float* offset,
                                       const float* scale, int n,

@@ -18,6 +18,9 @@ class PhotoLinearisation {
   // (camera values); a pixel whose white is not above its black maps to 0.
   static void PixelConstants(uint16_t black, uint16_t white, float* offset,
                              float* scale);
+  // The same for a row of n pixels.
+  static void RowConstants(const uint16_t* black, const uint16_t* white, int n,
+                           float* offset, float* scale);
   // out[x] = shown value / 255 of photo row `row` (n pixels), linear between
   // the table's steps.
   void LineariseRow(const uint16_t* row, const float* offset,

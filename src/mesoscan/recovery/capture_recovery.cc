@@ -449,10 +449,8 @@ void LinearisePhotos(const DisplayResponse& response, const std::string& where,
     std::vector<float> offset(w), scale(w), shown(w);
     for (long yl = y0; yl < y1; ++yl) {
       const int y = static_cast<int>(yl);
-      const uint16_t* b = black->Row(y);
-      const uint16_t* wh = white->Row(y);
-      for (int x = 0; x < w; ++x)
-        PhotoLinearisation::PixelConstants(b[x], wh[x], &offset[x], &scale[x]);
+      PhotoLinearisation::RowConstants(black->Row(y), white->Row(y), w,
+                                       offset.data(), scale.data());
       for (Plane<uint16_t>& photo : *photos) {
         uint16_t* row = photo.Row(y);
         linearisation.LineariseRow(row, offset.data(), scale.data(), w,
