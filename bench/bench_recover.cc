@@ -148,13 +148,7 @@ void BM_RecoverPhaseCapture(benchmark::State& state) {
 
 void BM_DecodePngFiles(benchmark::State& state) {
   const CaptureManifest m = ReadCaptureManifest(CaptureDir());
-  for (auto _ : state) {
-    std::vector<Plane<uint16_t>> images(m.images.size());
-    ParallelFor(0, static_cast<long>(m.images.size()), [&](long b, long e) {
-      for (long i = b; i < e; ++i) images[i] = ReadIntensity(m.images[i]);
-    });
-    benchmark::DoNotOptimize(images[0].data());
-  }
+  for (auto _ : state) DecodeFiles(m);
 }
 
 void BM_RecoverCapture(benchmark::State& state) {
