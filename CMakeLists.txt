@@ -10,6 +10,12 @@ endif()
 
 option(MESOSCAN_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(MESOSCAN_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+# AddressSanitizer + UndefinedBehaviorSanitizer for everything built here
+# (scripts/sanitize.sh); any report aborts the test that caused it.
+option(MESOSCAN_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+# libFuzzer targets in fuzz/ (clang only; implies MESOSCAN_SANITIZE): the
+# library gets coverage instrumentation, the targets libFuzzer's main.
+option(MESOSCAN_BUILD_FUZZERS "Build the libFuzzer targets (clang)" OFF)
 
 find_package(Threads REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -21,6 +27,19 @@ find_package(CLI11 REQUIRED)
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 # sqrt without errno lets the normal kernels vectorise; nothing reads errno.
 add_compile_options(-fno-math-errno)
+
+if(MESOSCAN_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "MESOSCAN_BUILD_FUZZERS needs clang (CXX=clang++-14)")
+  endif()
+  set(MESOSCAN_SANITIZE ON)
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+if(MESOSCAN_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 if(MESOSCAN_BUILD_TESTS)
   enable_testing()
@@ -42,4 +61,7 @@ endfunction()
 add_subdirectory(src/mesoscan)
 if(MESOSCAN_BUILD_BENCHMARKS)
   add_subdirectory(bench)
+endif()
+if(MESOSCAN_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
 endif()

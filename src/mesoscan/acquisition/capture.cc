@@ -43,30 +43,72 @@ std::vector<Plane<uint8_t>> Shown(const Model& model, const LightGrid* grid,
   return RenderPatternScreens(model, grid, setup, pattern);
 }
 
-// progress.json: the frames already taken, with the model's name and count,
-// so that a resumed capture of a different model starts over instead.
-nlohmann::json ReadProgress(const fs::path& path, const Model& model) {
-  if (!fs::exists(path)) return nlohmann::json::object();
+}  // namespace
+
+CaptureProgress ReadCaptureProgress(const fs::path& path, const Model& model) {
+  CaptureProgress progress;
+  if (!fs::exists(path)) return progress;
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(ReadTextFile(path));
   } catch (const nlohmann::json::exception&) {
-    return nlohmann::json::object();  // torn by a crash: start over
+    return progress;  // torn by a crash: start over
   }
-  if (j.value("model", "") != model.name ||
-      j.value("patterns", -1) != model.num_patterns())
-    throw InputError(path.string() +
+  const std::string where = path.string();
+  auto bad = [&](const std::string& what) {
+    throw InputError(where + ": not a mesoscan progress file (" + what +
+                     "); remove it to start the capture over");
+  };
+  if (!j.is_object()) bad("not a JSON object");
+  const auto name = j.find("model");
+  const auto patterns = j.find("patterns");
+  if (name == j.end() || !name->is_string()) bad("no \"model\" name");
+  if (patterns == j.end() || !patterns->is_number_integer())
+    bad("no \"patterns\" count");
+  if (name->get<std::string>() != model.name ||
+      patterns->get<long long>() != model.num_patterns())
+    throw InputError(where +
                      ": an unfinished capture of another model is in this "
                      "folder; use another --out or remove it");
-  return j;
+  if (const auto done = j.find("done"); done != j.end()) {
+    if (!done->is_array()) bad("\"done\" is not a list");
+    for (const auto& f : *done) {
+      if (!f.is_string()) bad("\"done\" holds a non-name");
+      progress.done.push_back(f.get<std::string>());
+    }
+  }
+  if (const auto times = j.find("times"); times != j.end()) {
+    if (!times->is_object()) bad("\"times\" is not an object");
+    for (const auto& [file, time] : times->items()) {
+      if (!time.is_string()) bad("\"times\" holds a non-time");
+      progress.times[file] = time.get<std::string>();
+    }
+  }
+  if (const auto e = j.find("exposure"); e != j.end()) {
+    if (!e->is_number() || !(e->get<double>() > 0) ||
+        !std::isfinite(e->get<double>()))
+      bad("\"exposure\" is not a positive number");
+    progress.exposure = e->get<double>();
+  }
+  return progress;
 }
 
-}  // namespace
+void WriteCaptureProgress(const fs::path& path, const Model& model,
+                          const CaptureProgress& progress) {
+  nlohmann::json j = {{"model", model.name},
+                      {"patterns", model.num_patterns()},
+                      {"done", progress.done},
+                      {"times", progress.times}};
+  if (progress.exposure) j["exposure"] = *progress.exposure;
+  WriteTextFile(path, j.dump(1) + "\n");
+}
 
 void CaptureOptions::Check() const {
   Require(average >= 1 && average <= 64, "--average", "must be 1 to 64");
   Require(settle.count() >= 0, "--settle-ms", "must be >= 0");
   Require(bracket >= 1 && bracket <= 6, "--bracket", "must be 1 to 6");
+  Require(retries >= 0 && retries <= 20, "--retries", "must be 0 to 20");
+  Require(retry_wait.count() >= 0, "--retry-wait-ms", "must be >= 0");
   Require(bracket_stops > 0 && bracket_stops <= 6, "--bracket-stops",
           "must be in (0, 6]");
   auto_exposure_options.Check();
@@ -108,6 +150,29 @@ Plane<uint16_t> TakeFrame(Camera16* camera, const Setup& setup,
 
 }  // namespace
 
+std::string FrameProblem(const Plane<uint16_t>& photo,
+                         const Plane<uint16_t>& black) {
+  long saturated = 0;
+  for (std::size_t i = 0; i < photo.size(); ++i)
+    saturated += photo.data()[i] >= kSaturatedLevel * 65535;
+  if (saturated >= 0.99 * photo.size())
+    return "every pixel is saturated (a camera glitch or an exposure jump)";
+  if (black.empty() || black.width() != photo.width() ||
+      black.height() != photo.height())
+    return "";
+  // Pixels whose black level stands clear of zero (256: 0.4 % of full
+  // scale); a lit photo is at least that level there, less its noise.
+  long judged = 0, darker = 0;
+  for (std::size_t i = 0; i < photo.size(); ++i)
+    if (black.data()[i] >= 256) {
+      ++judged;
+      darker += photo.data()[i] < black.data()[i] / 2;
+    }
+  if (judged >= 0.01 * photo.size() && darker >= 0.95 * judged)
+    return "darker than the black frame (a dropped or black photo)";
+  return "";
+}
+
 CaptureReport CaptureScan(const fs::path& dir, const Model& model,
                           const Setup& setup, Display* display,
                           Camera16* camera, const CaptureOptions& options,
@@ -119,12 +184,9 @@ CaptureReport CaptureScan(const fs::path& dir, const Model& model,
           "SINGLE models (one photo per light) are not captured this way; use "
           "a coded or PHASESHIFT model");
   EnsureDirectory(dir);
+  RemoveStaleTemporaries(dir);
   const fs::path progress_path = dir / "progress.json";
-  nlohmann::json state = ReadProgress(progress_path, model);
-  state["model"] = model.name;
-  state["patterns"] = model.num_patterns();
-  if (!state.contains("done")) state["done"] = nlohmann::json::array();
-  if (!state.contains("times")) state["times"] = nlohmann::json::object();
+  CaptureProgress state = ReadCaptureProgress(progress_path, model);
   WriteSetup(dir / "setup.json", setup);
   WriteModel(dir / "model.xml", model);
   const std::optional<LightGrid> grid = LightGridOf(model, setup);
@@ -134,8 +196,8 @@ CaptureReport CaptureScan(const fs::path& dir, const Model& model,
     return (options.stop && options.stop->load()) || display->StopRequested();
   };
   // A resumed capture keeps the exposure its first photos were taken at.
-  if (state.contains("exposure")) {
-    report.exposure = state["exposure"].get<double>();
+  if (state.exposure) {
+    report.exposure = *state.exposure;
     if (report.exposure != 1) camera->SetExposure(report.exposure);
   } else if (options.auto_exposure) {
     const AutoExposureResult ae =
@@ -149,15 +211,18 @@ CaptureReport CaptureScan(const fs::path& dir, const Model& model,
                    ae.relative, 100 * ae.level, ae.steps,
                    ae.converged ? "" : " (not converged: check the light)");
   }
-  state["exposure"] = report.exposure;
+  state.exposure = report.exposure;
+  // The black frame, once taken (or read back on resume), judges the rest.
+  Plane<uint16_t> black;
   const auto started = std::chrono::steady_clock::now();
   for (std::size_t f = 0; f < frames.size(); ++f) {
     const Frame& frame = frames[f];
-    const bool done = std::find(state["done"].begin(), state["done"].end(),
-                                frame.file) != state["done"].end() &&
+    const bool done = std::find(state.done.begin(), state.done.end(),
+                                frame.file) != state.done.end() &&
                       fs::exists(dir / frame.file);
     if (done) {
       ++report.resumed;
+      if (frame.pattern == -1) black = ReadIntensity(dir / frame.file);
       continue;
     }
     if (stop_requested())
@@ -165,11 +230,33 @@ CaptureReport CaptureScan(const fs::path& dir, const Model& model,
                        std::to_string(report.resumed + report.taken) + " of " +
                        std::to_string(frames.size()) +
                        " frames; run the same command again to resume");
-    display->Show(Shown(model, grid ? &*grid : nullptr, setup, frame.pattern));
-    if (options.settle.count() > 0) std::this_thread::sleep_for(options.settle);
     try {
-      const Plane<uint16_t> image =
-          TakeFrame(camera, setup, options, report.exposure, frame.file);
+      const std::vector<Plane<uint8_t>> shown =
+          Shown(model, grid ? &*grid : nullptr, setup, frame.pattern);
+      Plane<uint16_t> image;
+      for (int attempt = 0;; ++attempt) {
+        display->Show(shown);  // a lost display is not retried
+        if (options.settle.count() > 0)
+          std::this_thread::sleep_for(options.settle);
+        std::string problem;
+        try {
+          image =
+              TakeFrame(camera, setup, options, report.exposure, frame.file);
+          problem = FrameProblem(image, black);
+        } catch (const InputError& e) {
+          problem = e.what();
+        }
+        if (problem.empty()) break;
+        if (attempt == options.retries)
+          throw InputError(frame.file + ": " + problem + " (" +
+                           std::to_string(attempt + 1) + " tries)");
+        ++report.retaken;
+        if (progress)
+          std::fprintf(progress, "retaking %s: %s\n", frame.file.c_str(),
+                       problem.c_str());
+        if (options.retry_wait.count() > 0)
+          std::this_thread::sleep_for(options.retry_wait);
+      }
       if (frame.pattern == -2) {
         long high = 0;
         for (std::size_t i = 0; i < image.size(); ++i)
@@ -177,10 +264,12 @@ CaptureReport CaptureScan(const fs::path& dir, const Model& model,
         report.saturated = static_cast<double>(high) / image.size();
       }
       WriteGray16(dir / frame.file, image);
-      state["done"].push_back(frame.file);
-      state["times"][frame.file] = Now();
-      WriteTextFile(progress_path, state.dump(1) + "\n");
-    } catch (const InputError& e) {  // camera or disk: say what is kept
+      if (frame.pattern == -1) black = std::move(image);
+      state.done.push_back(frame.file);
+      state.times[frame.file] = Now();
+      WriteCaptureProgress(progress_path, model, state);
+    } catch (
+        const InputError& e) {  // camera, display or disk: say what is kept
       throw InputError(std::string(e.what()) + " (" +
                        std::to_string(report.resumed + report.taken) +
                        " frames kept; run the same command again to resume)");
@@ -214,7 +303,7 @@ CaptureReport CaptureScan(const fs::path& dir, const Model& model,
                                {"exposure", report.exposure},
                                {"bracket", options.bracket},
                                {"bracket_stops", options.bracket_stops},
-                               {"times", state["times"]}}
+                               {"times", state.times}}
                         .dump(2) +
                     "\n");
   CaptureManifest manifest;

@@ -12,6 +12,10 @@
 #include <cstdio>
 #include <filesystem>
 #include <functional>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
 
 #include "mesoscan/acquisition/devices.h"
 #include "mesoscan/acquisition/exposure.h"
@@ -26,6 +30,11 @@ struct CaptureOptions {
                                           // photo (LCD response; 0 in tests)
   bool auto_exposure = false;  // step the exposure on the white frame first
   AutoExposureOptions auto_exposure_options;
+  // A photo that fails (timeout, disconnect, wrong size, black or all
+  // saturated) is taken again up to `retries` times, `retry_wait` apart (a
+  // camera that reconnects), before the capture stops, keeping what it took.
+  int retries = 2;
+  std::chrono::milliseconds retry_wait{1000};
   int bracket = 1;           // exposures per frame, merged (1: no bracket)
   double bracket_stops = 2;  // between bracketed exposures (2: 4x shorter)
   // Set from another thread or a signal handler (Ctrl-C): the capture stops
@@ -37,9 +46,34 @@ struct CaptureOptions {
 struct CaptureReport {
   int taken = 0;         // frames taken now (black, white, patterns)
   int resumed = 0;       // frames already in the folder from an earlier run
+  int retaken = 0;       // photos taken again after a failure
   double exposure = 1;   // relative exposure used (auto-exposure's result)
   double saturated = 0;  // share of the white frame's pixels at >= 98 %
 };
+
+// progress.json: the frames a capture of `model` has taken, their times and
+// the exposure they were taken at.
+struct CaptureProgress {
+  std::vector<std::string> done;             // frame files, in order taken
+  std::map<std::string, std::string> times;  // frame file -> UTC time
+  std::optional<double> exposure;            // relative; unset: not chosen
+};
+
+// An absent or torn (unparseable) file is a capture not yet begun. Throws
+// InputError naming `path` for another model's progress or for JSON that is
+// not a progress file.
+CaptureProgress ReadCaptureProgress(const std::filesystem::path& path,
+                                    const Model& model);
+void WriteCaptureProgress(const std::filesystem::path& path, const Model& model,
+                          const CaptureProgress& progress);
+
+// What is wrong with a frame's photo, or "" for nothing: every pixel
+// saturated, or (given the black frame) darker than the black frame where
+// it has light of its own, which no photo of a lit screen can be (a dropped
+// or black frame). A black frame that is itself about 0 leaves the second
+// test without pixels to judge.
+std::string FrameProblem(const Plane<uint16_t>& photo,
+                         const Plane<uint16_t>& black);
 
 // Writes setup.json, the model, black.png, white.png, pattern_NNNN.png,
 // camera.json (the camera's and display's settings, each frame's time),

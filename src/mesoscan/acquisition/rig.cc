@@ -34,6 +34,9 @@ void RigOptions::Check() const {
               "': use sim, webcam:N, video:PATH, gphoto2, gphoto2:MODEL@PORT "
               "or folder:DIR");
   Require(folder_timeout.count() > 0, "--timeout-s", "must be > 0");
+  Require(sim_faults.empty() || camera == "sim", "--sim-faults",
+          "is for --camera sim");
+  ParseFaults(sim_faults);
   sdl.Check();
   video.Check();
 }
@@ -53,6 +56,11 @@ Rig::Rig(const Setup& setup, const RigOptions& options) {
     display_ = recorder_.get();
     camera_ = std::make_unique<SimulatedCamera>(
         setup, MakeBuiltInSample(options.sample), options.render, *recorder_);
+    if (!options.sim_faults.empty()) {
+      const std::vector<Fault> faults = ParseFaults(options.sim_faults);
+      faulty_camera_ = std::make_unique<FaultyCamera>(camera_.get(), faults);
+      faulty_display_ = std::make_unique<FaultyDisplay>(display_, faults);
+    }
   } else {
     if (screen_) {
       display_ = screen_.get();

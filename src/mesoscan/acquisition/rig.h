@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "mesoscan/acquisition/devices.h"
+#include "mesoscan/acquisition/faults.h"
 #include "mesoscan/acquisition/sdl_display.h"
 #include "mesoscan/acquisition/video_camera.h"
 #include "mesoscan/geometry/setup.h"
@@ -33,6 +34,7 @@ struct RigOptions {
   VideoCameraOptions video;                          // webcam / video
   std::chrono::milliseconds folder_timeout{120000};  // folder: per photo
   bool keep_on_card = false;                         // gphoto2
+  std::string sim_faults;  // sim: faults to inject (faults.h), "" for none
   const std::atomic<bool>* stop = nullptr;  // Ctrl-C, for waits that block
   void Check() const;                       // throws InputError
 };
@@ -44,8 +46,12 @@ class Rig {
   // is missing.
   Rig(const Setup& setup, const RigOptions& options);
   ~Rig();
-  Display* display() { return display_; }
-  Camera16* camera() { return camera_.get(); }
+  Display* display() {
+    return faulty_display_ ? faulty_display_.get() : display_;
+  }
+  Camera16* camera() {
+    return faulty_camera_ ? faulty_camera_.get() : camera_.get();
+  }
   // Lines about settings the devices could not apply (webcam drivers).
   std::vector<std::string> warnings() const;
 
@@ -55,6 +61,8 @@ class Rig {
   std::unique_ptr<Display> none_;
   std::unique_ptr<Camera16> camera_;
   Display* display_ = nullptr;
+  std::unique_ptr<Camera16> faulty_camera_;  // with sim_faults
+  std::unique_ptr<Display> faulty_display_;  // with sim_faults
   std::vector<std::string> warnings_;
 };
 

@@ -160,6 +160,10 @@ void SdlDisplay::Close() {
 
 void SdlDisplay::Show(const std::vector<Plane<uint8_t>>& per_screen) {
   MESO_CHECK(per_screen.size() == windows_.size());
+  StopRequested();  // reads the events, a lost monitor among them
+  Require(!lost_, "display",
+          "a monitor was disconnected during the scan; reconnect it and run "
+          "the same command again to resume");
   for (std::size_t s = 0; s < windows_.size(); ++s) {
     Window& w = windows_[s];
     const Plane<uint8_t>& p = per_screen[s];
@@ -181,6 +185,10 @@ bool SdlDisplay::StopRequested() {
   SDL_Event e;
   while (SDL_PollEvent(&e)) {
     if (e.type == SDL_QUIT) stop_ = true;
+    // Any monitor: SDL renumbers the rest, and windows may move with them.
+    if (e.type == SDL_DISPLAYEVENT &&
+        e.display.event == SDL_DISPLAYEVENT_DISCONNECTED)
+      lost_ = true;
     if (e.type == SDL_WINDOWEVENT && e.window.event == SDL_WINDOWEVENT_CLOSE)
       stop_ = true;
     if (e.type == SDL_KEYDOWN &&

@@ -52,6 +52,7 @@ class SdlDisplay : public Display {
   std::vector<Window> windows_;
   bool video_ = false;  // SDL's video subsystem is ours to quit
   bool stop_ = false;
+  bool lost_ = false;  // a monitor was disconnected: Show throws
   std::string description_;
 };
 

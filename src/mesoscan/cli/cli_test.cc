@@ -127,6 +127,42 @@ TEST(CliTest, CaptureWithTheSimulatedCameraFeedsRecover) {
       Mesoscan({"recover", "--captures", d + "/scan", "--out", d + "/result"}),
       0);
   EXPECT_TRUE(fs::exists(dir / "result" / "normals.npy"));
+  // A dry run with faults: the camera goes away for good at the 4th photo
+  // (exit 1, three frames kept), and the same command without the fault
+  // resumes; bad fault lists and faults for a real camera are refused.
+  const std::vector<std::string> faulty = {"capture",
+                                           "--model",
+                                           d + "/m.xml",
+                                           "--setup",
+                                           d + "/setup.json",
+                                           "--out",
+                                           d + "/faulty",
+                                           "--sample",
+                                           "bumps",
+                                           "--settle-ms",
+                                           "0",
+                                           "--perfect-mirror",
+                                           "--retry-wait-ms",
+                                           "0",
+                                           "--sim-faults",
+                                           "timeout@2,disconnect@4x9"};
+  EXPECT_EQ(Mesoscan(faulty), 1);
+  EXPECT_TRUE(fs::exists(dir / "faulty" / "white.png"));
+  EXPECT_FALSE(fs::exists(dir / "faulty" / "manifest.json"));
+  std::vector<std::string> resume(faulty.begin(), faulty.end() - 2);
+  EXPECT_EQ(Mesoscan(resume), 0);
+  EXPECT_EQ(
+      Mesoscan({"recover", "--captures", d + "/faulty", "--out", d + "/r0"}),
+      0);
+  std::vector<std::string> bad = faulty;
+  bad[6] = d + "/faulty2";
+  bad.back() = "melt@3";
+  EXPECT_EQ(Mesoscan(bad), 1);
+  bad.back() = "black@2";
+  bad.push_back("--camera");
+  bad.push_back("webcam:0");
+  EXPECT_EQ(Mesoscan(bad), 1);
+  EXPECT_FALSE(fs::exists(dir / "faulty2"));
   // The same photos, as an 8-bit image sequence (what OpenCV's sequence
   // reader delivers), replayed through the VideoCapture path: the capture
   // holds them unchanged and recovers.

@@ -43,6 +43,7 @@ int RunCapture(int argc, char** argv) {
   std::string model_path, setup_path, out, settle = "200", profile_path;
   CaptureOptions options;
   RigOptions rig_options;
+  long retry_wait_ms = 1000;
   RigFlags rig_flags;
   app.add_option("--model", model_path, "model XML")->required();
   app.add_option("--setup", setup_path, "setup.json")->required();
@@ -61,6 +62,17 @@ int RunCapture(int argc, char** argv) {
   app.add_flag("--auto-exposure", options.auto_exposure,
                "step the camera's exposure until the white frame's "
                "highlights sit at 60-90 % (webcam, gphoto2, sim)");
+  app.add_option("--retries", options.retries,
+                 "retakes of a photo that failed (timeout, disconnect, wrong "
+                 "size, black, all saturated) before the capture stops")
+      ->capture_default_str();
+  app.add_option("--retry-wait-ms", retry_wait_ms,
+                 "wait before a retake (a camera reconnecting)")
+      ->capture_default_str();
+  app.add_option("--sim-faults", rig_options.sim_faults,
+                 "sim: inject faults, e.g. timeout@3,disconnect@5x2,black@9,"
+                 "saturated@11,wrong-size@12,display-lost@14 (N: the N-th "
+                 "photo or shown image, xK: K in a row)");
   app.add_option("--bracket", options.bracket,
                  "exposures per frame, merged linearly (linear cameras)")
       ->capture_default_str();
@@ -69,6 +81,7 @@ int RunCapture(int argc, char** argv) {
       ->capture_default_str();
   return RunParsed("capture", &app, argc, argv, [&] {
     const bool settle_given = app.count("--settle-ms") > 0;
+    options.retry_wait = std::chrono::milliseconds(retry_wait_ms);
     FinishRigOptions(rig_flags, &rig_options);
     rig_options.stop = &g_stop;
     options.stop = &g_stop;

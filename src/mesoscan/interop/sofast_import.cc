@@ -723,13 +723,7 @@ SofastImport ImportSofast(const SofastFiles& files,
 void WriteSofastCapture(const fs::path& dir, const SofastImport& import) {
   Require(!fs::exists(dir) || (fs::is_directory(dir) && fs::is_empty(dir)),
           dir.string(), "exists and is not an empty folder");
-  fs::path parent = dir.parent_path();
-  if (parent.empty()) parent = ".";
-  EnsureDirectory(parent);
-  const fs::path temp = parent / (dir.filename().string() + ".partial-import");
-  fs::remove_all(temp);
-  try {
-    EnsureDirectory(temp);
+  WriteFolderAtomically(dir, [&](const fs::path& temp) {
     CaptureManifest manifest;
     manifest.kind = "patterns";
     manifest.setup = temp / "setup.json";
@@ -779,13 +773,7 @@ void WriteSofastCapture(const fs::path& dir, const SofastImport& import) {
       report["corner_reprojection_rms_px"] = import.reprojection_px;
     }
     WriteTextFile(temp / "import.json", report.dump(2) + "\n");
-    if (fs::exists(dir)) fs::remove(dir);
-    fs::rename(temp, dir);
-  } catch (...) {
-    std::error_code ignored;
-    fs::remove_all(temp, ignored);
-    throw;
-  }
+  });
 }
 
 }  // namespace mesoscan

@@ -127,7 +127,7 @@ void LinearisePhotos(const DisplayResponse& response, const std::string& where,
 // slopes.npy (H x W x 2, dz/dx and dz/dy in the sample frame),
 // screen_points.npy (H x W x 3, camera frame, mm; NaN: none),
 // screen_index.png (screen index + 1; 0: none) and, for kPhase, gloss.npy
-// into `out_dir`, each through a temporary file.
+// into `out_dir`, all or none: staged beside it, then moved in.
 void WriteRecovery(const std::filesystem::path& out_dir,
                    const Recovery& recovery);
 

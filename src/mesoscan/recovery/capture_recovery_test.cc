@@ -203,11 +203,37 @@ TEST(CaptureRecoveryTest, BadCaptures) {
   ExpectRejected(dir, "model.multiplex.txt");
 }
 
-TEST(CaptureRecoveryTest, FailedRecoveryWritesNothing) {
-  const fs::path dir = SimulateSmall("recover_nothing", ModelType::kGray);
+TEST(CaptureRecoveryTest, AMissingFrameIsRefusedByName) {
+  const fs::path dir = SimulateSmall("recover_missing", ModelType::kGray);
   fs::remove(dir / "pattern_0003.png");
-  EXPECT_THROW(RecoverCapture(dir, {}), InputError);
-  EXPECT_FALSE(fs::exists(dir / "out"));
+  ExpectRejected(dir,
+                 "lists missing image " + (dir / "pattern_0003.png").string());
+}
+
+// Outputs go in all together or not at all: a write that cannot finish
+// (here: a folder where slopes.npy goes) leaves --out as it was, and a
+// re-run into a folder of earlier results replaces them.
+TEST(CaptureRecoveryTest, WriteRecoveryIsAllOrNothing) {
+  const fs::path dir = SimulateSmall("recover_all_or_none", ModelType::kGray);
+  const Recovery r = RecoverCapture(dir, {});
+  const fs::path out = dir / "out";
+  WriteRecovery(out, r);
+  WriteTextFile(out / "notes.txt", "mine");
+  const auto written = fs::last_write_time(out / "normals.npy");
+  fs::remove(out / "slopes.npy");
+  fs::create_directories(out / "slopes.npy" / "blocker");
+  EXPECT_THROW(WriteRecovery(out, r), InputError);
+  EXPECT_EQ(fs::last_write_time(out / "normals.npy"), written);
+  fs::remove_all(out / "slopes.npy");
+  WriteRecovery(out, r);
+  EXPECT_TRUE(fs::exists(out / "slopes.npy"));
+  EXPECT_EQ(ReadTextFile(out / "notes.txt"), "mine");
+  int temporaries = 0;
+  for (const auto& e : fs::directory_iterator(dir))
+    temporaries += e.path().filename().string().rfind(".tmp", 0) == 0;
+  EXPECT_EQ(temporaries, 0);
+  // A broken write leaves no --out at all when there was none.
+  EXPECT_THROW(WriteRecovery(dir / "black.png" / "out", r), InputError);
 }
 
 }  // namespace

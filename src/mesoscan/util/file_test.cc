@@ -1,6 +1,7 @@
 #include "mesoscan/util/file.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <stdexcept>
 
@@ -33,6 +34,26 @@ TEST(FileTest, FailedWriteLeavesOldFileAndNoTemporary) {
     ++files;
   }
   EXPECT_EQ(files, 1);
+}
+
+// A temporary of a killed writer goes; this process's own, a live
+// process's and files that only look alike stay.
+TEST(FileTest, StaleTemporariesOfDeadProcessesAreRemoved) {
+  const fs::path dir = FreshTempDir("stale");
+  // Pid 2^22 + 1 is above Linux's pid_max limit, so no process has it.
+  const std::string dead = ".tmp4194305_0_pattern_0003.png";
+  const std::string mine =
+      ".tmp" + std::to_string(::getpid()) + "_7_pattern_0004.png";
+  const std::string live = ".tmp1_0_white.png";  // init lives
+  for (const std::string& name :
+       {dead, mine, live, std::string(".tmpx_0_a.png"),
+        std::string("pattern_0001.png")})
+    WriteTextFile(dir / name, "x");
+  RemoveStaleTemporaries(dir);
+  EXPECT_FALSE(fs::exists(dir / dead));
+  for (const std::string& name : {mine, live, std::string(".tmpx_0_a.png"),
+                                  std::string("pattern_0001.png")})
+    EXPECT_TRUE(fs::exists(dir / name)) << name;
 }
 
 TEST(FileTest, MissingFileNamesThePath) {
