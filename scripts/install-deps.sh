@@ -10,6 +10,7 @@ packages=(
   libgphoto2-dev                        # tethered DSLR / mirrorless cameras
   libhdf5-dev                           # HDF5 C++ API: OpenCSP SOFAST measurements (import sofast)
   xvfb                                  # a private X server for the display test
+  clang-14 libclang-rt-14-dev llvm-14   # sanitizer build, libFuzzer, llvm-symbolizer
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -66,9 +66,9 @@ TclcalibCalibration ReadTclcalib(const std::filesystem::path& path,
               std::to_string(v.size()));
   const double ndx = v[0], ndy = v[1], sx = v[2], sy = v[3], asp = v[4],
                f = v[5];
-  Require(
-      ndx >= 1 && ndy >= 1 && ndx == std::floor(ndx) && ndy == std::floor(ndy),
-      where, "NDX and NDY (values 1, 2) must be whole pixel counts");
+  Require(ndx >= 1 && ndy >= 1 && ndx <= (1 << 30) && ndy <= (1 << 30) &&
+              ndx == std::floor(ndx) && ndy == std::floor(ndy),
+          where, "NDX and NDY (values 1, 2) must be whole pixel counts");
   Require(sx > 0 && sy > 0 && asp > 0 && f > 0, where,
           "Sx, Sy, Asp and the focal length (values 3-6) must be positive");
   TclcalibCalibration c;

@@ -152,6 +152,11 @@ TEST(TclcalibTest, BadFiles) {
   negative.replace(negative.find("5.939386"), 8, "-5.93938");
   WriteTextFile(dir / "negative.txt", negative);
   EXPECT_THROW(ReadTclcalib(dir / "negative.txt"), InputError);
+  // A pixel count no int holds (casting it would be undefined).
+  std::string huge = text;
+  huge.replace(huge.find("640.000000"), 10, "1e300     ");
+  WriteTextFile(dir / "huge.txt", huge);
+  EXPECT_THROW(ReadTclcalib(dir / "huge.txt"), InputError);
 }
 
 }  // namespace

@@ -25,6 +25,15 @@ double Number(const json& j, const std::string& where,
   return v;
 }
 
+// A whole number in [1, 2^30] (sizes, counts): casting a larger double to
+// int is undefined.
+int Size(const json& j, const std::string& where, const std::string& what) {
+  const double v = Number(j, where, what);
+  Require(v == std::floor(v) && v >= 1 && v <= (1 << 30), where,
+          what + " must be a positive whole number, at most 2^30");
+  return static_cast<int>(v);
+}
+
 template <int R, int C>
 Eigen::Matrix<double, R, C> Matrix(const json& j, const std::string& where,
                                    const std::string& what) {
@@ -291,10 +300,8 @@ Setup ReadSetup(const fs::path& path) {
     Require(j.value("units", "mm") == "mm", where, "units must be \"mm\"");
     Require(j.contains("camera"), where, "missing 'camera'");
     const json& c = j["camera"];
-    setup.camera.width =
-        static_cast<int>(Number(c.at("width"), where, "camera width"));
-    setup.camera.height =
-        static_cast<int>(Number(c.at("height"), where, "camera height"));
+    setup.camera.width = Size(c.at("width"), where, "camera width");
+    setup.camera.height = Size(c.at("height"), where, "camera height");
     setup.camera.K = Matrix<3, 3>(c.at("K"), where, "camera K");
     if (c.contains("distortion")) {
       const json& d = c["distortion"];
@@ -310,10 +317,8 @@ Setup ReadSetup(const fs::path& path) {
       screen.name =
           s.value("name", "screen" + std::to_string(setup.screens.size()));
       const std::string w = "screen '" + screen.name + "'";
-      screen.width_px =
-          static_cast<int>(Number(s.at("width_px"), where, w + " width_px"));
-      screen.height_px =
-          static_cast<int>(Number(s.at("height_px"), where, w + " height_px"));
+      screen.width_px = Size(s.at("width_px"), where, w + " width_px");
+      screen.height_px = Size(s.at("height_px"), where, w + " height_px");
       const json& p = s.at("pixel_pitch_mm");
       Require(p.is_array() && p.size() == 2, where,
               w + " pixel_pitch_mm must be [px, py]");
@@ -323,10 +328,8 @@ Setup ReadSetup(const fs::path& path) {
           s.at("camera_from_screen"), where, w + " camera_from_screen");
       if (s.contains("shape")) {
         const json& sh = s["shape"];
-        screen.shape.nx =
-            static_cast<int>(Number(sh.at("nx"), where, w + " shape nx"));
-        screen.shape.ny =
-            static_cast<int>(Number(sh.at("ny"), where, w + " shape ny"));
+        screen.shape.nx = Size(sh.at("nx"), where, w + " shape nx");
+        screen.shape.ny = Size(sh.at("ny"), where, w + " shape ny");
         const json& pts = sh.at("points_mm");
         Require(pts.is_array() && screen.shape.nx >= 2 &&
                     screen.shape.ny >= 2 &&

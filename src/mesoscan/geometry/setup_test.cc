@@ -202,6 +202,13 @@ TEST_F(BadSetupTest, ZeroOrNegativeSizes) {
   j = Good();
   j["screens"][1]["pixel_pitch_mm"][0] = 0;
   ExpectRejected(j, "positive");
+  // Sizes no int holds, or not whole (a cast would be undefined).
+  j = Good();
+  j["camera"]["height"] = 1e300;
+  ExpectRejected(j, "at most 2^30");
+  j = Good();
+  j["screens"][0]["width_px"] = 1920.5;
+  ExpectRejected(j, "whole number");
 }
 
 TEST_F(BadSetupTest, MissingFieldsAndNaN) {

@@ -184,6 +184,9 @@ void Model::Check(const std::string& where) const {
   }
   Require(horizontal_lights > 0 && vertical_lights > 0, where,
           "horizontallights and verticallights must be positive");
+  Require(
+      static_cast<long long>(horizontal_lights) * vertical_lights <= kMaxLights,
+      where, "more than " + std::to_string(kMaxLights) + " lights");
   if (type == ModelType::kSingle) {
     Require(multiplex.size() == 0 && demultiplex.size() == 0, where,
             "SINGLE models keep their identity matrices implicit");

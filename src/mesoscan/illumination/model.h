@@ -74,6 +74,9 @@ std::string ModelTypeName(ModelType type);
 // Throws InputError for an unknown name.
 ModelType ParseModelType(const std::string& name);
 
+// The most lights a model may have: a 4K screen per light is 8.3 million.
+constexpr int kMaxLights = 1 << 25;
+
 struct Model {
   std::string name;
   ModelType type = ModelType::kCoded;

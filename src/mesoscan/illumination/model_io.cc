@@ -128,11 +128,11 @@ Model ReadModel(const fs::path& path) {
     Require(direction.empty() || direction.size() == 2, where,
             "<direction> must be two numbers (x y), each 1 or -1");
     for (int a = 0; a < 2; ++a) {
+      Require(direction.empty() || direction[a] == 1 || direction[a] == -1,
+              where, "<direction> values must be 1 or -1");
       if (!origin.empty()) model.phase.origin[a] = origin[a];
       if (!direction.empty())
         model.phase.direction[a] = static_cast<int>(direction[a]);
-      Require(direction.empty() || direction[a] == 1 || direction[a] == -1,
-              where, "<direction> values must be 1 or -1");
     }
     const std::vector<double> range = numbers_of("values", false);
     Require(range.empty() || range.size() == 2, where,
@@ -153,6 +153,12 @@ Model ReadModel(const fs::path& path) {
   }
   model.horizontal_lights = int_of("horizontallights");
   model.vertical_lights = int_of("verticallights");
+  Require(
+      static_cast<long long>(model.horizontal_lights) * model.vertical_lights <=
+          kMaxLights,
+      where,
+      "more than " + std::to_string(kMaxLights) +
+          " lights (horizontallights x verticallights)");
   const int patterns = int_of("numpatterns");
   const fs::path dir = path.parent_path();
   const std::string multiplex = text_of("multiplex", true);

@@ -94,6 +94,16 @@ TEST(ModelIoTest, BadModelFiles) {
   WriteTextFile(dir / "ragged.xml",
                 Xml("CODEDILLUMINATION", 2, 2, 3, "ragged.txt"));
   ExpectRejected(dir / "ragged.xml", "line 2");
+  // Light counts whose product no int holds, and a direction no int holds.
+  WriteTextFile(dir / "huge.xml",
+                Xml("SINGLE", 16000000, 16000000, 3, "s.txt"));
+  ExpectRejected(dir / "huge.xml", "lights");
+  WriteTextFile(dir / "direction.xml",
+                "<multiplexedilluminaton><type>PHASESHIFT</type>"
+                "<periods>64</periods><steps>4</steps><numpatterns>8"
+                "</numpatterns><direction>1e300 1</direction>"
+                "</multiplexedilluminaton>");
+  ExpectRejected(dir / "direction.xml", "1 or -1");
 }
 
 }  // namespace

@@ -23,7 +23,8 @@ using nlohmann::json;
 
 namespace {
 
-constexpr double kMm = 1000;  // OpenCSP's metres -> mm
+constexpr double kMm = 1000;         // OpenCSP's metres -> mm
+constexpr double kMaxScreenM = 100;  // beyond any display: a unit mix-up
 
 const char kMeasurement[] = "MeasurementSofastFringe/";
 const char kCamera[] = "Camera/";
@@ -80,8 +81,10 @@ Camera ReadCamera(const fs::path& path) {
     camera.distortion[i] = distortion[i];
   const std::string s = std::string(kCamera) + "image_shape_xy";
   const std::vector<double> shape = file.ReadDoubles(s);
-  Require(shape.size() == 2 && shape[0] >= 1 && shape[1] >= 1, file.Where(s),
-          "must be width, height");
+  Require(shape.size() == 2, file.Where(s), "must be width, height");
+  for (double v : shape)  // casting a larger double to int is undefined
+    Require(v >= 1 && v <= (1 << 30) && v == std::floor(v), file.Where(s),
+            "must be width, height in whole pixels");
   camera.width = static_cast<int>(shape[0]);
   camera.height = static_cast<int>(shape[1]);
   return camera;
@@ -513,6 +516,9 @@ SofastImport ImportSofast(const SofastFiles& files,
     Require(w_m > 0 && h_m > 0, files.display.string(),
             "measured screen points do not grow with the screen fractions");
   }
+  Require(w_m < kMaxScreenM && h_m < kMaxScreenM, files.display.string(),
+          "a screen larger than " + std::to_string(int(kMaxScreenM)) +
+              " m (or not a number)");
   Screen screen;
   screen.name = "sofast";
   screen.width_px = std::max(

@@ -2,13 +2,20 @@
 
 #include <cstring>
 #include <fstream>
-#include <regex>
+#include <string_view>
 
 #include "mesoscan/util/error.h"
 #include "mesoscan/util/file.h"
 
 namespace mesoscan {
 namespace fs = std::filesystem;
+namespace {
+
+constexpr std::size_t kMaxNpyHeader = 10000;
+// 2^40 values: beyond any image, and count * 8 bytes cannot overflow.
+constexpr std::size_t kMaxNpyValues = std::size_t{1} << 40;
+
+}  // namespace
 
 NpyArray ReadNpy(const fs::path& path) {
   const std::string where = path.string();
@@ -30,27 +37,58 @@ NpyArray ReadNpy(const fs::path& path) {
     offset = 12;
   }
   Require(bytes.size() >= offset + header_len, where, "truncated .npy header");
+  // NumPy itself refuses longer headers by default (max_header_size).
+  Require(header_len <= kMaxNpyHeader, where,
+          "a .npy header of " + std::to_string(header_len) +
+              " bytes; at most " + std::to_string(kMaxNpyHeader));
   const std::string header = bytes.substr(offset, header_len);
-  std::smatch m;
-  Require(std::regex_search(header, m,
-                            std::regex("'descr'\\s*:\\s*'([<>|=]?)(\\w\\d+)'")),
-          where, "no dtype in .npy header");
-  const std::string endian = m[1], dtype = m[2];
+  // The value after `key` in the header's dictionary, from its first
+  // character on; empty when the key is missing.
+  auto after = [&](const std::string& key) -> std::string_view {
+    const std::size_t k = header.find("'" + key + "'");
+    if (k == std::string::npos) return {};
+    std::size_t v = header.find(':', k);
+    if (v == std::string::npos) return {};
+    ++v;
+    while (v < header.size() && header[v] == ' ') ++v;
+    return std::string_view(header).substr(v);
+  };
+  const std::string_view descr = after("descr");
+  Require(descr.size() >= 2 && descr[0] == '\'', where,
+          "no dtype in .npy header");
+  const std::size_t close = descr.find('\'', 1);
+  Require(close != std::string_view::npos, where, "no dtype in .npy header");
+  std::string dtype(descr.substr(1, close - 1));
+  std::string endian;
+  if (!dtype.empty() && std::strchr("<>|=", dtype[0])) {
+    endian = dtype.substr(0, 1);
+    dtype.erase(0, 1);
+  }
   Require(endian != ">", where, "big-endian .npy is not supported");
-  Require(
-      !std::regex_search(header, std::regex("'fortran_order'\\s*:\\s*True")),
-      where, "Fortran-order .npy is not supported; save C order");
-  Require(
-      std::regex_search(header, m, std::regex("'shape'\\s*:\\s*\\(([^)]*)\\)")),
-      where, "no shape in .npy header");
+  Require(after("fortran_order").substr(0, 4) != "True", where,
+          "Fortran-order .npy is not supported; save C order");
+  const std::string_view shape = after("shape");
+  Require(!shape.empty() && shape[0] == '(', where, "no shape in .npy header");
+  const std::size_t end = shape.find(')');
+  Require(end != std::string_view::npos, where, "no shape in .npy header");
   NpyArray array;
   std::size_t count = 1;
-  const std::string dims = m[1];
-  const std::regex digits("\\d+");
-  std::sregex_iterator it(dims.begin(), dims.end(), digits), end;
-  for (; it != end; ++it) {
-    array.shape.push_back(std::stoull(it->str()));
-    count *= array.shape.back();
+  for (std::size_t c = 1; c < end;) {
+    if (shape[c] < '0' || shape[c] > '9') {
+      Require(shape[c] == ',' || shape[c] == ' ', where,
+              "the .npy shape is not a tuple of sizes");
+      ++c;
+      continue;
+    }
+    std::size_t d = 0;
+    for (; c < end && shape[c] >= '0' && shape[c] <= '9'; ++c) {
+      Require(d <= kMaxNpyValues / 10, where, "a .npy of too many values");
+      d = d * 10 + static_cast<std::size_t>(shape[c] - '0');
+    }
+    array.shape.push_back(d);
+    Require(d == 0 || count <= kMaxNpyValues / d, where,
+            "a .npy of too many values");
+    count *= d;
   }
   Require(!array.shape.empty(), where, "scalar .npy where an array is needed");
   std::size_t item = 0;
