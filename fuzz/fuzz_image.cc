@@ -1,6 +1,7 @@
 // Photos and masks through mesoscan's image IO (OpenCV's decoders): 8- and
 // 16-bit, grey, RGB and RGBA, any size, truncated.
 #include "fuzz_common.h"
+#include "mesoscan/util/check.h"
 #include "mesoscan/io/image_io.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {

@@ -1,5 +1,6 @@
 // .npy arrays (normal maps, height maps).
 #include "fuzz_common.h"
+#include "mesoscan/util/check.h"
 #include "mesoscan/io/npy.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {

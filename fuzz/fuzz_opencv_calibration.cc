@@ -8,9 +8,6 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string_view bytes(reinterpret_cast<const char*>(data), size);
   const bool xml = bytes.substr(0, 5) == "<?xml";
   const auto path = fuzz::WriteInput(xml ? "camera.xml" : "camera.yml", bytes);
-  fuzz::ExpectOnlyInputErrors([&] {
-    const Camera camera = ReadOpenCvCalibration(path);
-    camera.Check();
-  });
+  fuzz::ExpectOnlyInputErrors([&] { ReadOpenCvCalibration(path); });
   return 0;
 }

@@ -38,10 +38,16 @@ std::vector<Dataset>& Datasets() {
   return all;
 }
 
-herr_t Visit(hid_t, const char* name, const H5O_info_t* info, void* data) {
-  if (info->type == H5O_TYPE_DATASET)
-    static_cast<std::vector<std::string>*>(data)->push_back(name);
-  return 0;
+// Every dataset below `group`, by full path.
+void ListDatasets(const H5::Group& group, const std::string& prefix,
+                  std::vector<std::string>* out) {
+  for (hsize_t i = 0; i < group.getNumObjs(); ++i) {
+    const std::string name = group.getObjnameByIdx(i);
+    const H5O_type_t type = group.childObjType(name);
+    if (type == H5O_TYPE_DATASET) out->push_back(prefix + name);
+    if (type == H5O_TYPE_GROUP)
+      ListDatasets(group.openGroup(name), prefix + name + "/", out);
+  }
 }
 
 double FuzzedValue(FuzzedDataProvider* in) {
@@ -122,8 +128,7 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
     }
     std::vector<std::string> names;
     H5::H5File f(path.string(), H5F_ACC_RDONLY);
-    H5Ovisit(f.getId(), H5_INDEX_NAME, H5_ITER_NATIVE, Visit, &names,
-             H5O_INFO_BASIC);
+    ListDatasets(f.openGroup("/"), "", &names);
     for (const std::string& n : names) Datasets().push_back({i, n});
   }
   return 0;
@@ -143,7 +148,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   }
   const int mutations = in.ConsumeIntegralInRange(0, 3);
   for (int m = 0; m < mutations; ++m) {
-    const Dataset& d = in.PickValueInArray(Datasets());
+    const Dataset& d = Datasets()[in.ConsumeIntegralInRange<std::size_t>(
+        0, Datasets().size() - 1)];
     try {
       Mutate(*paths[d.file], d.name, &in);
     } catch (const H5::Exception&) {

@@ -27,8 +27,6 @@ else
 fi
 scripts/sanitize.sh --configure-only
 cmake --build "$build" --parallel "$(nproc)" --target "${run[@]}"
-# A third-party library's leaks at exit (see scripts/lsan.supp).
-export LSAN_OPTIONS="suppressions=$PWD/scripts/lsan.supp:print_suppressions=0"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 status=0
 for t in "${run[@]}"; do

@@ -7,6 +7,7 @@
 
 #include "mesoscan/io/image_io.h"
 #include "mesoscan/util/error.h"
+#include "mesoscan/util/sanitizer.h"
 
 namespace mesoscan {
 
@@ -33,6 +34,8 @@ void GPhoto2Camera::Ok(int rc, const std::string& what) const {
 GPhoto2Camera::GPhoto2Camera(const GPhoto2Options& options)
     : options_(options) {
   context_ = gp_context_new();
+  // libgphoto2 keeps the camera and port modules it loads.
+  const ThirdPartyInit third_party;
   try {
     model_ = options.model;
     port_ = options.port;

@@ -6,6 +6,7 @@
 
 #include "mesoscan/util/check.h"
 #include "mesoscan/util/error.h"
+#include "mesoscan/util/sanitizer.h"
 
 namespace mesoscan {
 namespace {
@@ -21,8 +22,12 @@ void InitVideo() {
                       "use --display none with a simulated or recorded "
                       "camera");
   };
-  if (SDL_InitSubSystem(SDL_INIT_VIDEO) != 0)
-    throw fail(std::string("SDL: ") + SDL_GetError());
+  int rc = 0;
+  {
+    const ThirdPartyInit third_party;  // SDL's drivers keep what they load
+    rc = SDL_InitSubSystem(SDL_INIT_VIDEO);
+  }
+  if (rc != 0) throw fail(std::string("SDL: ") + SDL_GetError());
   const std::string driver =
       SDL_GetCurrentVideoDriver() ? SDL_GetCurrentVideoDriver() : "";
   if (driver == "offscreen" || driver == "dummy" || driver == "evdev") {
@@ -71,6 +76,8 @@ SdlDisplay::SdlDisplay(const Setup& setup, const SdlDisplayOptions& options) {
           static_cast<int>(options.monitors.size()) == screens,
       "--monitors",
       "give one monitor per setup screen (" + std::to_string(screens) + ")");
+  // SDL's drivers (X11, GL, D-Bus) keep what windows and renderers load.
+  const ThirdPartyInit third_party;
   InitVideo();
   video_ = true;
   SDL_SetHint(SDL_HINT_RENDER_SCALE_QUALITY, "0");  // nearest, never blur
@@ -144,6 +151,7 @@ SdlDisplay::SdlDisplay(const Setup& setup, const SdlDisplayOptions& options) {
 SdlDisplay::~SdlDisplay() { Close(); }
 
 void SdlDisplay::Close() {
+  const ThirdPartyInit third_party;  // the drivers unload here
   for (Window& w : windows_) {
     if (w.texture) SDL_DestroyTexture(w.texture);
     if (w.renderer) SDL_DestroyRenderer(w.renderer);
@@ -164,6 +172,7 @@ void SdlDisplay::Show(const std::vector<Plane<uint8_t>>& per_screen) {
   Require(!lost_, "display",
           "a monitor was disconnected during the scan; reconnect it and run "
           "the same command again to resume");
+  const ThirdPartyInit third_party;  // GL drivers allocate on first use
   for (std::size_t s = 0; s < windows_.size(); ++s) {
     Window& w = windows_[s];
     const Plane<uint8_t>& p = per_screen[s];

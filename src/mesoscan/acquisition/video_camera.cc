@@ -6,6 +6,7 @@
 
 #include "mesoscan/io/image_io.h"
 #include "mesoscan/util/error.h"
+#include "mesoscan/util/sanitizer.h"
 
 namespace mesoscan {
 namespace {
@@ -33,6 +34,7 @@ VideoCamera::VideoCamera(const std::string& source,
   device_ = IsDeviceIndex(source);
   const std::string where = "camera " + source;
   try {
+    const ThirdPartyInit third_party;  // OpenCV keeps its video backends
     if (device_)
       capture_->open(std::stoi(source), cv::CAP_V4L2);
     else

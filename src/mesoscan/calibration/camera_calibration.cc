@@ -90,9 +90,25 @@ Camera ReadOpenCvCalibration(const fs::path& path) {
   Require(fs.isOpened(), where, "not an OpenCV FileStorage (XML/YAML) file");
   cv::Mat k, dist;
   int width = 0, height = 0;
+  // A matrix node declares its size before its data: a few bytes can ask
+  // for gigabytes, so the size is checked before OpenCV allocates it.
+  auto small_matrix = [&](const char* name, int most, cv::Mat* m) {
+    const cv::FileNode node = fs[name];
+    if (node.empty()) return;
+    Require(node.isMap() && node["rows"].isInt() && node["cols"].isInt(), where,
+            std::string(name) + " is not an opencv-matrix (rows, cols, data)");
+    const int rows = node["rows"], cols = node["cols"];
+    Require(rows >= 0 && cols >= 0 && rows <= most && cols <= most &&
+                rows * cols <= most,
+            where,
+            std::string(name) + " of " + std::to_string(rows) + "x" +
+                std::to_string(cols) + " values; at most " +
+                std::to_string(most));
+    node >> *m;
+  };
   try {
-    fs["camera_matrix"] >> k;
-    fs["distortion_coefficients"] >> dist;
+    small_matrix("camera_matrix", 9, &k);
+    small_matrix("distortion_coefficients", 14, &dist);
     fs["image_width"] >> width;
     fs["image_height"] >> height;
   } catch (const cv::Exception& e) {

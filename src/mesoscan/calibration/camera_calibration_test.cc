@@ -232,6 +232,20 @@ TEST(CameraCalibrationTest, ReadsOpenCvCalibrationFiles) {
   WriteTextFile(dir / "bad.yml", "%YAML:1.0\nfoo: 1\n");
   EXPECT_THROW(ReadOpenCvCalibration(dir / "bad.yml"), InputError);
   EXPECT_THROW(ReadOpenCvCalibration(dir / "none.yml"), InputError);
+  // Found by fuzz_opencv_calibration: a matrix header that declares
+  // 4 x 1000000000 values made OpenCV allocate 32 GB before reading them.
+  WriteTextFile(dir / "huge.yml",
+                "%YAML:1.0\n---\nimage_width: 640\nimage_height: 480\n"
+                "camera_matrix: !!opencv-matrix\n   rows: 4\n"
+                "   cols: 1000000000\n   dt: d\n   data: [ 500., 0. ]\n");
+  try {
+    ReadOpenCvCalibration(dir / "huge.yml");
+    FAIL() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("camera_matrix of 4x1000000000"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 }  // namespace
