@@ -1,6 +1,7 @@
 #include "mesoscan/calibration/camera_calibration.h"
 
 #include <cmath>
+#include <cstdlib>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -8,10 +9,12 @@
 #include <optional>
 
 #include "mesoscan/calibration/cv_helpers.h"
+#include "mesoscan/calibration/opencv_storage.h"
 #include "mesoscan/geometry/camera_cv.h"
 #include "mesoscan/geometry/setup.h"
 #include "mesoscan/io/image_io.h"
 #include "mesoscan/util/error.h"
+#include "mesoscan/util/file.h"
 #include "mesoscan/util/parallel.h"
 
 namespace mesoscan {
@@ -81,55 +84,35 @@ CameraCalibration CalibrateCamera(const std::vector<fs::path>& photos,
 
 Camera ReadOpenCvCalibration(const fs::path& path) {
   const std::string where = path.string();
-  Require(fs::exists(path), where, "no such file");
-  cv::FileStorage fs;
-  try {
-    fs.open(path.string(), cv::FileStorage::READ);
-  } catch (const cv::Exception&) {
-  }
-  Require(fs.isOpened(), where, "not an OpenCV FileStorage (XML/YAML) file");
-  cv::Mat k, dist;
-  int width = 0, height = 0;
-  // A matrix node declares its size before its data: a few bytes can ask
-  // for gigabytes, so the size is checked before OpenCV allocates it.
-  auto small_matrix = [&](const char* name, int most, cv::Mat* m) {
-    const cv::FileNode node = fs[name];
-    if (node.empty()) return;
-    Require(node.isMap() && node["rows"].isInt() && node["cols"].isInt(), where,
-            std::string(name) + " is not an opencv-matrix (rows, cols, data)");
-    const int rows = node["rows"], cols = node["cols"];
-    Require(rows >= 0 && cols >= 0 && rows <= most && cols <= most &&
-                rows * cols <= most,
-            where,
-            std::string(name) + " of " + std::to_string(rows) + "x" +
-                std::to_string(cols) + " values; at most " +
-                std::to_string(most));
-    node >> *m;
+  const OpenCvStorage storage = ReadOpenCvStorage(path);
+  auto size = [&](const char* key) {
+    const auto it = storage.scalars.find(key);
+    Require(it != storage.scalars.end(), where,
+            "no image_width / image_height");
+    const std::string& s = it->second;
+    Require(!s.empty() && s.size() <= 9 &&
+                s.find_first_not_of("0123456789") == std::string::npos &&
+                std::atoi(s.c_str()) > 0,
+            where, std::string(key) + " must be a positive whole number");
+    return std::atoi(s.c_str());
   };
-  try {
-    small_matrix("camera_matrix", 9, &k);
-    small_matrix("distortion_coefficients", 14, &dist);
-    fs["image_width"] >> width;
-    fs["image_height"] >> height;
-  } catch (const cv::Exception& e) {
-    throw InputError(where + ": unreadable field (" + e.what() + ")");
-  }
-  Require(!k.empty() && k.rows == 3 && k.cols == 3, where,
-          "no 3x3 camera_matrix");
-  Require(width > 0 && height > 0, where, "no image_width / image_height");
-  k.convertTo(k, CV_64F);
+  const auto k = storage.matrices.find("camera_matrix");
+  Require(
+      k != storage.matrices.end() && k->second.rows == 3 && k->second.cols == 3,
+      where, "no 3x3 camera_matrix");
   Camera c;
-  c.width = width;
-  c.height = height;
+  c.width = size("image_width");
+  c.height = size("image_height");
   for (int r = 0; r < 3; ++r)
-    for (int col = 0; col < 3; ++col) c.K(r, col) = k.at<double>(r, col);
-  if (!dist.empty()) {
-    dist.convertTo(dist, CV_64F);
-    for (int i = 0; i < 5 && i < static_cast<int>(dist.total()); ++i)
-      c.distortion[i] = dist.at<double>(i);
-  }
+    for (int col = 0; col < 3; ++col) c.K(r, col) = k->second.data[r * 3 + col];
+  if (const auto d = storage.matrices.find("distortion_coefficients");
+      d != storage.matrices.end())
+    for (std::size_t i = 0; i < 5 && i < d->second.data.size(); ++i)
+      c.distortion[i] = d->second.data[i];
   Require(c.K.allFinite() && c.K(0, 0) > 0 && c.K(1, 1) > 0, where,
           "camera_matrix has non-positive or non-finite focal lengths");
+  for (double d : c.distortion)
+    Require(std::isfinite(d), where, "distortion_coefficients are not finite");
   return c;
 }
 

@@ -212,6 +212,19 @@ TEST(CameraCalibrationTest, BadPhotoSets) {
     EXPECT_NE(std::string(e.what()).find("found in 0 of 3"), std::string::npos)
         << e.what();
   }
+  // Found by fuzz_opencv_calibration: NUL bytes inside an XML attribute
+  // made OpenCV's parser read address 0 (it is no longer used).
+  WriteTextFile(dir / "nul.xml",
+                std::string("<?xml version=\"1.0\"?>\n<opencv_storage>\n"
+                            "<distortion_coefficients type_id=") +
+                    std::string(16, '\0') + "\"opencv-matrix\">\n");
+  try {
+    ReadOpenCvCalibration(dir / "nul.xml");
+    FAIL() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("binary bytes"), std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(CameraCalibrationTest, ReadsOpenCvCalibrationFiles) {
@@ -242,7 +255,7 @@ TEST(CameraCalibrationTest, ReadsOpenCvCalibrationFiles) {
     ReadOpenCvCalibration(dir / "huge.yml");
     FAIL() << "accepted";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("camera_matrix of 4x1000000000"),
+    EXPECT_NE(std::string(e.what()).find("camera_matrix: rows and cols"),
               std::string::npos)
         << e.what();
   }
