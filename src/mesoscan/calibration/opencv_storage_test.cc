@@ -97,5 +97,17 @@ TEST(OpenCvStorageTest, BadFilesGetOneLine) {
             std::string::npos);
 }
 
+// Found by fuzz_opencv_calibration: OpenCV 4.6's YAML parser never returns
+// on these 60 bytes (bytes >= 0x80 where it expects a line end).
+TEST(OpenCvStorageTest, TheFileThatHungOpenCvIsRefused) {
+  const fs::path dir = FreshTempDir("cv_storage_hang");
+  const std::string bytes =
+      "%YAML:1.0\n---\x8aimL:1.0\n-\xca--\x8aimaa%YAML:1.0\n---\x8aimL:"
+      "1.0\n---\x8aige";
+  ASSERT_EQ(bytes.size(), 60u);
+  WriteTextFile(dir / "hang.yml", bytes);
+  EXPECT_NE(MessageOf(dir / "hang.yml").find("hang.yml"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace mesoscan
