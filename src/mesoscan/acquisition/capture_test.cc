@@ -121,6 +121,41 @@ TEST(CaptureTest, AnInterruptedCaptureResumesAndIsNeverTakenAsFinished) {
                InputError);
 }
 
+// progress.json round-trips; a torn one means "not begun"; one of another
+// model or of the wrong JSON types is refused naming the file.
+TEST(CaptureTest, ABadProgressFileIsNamed) {
+  const fs::path dir = FreshTempDir("capture_progress");
+  const Model model = CreateModel(ModelType::kGray, 4, 4);
+  CaptureProgress p;
+  p.done = {"black.png", "white.png"};
+  p.times["black.png"] = "2026-12-16T10:00:00Z";
+  p.exposure = 0.5;
+  WriteCaptureProgress(dir / "progress.json", model, p);
+  const CaptureProgress back =
+      ReadCaptureProgress(dir / "progress.json", model);
+  EXPECT_EQ(back.done, p.done);
+  EXPECT_EQ(back.times, p.times);
+  EXPECT_EQ(back.exposure, p.exposure);
+  WriteTextFile(dir / "progress.json", "{\"model\": \"gr");
+  EXPECT_TRUE(ReadCaptureProgress(dir / "progress.json", model).done.empty());
+  const std::string name = "\"model\": \"" + model.name + "\", \"patterns\": " +
+                           std::to_string(model.num_patterns());
+  for (const std::string& bad : std::vector<std::string>{
+           "[1, 2]", "{\"model\": 3}", "{" + name + ", \"done\": 7}",
+           "{" + name + ", \"done\": [1]}", "{" + name + ", \"times\": []}",
+           "{" + name + ", \"exposure\": -1}",
+           std::string("{\"model\": \"other\", \"patterns\": 5}")}) {
+    WriteTextFile(dir / "progress.json", bad);
+    try {
+      ReadCaptureProgress(dir / "progress.json", model);
+      FAIL() << "accepted " << bad;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("progress.json"), std::string::npos)
+          << e.what();
+    }
+  }
+}
+
 // A disk that fails while the 6th frame is written (here: its name is taken
 // by a folder, which fails even for root): a clear error naming the file,
 // the 5 frames before it kept, and a resume once the disk is fixed.

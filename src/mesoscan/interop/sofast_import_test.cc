@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <limits>
 
 #include "mesoscan/interop/hdf5_file.h"
 #include "mesoscan/interop/sofast_compare.h"
@@ -194,6 +195,18 @@ TEST_F(SofastBadInputTest, ImagesDoNotMatchTheCamera) {
   Replace(files_.camera, "Camera/image_shape_xy", {2}, {200, 154});
   ExpectFails(
       {files_.measurement.string(), "fringe_images", "203x154", "200x154"});
+}
+
+// Sizes no int holds (a cast would be undefined) and a screen of no size.
+TEST_F(SofastBadInputTest, SizesThatAreNotNumbersOfPixels) {
+  Replace(files_.camera, "Camera/image_shape_xy", {2}, {1e300, 154});
+  ExpectFails({files_.camera.string(), "image_shape_xy", "whole pixels"});
+  Replace(files_.camera, "Camera/image_shape_xy", {2}, {203, 154});
+  Replace(files_.display, "DisplayShape/screen_x", {},
+          {std::numeric_limits<double>::quiet_NaN()});
+  ExpectFails({files_.display.string(), "must be positive"});
+  Replace(files_.display, "DisplayShape/screen_x", {}, {1e9});
+  ExpectFails({files_.display.string(), "larger than 100 m"});
 }
 
 TEST_F(SofastBadInputTest, DisplayShapeDoesNotMatchItsFractions) {
