@@ -10,6 +10,16 @@ endif()
 
 option(MESOSCAN_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(MESOSCAN_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(MESOSCAN_BUILD_PYTHON "Build the Python module (pybind11)" ON)
+# Debian's python3 is the one with python3-numpy and python3-pytest; a pyenv
+# or venv first on PATH usually has neither.
+if(NOT Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python_EXECUTABLE /usr/bin/python3)
+endif()
+# The module links the static libraries into a shared object.
+if(MESOSCAN_BUILD_PYTHON)
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+endif()
 # AddressSanitizer + UndefinedBehaviorSanitizer for everything built here
 # (scripts/sanitize.sh); any report aborts the test that caused it.
 option(MESOSCAN_SANITIZE "Build with -fsanitize=address,undefined" OFF)
@@ -64,4 +74,9 @@ if(MESOSCAN_BUILD_BENCHMARKS)
 endif()
 if(MESOSCAN_BUILD_FUZZERS)
   add_subdirectory(fuzz)
+endif()
+# Not in sanitizer builds: the interpreter would need the ASan runtime
+# preloaded.
+if(MESOSCAN_BUILD_PYTHON AND NOT MESOSCAN_SANITIZE)
+  add_subdirectory(src/mesoscan/python)
 endif()

@@ -11,6 +11,7 @@ packages=(
   libhdf5-dev                           # HDF5 C++ API: OpenCSP SOFAST measurements (import sofast)
   xvfb                                  # a private X server for the display test
   clang-14 libclang-rt-14-dev llvm-14   # sanitizer build, libFuzzer, llvm-symbolizer
+  pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib  # the Python module, its tests and examples
 )
 missing=()
 for p in "${packages[@]}"; do
