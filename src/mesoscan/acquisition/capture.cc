@@ -150,12 +150,21 @@ Plane<uint16_t> TakeFrame(Camera16* camera, const Setup& setup,
 
 }  // namespace
 
+namespace {
+
+// The share of `image`'s pixels at or above kSaturatedLevel.
+double SaturatedShare(const Plane<uint16_t>& image) {
+  long high = 0;
+  for (std::size_t i = 0; i < image.size(); ++i)
+    high += image.data()[i] >= kSaturatedLevel * 65535;
+  return static_cast<double>(high) / image.size();
+}
+
+}  // namespace
+
 std::string FrameProblem(const Plane<uint16_t>& photo,
                          const Plane<uint16_t>& black) {
-  long saturated = 0;
-  for (std::size_t i = 0; i < photo.size(); ++i)
-    saturated += photo.data()[i] >= kSaturatedLevel * 65535;
-  if (saturated >= 0.99 * photo.size())
+  if (SaturatedShare(photo) >= 0.99)
     return "every pixel is saturated (a camera glitch or an exposure jump)";
   if (black.empty() || black.width() != photo.width() ||
       black.height() != photo.height())
@@ -257,12 +266,7 @@ CaptureReport CaptureScan(const fs::path& dir, const Model& model,
         if (options.retry_wait.count() > 0)
           std::this_thread::sleep_for(options.retry_wait);
       }
-      if (frame.pattern == -2) {
-        long high = 0;
-        for (std::size_t i = 0; i < image.size(); ++i)
-          high += image.data()[i] >= kSaturatedLevel * 65535;
-        report.saturated = static_cast<double>(high) / image.size();
-      }
+      if (frame.pattern == -2) report.saturated = SaturatedShare(image);
       WriteGray16(dir / frame.file, image);
       if (frame.pattern == -1) black = std::move(image);
       state.done.push_back(frame.file);

@@ -1,9 +1,9 @@
 #include "mesoscan/acquisition/faults.h"
 
-#include <cstdlib>
 #include <sstream>
 
 #include "mesoscan/util/error.h"
+#include "mesoscan/util/parse.h"
 
 namespace mesoscan {
 namespace {
@@ -21,10 +21,7 @@ constexpr KindName kKinds[] = {{"timeout", FaultKind::kTimeout},
 
 // A positive integer of at most 6 digits, or -1.
 int PositiveOf(const std::string& s) {
-  if (s.empty() || s.size() > 6) return -1;
-  for (char c : s)
-    if (c < '0' || c > '9') return -1;
-  const int v = std::atoi(s.c_str());
+  const int v = ParseCount(s, 999999);
   return v > 0 ? v : -1;
 }
 

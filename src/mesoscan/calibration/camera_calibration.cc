@@ -1,7 +1,6 @@
 #include "mesoscan/calibration/camera_calibration.h"
 
 #include <cmath>
-#include <cstdlib>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -16,6 +15,7 @@
 #include "mesoscan/util/error.h"
 #include "mesoscan/util/file.h"
 #include "mesoscan/util/parallel.h"
+#include "mesoscan/util/parse.h"
 
 namespace mesoscan {
 namespace fs = std::filesystem;
@@ -89,12 +89,10 @@ Camera ReadOpenCvCalibration(const fs::path& path) {
     const auto it = storage.scalars.find(key);
     Require(it != storage.scalars.end(), where,
             "no image_width / image_height");
-    const std::string& s = it->second;
-    Require(!s.empty() && s.size() <= 9 &&
-                s.find_first_not_of("0123456789") == std::string::npos &&
-                std::atoi(s.c_str()) > 0,
-            where, std::string(key) + " must be a positive whole number");
-    return std::atoi(s.c_str());
+    const int v = ParseCount(it->second, 999999999);
+    Require(v > 0, where,
+            std::string(key) + " must be a positive whole number");
+    return v;
   };
   const auto k = storage.matrices.find("camera_matrix");
   Require(

@@ -8,6 +8,7 @@
 
 #include "mesoscan/util/error.h"
 #include "mesoscan/util/file.h"
+#include "mesoscan/util/parse.h"
 
 namespace mesoscan {
 namespace {
@@ -25,15 +26,6 @@ std::string Unquoted(const std::string& s) {
   if (s.size() >= 2 && s.front() == '"' && s.back() == '"')
     return s.substr(1, s.size() - 2);
   return s;
-}
-
-// A whole number 0..max, or -1.
-int Count(const std::string& s, int max) {
-  if (s.empty() || s.size() > 9) return -1;
-  for (char c : s)
-    if (c < '0' || c > '9') return -1;
-  const int v = std::atoi(s.c_str());
-  return v <= max ? v : -1;
 }
 
 // The numbers of `text` separated by spaces, commas or newlines.
@@ -59,8 +51,8 @@ StorageMatrix MatrixOf(const std::string& rows, const std::string& cols,
                        const std::string& data, int max_values,
                        const std::string& where, const std::string& name) {
   StorageMatrix m;
-  m.rows = Count(rows, max_values);
-  m.cols = Count(cols, max_values);
+  m.rows = ParseCount(rows, max_values);
+  m.cols = ParseCount(cols, max_values);
   Require(m.rows >= 0 && m.cols >= 0, where,
           name + ": rows and cols must be whole numbers up to " +
               std::to_string(max_values));

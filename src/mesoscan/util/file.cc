@@ -13,13 +13,22 @@
 namespace mesoscan {
 namespace fs = std::filesystem;
 
+namespace {
+
+// A fresh temporary beside `path`: ".tmp<pid>_<n>_<name>" (what
+// RemoveStaleTemporaries recognises), the extension kept last because image
+// writers pick the format from it.
+fs::path TemporaryBeside(const fs::path& path, const fs::path& parent) {
+  static std::atomic<int> counter{0};
+  return parent / (".tmp" + std::to_string(::getpid()) + "_" +
+                   std::to_string(counter++) + "_" + path.filename().string());
+}
+
+}  // namespace
+
 void WriteAtomically(const fs::path& path,
                      const std::function<void(const fs::path&)>& write) {
-  static std::atomic<int> counter{0};
-  // Keep the extension last: image writers pick the format from it.
-  fs::path temp = path.parent_path() /
-                  (".tmp" + std::to_string(::getpid()) + "_" +
-                   std::to_string(counter++) + "_" + path.filename().string());
+  const fs::path temp = TemporaryBeside(path, path.parent_path());
   try {
     write(temp);
     std::error_code ec;
@@ -34,15 +43,10 @@ void WriteAtomically(const fs::path& path,
 
 void WriteFolderAtomically(const fs::path& dir,
                            const std::function<void(const fs::path&)>& write) {
-  static std::atomic<int> counter{0};
   fs::path parent = dir.parent_path();
   if (parent.empty()) parent = ".";
   EnsureDirectory(parent);
-  // Named as WriteAtomically's temporaries, so a killed writer's stage is
-  // recognised as stale.
-  const fs::path stage =
-      parent / (".tmp" + std::to_string(::getpid()) + "_" +
-                std::to_string(counter++) + "_" + dir.filename().string());
+  const fs::path stage = TemporaryBeside(dir, parent);
   std::error_code ec;
   try {
     fs::remove_all(stage, ec);
