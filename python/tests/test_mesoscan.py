@@ -45,15 +45,100 @@ def test_model_round_trip(tmp_path):
                                 model.num_lights, model.periods, model.steps)
 
 
+def test_custom_model_round_trip(tmp_path):
+    """A model built field by field (own multiplex matrix, PHASESHIFT code
+    with per-axis periods and value range) survives its XML files."""
+    rng = np.random.default_rng(7)
+    hadamard = mesoscan.Model()
+    hadamard.type, hadamard.name = "HADAMARD", "own"
+    hadamard.horizontal_lights, hadamard.vertical_lights = 3, 1
+    hadamard.multiplex = (rng.random((3, 3)) > 0.5).astype(np.float32) + \
+        np.eye(3, dtype=np.float32)
+    hadamard.multiplex = np.clip(hadamard.multiplex, 0, 1)
+    hadamard.check()
+    mesoscan.write_model(tmp_path / "own.xml", hadamard)
+    back = mesoscan.read_model(tmp_path / "own.xml")
+    assert np.array_equal(back.multiplex, hadamard.multiplex)
+
+    phase = mesoscan.create_phase_shift_model([1000.5, 64], steps=3)
+    code = phase.phase
+    code.periods_y, code.origin, code.direction = [512.0], [0.25, 0.5], [1, -1]
+    code.value_min, code.value_max, code.gamma = 50, 250, 1
+    phase.phase = code
+    phase.check()
+    mesoscan.write_model(tmp_path / "phase.xml", phase)
+    got = mesoscan.read_model(tmp_path / "phase.xml").phase
+    assert (got.periods, got.periods_y, got.origin, got.direction, got.steps,
+            got.value_min, got.value_max, got.gamma) == (
+        [1000.5, 64], [512.0], [0.25, 0.5], [1, -1], 3, 50, 250, 1)
+
+
 def test_setup_round_trip(tmp_path):
     setup = mesoscan.two_screen_setup(camera_width=320, camera_height=240,
                                       distance_mm=300)
+    camera = setup.camera
+    camera.distortion = [0.1, -0.02, 0.001, 0.002, 0.0]
+    setup.camera = camera
+    response = mesoscan.DisplayResponse()
+    response.values, response.light = [0, 128, 255], [0.01, 0.2, 1.0]
+    setup.response = response
     mesoscan.write_setup(tmp_path / "setup.json", setup)
     back = mesoscan.read_setup(tmp_path / "setup.json")
     assert (back.camera_width, back.camera_height, back.num_screens) == (320, 240, 2)
+    assert np.allclose(back.camera.K, setup.camera.K)
+    assert back.camera.distortion == setup.camera.distortion
+    for a, b in zip(back.screens, setup.screens):
+        assert (a.name, a.width_px, a.height_px) == (b.name, b.width_px, b.height_px)
+        assert np.allclose(a.camera_from_screen, b.camera_from_screen)
+        assert np.allclose(a.pixel_pitch_mm, b.pixel_pitch_mm)
+    assert np.allclose(back.sample.point, setup.sample.point)
+    assert back.response.values == [0, 128, 255]
     mesoscan.write_setup(tmp_path / "again.json", back)
     assert (tmp_path / "again.json").read_text() == (
         tmp_path / "setup.json").read_text()
+
+
+def test_setups_from_tape_measure_numbers():
+    above = mesoscan.camera_above_screen_setup(camera_width=320,
+                                               camera_height=180,
+                                               distance_mm=300)
+    assert (above.camera_width, above.num_screens) == (320, 1)
+    # The sample plane lies distance_mm in front of the screen plane.
+    screen = above.screens[0]
+    origin = screen.camera_from_screen[:3, 3]
+    facing = -screen.camera_from_screen[:3, 2]  # light leaves toward -z
+    assert np.dot(above.sample.point - origin, facing) == pytest.approx(300)
+    two = mesoscan.two_screen_setup(gap_mm=120)
+    left, right = (s.camera_from_screen[0, 3] for s in two.screens)
+    assert two.num_screens == 2 and left != right
+    with pytest.raises(mesoscan.InputError, match="distance"):
+        mesoscan.camera_above_screen_setup(distance_mm=-1)
+    screen = mesoscan.Screen()
+    with pytest.raises(ValueError, match="0 0 0 1"):
+        screen.camera_from_screen = np.ones((4, 4))
+
+
+def test_keyword_options_follow_the_library():
+    o = mesoscan.RecoverOptions()
+    assert (o.method, o.mask, o.phase.min_coarse_contrast) == ("auto", "lit", 0.85)
+    given = mesoscan.RecoverOptions()
+    given.phase.min_coarse_contrast = 0.5
+    assert given.phase.min_coarse_contrast == 0.5  # groups are references
+    opts = mesoscan._options(mesoscan.RecoverOptions, given,
+                             {"min_modulation": 0.3, "codify": {"rule": "thesis"},
+                              "method": "phase"}, "recover")
+    assert (opts.phase.min_coarse_contrast, opts.phase.min_modulation,
+            opts.codify.rule, opts.method) == (0.5, 0.3, "thesis", "phase")
+    assert given.phase.min_modulation == 0.2  # the caller's object untouched
+    for kwargs, message in [({"lcd_falloff": 1}, "is in diffuse and lobe"),
+                            ({"threshold": 0.2}, "is a group of options"),
+                            ({"min_white": "x"}, "takes float, not str"),
+                            ({"nope": 1}, "unknown option 'nope'"),
+                            ({"min_coarse_contrast": 2}, "min coarse contrast"),
+                            ({"method": "guess"}, "method"),
+                            ({"codify": {"rule": "odd"}}, "half or thesis")]:
+        with pytest.raises(mesoscan.InputError, match=message):
+            mesoscan._options(mesoscan.RecoverOptions, None, kwargs, "recover")
 
 
 def test_pattern_images_match_the_model(capture):
@@ -105,8 +190,12 @@ def test_bad_arrays_are_refused_with_a_message(capture):
         mesoscan.recover_images(setup, model, wrong, black, white)
     with pytest.raises(ValueError, match=r"needs %d" % model.num_patterns):
         mesoscan.recover_images(setup, model, photos[:-1], black, white)
-    with pytest.raises(ValueError, match="black: must be 2-D"):
+    with pytest.raises(ValueError, match=r"black: must be H x W, got shape \(1, 48, 64\)"):
         mesoscan.recover_images(setup, model, photos, black[None], white)
+    with pytest.raises(ValueError, match="white: is not a numpy array"):
+        mesoscan.recover_images(setup, model, photos, black, white.tolist())
+    with pytest.raises(ValueError, match="mask: must be uint8"):
+        mesoscan.recover_images(setup, model, photos, black, white, mask=black)
 
 
 def test_bad_files_raise_the_clis_message(tmp_path):
@@ -162,3 +251,213 @@ def test_examples_run(script, tmp_path):
     subprocess.run([sys.executable, str(examples / script), str(tmp_path)],
                    check=True, timeout=300)
     assert any(tmp_path.iterdir())
+
+
+def test_simulate_images_match_the_folder_bit_for_bit(capture, tmp_path):
+    d, setup, model = capture
+    c = mesoscan.simulate_images(setup, model, "bumps", perfect_mirror=True)
+    photos, black, white = load_photos(d, model)
+    assert len(c.images) == model.num_patterns and not c.single
+    assert all(np.array_equal(a, b) for a, b in zip(c.images, photos))
+    assert np.array_equal(c.black, black) and np.array_equal(c.white, white)
+    truth = np.load(d / "truth" / "normals.npy")
+    assert np.array_equal(c.truth_normals, truth, equal_nan=True)
+    assert c.truth_normals.base is not None  # a view of the capture
+    # 8-bit captures come in ReadIntensity's scale (values times 257).
+    eight = mesoscan.simulate_images(setup, model, "bumps", bit_depth=8)
+    assert (eight.white % 257 == 0).all()
+    with pytest.raises(ValueError, match="unknown sample|sample"):
+        mesoscan.simulate_images(setup, model, "teapot")
+
+
+def test_evaluate_matches_numpy(capture):
+    d, setup, model = capture
+    r = mesoscan.recover(d)
+    truth = np.load(d / "truth" / "normals.npy")
+    sees = (mesoscan.read_image(d / "truth" / "sees_screen.png") // 257).astype(np.uint8)
+    m = mesoscan.evaluate(r.normals, truth, sees)
+    n = r.normals
+    have = np.isfinite(n).all(axis=2) & np.isfinite(truth).all(axis=2)
+    cos = np.clip((n[have].astype(np.float64) * truth[have]).sum(axis=1), -1, 1)
+    deg = np.degrees(np.arccos(cos))
+    assert m["recovered"] == int(np.isfinite(n).all(axis=2).sum())
+    assert m["scored"] == int(have.sum())
+    assert m["mean_deg"] == pytest.approx(deg.mean(), abs=1e-4)
+    assert m["max_deg"] == pytest.approx(deg.max(), abs=1e-3)
+    assert m["sees_screen"] == int((sees > 0).sum())
+    with pytest.raises(ValueError, match="truth: must be H x W x 3"):
+        mesoscan.evaluate(n, truth[..., :2])
+    with pytest.raises(ValueError, match="normals: must be float32"):
+        mesoscan.evaluate(n.astype(np.float64), truth)
+
+
+def test_recovery_write_round_trip(capture, tmp_path):
+    d, _, _ = capture
+    r = mesoscan.recover(d)
+    r.write(tmp_path / "out")
+    assert np.array_equal(np.load(tmp_path / "out" / "normals.npy"), r.normals,
+                          equal_nan=True)
+    assert np.array_equal(np.load(tmp_path / "out" / "screen_points.npy"),
+                          r.screen_points, equal_nan=True)
+    assert np.array_equal(np.load(tmp_path / "out" / "slopes.npy"), r.slopes,
+                          equal_nan=True)
+
+
+def test_integration_of_a_tilted_plane_and_its_mesh(tmp_path):
+    """A constant sample-frame normal (-a, 0, 1) is the plane z = a x: its
+    height must climb a mm per mm along x; the mesh has a vertex per pixel
+    and two triangles per 2 x 2 block."""
+    setup = mesoscan.two_screen_setup(camera_width=40, camera_height=30)
+    a = 0.2
+    n_sample = np.array([-a, 0, 1.0]) / np.hypot(a, 1)
+    n_camera = setup.sample_from_camera.T @ n_sample
+    full = np.tile(n_camera.astype(np.float32), (30, 40, 1))
+    normals = full.copy()
+    normals[:5, :5] = np.nan  # a hole: the whole-image DCT solve fills it
+    for method, given in (("dct", full), ("robust", normals), ("poisson", normals)):
+        s = mesoscan.integrate(given, setup, method=method)
+        assert s.height.shape == (30, 40) and s.height.base is not None
+        step = np.nanmean(np.diff(s.height[10:, :], axis=1))
+        assert step == pytest.approx(a * s.mm_per_pixel, rel=1e-3), method
+    assert np.allclose(s.normals_in_sample[10, 10], n_sample, atol=1e-6)
+    assert np.isnan(s.height[0, 0])
+    mesh = mesoscan.mesh_from_height(s.height, s.mm_per_pixel, s.normals_in_sample)
+    finite = np.isfinite(s.height)
+    blocks = finite[:-1, :-1] & finite[1:, :-1] & finite[:-1, 1:] & finite[1:, 1:]
+    assert mesh.vertices.shape == (finite.sum(), 3)
+    assert mesh.triangles.shape == (2 * blocks.sum(), 3)
+    assert mesh.normals.shape == mesh.vertices.shape
+    mesh.write_obj(tmp_path / "m.obj")
+    lines = (tmp_path / "m.obj").read_text().splitlines()
+    assert sum(l.startswith("v ") for l in lines) == finite.sum()
+    assert sum(l.startswith("f ") for l in lines) == 2 * blocks.sum()
+    s.write(tmp_path / "surface")
+    assert np.array_equal(np.load(tmp_path / "surface" / "height.npy"),
+                          s.height, equal_nan=True)
+    with pytest.raises(ValueError, match="normals: is 40x29 but the camera is 40x30|40x30"):
+        mesoscan.integrate(normals[1:], setup)
+    with pytest.raises(ValueError, match="fc, dct, poisson or robust|method"):
+        mesoscan.integrate(normals, setup, method="magic")
+    with pytest.raises(ValueError, match="mm_per_pixel"):
+        mesoscan.mesh_from_height(s.height, 0)
+
+
+SHARED = pathlib.Path(os.environ.get(
+    "MESOSCAN_SHARED_DATA", pathlib.Path(__file__).parents[3] / "shared" / "data"))
+
+
+def test_camera_calibration_from_files_and_arrays():
+    """The real circle-grid photos (4 x 11 asymmetric, 20 mm): files and the
+    same photos as arrays give the same camera."""
+    d = SHARED / "circle-grid-640x512"
+    if not d.exists():
+        pytest.skip(f"no shared data at {d}")
+    photos = [d / f"left{i:02d}.jpg" for i in range(1, 26)]
+    c = mesoscan.calibrate_camera(photos)
+    assert sum(i["found"] for i in c.images) >= 20
+    assert c.rms_px < 1.0  # a working calibration reprojects within a pixel
+    assert (c.camera.width, c.camera.height) == (640, 512)
+    arrays = [(mesoscan.read_image(p) // 257).astype(np.uint8) for p in photos]
+    a = mesoscan.calibrate_camera(arrays)
+    assert np.allclose(a.camera.K, c.camera.K, rtol=1e-9)
+    assert a.images[3]["photo"] == "photos[3]"
+    with pytest.raises(ValueError, match="found in 0 of 2 photos"):
+        mesoscan.calibrate_camera(photos[:2], columns=5)
+    with pytest.raises(ValueError, match=r"photos\[1\]"):
+        mesoscan.calibrate_camera([arrays[0], arrays[1][:100]])
+
+
+def test_read_opencv_calibration(tmp_path):
+    path = tmp_path / "camera.yml"
+    path.write_text("%YAML:1.0\n---\nimage_width: 640\nimage_height: 480\n"
+                    "camera_matrix: !!opencv-matrix\n   rows: 3\n   cols: 3\n"
+                    "   dt: d\n   data: [ 500., 0., 320., 0., 510., 240., 0., 0., 1. ]\n"
+                    "distortion_coefficients: !!opencv-matrix\n   rows: 1\n"
+                    "   cols: 5\n   dt: d\n   data: [ 0.1, -0.2, 0., 0., 0. ]\n")
+    c = mesoscan.read_opencv_calibration(path)
+    assert (c.width, c.height, c.K[1, 1], c.distortion[1]) == (640, 480, 510, -0.2)
+    (tmp_path / "bad.yml").write_text("%YAML:1.0\n---\nimage_width: 640\n")
+    with pytest.raises(mesoscan.InputError, match="bad.yml"):
+        mesoscan.read_opencv_calibration(tmp_path / "bad.yml")
+
+
+def sofast_files():
+    d = SHARED / "opencsp-sofast-facet"
+    if not d.exists():
+        pytest.skip(f"no shared data at {d}")
+    return d, [d / "measurement_facet.h5", d / "camera_sofast_downsampled.h5",
+               d / "display_distorted_2d.h5", d / "spatial_orientation.h5",
+               d / "image_calibration.h5"]
+
+
+def test_sofast_import_and_comparison_with_opencsp(tmp_path):
+    """OpenCSP's real facet measurement: the import, recovery from its arrays
+    equal to recovery of the folder it writes, and agreement with OpenCSP's
+    own results (the bounds of the C++ real-data test)."""
+    d, files = sofast_files()
+    i = mesoscan.import_sofast(*files, facet=d / "Facet_NSTTF.json")
+    assert i.facet_fitted and len(i.patterns) == 32
+    assert i.model.phase.value_min == 50
+    assert i.patterns[0].base is not None  # views of the import
+    i.write(tmp_path / "cap")
+    folder = mesoscan.recover(tmp_path / "cap")
+    arrays = mesoscan.recover_images(i.setup, i.model, i.patterns, i.black,
+                                     i.white, mask=i.facet_mask)
+    assert np.array_equal(folder.normals, arrays.normals, equal_nan=True)
+    c = mesoscan.compare_with_sofast(tmp_path / "cap", d / "expected" / "data.h5")
+    assert c["reference_pixels"] == 7105
+    assert c["covered"] >= 0.995 * c["reference_pixels"]
+    assert c["normal_mean_mrad"] <= 0.05
+    with pytest.raises(mesoscan.InputError, match="missing.h5: no such file"):
+        mesoscan.import_sofast(files[0], files[0].parent / "missing.h5", *files[2:])
+    with pytest.raises(mesoscan.InputError, match="measurement_facet.h5"):
+        mesoscan.import_sofast(files[0], files[0], *files[2:])
+
+
+def test_sim_capture_equals_simulate_and_resumes(tmp_path):
+    setup = mesoscan.two_screen_setup(camera_width=32, camera_height=24)
+    model = mesoscan.create_phase_shift_model([4096, 256, 32], steps=4)
+    report = mesoscan.capture(tmp_path / "cap", model, setup, camera="sim",
+                              sample="coin", settle_ms=0)
+    assert (report["taken"], report["resumed"]) == (model.num_patterns + 2, 0)
+    mesoscan.simulate(tmp_path / "sim", setup, model, sample="coin")
+    a, b = mesoscan.recover(tmp_path / "cap"), mesoscan.recover(tmp_path / "sim")
+    assert np.array_equal(a.normals, b.normals, equal_nan=True)
+    again = mesoscan.capture(tmp_path / "cap", model, setup, camera="sim",
+                             sample="coin", settle_ms=0)
+    assert (again["taken"], again["resumed"]) == (0, model.num_patterns + 2)
+    with pytest.raises(mesoscan.InputError, match="camera"):
+        mesoscan.capture(tmp_path / "x", model, setup, camera="nikon9000")
+    with pytest.raises(mesoscan.InputError, match="average"):
+        mesoscan.capture(tmp_path / "x", model, setup, average=0)
+
+
+def test_ctrl_c_stops_a_capture_keeping_its_frames(tmp_path):
+    """SIGINT during a capture raises KeyboardInterrupt after the frame in
+    progress; the folder resumes to a complete capture."""
+    script = tmp_path / "cap.py"
+    script.write_text(
+        "import sys, mesoscan\n"
+        "setup = mesoscan.two_screen_setup(camera_width=32, camera_height=24)\n"
+        "model = mesoscan.create_phase_shift_model([4096, 256, 32])\n"
+        "print('start', flush=True)\n"
+        "try:\n"
+        "    mesoscan.capture(sys.argv[1], model, setup, camera='sim', settle_ms=100)\n"
+        "except KeyboardInterrupt:\n"
+        "    print('interrupted', flush=True)\n")
+    env = dict(os.environ)
+    p = subprocess.Popen([sys.executable, str(script), str(tmp_path / "cap")],
+                         stdout=subprocess.PIPE, text=True, env=env)
+    assert p.stdout.readline().strip() == "start"
+    time.sleep(1.0)
+    p.send_signal(2)
+    out, _ = p.communicate(timeout=60)
+    assert "interrupted" in out
+    kept = sorted(f.name for f in (tmp_path / "cap").glob("pattern_*.png"))
+    assert 0 < len(kept) < 24
+    setup = mesoscan.two_screen_setup(camera_width=32, camera_height=24)
+    model = mesoscan.create_phase_shift_model([4096, 256, 32])
+    report = mesoscan.capture(tmp_path / "cap", model, setup, camera="sim",
+                              settle_ms=0)
+    assert report["resumed"] >= len(kept) and report["taken"] > 0
+    assert mesoscan.recover(tmp_path / "cap").normals.shape == (24, 32, 3)

@@ -12,6 +12,7 @@
 #include "mesoscan/geometry/camera_cv.h"
 #include "mesoscan/geometry/setup.h"
 #include "mesoscan/io/image_io.h"
+#include "mesoscan/util/check.h"
 #include "mesoscan/util/error.h"
 #include "mesoscan/util/file.h"
 #include "mesoscan/util/parallel.h"
@@ -30,11 +31,21 @@ CameraCalibration CalibrateCamera(const std::vector<fs::path>& photos,
   options.Check();
   Require(!photos.empty(), "calibration", "no photos given");
   std::vector<Plane<uint8_t>> images(photos.size());
-  std::vector<std::optional<TargetDetection>> detections(photos.size());
-  for (std::size_t i = 0; i < photos.size(); ++i) {
+  for (std::size_t i = 0; i < photos.size(); ++i)
     images[i] = ReadGray8(photos[i]);
+  return CalibrateCameraImages(images, photos, options);
+}
+
+CameraCalibration CalibrateCameraImages(
+    const std::vector<Plane<uint8_t>>& images,
+    const std::vector<fs::path>& photos,
+    const CameraCalibrationOptions& options) {
+  options.Check();
+  Require(!images.empty(), "calibration", "no photos given");
+  MESO_CHECK(photos.size() == images.size());
+  for (std::size_t i = 0; i < images.size(); ++i)
     RequireSameSize(images[i], images[0], photos[i], photos[0]);
-  }
+  std::vector<std::optional<TargetDetection>> detections(photos.size());
   ParallelFor(0, static_cast<long>(photos.size()), [&](long b, long e) {
     for (long i = b; i < e; ++i)
       detections[i] =

@@ -42,6 +42,13 @@ CameraCalibration CalibrateCamera(
     const std::vector<std::filesystem::path>& photos,
     const CameraCalibrationOptions& options);
 
+// The same from photos in memory (grey, one size); photos[i] names
+// images[i] in messages and in the result.
+CameraCalibration CalibrateCameraImages(
+    const std::vector<Plane<uint8_t>>& images,
+    const std::vector<std::filesystem::path>& photos,
+    const CameraCalibrationOptions& options);
+
 // A FileStorage file (XML/YAML) from OpenCV's calibration sample:
 // camera_matrix, distortion_coefficients, image_width, image_height.
 Camera ReadOpenCvCalibration(const std::filesystem::path& path);

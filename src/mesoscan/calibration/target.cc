@@ -145,6 +145,21 @@ std::function<double(double, double)> CharucoReflectance(
 
 }  // namespace
 
+std::string TargetTypeName(TargetType type) {
+  switch (type) {
+    case TargetType::kChessboard:
+      return "chessboard";
+    case TargetType::kCircles:
+      return "circles";
+    case TargetType::kAsymmetricCircles:
+      return "asymmetric-circles";
+    case TargetType::kCharuco:
+      return "charuco";
+  }
+  MESO_CHECK(false);
+  return "";
+}
+
 TargetType ParseTargetType(const std::string& name) {
   if (name == "chessboard") return TargetType::kChessboard;
   if (name == "circles") return TargetType::kCircles;

@@ -19,6 +19,7 @@ enum class TargetType { kChessboard, kCircles, kAsymmetricCircles, kCharuco };
 // "chessboard", "circles", "asymmetric-circles", "charuco"; throws InputError
 // otherwise.
 TargetType ParseTargetType(const std::string& name);
+std::string TargetTypeName(TargetType type);  // ParseTargetType's names
 
 struct TargetOptions {
   TargetType type = TargetType::kAsymmetricCircles;

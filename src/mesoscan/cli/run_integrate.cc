@@ -31,7 +31,7 @@ int RunIntegrate(int argc, char** argv) {
   app.add_option("--out", out, "output folder")->required();
   app.add_option("--capture", capture,
                  "capture folder: its setup and white frame for the figure");
-  app.add_option("--method", method, "fc, poisson or robust")
+  app.add_option("--method", method, "fc, dct, poisson or robust")
       ->capture_default_str();
   app.add_option("--discontinuity-mm", integrate.discontinuity_mm,
                  "robust: residual at which an edge's weight halves")

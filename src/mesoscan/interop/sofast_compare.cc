@@ -128,11 +128,13 @@ SofastComparison CompareWithSofast(const fs::path& capture_dir,
   for (const fs::path& p : manifest.images) images.push_back(ReadIntensity(p));
   const Plane<uint16_t> black = ReadIntensity(manifest.black);
   const Plane<uint16_t> white = ReadIntensity(manifest.white);
+  const Plane<uint8_t> capture_mask =
+      ReadCaptureMask(manifest.mask, setup.camera);
   auto recover = [&](const Setup& s) {
     std::vector<Plane<uint16_t>> copies;
     for (const Plane<uint16_t>& image : images) copies.push_back(image.Clone());
     return RecoverImages(s, model, std::move(copies), black.Clone(),
-                         white.Clone(), options, manifest.mask);
+                         white.Clone(), options, capture_mask);
   };
   const Recovery own = recover(setup);
   Setup with_opencsp = setup;

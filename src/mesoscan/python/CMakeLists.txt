@@ -3,9 +3,13 @@
 # PYTHONPATH=build/python.
 set(PYBIND11_FINDPYTHON ON)
 find_package(pybind11 CONFIG REQUIRED)
-pybind11_add_module(_mesoscan module.cc)
-target_link_libraries(_mesoscan PRIVATE mesoscan_recovery mesoscan_simulation
-  mesoscan_illumination mesoscan_geometry mesoscan_util)
+pybind11_add_module(_mesoscan module.cc bind_options.cc bind_scene.cc
+  bind_recovery.cc bind_acquisition.cc)
+target_include_directories(_mesoscan PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(_mesoscan PRIVATE mesoscan_acquisition
+  mesoscan_interop mesoscan_calibration mesoscan_evaluation mesoscan_surface
+  mesoscan_recovery mesoscan_simulation mesoscan_illumination
+  mesoscan_geometry mesoscan_io mesoscan_util)
 set(package_dir ${PROJECT_BINARY_DIR}/python/mesoscan)
 set_target_properties(_mesoscan PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${package_dir})
 foreach(f __init__.py __init__.pyi py.typed)
@@ -20,6 +24,6 @@ if(MESOSCAN_BUILD_TESTS)
     COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider
             ${PROJECT_SOURCE_DIR}/python/tests)
   set_tests_properties(python.pytest PROPERTIES
-    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;MESOSCAN_EXAMPLES=${PROJECT_SOURCE_DIR}/examples"
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;MESOSCAN_EXAMPLES=${PROJECT_SOURCE_DIR}/examples;MESOSCAN_SHARED_DATA=${PROJECT_SOURCE_DIR}/../shared/data"
     TIMEOUT 600)
 endif()

@@ -92,7 +92,7 @@ bool SearchesCandidates(const Model& model, const Setup& setup) {
 // the black frame's noise (all pixels without a white frame), within the
 // capture's and the user's mask images.
 Plane<uint8_t> MaskOf(const Setup& setup, const RecoverOptions& options,
-                      const fs::path& capture_mask,
+                      const Plane<uint8_t>& capture_mask,
                       PlaneView<const uint16_t> white,
                       PlaneView<const uint16_t> black) {
   const int w = setup.camera.width, h = setup.camera.height;
@@ -111,15 +111,12 @@ Plane<uint8_t> MaskOf(const Setup& setup, const RecoverOptions& options,
     for (std::size_t i = 0; i < mask.size(); ++i)
       if (!allowed.data()[i]) mask.data()[i] = 0;
   };
-  for (const fs::path& path : {capture_mask, options.mask_image}) {
-    if (path.empty()) continue;
-    const Plane<uint8_t> given = ReadGray8(path);
-    Require(given.width() == w && given.height() == h, path.string(),
-            "mask is " + std::to_string(given.width()) + "x" +
-                std::to_string(given.height()) + " but the camera is " +
-                std::to_string(w) + "x" + std::to_string(h));
-    narrow(given);
+  if (!capture_mask.empty()) {
+    MESO_CHECK(capture_mask.width() == w && capture_mask.height() == h);
+    narrow(capture_mask);
   }
+  if (!options.mask_image.empty())
+    narrow(ReadCaptureMask(options.mask_image, setup.camera));
   if (!options.mask_polygon.empty())
     narrow(PolygonMask(options.mask_polygon, w, h));
   return mask;
@@ -378,7 +375,9 @@ Recovery RecoverCapture(const fs::path& dir, const RecoverOptions& options) {
                               ? ReadOptionalFrame(manifest.black, r.setup)
                               : Plane<uint16_t>();
   Plane<uint16_t> white = ReadOptionalFrame(manifest.white, r.setup);
-  r.mask = MaskOf(r.setup, options, manifest.mask, white.View(), black.View());
+  r.mask =
+      MaskOf(r.setup, options, ReadCaptureMask(manifest.mask, r.setup.camera),
+             white.View(), black.View());
   if (r.method == RecoveryMethod::kSingle) {
     Require(!options.diffuse_fallback, where,
             "the diffuse fallback needs pattern images, not single lights");
@@ -418,7 +417,7 @@ Recovery RecoverImages(const Setup& setup, const Model& model,
                        std::vector<Plane<uint16_t>> patterns,
                        Plane<uint16_t> black, Plane<uint16_t> white,
                        const RecoverOptions& options,
-                       const fs::path& capture_mask) {
+                       const Plane<uint8_t>& capture_mask) {
   options.Check();
   MESO_CHECK(static_cast<int>(patterns.size()) == model.num_patterns());
   Recovery r;
@@ -430,6 +429,18 @@ Recovery RecoverImages(const Setup& setup, const Model& model,
   r.mask = MaskOf(setup, options, capture_mask, white.View(), black.View());
   RecoverPatterns(&patterns, &black, &white, options, "recover images", &r);
   return r;
+}
+
+Plane<uint8_t> ReadCaptureMask(const fs::path& path, const Camera& camera) {
+  if (path.empty()) return Plane<uint8_t>();
+  Plane<uint8_t> mask = ReadGray8(path);
+  Require(mask.width() == camera.width && mask.height() == camera.height,
+          path.string(),
+          "mask is " + std::to_string(mask.width()) + "x" +
+              std::to_string(mask.height()) + " but the camera is " +
+              std::to_string(camera.width) + "x" +
+              std::to_string(camera.height));
+  return mask;
 }
 
 bool LinearisesByResponse(const Model& model, const Setup& setup) {

@@ -102,12 +102,18 @@ Recovery RecoverCapture(const std::filesystem::path& capture_dir,
 // The same from images in memory (a simulation, the model comparison):
 // `patterns` in the model's order (consumed: decoding subtracts black in
 // place), black and white empty when there are none.
-// `capture_mask` plays manifest.json's "mask" (empty: none).
+// `capture_mask` plays manifest.json's "mask" (nonzero: may get a normal;
+// empty: none; else the camera's size).
 Recovery RecoverImages(const Setup& setup, const Model& model,
                        std::vector<Plane<uint16_t>> patterns,
                        Plane<uint16_t> black, Plane<uint16_t> white,
                        const RecoverOptions& options,
-                       const std::filesystem::path& capture_mask = {});
+                       const Plane<uint8_t>& capture_mask = Plane<uint8_t>());
+
+// A mask image (nonzero: may get a normal) of the camera's size; empty for
+// an empty path. Throws InputError naming the file otherwise.
+Plane<uint8_t> ReadCaptureMask(const std::filesystem::path& path,
+                               const Camera& camera);
 
 // True when recovery linearises a capture's photos with the setup's display
 // response: a PHASESHIFT model whose values were not pre-compensated

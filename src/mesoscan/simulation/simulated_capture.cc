@@ -9,6 +9,7 @@
 #include "mesoscan/io/capture_manifest.h"
 #include "mesoscan/io/image_io.h"
 #include "mesoscan/io/normal_map_io.h"
+#include "mesoscan/util/check.h"
 #include "mesoscan/util/error.h"
 #include "mesoscan/util/file.h"
 
@@ -46,9 +47,10 @@ std::vector<Plane<float>> RenderShownPatterns(const Renderer& renderer,
   return renderer.RenderScreenImages(images);
 }
 
-int WriteSimulatedCapture(const fs::path& dir, const Setup& setup,
-                          const Model& model, const Sample& sample,
-                          const SimulateOptions& options) {
+SimulatedTruth RenderSimulatedCapture(const Setup& setup, const Model& model,
+                                      const Sample& sample,
+                                      const SimulateOptions& options,
+                                      const SimulatedFrameSink& sink) {
   options.Check();
   model.Check();
   setup.Check();
@@ -61,82 +63,111 @@ int WriteSimulatedCapture(const fs::path& dir, const Setup& setup,
   const Renderer renderer = grid
                                 ? Renderer(setup, *grid, sample, options.render)
                                 : Renderer(setup, sample, options.render);
-  EnsureDirectory(dir);
-  EnsureDirectory(dir / "truth");
-  CaptureManifest manifest;
   // A SINGLE model's patterns are the single-source images.
   const bool single =
       options.single_sources || model.type == ModelType::kSingle;
-  manifest.kind = single ? "single" : "patterns";
-  manifest.setup = dir / "setup.json";
-  manifest.model = dir / "model.xml";
-  WriteSetup(manifest.setup, setup);
-  WriteModel(manifest.model, model);
-  const int bits = options.render.bit_depth;
+  auto emit = [&](SimulatedFrame frame, int index, const Plane<float>& radiance,
+                  double exposure, uint64_t noise_index) {
+    sink(frame, index, renderer.Expose(radiance, exposure, noise_index));
+  };
   double exposure = 0;
-  int count = 0;
   if (single) {
     // Streamed: one light at a time.
     exposure = renderer.SingleSourceExposure();
-    for (int l = 0; l < model.num_lights(); ++l) {
-      const std::string name = Numbered("light", l);
-      WriteCaptureImage(dir / name,
-                        renderer.Expose(renderer.RenderSingle(l), exposure, l),
-                        bits);
-      manifest.images.push_back(dir / name);
-    }
-    count = model.num_lights();
+    for (int l = 0; l < model.num_lights(); ++l)
+      emit(SimulatedFrame::kImage, l, renderer.RenderSingle(l), exposure, l);
   } else if (screen_images) {
     // Patterns, then black and white, in one pass; white sets the exposure.
     const std::vector<Plane<float>> radiance =
         RenderShownPatterns(renderer, model, setup);
     exposure = renderer.PatternExposure(radiance);
     const int n = model.num_patterns();
-    for (int j = 0; j < n; ++j) {
-      const std::string name = Numbered("pattern", j);
-      WriteCaptureImage(dir / name, renderer.Expose(radiance[j], exposure, j),
-                        bits);
-      manifest.images.push_back(dir / name);
-    }
-    count = n;
+    for (int j = 0; j < n; ++j)
+      emit(SimulatedFrame::kImage, j, radiance[j], exposure, j);
     if (options.black_white) {
-      manifest.black = dir / "black.png";
-      manifest.white = dir / "white.png";
-      WriteCaptureImage(manifest.black,
-                        renderer.Expose(radiance[n], exposure, 1u << 30), bits);
-      WriteCaptureImage(
-          manifest.white,
-          renderer.Expose(radiance[n + 1], exposure, (1u << 30) + 1), bits);
+      emit(SimulatedFrame::kBlack, 0, radiance[n], exposure, 1u << 30);
+      emit(SimulatedFrame::kWhite, 0, radiance[n + 1], exposure,
+           (1u << 30) + 1);
     }
   } else {
     const std::vector<Plane<float>> radiance =
         renderer.RenderPatterns(model.multiplex);
     exposure = renderer.PatternExposure(radiance);
-    for (int j = 0; j < model.num_patterns(); ++j) {
-      const std::string name = Numbered("pattern", j);
-      WriteCaptureImage(dir / name, renderer.Expose(radiance[j], exposure, j),
-                        bits);
-      manifest.images.push_back(dir / name);
-    }
-    count = model.num_patterns();
+    for (int j = 0; j < model.num_patterns(); ++j)
+      emit(SimulatedFrame::kImage, j, radiance[j], exposure, j);
   }
   if (options.black_white && !screen_images) {
-    manifest.black = dir / "black.png";
-    manifest.white = dir / "white.png";
-    WriteCaptureImage(
-        manifest.black,
-        renderer.Expose(renderer.RenderUniform(0), exposure, 1u << 30), bits);
-    WriteCaptureImage(
-        manifest.white,
-        renderer.Expose(renderer.RenderUniform(1), exposure, (1u << 30) + 1),
-        bits);
+    emit(SimulatedFrame::kBlack, 0, renderer.RenderUniform(0), exposure,
+         1u << 30);
+    emit(SimulatedFrame::kWhite, 0, renderer.RenderUniform(1), exposure,
+         (1u << 30) + 1);
   }
+  SimulatedTruth truth;
+  truth.single = single;
+  truth.normals = renderer.truth_normals().Clone();
+  truth.sees_screen = renderer.sees_screen().Clone();
+  return truth;
+}
+
+SimulatedCapture SimulateCapture(const Setup& setup, const Model& model,
+                                 const Sample& sample,
+                                 const SimulateOptions& options) {
+  SimulatedCapture capture;
+  capture.truth = RenderSimulatedCapture(
+      setup, model, sample, options,
+      [&](SimulatedFrame frame, int index, Plane<uint16_t> image) {
+        if (frame == SimulatedFrame::kBlack) {
+          capture.black = std::move(image);
+        } else if (frame == SimulatedFrame::kWhite) {
+          capture.white = std::move(image);
+        } else {
+          MESO_CHECK(index == static_cast<int>(capture.images.size()));
+          capture.images.push_back(std::move(image));
+        }
+      });
+  return capture;
+}
+
+int WriteSimulatedCapture(const fs::path& dir, const Setup& setup,
+                          const Model& model, const Sample& sample,
+                          const SimulateOptions& options) {
+  // Checked before the folder is made.
+  options.Check();
+  model.Check();
+  setup.Check();
+  EnsureDirectory(dir);
+  EnsureDirectory(dir / "truth");
+  CaptureManifest manifest;
+  manifest.setup = dir / "setup.json";
+  manifest.model = dir / "model.xml";
+  WriteSetup(manifest.setup, setup);
+  WriteModel(manifest.model, model);
+  const int bits = options.render.bit_depth;
+  int count = 0;
+  const SimulatedTruth truth = RenderSimulatedCapture(
+      setup, model, sample, options,
+      [&](SimulatedFrame frame, int index, Plane<uint16_t> image) {
+        fs::path path;
+        if (frame == SimulatedFrame::kBlack) {
+          path = manifest.black = dir / "black.png";
+        } else if (frame == SimulatedFrame::kWhite) {
+          path = manifest.white = dir / "white.png";
+        } else {
+          const bool single =
+              options.single_sources || model.type == ModelType::kSingle;
+          path = dir / Numbered(single ? "light" : "pattern", index);
+          manifest.images.push_back(path);
+          ++count;
+        }
+        WriteCaptureImage(path, image, bits);
+      });
+  manifest.kind = truth.single ? "single" : "patterns";
   manifest.truth_normals = dir / "truth" / "normals.npy";
   manifest.truth_sees_screen = dir / "truth" / "sees_screen.png";
-  WriteNormalsNpy(manifest.truth_normals, renderer.truth_normals());
-  WriteNormalsPng(dir / "truth" / "normals.png", renderer.truth_normals(),
+  WriteNormalsNpy(manifest.truth_normals, truth.normals);
+  WriteNormalsPng(dir / "truth" / "normals.png", truth.normals,
                   setup.SampleFromCamera().cast<float>());
-  WriteGray8(manifest.truth_sees_screen, renderer.sees_screen());
+  WriteGray8(manifest.truth_sees_screen, truth.sees_screen);
   WriteCaptureManifest(dir, manifest);
   return count;
 }

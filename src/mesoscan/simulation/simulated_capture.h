@@ -4,6 +4,7 @@
 #pragma once
 
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -30,6 +31,39 @@ struct SimulateOptions {
 std::vector<Plane<float>> RenderShownPatterns(const Renderer& renderer,
                                               const Model& model,
                                               const Setup& setup);
+
+// Which frame of a capture a rendered image is.
+enum class SimulatedFrame { kImage, kBlack, kWhite };
+
+// What the renderer knows that a capture does not: per pixel the true normal
+// (camera frame, NaN off the sample) and 255 where its mirror reflection
+// reaches a screen.
+struct SimulatedTruth {
+  bool single = false;  // the images are one per light, not patterns
+  NormalMap normals;
+  Plane<uint8_t> sees_screen;
+};
+
+// Renders every frame of the capture, handing each to `sink` as the camera
+// gives it (Renderer::Expose): the images in order (index 0..), then black
+// and white (index 0).
+// Single-source images are streamed, one light at a time.
+using SimulatedFrameSink =
+    std::function<void(SimulatedFrame frame, int index, Plane<uint16_t> image)>;
+SimulatedTruth RenderSimulatedCapture(const Setup& setup, const Model& model,
+                                      const Sample& sample,
+                                      const SimulateOptions& options,
+                                      const SimulatedFrameSink& sink);
+
+// The whole capture in memory.
+struct SimulatedCapture {
+  std::vector<Plane<uint16_t>> images;  // patterns or lights, in order
+  Plane<uint16_t> black, white;         // empty without black_white
+  SimulatedTruth truth;
+};
+SimulatedCapture SimulateCapture(const Setup& setup, const Model& model,
+                                 const Sample& sample,
+                                 const SimulateOptions& options);
 
 // Writes the capture into `dir` (created if needed). Returns the number of
 // images written (patterns or lights).

@@ -348,7 +348,8 @@ std::string IntegrationMethodName(IntegrateOptions::Method method) {
 IntegrateOptions::Method ParseIntegrationMethod(const std::string& name) {
   for (auto m :
        {IntegrateOptions::Method::kFrankotChellappa,
-        IntegrateOptions::Method::kPoisson, IntegrateOptions::Method::kRobust})
+        IntegrateOptions::Method::kDct, IntegrateOptions::Method::kPoisson,
+        IntegrateOptions::Method::kRobust})
     if (IntegrationMethodName(m) == name) return m;
   throw InputError("--method '" + name + "': use fc, dct, poisson or robust");
 }

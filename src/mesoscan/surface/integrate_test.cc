@@ -142,6 +142,12 @@ TEST(IntegrateTest, GradientsOfATiltedPlaneAndBadInput) {
   o.tolerance = 0;
   EXPECT_THROW(o.Check(), InputError);
   EXPECT_THROW(ParseIntegrationMethod("multigrid"), InputError);
+  // Every method's name parses back to it.
+  for (auto m :
+       {IntegrateOptions::Method::kFrankotChellappa,
+        IntegrateOptions::Method::kDct, IntegrateOptions::Method::kPoisson,
+        IntegrateOptions::Method::kRobust})
+    EXPECT_EQ(ParseIntegrationMethod(IntegrationMethodName(m)), m);
 }
 
 TEST(MeshTest, FilesHoldTheHeightsAndTriangles) {
