@@ -461,3 +461,70 @@ def test_ctrl_c_stops_a_capture_keeping_its_frames(tmp_path):
                               settle_ms=0)
     assert report["resumed"] >= len(kept) and report["taken"] > 0
     assert mesoscan.recover(tmp_path / "cap").normals.shape == (24, 32, 3)
+
+
+def test_stubs_list_every_name_and_the_libraries_defaults():
+    """__init__.pyi names every public class and function, and each Options
+    class's fields with the defaults the library has now."""
+    import ast
+    import types
+    stub = pathlib.Path(mesoscan.__file__).with_name("__init__.pyi").read_text()
+    tree = ast.parse(stub)
+    classes = {n.name: n for n in tree.body if isinstance(n, ast.ClassDef)}
+    functions = {n.name for n in tree.body if isinstance(n, ast.FunctionDef)}
+    public = [n for n in dir(mesoscan) if not n.startswith("_")
+              and not isinstance(getattr(mesoscan, n), types.ModuleType)]
+    missing = [n for n in public if n not in classes and n not in functions]
+    assert not missing, missing
+    for name, node in classes.items():
+        if not name.endswith("Options"):
+            continue
+        stubbed = {a.target.id for a in node.body if isinstance(a, ast.AnnAssign)}
+        assert stubbed == set(mesoscan._fields(getattr(mesoscan, name)())), name
+    for name, field, default in _stub_defaults(stub):
+        value = getattr(getattr(mesoscan, name)(), field)
+        if isinstance(value, np.ndarray):
+            value = value.tolist()
+        shown = "..." if type(value).__name__.endswith("Options") else repr(value)
+        assert shown == default, (name, field, default, shown)
+
+
+def _stub_defaults(stub):
+    """(class, field, default text) of every '# default' comment."""
+    out, current = [], None
+    for line in stub.splitlines():
+        if line.startswith("class "):
+            current = line[6:].split(":")[0].split("(")[0]
+        elif "# default " in line and current:
+            field = line.split(":")[0].strip()
+            out.append((current, field, line.split("# default ", 1)[1]))
+    return out
+
+
+def test_an_options_object_is_used_as_given():
+    o = mesoscan.RecoverOptions()
+    o.method = "phase"
+    o.phase.min_coarse_contrast = 0.6
+    assert o.mask_image is None
+    copy = mesoscan._options(mesoscan.RecoverOptions, o, {"filter": True}, "recover")
+    assert (copy.method, copy.phase.min_coarse_contrast, copy.filter,
+            copy.mask_image) == ("phase", 0.6, True, None)
+    assert o.filter is False
+    with pytest.raises(mesoscan.InputError, match="must be a RecoverOptions"):
+        mesoscan.recover(".", options=mesoscan.IntegrateOptions())
+
+
+def test_cmake_install_gives_an_importable_package(tmp_path):
+    build = os.environ.get("MESOSCAN_BUILD_DIR")
+    if not build:
+        pytest.skip("MESOSCAN_BUILD_DIR not set (ctest sets it)")
+    subprocess.run([os.environ.get("CMAKE_COMMAND", "cmake"), "--install", build,
+                    "--prefix", str(tmp_path)], check=True,
+                   capture_output=True, timeout=120)
+    package = tmp_path / "lib" / "python3" / "dist-packages"
+    assert (package / "mesoscan" / "__init__.pyi").exists()
+    env = dict(os.environ, PYTHONPATH=str(package))
+    out = subprocess.run(
+        [sys.executable, "-c", "import mesoscan; print(mesoscan.__file__)"],
+        check=True, capture_output=True, text=True, env=env, cwd=tmp_path).stdout
+    assert out.startswith(str(package))

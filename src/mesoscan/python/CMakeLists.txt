@@ -16,7 +16,7 @@ foreach(f __init__.py __init__.pyi py.typed)
   configure_file(${PROJECT_SOURCE_DIR}/python/mesoscan/${f} ${package_dir}/${f} COPYONLY)
 endforeach()
 install(DIRECTORY ${package_dir}
-  DESTINATION ${CMAKE_INSTALL_PREFIX}/lib/python3/dist-packages
+  DESTINATION lib/python3/dist-packages
   PATTERN "__pycache__" EXCLUDE)
 
 if(MESOSCAN_BUILD_TESTS)
@@ -24,6 +24,6 @@ if(MESOSCAN_BUILD_TESTS)
     COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider
             ${PROJECT_SOURCE_DIR}/python/tests)
   set_tests_properties(python.pytest PROPERTIES
-    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;MESOSCAN_EXAMPLES=${PROJECT_SOURCE_DIR}/examples;MESOSCAN_SHARED_DATA=${PROJECT_SOURCE_DIR}/../shared/data"
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;MESOSCAN_EXAMPLES=${PROJECT_SOURCE_DIR}/examples;MESOSCAN_SHARED_DATA=${PROJECT_SOURCE_DIR}/../shared/data;MESOSCAN_BUILD_DIR=${PROJECT_BINARY_DIR};CMAKE_COMMAND=${CMAKE_COMMAND}"
     TIMEOUT 600)
 endif()

@@ -6,6 +6,7 @@
 #include <pybind11/stl/filesystem.h>
 
 #include <chrono>
+#include <optional>
 
 #include "mesoscan/acquisition/capture.h"
 #include "mesoscan/acquisition/rig.h"
@@ -163,7 +164,16 @@ void BindOptions(py::module_& m) {
   FIELD(recover, RecoverOptions, diffuse);
   FIELD(recover, RecoverOptions, filter);
   FIELD(recover, RecoverOptions, bilateral);
-  FIELD(recover, RecoverOptions, mask_image);
+  recover.def_property(
+      "mask_image",
+      [](const RecoverOptions& o) -> py::object {
+        if (o.mask_image.empty()) return py::none();
+        return py::cast(o.mask_image);
+      },
+      [](RecoverOptions& o, const std::optional<std::filesystem::path>& p) {
+        o.mask_image = p.value_or(std::filesystem::path());
+      },
+      "a mask image (nonzero: may get a normal), or None");
   FIELD(recover, RecoverOptions, mask_polygon);
 
   auto render = OptionsClass<RenderOptions>(m, "RenderOptions",

@@ -3,6 +3,7 @@
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
 
+#include <chrono>
 #include <memory>
 
 #include "mesoscan/evaluation/metrics.h"
@@ -127,6 +128,20 @@ void BindRecovery(py::module_& m) {
           r = RecoverCapture(capture, options);
         }
         return Wrap(std::move(r));
+      },
+      py::arg("capture"), py::arg("options"));
+  // For bench/bench_python.py: the same RecoverCapture timed inside C++ (ms),
+  // so that the Python call can be compared with it in one process.
+  m.def(
+      "_recover_cpp_ms",
+      [](const fs::path& capture, const RecoverOptions& options) {
+        options.Check();
+        py::gil_scoped_release release;
+        const auto start = std::chrono::steady_clock::now();
+        const Recovery r = RecoverCapture(capture, options);
+        return std::chrono::duration<double, std::milli>(
+                   std::chrono::steady_clock::now() - start)
+            .count();
       },
       py::arg("capture"), py::arg("options"));
   m.def(
