@@ -8,6 +8,7 @@
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
+#include <Eigen/Core>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -45,6 +46,43 @@ py::object View(const Plane<T>& plane, int channels, const py::object& owner) {
   PlaneLayout<Scalar>(plane, channels, &shape, &strides);
   py::array a(py::dtype::of<Scalar>(), shape, strides,
               reinterpret_cast<const Scalar*>(plane.data()), owner);
+  py::detail::array_proxy(a.ptr())->flags &=
+      ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
+  return a;
+}
+
+// Read-only views of each plane, as a list.
+template <typename Scalar, typename T>
+py::list ViewList(const std::vector<Plane<T>>& planes, int channels,
+                  const py::object& owner) {
+  py::list out;
+  for (const Plane<T>& p : planes) out.append(View<Scalar>(p, channels, owner));
+  return out;
+}
+
+// A read-only property of class C that views its plane member `field`.
+template <typename Scalar, typename C, typename T>
+void PlaneProperty(py::class_<C>& c, const char* name, Plane<T> C::*field,
+                   int channels, const char* doc) {
+  c.def_property_readonly(
+      name,
+      [field, channels](const py::object& self) {
+        return View<Scalar>(self.cast<const C&>().*field, channels, self);
+      },
+      doc);
+}
+
+// A read-only N x 3 view of 3-vectors of Scalar (rows), kept alive by
+// `owner`.
+template <typename Scalar>
+py::array RowsView(const std::vector<Eigen::Matrix<Scalar, 3, 1>>& rows,
+                   const py::object& owner) {
+  static_assert(sizeof(Eigen::Matrix<Scalar, 3, 1>) == 3 * sizeof(Scalar));
+  py::array a(py::dtype::of<Scalar>(),
+              {static_cast<py::ssize_t>(rows.size()), py::ssize_t{3}},
+              {static_cast<py::ssize_t>(3 * sizeof(Scalar)),
+               static_cast<py::ssize_t>(sizeof(Scalar))},
+              reinterpret_cast<const Scalar*>(rows.data()), owner);
   py::detail::array_proxy(a.ptr())->flags &=
       ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
   return a;

@@ -100,41 +100,26 @@ void BindAcquisition(py::module_& m) {
         "A camera from an OpenCV FileStorage calibration (XML or YAML).");
 
   // The SOFAST import.
-  py::class_<SofastImport>(m, "SofastImport",
-                           "A SOFAST measurement as a mesoscan capture; "
-                           "arrays are views.")
-      .def_readonly("name", &SofastImport::name)
+  py::class_<SofastImport> sofast(m, "SofastImport",
+                                  "A SOFAST measurement as a mesoscan "
+                                  "capture; arrays are views.");
+  sofast.def_readonly("name", &SofastImport::name)
       .def_readonly("setup", &SofastImport::setup)
       .def_readonly("model", &SofastImport::model)
       .def_property_readonly(
           "patterns",
           [](const py::object& self) {
-            py::list out;
-            for (const Plane<uint16_t>& p :
-                 self.cast<const SofastImport&>().patterns)
-              out.append(View<uint16_t>(p, 1, self));
-            return out;
+            return ViewList<uint16_t>(self.cast<const SofastImport&>().patterns,
+                                      1, self);
           },
-          "uint16 H x W photos in mesoscan's order")
-      .def_property_readonly("black",
-                             [](const py::object& self) {
-                               return View<uint16_t>(
-                                   self.cast<const SofastImport&>().black, 1,
-                                   self);
-                             })
-      .def_property_readonly("white",
-                             [](const py::object& self) {
-                               return View<uint16_t>(
-                                   self.cast<const SofastImport&>().white, 1,
-                                   self);
-                             })
-      .def_property_readonly(
-          "facet_mask",
-          [](const py::object& self) {
-            return View<uint8_t>(self.cast<const SofastImport&>().facet_mask, 1,
-                                 self);
-          },
-          "H x W uint8, 255 where the optic is")
+          "uint16 H x W photos in mesoscan's order");
+  PlaneProperty<uint16_t>(sofast, "black", &SofastImport::black, 1,
+                          "uint16 H x W");
+  PlaneProperty<uint16_t>(sofast, "white", &SofastImport::white, 1,
+                          "uint16 H x W");
+  PlaneProperty<uint8_t>(sofast, "facet_mask", &SofastImport::facet_mask, 1,
+                         "H x W uint8, 255 where the optic is");
+  sofast
       .def_property_readonly(
           "camera_from_facet",
           [](const SofastImport& i) {

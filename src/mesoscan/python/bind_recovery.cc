@@ -236,30 +236,17 @@ void BindRecovery(py::module_& m) {
       py::arg("capture"), py::arg("expected"), py::arg("options"));
 
   // Integration and meshes.
-  py::class_<SurfaceResult>(m, "Surface",
-                            "A height map from a normal map; arrays are "
-                            "views.")
-      .def_property_readonly(
-          "height",
-          [](const py::object& s) {
-            return View<float>(s.cast<const SurfaceResult&>().height, 1, s);
-          },
-          "H x W float32 mm toward the camera, NaN outside; each region has "
-          "mean 0")
-      .def_property_readonly(
-          "normals_in_sample",
-          [](const py::object& s) {
-            return View<float>(s.cast<const SurfaceResult&>().normals_in_sample,
-                               3, s);
-          },
-          "H x W x 3 float32, sample frame")
-      .def_property_readonly(
-          "relit",
-          [](const py::object& s) {
-            return View<uint8_t>(s.cast<const SurfaceResult&>().relit, 1, s);
-          },
-          "H x W uint8 picture under the relighting light")
-      .def_readonly("mm_per_pixel", &SurfaceResult::mm_per_pixel)
+  py::class_<SurfaceResult> surface(
+      m, "Surface", "A height map from a normal map; arrays are views.");
+  PlaneProperty<float>(surface, "height", &SurfaceResult::height, 1,
+                       "H x W float32 mm toward the camera, NaN outside; "
+                       "each region has mean 0");
+  PlaneProperty<float>(surface, "normals_in_sample",
+                       &SurfaceResult::normals_in_sample, 3,
+                       "H x W x 3 float32, sample frame");
+  PlaneProperty<uint8_t>(surface, "relit", &SurfaceResult::relit, 1,
+                         "H x W uint8 picture under the relighting light");
+  surface.def_readonly("mm_per_pixel", &SurfaceResult::mm_per_pixel)
       .def(
           "write",
           [](const SurfaceResult& s, const fs::path& dir, bool mesh) {
@@ -287,29 +274,20 @@ void BindRecovery(py::module_& m) {
   py::class_<Mesh>(m, "Mesh", "A triangle mesh in the sample frame (mm).")
       .def_property_readonly(
           "vertices",
-          [](const Mesh& mesh) {
-            Eigen::MatrixX3f v(mesh.vertices.size(), 3);
-            for (std::size_t i = 0; i < mesh.vertices.size(); ++i)
-              v.row(i) = mesh.vertices[i].transpose();
-            return v;
+          [](const py::object& self) {
+            return RowsView(self.cast<const Mesh&>().vertices, self);
           },
-          "N x 3 float32")
+          "N x 3 float32 (a view)")
       .def_property_readonly(
           "normals",
-          [](const Mesh& mesh) {
-            Eigen::MatrixX3f v(mesh.normals.size(), 3);
-            for (std::size_t i = 0; i < mesh.normals.size(); ++i)
-              v.row(i) = mesh.normals[i].transpose();
-            return v;
+          [](const py::object& self) {
+            return RowsView(self.cast<const Mesh&>().normals, self);
           },
           "N x 3 float32 (empty without normals)")
       .def_property_readonly(
           "triangles",
-          [](const Mesh& mesh) {
-            Eigen::MatrixX3i t(mesh.triangles.size(), 3);
-            for (std::size_t i = 0; i < mesh.triangles.size(); ++i)
-              t.row(i) = mesh.triangles[i].transpose();
-            return t;
+          [](const py::object& self) {
+            return RowsView(self.cast<const Mesh&>().triangles, self);
           },
           "M x 3 int32 vertex indices")
       .def(

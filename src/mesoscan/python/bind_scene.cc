@@ -219,30 +219,20 @@ void BindScene(py::module_& m) {
       },
       py::arg("dir"), py::arg("setup"), py::arg("model"), py::arg("sample"),
       py::arg("options"));
-  py::class_<SimulatedCapture>(m, "SimulatedCapture",
-                               "A rendered capture in memory, with truth.")
-      .def_property_readonly(
-          "images",
-          [](const py::object& self) {
-            py::list out;
-            for (const Plane<uint16_t>& p :
-                 self.cast<const SimulatedCapture&>().images)
-              out.append(View<uint16_t>(p, 1, self));
-            return out;
-          },
-          "uint16 H x W per pattern (or light), in order (views)")
-      .def_property_readonly("black",
-                             [](const py::object& self) {
-                               return View<uint16_t>(
-                                   self.cast<const SimulatedCapture&>().black,
-                                   1, self);
-                             })
-      .def_property_readonly("white",
-                             [](const py::object& self) {
-                               return View<uint16_t>(
-                                   self.cast<const SimulatedCapture&>().white,
-                                   1, self);
-                             })
+  py::class_<SimulatedCapture> simulated(
+      m, "SimulatedCapture", "A rendered capture in memory, with truth.");
+  simulated.def_property_readonly(
+      "images",
+      [](const py::object& self) {
+        return ViewList<uint16_t>(self.cast<const SimulatedCapture&>().images,
+                                  1, self);
+      },
+      "uint16 H x W per pattern (or light), in order (views)");
+  PlaneProperty<uint16_t>(simulated, "black", &SimulatedCapture::black, 1,
+                          "uint16 H x W (None without black_white)");
+  PlaneProperty<uint16_t>(simulated, "white", &SimulatedCapture::white, 1,
+                          "uint16 H x W (None without black_white)");
+  simulated
       .def_property_readonly(
           "truth_normals",
           [](const py::object& self) {
