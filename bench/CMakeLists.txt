@@ -20,7 +20,7 @@ target_link_libraries(bench_integrate PRIVATE mesoscan_surface benchmark::benchm
 
 add_executable(bench_capture bench_capture.cc)
 target_include_directories(bench_capture PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(bench_capture PRIVATE mesoscan_acquisition mesoscan_io benchmark::benchmark)
+target_link_libraries(bench_capture PRIVATE mesoscan_acquisition mesoscan_simulation mesoscan_io benchmark::benchmark)
 
 add_executable(bench_lobe bench_lobe.cc)
 target_include_directories(bench_lobe PRIVATE ${PROJECT_SOURCE_DIR})

@@ -10,8 +10,12 @@
 
 #include "bench/bench_common.h"
 #include "mesoscan/acquisition/capture.h"
+#include "mesoscan/acquisition/devices.h"
 #include "mesoscan/geometry/default_setups.h"
+#include "mesoscan/illumination/model.h"
 #include "mesoscan/io/image_io.h"
+#include "mesoscan/simulation/samples.h"
+#include "mesoscan/simulation/simulated_capture.h"
 
 namespace mesoscan::bench {
 namespace {
@@ -77,6 +81,66 @@ void BM_CaptureScan(benchmark::State& state) {
   state.counters["max_rss_MB"] = MaxRssMb();
   fs::remove_all(fs::temp_directory_path() / "mesoscan_bench_capture");
 }
+
+// The dry run: `capture --camera sim` against `simulate` of the same 26
+// frames (PHASESHIFT 4096, 256, 32 px x 4 steps, plus black and white) of
+// the built-in coin in the two-screen setup at range(0) x 3/4 range(0) pixels,
+// the renderer's default footprint and lobe. Both write the PNGs; the sim
+// camera traces each pixel's screen samples once and renders every photo
+// from them (samples_MB: what it keeps).
+Setup DryRunSetup(int width) {
+  TwoScreenOptions o;
+  o.camera_width = width;
+  o.camera_height = width * 3 / 4;
+  return MakeTwoScreenSetup(o);
+}
+
+const Model& DryRunModel() {
+  static const Model model = CreatePhaseShiftModel({4096, 256, 32}, 4);
+  return model;
+}
+
+void BM_SimulateDryRun(benchmark::State& state) {
+  const Setup setup = DryRunSetup(static_cast<int>(state.range(0)));
+  const fs::path dir = fs::temp_directory_path() / "mesoscan_bench_simulate";
+  const std::unique_ptr<Sample> coin = MakeBuiltInSample("coin");
+  for (auto _ : state) {
+    fs::remove_all(dir);
+    WriteSimulatedCapture(dir, setup, DryRunModel(), *coin, SimulateOptions());
+  }
+  state.counters["max_rss_MB"] = MaxRssMb();
+  fs::remove_all(dir);
+}
+
+void BM_SimCameraDryRun(benchmark::State& state) {
+  const Setup setup = DryRunSetup(static_cast<int>(state.range(0)));
+  const fs::path dir = fs::temp_directory_path() / "mesoscan_bench_simcamera";
+  CaptureOptions o;
+  o.settle = std::chrono::milliseconds(0);
+  double samples_mb = 0;
+  for (auto _ : state) {
+    fs::remove_all(dir);
+    RecordingDisplay display;
+    SimulatedCamera camera(setup, MakeBuiltInSample("coin"), RenderOptions(),
+                           display);
+    samples_mb = camera.cache_bytes() / double(1 << 20);
+    CaptureScan(dir, DryRunModel(), setup, &display, &camera, o);
+  }
+  state.counters["samples_MB"] = samples_mb;
+  state.counters["max_rss_MB"] = MaxRssMb();
+  fs::remove_all(dir);
+}
+
+BENCHMARK(BM_SimulateDryRun)
+    ->Arg(160)
+    ->Arg(320)
+    ->Unit(benchmark::kSecond)
+    ->Iterations(1);
+BENCHMARK(BM_SimCameraDryRun)
+    ->Arg(160)
+    ->Arg(320)
+    ->Unit(benchmark::kSecond)
+    ->Iterations(1);
 
 // 28 frames (64x64 lights) and 36 (256x256): the writing floor for each
 // count, then the capture. Run each filter in its own process for max RSS.

@@ -57,6 +57,7 @@ from ._mesoscan import (  # noqa: F401
     create_model,
     create_phase_shift_model,
     evaluate,
+    measurable_tilts,
     mesh_from_height,
     pattern_images,
     read_image,

@@ -38,12 +38,14 @@ class BilateralOptions:
 
 class CameraAboveScreenOptions:
     """A webcam on top of one screen (thesis fig. 5.1a)."""
+    camera_pitch_deg: float  # default nan
     camera_height: int  # default 720
     camera_width: int  # default 1280
     distance_mm: float  # default 250.0
     field_of_view_mm: float  # default 60.0
     pixel_pitch_mm: float  # default 0.1796
     sample_below_mm: float  # default 120.0
+    sample_tilt_deg: float  # default 0.0
     screen_gap_mm: float  # default 10.0
     screen_height_px: int  # default 1080
     screen_offset_mm: float  # default 0.0
@@ -210,6 +212,7 @@ class RigOptions:
     monitors: List[int]  # default []
     render: RenderOptions  # default ...
     sample: str  # default 'coin'
+    sim_cache_mb: float  # default 4096.0
     sim_faults: str  # default ''
     webcam_exposure: float  # default -1.0
     webcam_gain: float  # default -1.0
@@ -264,12 +267,14 @@ class ThresholdOptions:
 
 class TwoScreenOptions:
     """The thesis's two-screen setup (fig. 5.1b-c)."""
+    camera_pitch_deg: float  # default 0.0
     camera_height: int  # default 480
     camera_width: int  # default 640
     distance_mm: float  # default 250.0
     field_of_view_mm: float  # default 48.0
     gap_mm: float  # default 80.0
     pixel_pitch_mm: float  # default 0.2745
+    sample_tilt_deg: float  # default 0.0
     screen_height_px: int  # default 1080
     screen_offset_mm: float  # default 0.0
     screen_width_px: int  # default 1920
@@ -454,7 +459,8 @@ def write_model(path: _Path, model: Model) -> None: ...
 def pattern_images(model: Model, setup: Setup) -> List[List[_U8]]: ...
 # Setups.
 def read_setup(path: _Path) -> Setup: ...
-def write_setup(path: _Path, setup: Setup) -> None: ...
+def write_setup(path: _Path, setup: Setup, report: bool = False) -> None: ...
+def measurable_tilts(setup: Setup, edge_samples: int = 64, near_edge_deg: float = 3) -> Dict[str, Any]: ...
 def two_screen_setup(**options: Any) -> Setup: ...
 def camera_above_screen_setup(**options: Any) -> Setup: ...
 # Simulation.

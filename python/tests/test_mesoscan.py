@@ -113,6 +113,14 @@ def test_setups_from_tape_measure_numbers():
     assert two.num_screens == 2 and left != right
     with pytest.raises(mesoscan.InputError, match="distance"):
         mesoscan.camera_above_screen_setup(distance_mm=-1)
+    # The thesis's parallel sample reflects no screen at its centre; on a
+    # 25 degree wedge its flat base does.
+    parallel = mesoscan.measurable_tilts(mesoscan.two_screen_setup())
+    assert parallel["points"][0]["base_plane_margin_deg"] < 0
+    assert parallel["warnings"]
+    assert parallel["points"][0]["screens"][0]["outline_deg"].shape == (256, 2)
+    wedge = mesoscan.two_screen_setup(sample_tilt_deg=25)
+    assert mesoscan.measurable_tilts(wedge)["points"][0]["base_plane_margin_deg"] > 3
     screen = mesoscan.Screen()
     with pytest.raises(ValueError, match="0 0 0 1"):
         screen.camera_from_screen = np.ones((4, 4))

@@ -41,24 +41,31 @@ Plane<uint16_t> GrabMean(Camera16* camera, int photos,
 SimulatedCamera::SimulatedCamera(const Setup& setup,
                                  std::unique_ptr<Sample> sample,
                                  const RenderOptions& options,
-                                 const RecordingDisplay& display)
+                                 const RecordingDisplay& display,
+                                 std::size_t cache_bytes)
     : setup_(setup),
       sample_(std::move(sample)),
       options_(options),
       display_(display),
-      renderer_(setup_, *sample_, options_) {
+      renderer_(setup_, *sample_, options_),
+      cache_(renderer_.CacheScreenSamples(cache_bytes)) {
   // Exposure from an all-white screen, as a user sets it before a scan.
-  std::vector<std::vector<Plane<uint8_t>>> white;
-  white.push_back(UniformScreenImages(setup_, 255));
-  exposure_ = renderer_.PatternExposure(renderer_.RenderScreenImages(white));
+  exposure_ =
+      renderer_.ChooseExposure(Render(UniformScreenImages(setup_, 255)));
+}
+
+Plane<float> SimulatedCamera::Render(
+    const std::vector<Plane<uint8_t>>& per_screen) const {
+  if (cache_) return renderer_.RenderCachedScreenImage(*cache_, per_screen);
+  std::vector<std::vector<Plane<uint8_t>>> images(1);
+  for (const auto& p : per_screen) images[0].push_back(p.Clone());
+  return std::move(renderer_.RenderScreenImages(images)[0]);
 }
 
 Plane<uint16_t> SimulatedCamera::Grab() {
   MESO_CHECK(display_.count() > 0);
-  std::vector<std::vector<Plane<uint8_t>>> images(1);
-  for (const auto& p : display_.shown()) images[0].push_back(p.Clone());
-  const auto radiance = renderer_.RenderScreenImages(images);
-  return renderer_.Expose(radiance[0], exposure_ * relative_, frames_++);
+  return renderer_.Expose(Render(display_.shown()), exposure_ * relative_,
+                          frames_++);
 }
 
 double SimulatedCamera::SetExposure(double relative) {

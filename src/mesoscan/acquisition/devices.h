@@ -73,9 +73,15 @@ Plane<uint16_t> GrabMean(Camera16* camera, int photos, const std::string& what);
 // highlights, chosen on the first photo), seeded noise per photo.
 class SimulatedCamera : public Camera16 {
  public:
+  // Traces each pixel's screen samples once (ScreenSampleCache) and renders
+  // every photo from them, unless they would take more than cache_bytes:
+  // then each photo is traced again (the same photos, slower).
   SimulatedCamera(const Setup& setup, std::unique_ptr<Sample> sample,
-                  const RenderOptions& options,
-                  const RecordingDisplay& display);
+                  const RenderOptions& options, const RecordingDisplay& display,
+                  std::size_t cache_bytes = kDefaultCacheBytes);
+  static constexpr std::size_t kDefaultCacheBytes = std::size_t{4} << 30;
+  // Memory the traced samples take (0: not cached).
+  std::size_t cache_bytes() const { return cache_ ? cache_->bytes : 0; }
   Plane<uint16_t> Grab() override;
   std::string Describe() const override;
   double SetExposure(double relative) override;
@@ -87,6 +93,8 @@ class SimulatedCamera : public Camera16 {
   RenderOptions options_;
   const RecordingDisplay& display_;
   Renderer renderer_;
+  std::optional<ScreenSampleCache> cache_;
+  Plane<float> Render(const std::vector<Plane<uint8_t>>& per_screen) const;
   double exposure_ = 0;  // the starting exposure
   double relative_ = 1;
   uint64_t frames_ = 0;

@@ -34,6 +34,8 @@ void RigOptions::Check() const {
               "': use sim, webcam:N, video:PATH, gphoto2, gphoto2:MODEL@PORT "
               "or folder:DIR");
   Require(folder_timeout.count() > 0, "--timeout-s", "must be > 0");
+  Require(sim_cache_mb >= 0 && sim_cache_mb <= 1 << 24, "--sim-cache-mb",
+          "must be between 0 and 16777216 (MiB)");
   Require(sim_faults.empty() || camera == "sim", "--sim-faults",
           "is for --camera sim");
   ParseFaults(sim_faults);
@@ -55,7 +57,8 @@ Rig::Rig(const Setup& setup, const RigOptions& options) {
     recorder_ = std::make_unique<RecordingDisplay>(screen_.get());
     display_ = recorder_.get();
     camera_ = std::make_unique<SimulatedCamera>(
-        setup, MakeBuiltInSample(options.sample), options.render, *recorder_);
+        setup, MakeBuiltInSample(options.sample), options.render, *recorder_,
+        static_cast<std::size_t>(options.sim_cache_mb * (1 << 20)));
     if (!options.sim_faults.empty()) {
       const std::vector<Fault> faults = ParseFaults(options.sim_faults);
       faulty_camera_ = std::make_unique<FaultyCamera>(camera_.get(), faults);

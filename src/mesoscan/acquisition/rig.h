@@ -35,6 +35,9 @@ struct RigOptions {
   std::chrono::milliseconds folder_timeout{120000};  // folder: per photo
   bool keep_on_card = false;                         // gphoto2
   std::string sim_faults;  // sim: faults to inject (faults.h), "" for none
+  // sim: memory for each pixel's traced screen samples (MiB); a sample
+  // needing more is traced again for every photo.
+  double sim_cache_mb = 4096;
   const std::atomic<bool>* stop = nullptr;  // Ctrl-C, for waits that block
   void Check() const;                       // throws InputError
 };

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <csignal>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <thread>
 #include <vector>
 
@@ -528,6 +529,49 @@ TEST(CliTest, BadInputExitsNonZeroAndWritesNothing) {
                       "--distance-mm", "-5"}),
             0);
   EXPECT_FALSE(fs::exists(dir / "s.json"));
+}
+
+// `setup` centres the flat base's reflection on a screen by default (the
+// report in setup.json says it is inside), keeps the thesis's parallel
+// sample on request (and warns that its base stays black), and refuses tilts
+// that leave the sample out of view.
+TEST(CliTest, SetupReportsTheMeasurableTilts) {
+  const fs::path dir = FreshTempDir("cli_setup_tilts");
+  const std::string d = dir.string();
+  for (const char* form : {"two-screen", "camera-above-screen"}) {
+    ASSERT_EQ(Mesoscan({"setup", form, "--out", d + "/auto.json", "--camera-px",
+                        "64x48"}),
+              0);
+    const nlohmann::json j =
+        nlohmann::json::parse(ReadTextFile(dir / "auto.json"));
+    EXPECT_GT(j["report"]["measurable_tilts"][0]["base_plane_margin_deg"]
+                  .get<double>(),
+              3)
+        << form;
+    EXPECT_TRUE(j["report"]["warnings"].empty()) << form;
+    ASSERT_EQ(Mesoscan({"setup", form, "--out", d + "/parallel.json",
+                        "--camera-px", "64x48", "--sample-tilt-deg", "0"}),
+              0);
+    const nlohmann::json p =
+        nlohmann::json::parse(ReadTextFile(dir / "parallel.json"));
+    EXPECT_LT(p["report"]["measurable_tilts"][0]["base_plane_margin_deg"]
+                  .get<double>(),
+              0)
+        << form;
+    EXPECT_FALSE(p["report"]["warnings"].empty()) << form;
+  }
+  EXPECT_NE(Mesoscan({"setup", "two-screen", "--out", d + "/bad.json",
+                      "--sample-tilt-deg", "steep"}),
+            0);
+  // Out of view: at this field of view the image's edge rays run past the
+  // steep plane.
+  EXPECT_NE(Mesoscan({"setup", "two-screen", "--out", d + "/bad.json",
+                      "--fov-mm", "1000", "--sample-tilt-deg", "70"}),
+            0);
+  EXPECT_NE(Mesoscan({"setup", "camera-above-screen", "--out", d + "/bad.json",
+                      "--sample-tilt-deg", "80"}),
+            0);
+  EXPECT_FALSE(fs::exists(dir / "bad.json"));
 }
 
 TEST(CliTest, ImportSofastThenRecoverWithDefaults) {

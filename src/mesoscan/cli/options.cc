@@ -230,6 +230,11 @@ void AddRigOptions(CLI::App* app, RigOptions* o, RigFlags* f,
       ->capture_default_str();
   app->add_flag("--keep-on-card", o->keep_on_card,
                 "gphoto2: leave the photos on the memory card too");
+  app->add_option("--sim-cache-mb", o->sim_cache_mb,
+                  "sim: memory for the screen samples traced once per "
+                  "capture (about 9 KB per sample pixel at the default "
+                  "footprint and lobe); above it every photo is traced again")
+      ->capture_default_str();
   AddRenderOptions(app, &o->render);
 }
 

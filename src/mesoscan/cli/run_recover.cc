@@ -3,10 +3,13 @@
 
 #include "mesoscan/cli/command.h"
 #include "mesoscan/cli/options.h"
+#include "mesoscan/io/capture_manifest.h"
+#include "mesoscan/io/normal_map_io.h"
 #include "mesoscan/recovery/capture_recovery.h"
 #include "mesoscan/util/parallel.h"
 
 namespace mesoscan {
+namespace fs = std::filesystem;
 
 int RunRecover(int argc, char** argv) {
   CLI::App app(
@@ -56,6 +59,21 @@ int RunRecover(int argc, char** argv) {
         RecoveryMethodName(r.method).c_str(), found, r.normals.size(),
         100.0 * found / r.normals.size(), diffuse, out.c_str(),
         r.gloss.empty() ? "" : ", gloss.npy");
+    const CaptureManifest manifest = ReadCaptureManifest(captures);
+    NormalMap truth;
+    if (!manifest.truth_normals.empty() && fs::exists(manifest.truth_normals))
+      truth = ReadNormalsNpy(manifest.truth_normals);
+    const bool has_truth = truth.width() == r.normals.width() &&
+                           truth.height() == r.normals.height() &&
+                           !truth.empty();
+    const SampleCoverage c = CoverageOfSample(r, has_truth ? &truth : nullptr);
+    std::printf(
+        "sample coverage: %.1f %% of the sample's %ld pixels (%s) "
+        "have a normal\n",
+        c.percent(), c.sample_pixels,
+        c.basis == "truth"  ? "from the simulator's truth"
+        : c.basis == "mask" ? "those the mask lets get one"
+                            : "the whole image");
     return 0;
   });
 }

@@ -1,11 +1,27 @@
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <cstdio>
 
 #include "mesoscan/cli/command.h"
 #include "mesoscan/cli/options.h"
 #include "mesoscan/geometry/default_setups.h"
+#include "mesoscan/geometry/tilt_range.h"
+#include "mesoscan/util/error.h"
 
 namespace mesoscan {
+namespace {
+
+double ParseDegrees(const std::string& text, const std::string& option) {
+  try {
+    std::size_t used = 0;
+    const double v = std::stod(text, &used);
+    if (used == text.size() && std::isfinite(v)) return v;
+  } catch (const std::exception&) {
+  }
+  throw InputError(option + ": '" + text + "' is neither auto nor degrees");
+}
+
+}  // namespace
 
 int RunSetup(int argc, char** argv) {
   CLI::App app("Write setup.json for a measured setup.", "mesoscan setup");
@@ -33,6 +49,15 @@ int RunSetup(int argc, char** argv) {
       ->capture_default_str();
   two->add_option("--screen-offset-mm", o.screen_offset_mm,
                   "screen plane z (negative: behind the lens)")
+      ->capture_default_str();
+  std::string two_tilt = "auto";
+  two->add_option("--sample-tilt-deg", two_tilt,
+                  "the sample on a wedge, turned toward the left screen; "
+                  "auto: the tilt that puts the flat base's reflection on "
+                  "the left screen's middle; 0: the thesis's parallel sample")
+      ->capture_default_str();
+  two->add_option("--camera-pitch-deg", o.camera_pitch_deg,
+                  "the camera turned toward the right screen")
       ->capture_default_str();
   CLI::App* above = app.add_subcommand(
       "camera-above-screen",
@@ -62,19 +87,45 @@ int RunSetup(int argc, char** argv) {
       ->capture_default_str();
   above->add_option("--pitch-mm", a.pixel_pitch_mm, "screen pixel pitch")
       ->capture_default_str();
+  std::string above_tilt = "auto";
+  above
+      ->add_option("--sample-tilt-deg", above_tilt,
+                   "a laptop's screen leaning back over the sample on the "
+                   "desk: the sample's tilt toward the screen; auto: the "
+                   "tilt that puts the flat base's reflection on the "
+                   "screen's middle; 0: the thesis's parallel sample")
+      ->capture_default_str();
+  above->add_option("--camera-pitch-deg", a.camera_pitch_deg,
+                    "the camera's downward pitch (default: aimed at the "
+                    "sample centre, --sample-below-mm)");
   return RunParsed("setup", &app, argc, argv, [&] {
+    Setup setup;
+    std::string path;
     if (*above) {
       ParseSize(a_camera, "--camera-px", &a.camera_width, &a.camera_height);
       ParseSize(a_screen, "--screen-px", &a.screen_width_px,
                 &a.screen_height_px);
-      WriteSetup(a_out, MakeCameraAboveScreenSetup(a));
-      std::printf("wrote %s\n", a_out.c_str());
-      return 0;
+      a.sample_tilt_deg = above_tilt == "auto"
+                              ? CentringSampleTilt(a)
+                              : ParseDegrees(above_tilt, "--sample-tilt-deg");
+      setup = MakeCameraAboveScreenSetup(a);
+      path = a_out;
+    } else {
+      ParseSize(camera, "--camera-px", &o.camera_width, &o.camera_height);
+      ParseSize(screen, "--screen-px", &o.screen_width_px, &o.screen_height_px);
+      o.sample_tilt_deg = two_tilt == "auto"
+                              ? CentringSampleTilt(o)
+                              : ParseDegrees(two_tilt, "--sample-tilt-deg");
+      setup = MakeTwoScreenSetup(o);
+      path = out;
     }
-    ParseSize(camera, "--camera-px", &o.camera_width, &o.camera_height);
-    ParseSize(screen, "--screen-px", &o.screen_width_px, &o.screen_height_px);
-    WriteSetup(out, MakeTwoScreenSetup(o));
-    std::printf("wrote %s\n", out.c_str());
+    const TiltReport report = MeasurableTilts(setup, TiltRangeOptions(), path);
+    WriteSetup(path, setup, &report);
+    std::printf("%s", FormatTiltReport(report).c_str());
+    for (const std::string& w : report.warnings)
+      std::fprintf(stderr, "setup: warning: %s\n", w.c_str());
+    std::printf("sample tilt %.1f deg; wrote %s\n",
+                *above ? a.sample_tilt_deg : o.sample_tilt_deg, path.c_str());
     return 0;
   });
 }

@@ -1,6 +1,8 @@
 // Setups built from a few tape-measure numbers.
 #pragma once
 
+#include <limits>
+
 #include "mesoscan/geometry/setup.h"
 
 namespace mesoscan {
@@ -19,6 +21,15 @@ struct TwoScreenOptions {
   int screen_height_px = 1080;
   double pixel_pitch_mm = 0.2745;  // a 24" 1920x1080 panel
   double screen_offset_mm = 0;     // screen plane z (negative: behind the lens)
+  // The sample on a wedge: its base plane turned about the camera's y axis
+  // toward the left screen (+x) by this much; 0 is the thesis's parallel
+  // sample, whose flat base reflects the gap (CentringSampleTilt centres it
+  // on the left screen).
+  double sample_tilt_deg = 0;
+  // The camera turned about its y axis toward the right screen by this much,
+  // looking at the sample point where its axis meets the screens' parallel
+  // plane at distance_mm.
+  double camera_pitch_deg = 0;
   void Check() const;
 };
 
@@ -39,9 +50,25 @@ struct CameraAboveScreenOptions {
   int screen_height_px = 1080;
   double pixel_pitch_mm = 0.1796;  // a 15.6" 1920x1080 laptop panel
   double screen_offset_mm = 0;     // screen plane behind (-) the lens
+  // A laptop with its screen leaning back and the sample on the desk: the
+  // base plane turned about the screen's horizontal (x) axis, its normal
+  // toward the screen's upper part, by this much; 0 is the thesis's sample
+  // parallel to the screen (CentringSampleTilt centres it on the screen).
+  double sample_tilt_deg = 0;
+  // The camera's downward pitch; NaN aims it at the sample centre
+  // (sample_below_mm). A number moves the sample point to where the
+  // camera's axis meets the sample plane.
+  double camera_pitch_deg = std::numeric_limits<double>::quiet_NaN();
   void Check() const;
 };
 
 Setup MakeCameraAboveScreenSetup(const CameraAboveScreenOptions& options);
+
+// The sample tilt (deg) that puts the base plane's mirror reflection, seen
+// at the sample centre, on the middle of the (left) screen, found by
+// bisection on the setup the options make; throws InputError when no tilt
+// below 60 degrees does.
+double CentringSampleTilt(const TwoScreenOptions& options);
+double CentringSampleTilt(const CameraAboveScreenOptions& options);
 
 }  // namespace mesoscan

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "mesoscan/geometry/tilt_range.h"
 #include "mesoscan/io/json_file.h"
 #include "mesoscan/util/check.h"
 #include "mesoscan/util/error.h"
@@ -366,7 +367,8 @@ Setup ReadSetup(const fs::path& path) {
   return setup;
 }
 
-void WriteSetup(const fs::path& path, const Setup& setup) {
+void WriteSetup(const fs::path& path, const Setup& setup,
+                const TiltReport* report) {
   setup.Check(path.string());
   json j;
   j["units"] = "mm";
@@ -400,6 +402,24 @@ void WriteSetup(const fs::path& path, const Setup& setup) {
                           setup.sample.point.z()};
   j["sample"]["normal"] = {setup.sample.normal.x(), setup.sample.normal.y(),
                            setup.sample.normal.z()};
+  if (report) {
+    json points = json::array();
+    for (const TiltAtPoint& at : report->points) {
+      json jp;
+      jp["where"] = at.where;
+      jp["point_mm"] = {at.point_in_camera.x(), at.point_in_camera.y(),
+                        at.point_in_camera.z()};
+      jp["base_plane_margin_deg"] = at.base_margin_deg;
+      for (const TiltRegion& r : at.screens)
+        jp["screens"].push_back({{"screen", r.screen},
+                                 {"tilt_x_deg", {r.min.x(), r.max.x()}},
+                                 {"tilt_y_deg", {r.min.y(), r.max.y()}},
+                                 {"base_plane_margin_deg", r.base_margin_deg}});
+      points.push_back(jp);
+    }
+    j["report"]["measurable_tilts"] = points;
+    j["report"]["warnings"] = report->warnings;
+  }
   WriteTextFile(path, j.dump(2) + "\n");
 }
 

@@ -183,6 +183,10 @@ struct ScreenFrame {
 
 // setup.json (see README "File formats"). Throws InputError naming `path`.
 Setup ReadSetup(const std::filesystem::path& path);
-void WriteSetup(const std::filesystem::path& path, const Setup& setup);
+// With a report, also its "report" object (the measurable tilts and the
+// warnings), which ReadSetup ignores.
+struct TiltReport;
+void WriteSetup(const std::filesystem::path& path, const Setup& setup,
+                const TiltReport* report = nullptr);
 
 }  // namespace mesoscan

@@ -266,6 +266,8 @@ void BindOptions(py::module_& m) {
   FIELD(two, TwoScreenOptions, screen_height_px);
   FIELD(two, TwoScreenOptions, pixel_pitch_mm);
   FIELD(two, TwoScreenOptions, screen_offset_mm);
+  FIELD(two, TwoScreenOptions, sample_tilt_deg);
+  FIELD(two, TwoScreenOptions, camera_pitch_deg);
 
   auto above = OptionsClass<CameraAboveScreenOptions>(
       m, "CameraAboveScreenOptions",
@@ -280,6 +282,8 @@ void BindOptions(py::module_& m) {
   FIELD(above, CameraAboveScreenOptions, screen_height_px);
   FIELD(above, CameraAboveScreenOptions, pixel_pitch_mm);
   FIELD(above, CameraAboveScreenOptions, screen_offset_mm);
+  FIELD(above, CameraAboveScreenOptions, sample_tilt_deg);
+  FIELD(above, CameraAboveScreenOptions, camera_pitch_deg);
 
   auto exposure = OptionsClass<AutoExposureOptions>(
       m, "AutoExposureOptions", "Auto exposure on the white frame.");
@@ -326,6 +330,7 @@ void BindOptions(py::module_& m) {
   Milliseconds(rig, "folder_timeout_ms", &RigOptions::folder_timeout);
   FIELD(rig, RigOptions, keep_on_card);
   FIELD(rig, RigOptions, sim_faults);
+  FIELD(rig, RigOptions, sim_cache_mb);
 #undef FIELD
 }
 

@@ -7,6 +7,7 @@
 
 #include "mesoscan/geometry/default_setups.h"
 #include "mesoscan/geometry/setup.h"
+#include "mesoscan/geometry/tilt_range.h"
 #include "mesoscan/illumination/model.h"
 #include "mesoscan/illumination/model_io.h"
 #include "mesoscan/illumination/patterns.h"
@@ -183,8 +184,56 @@ void BindScene(py::module_& m) {
           "check", [](const Setup& s) { s.Check(); },
           "Raises InputError for an impossible setup.");
   m.def("read_setup", &ReadSetup, py::arg("path"), "Reads setup.json.");
-  m.def("write_setup", &WriteSetup, py::arg("path"), py::arg("setup"),
-        "Writes setup.json.");
+  m.def(
+      "write_setup",
+      [](const fs::path& path, const Setup& setup, bool report) {
+        if (!report) return WriteSetup(path, setup);
+        const TiltReport r = MeasurableTilts(setup, TiltRangeOptions());
+        WriteSetup(path, setup, &r);
+      },
+      py::arg("path"), py::arg("setup"), py::arg("report") = false,
+      "Writes setup.json (report: with the measurable tilts, as `mesoscan "
+      "setup` writes it).");
+  m.def(
+      "measurable_tilts",
+      [](const Setup& setup, int edge_samples, double near_edge_deg) {
+        TiltRangeOptions o;
+        o.edge_samples = edge_samples;
+        o.near_edge_deg = near_edge_deg;
+        const TiltReport report = MeasurableTilts(setup, o);
+        py::list points;
+        for (const TiltAtPoint& at : report.points) {
+          py::list screens;
+          for (const TiltRegion& r : at.screens) {
+            py::dict d;
+            d["screen"] = r.screen;
+            Eigen::MatrixX2d outline(r.outline.size(), 2);
+            for (std::size_t i = 0; i < r.outline.size(); ++i)
+              outline.row(i) = r.outline[i].transpose();
+            d["outline_deg"] = outline;
+            d["tilt_x_deg"] = std::make_pair(r.min.x(), r.max.x());
+            d["tilt_y_deg"] = std::make_pair(r.min.y(), r.max.y());
+            d["base_plane_margin_deg"] = r.base_margin_deg;
+            screens.append(d);
+          }
+          py::dict p;
+          p["where"] = at.where;
+          p["point_in_camera"] = at.point_in_camera;
+          p["base_plane_margin_deg"] = at.base_margin_deg;
+          p["screens"] = screens;
+          points.append(p);
+        }
+        py::dict out;
+        out["points"] = points;
+        out["warnings"] = report.warnings;
+        return out;
+      },
+      py::arg("setup"),
+      py::arg("edge_samples") = TiltRangeOptions().edge_samples,
+      py::arg("near_edge_deg") = TiltRangeOptions().near_edge_deg,
+      "The surface tilts (deg, sample frame) that reflect each screen into "
+      "the camera at the image centre's and corners' base-plane points: "
+      "outlines, ranges, the base plane's margin (< 0: outside), warnings.");
   m.def("_two_screen_setup", &MakeTwoScreenSetup, py::arg("options"));
   m.def("_camera_above_screen_setup", &MakeCameraAboveScreenSetup,
         py::arg("options"));

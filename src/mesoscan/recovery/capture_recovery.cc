@@ -431,6 +431,24 @@ Recovery RecoverImages(const Setup& setup, const Model& model,
   return r;
 }
 
+SampleCoverage CoverageOfSample(const Recovery& r, const NormalMap* truth) {
+  SampleCoverage c;
+  if (truth) {
+    MESO_CHECK(truth->width() == r.normals.width() &&
+               truth->height() == r.normals.height());
+    c.basis = "truth";
+  } else {
+    c.basis = r.mask.empty() ? "image" : "mask";
+  }
+  for (std::size_t i = 0; i < r.normals.size(); ++i) {
+    const bool sample = truth ? HasNormal(truth->data()[i])
+                              : r.mask.empty() || r.mask.data()[i] != 0;
+    c.sample_pixels += sample;
+    c.with_normal += sample && HasNormal(r.normals.data()[i]);
+  }
+  return c;
+}
+
 Plane<uint8_t> ReadCaptureMask(const fs::path& path, const Camera& camera) {
   if (path.empty()) return Plane<uint8_t>();
   Plane<uint8_t> mask = ReadGray8(path);

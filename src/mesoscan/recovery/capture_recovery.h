@@ -128,6 +128,20 @@ void LinearisePhotos(const DisplayResponse& response, const std::string& where,
                      std::vector<Plane<uint16_t>>* photos,
                      Plane<uint16_t>* black, Plane<uint16_t>* white);
 
+// The share of the sample's pixels with a normal. The sample's pixels are
+// those with a true normal when `truth` is given (a simulated capture),
+// else those the mask lets get one, else all.
+struct SampleCoverage {
+  long sample_pixels = 0;
+  long with_normal = 0;  // of the sample's pixels
+  std::string basis;     // "truth", "mask" or "image"
+  double percent() const {
+    return sample_pixels ? 100.0 * with_normal / sample_pixels : 0;
+  }
+};
+SampleCoverage CoverageOfSample(const Recovery& recovery,
+                                const NormalMap* truth = nullptr);
+
 // Writes normals.npy, normals.png (sample frame, eq. 5.7), mask.png (255:
 // from a highlight, 128: from the diffuse fallback), confidence.png,
 // slopes.npy (H x W x 2, dz/dx and dz/dy in the sample frame),

@@ -919,5 +919,29 @@ TEST(CaptureRecoveryTest, AMaskImageLimitsTheNormals) {
   }
 }
 
+TEST(SampleCoverageTest, CountsTheSamplesPixelsByTruthMaskOrImage) {
+  Recovery r;
+  const Eigen::Vector3f up(0, 0, -1), none = Eigen::Vector3f::Constant(NAN);
+  r.normals = NormalMap(4, 1, none);
+  r.normals(0, 0) = r.normals(1, 0) = r.normals(3, 0) = up;
+  SampleCoverage c = CoverageOfSample(r);
+  EXPECT_EQ(c.basis, "image");
+  EXPECT_EQ(c.sample_pixels, 4);
+  EXPECT_EQ(c.with_normal, 3);
+  r.mask = Plane<uint8_t>(4, 1, 255);
+  r.mask(3, 0) = 0;
+  c = CoverageOfSample(r);
+  EXPECT_EQ(c.basis, "mask");
+  EXPECT_EQ(c.sample_pixels, 3);
+  EXPECT_EQ(c.with_normal, 2);
+  NormalMap truth(4, 1, up);
+  truth(0, 0) = none;
+  c = CoverageOfSample(r, &truth);
+  EXPECT_EQ(c.basis, "truth");
+  EXPECT_EQ(c.sample_pixels, 3);
+  EXPECT_EQ(c.with_normal, 2);
+  EXPECT_NEAR(c.percent(), 66.667, 1e-3);
+}
+
 }  // namespace
 }  // namespace mesoscan

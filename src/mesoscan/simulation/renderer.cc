@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -240,18 +241,7 @@ double UnitFromBits(uint64_t bits) { return (bits >> 11) * 0x1.0p-53; }
 
 }  // namespace
 
-std::vector<Plane<float>> Renderer::RenderScreenImages(
-    const std::vector<std::vector<Plane<uint8_t>>>& images) const {
-  const int m = static_cast<int>(images.size());
-  const int num_screens = static_cast<int>(setup_.screens.size());
-  std::vector<ScreenFrame<float>> frames;
-  for (const Screen& s : setup_.screens) frames.emplace_back(s);
-  for (const auto& per_screen : images) {
-    MESO_CHECK(static_cast<int>(per_screen.size()) == num_screens);
-    for (int s = 0; s < num_screens; ++s)
-      MESO_CHECK(per_screen[s].width() == frames[s].width &&
-                 per_screen[s].height() == frames[s].height);
-  }
+std::array<float, 256> Renderer::EmissionTable() const {
   std::array<float, 256> lut;
   // The setup's measured response, if it has one, else the options' gamma.
   for (int v = 0; v < 256; ++v)
@@ -260,108 +250,244 @@ std::vector<Plane<float>> Renderer::RenderScreenImages(
                                     : options_.black_level +
                                           (1 - options_.black_level) *
                                               setup_.response.ShareOfValue(v));
-  std::vector<Plane<float>> out;
-  for (int j = 0; j < m; ++j) out.emplace_back(width_, height_, 0.f);
+  return lut;
+}
+
+template <typename PixelFn>
+void Renderer::TraceScreenSamples(PixelFn&& fn) const {
+  const int num_screens = static_cast<int>(setup_.screens.size());
+  std::vector<ScreenFrame<float>> frames;
+  for (const Screen& s : setup_.screens) frames.emplace_back(s);
   const int f = options_.footprint_samples;
   const int q = options_.perfect_mirror ? 1 : options_.lobe_samples;
-  const float weight =
-      static_cast<float>(options_.specular) / static_cast<float>(f * f * q * q);
+  const float weight = DefaultSampleWeight();
   const float falloff = static_cast<float>(options_.lcd_falloff);
   const double exponent = 1.0 / (options_.phong_exponent + 1);
-  if (options_.specular > 0)
-    ParallelFor(0, height_, [&](long y0, long y1) {
-      std::vector<float> sums(m);
-      for (long y = y0; y < y1; ++y)
-        for (int x = 0; x < width_; ++x) {
-          const std::size_t i = y * width_ + x;
-          if (!HasNormal(normals_.data()[i])) continue;
-          std::fill(sums.begin(), sums.end(), 0.f);
-          for (int a = 0; a < f * f; ++a) {
-            const Eigen::Vector3d ray = setup_.camera.PixelRay(
-                x - 0.5 + (a % f + 0.5) / f, y - 0.5 + (a / f + 0.5) / f);
-            Eigen::Vector3d p, n;
-            if (!SurfaceAt(ray, &p, &n)) continue;
-            const double nv = -n.dot(ray);
-            if (nv <= 0) continue;
-            const Eigen::Vector3d r = 2 * nv * n + ray;
-            Eigen::Vector3d t1, t2;
-            FrameAbout(r, &t1, &t2);
-            const uint64_t h =
-                SplitMix64(options_.seed ^ SplitMix64(i * 64 + a));
-            const double o1 = UnitFromBits(h), o2 = UnitFromBits(SplitMix64(h));
-            const Eigen::Vector3f pf = p.cast<float>();
-            for (int k = 0; k < q * q; ++k) {
-              Eigen::Vector3d dir = r;
-              if (!options_.perfect_mirror) {
-                // Phong importance sampling on a rotated q x q grid.
-                const double u1 = std::fmod((k % q + 0.5) / q + o1, 1.0);
-                const double u2 = std::fmod((k / q + 0.5) / q + o2, 1.0);
-                const double cos_a = std::pow(u1, exponent);
-                const double sin_a =
-                    std::sqrt(std::max(0.0, 1 - cos_a * cos_a));
-                const double phi = 2 * M_PI * u2;
-                dir = cos_a * r +
-                      sin_a * (std::cos(phi) * t1 + std::sin(phi) * t2);
-                if (dir.dot(n) <= 0) continue;  // below the surface
-              }
-              const Eigen::Vector3f df = dir.cast<float>();
-              // Nearest screen along dir.
-              int best = -1;
-              float best_t = std::numeric_limits<float>::infinity(), bx = 0,
-                    by = 0, bz = 0;
-              for (int s = 0; s < num_screens; ++s) {
-                const ScreenFrame<float>& fr = frames[s];
-                const Eigen::Vector3f o = fr.PointInScreen(pf);
-                const Eigen::Vector3f d = fr.screen_from_camera * df;
-                float sx, sy, tt;
-                bool hit = false;
-                if (fr.shaped) {
-                  double t = 0;
-                  const std::optional<Eigen::Vector2d> h =
-                      setup_.screens[s].Trace(p, dir, &t);
-                  hit = h.has_value();
-                  if (hit) {
-                    sx = static_cast<float>(h->x());
-                    sy = static_cast<float>(h->y());
-                    tt = static_cast<float>(t);
-                  }
-                } else {
-                  hit =
-                      HitScreenFrame<float>(o, d, fr.pitch_x, fr.pitch_y,
-                                            fr.width, fr.height, &sx, &sy, &tt);
-                }
-                if (hit && tt < best_t) {
-                  best = s;
-                  best_t = tt;
-                  bx = sx;
-                  by = sy;
-                  bz = d.z();
-                }
-              }
-              if (best < 0) continue;
-              float c = weight;
-              if (falloff > 0) c *= std::pow(bz, falloff);
-              const int col =
-                  std::min(static_cast<int>(bx), frames[best].width - 1);
-              const int row =
-                  std::min(static_cast<int>(by), frames[best].height - 1);
-              for (int j = 0; j < m; ++j)
-                sums[j] += c * lut[images[j][best](col, row)];
+  if (options_.specular <= 0) return;
+  ParallelFor(0, height_, [&](long y0, long y1) {
+    std::vector<ScreenSample> hits;
+    hits.reserve(f * f * q * q);
+    for (long y = y0; y < y1; ++y)
+      for (int x = 0; x < width_; ++x) {
+        const std::size_t i = y * width_ + x;
+        if (!HasNormal(normals_.data()[i])) continue;
+        hits.clear();
+        for (int a = 0; a < f * f; ++a) {
+          const Eigen::Vector3d ray = setup_.camera.PixelRay(
+              x - 0.5 + (a % f + 0.5) / f, y - 0.5 + (a / f + 0.5) / f);
+          Eigen::Vector3d p, n;
+          if (!SurfaceAt(ray, &p, &n)) continue;
+          const double nv = -n.dot(ray);
+          if (nv <= 0) continue;
+          const Eigen::Vector3d r = 2 * nv * n + ray;
+          Eigen::Vector3d t1, t2;
+          FrameAbout(r, &t1, &t2);
+          const uint64_t h = SplitMix64(options_.seed ^ SplitMix64(i * 64 + a));
+          const double o1 = UnitFromBits(h), o2 = UnitFromBits(SplitMix64(h));
+          const Eigen::Vector3f pf = p.cast<float>();
+          for (int k = 0; k < q * q; ++k) {
+            Eigen::Vector3d dir = r;
+            if (!options_.perfect_mirror) {
+              // Phong importance sampling on a rotated q x q grid.
+              const double u1 = std::fmod((k % q + 0.5) / q + o1, 1.0);
+              const double u2 = std::fmod((k / q + 0.5) / q + o2, 1.0);
+              const double cos_a = std::pow(u1, exponent);
+              const double sin_a = std::sqrt(std::max(0.0, 1 - cos_a * cos_a));
+              const double phi = 2 * M_PI * u2;
+              dir =
+                  cos_a * r + sin_a * (std::cos(phi) * t1 + std::sin(phi) * t2);
+              if (dir.dot(n) <= 0) continue;  // below the surface
             }
+            const Eigen::Vector3f df = dir.cast<float>();
+            // Nearest screen along dir.
+            int best = -1;
+            float best_t = std::numeric_limits<float>::infinity(), bx = 0,
+                  by = 0, bz = 0;
+            for (int s = 0; s < num_screens; ++s) {
+              const ScreenFrame<float>& fr = frames[s];
+              const Eigen::Vector3f o = fr.PointInScreen(pf);
+              const Eigen::Vector3f d = fr.screen_from_camera * df;
+              float sx, sy, tt;
+              bool hit = false;
+              if (fr.shaped) {
+                double t = 0;
+                const std::optional<Eigen::Vector2d> h =
+                    setup_.screens[s].Trace(p, dir, &t);
+                hit = h.has_value();
+                if (hit) {
+                  sx = static_cast<float>(h->x());
+                  sy = static_cast<float>(h->y());
+                  tt = static_cast<float>(t);
+                }
+              } else {
+                hit = HitScreenFrame<float>(o, d, fr.pitch_x, fr.pitch_y,
+                                            fr.width, fr.height, &sx, &sy, &tt);
+              }
+              if (hit && tt < best_t) {
+                best = s;
+                best_t = tt;
+                bx = sx;
+                by = sy;
+                bz = d.z();
+              }
+            }
+            if (best < 0) continue;
+            float c = weight;
+            if (falloff > 0) c *= std::pow(bz, falloff);
+            const int col =
+                std::min(static_cast<int>(bx), frames[best].width - 1);
+            const int row =
+                std::min(static_cast<int>(by), frames[best].height - 1);
+            hits.push_back(
+                {static_cast<uint32_t>(row * frames[best].width + col),
+                 static_cast<uint32_t>(best), c});
           }
-          for (int j = 0; j < m; ++j) out[j].data()[i] = sums[j];
         }
-    });
+        fn(i, hits);
+      }
+  });
+}
+
+namespace {
+
+// The emission of every desktop pixel (screens one after the other, row by
+// row) for one shown image: the table entry of its value.
+std::vector<float> DesktopEmission(const std::vector<Plane<uint8_t>>& shown,
+                                   const std::array<float, 256>& lut) {
+  std::size_t n = 0;
+  for (const Plane<uint8_t>& p : shown) n += p.size();
+  std::vector<float> e(n);
+  std::size_t k = 0;
+  for (const Plane<uint8_t>& p : shown)
+    for (std::size_t i = 0; i < p.size(); ++i) e[k++] = lut[p.data()[i]];
+  return e;
+}
+
+// Desktop index of each screen's pixel (0, 0): screens one after the other.
+std::vector<uint32_t> DesktopStarts(const Setup& setup) {
+  std::vector<uint32_t> first;
+  uint32_t next = 0;
+  for (const Screen& s : setup.screens) {
+    first.push_back(next);
+    next += static_cast<uint32_t>(s.width_px * s.height_px);
+  }
+  return first;
+}
+
+}  // namespace
+
+void Renderer::CheckScreenImages(
+    const std::vector<std::vector<Plane<uint8_t>>>& images) const {
+  for (const auto& per_screen : images) {
+    MESO_CHECK(per_screen.size() == setup_.screens.size());
+    for (std::size_t s = 0; s < per_screen.size(); ++s)
+      MESO_CHECK(per_screen[s].width() == setup_.screens[s].width_px &&
+                 per_screen[s].height() == setup_.screens[s].height_px);
+  }
+}
+
+std::vector<Plane<float>> Renderer::RenderScreenImages(
+    const std::vector<std::vector<Plane<uint8_t>>>& images) const {
+  CheckScreenImages(images);
+  const int m = static_cast<int>(images.size());
+  const std::array<float, 256> lut = EmissionTable();
+  std::vector<Plane<float>> out;
+  for (int j = 0; j < m; ++j) out.emplace_back(width_, height_, 0.f);
+  TraceScreenSamples([&](std::size_t i, const std::vector<ScreenSample>& hits) {
+    for (int j = 0; j < m; ++j) {
+      float sum = 0;
+      for (const ScreenSample& h : hits)
+        sum += h.weight * lut[images[j][h.screen].data()[h.index]];
+      out[j].data()[i] = sum;
+    }
+  });
+  AddScreenDiffuseAndAmbient(images, lut, &out);
+  return out;
+}
+
+void Renderer::AddScreenDiffuseAndAmbient(
+    const std::vector<std::vector<Plane<uint8_t>>>& images,
+    const std::array<float, 256>& lut, std::vector<Plane<float>>* out) const {
   if (options_.diffuse_albedo > 0) {
     // Screen cells as small emitters with their average emission.
     std::vector<std::array<int, 5>> extents;
     const Emitters cells =
         ScreenCells(setup_, options_.diffuse_cell_px, &extents);
     const std::vector<float> emission = CellEmission(extents, images, lut);
-    AddDiffuse(cells, emission, &out);
+    AddDiffuse(cells, emission, out);
   }
-  AddAmbient(&out);
-  return out;
+  AddAmbient(out);
+}
+
+std::optional<ScreenSampleCache> Renderer::CacheScreenSamples(
+    std::size_t max_bytes) const {
+  ScreenSampleCache cache;
+  cache.width = width_;
+  cache.rows.resize(height_);
+  const bool weighted = options_.lcd_falloff > 0;
+  const std::vector<uint32_t> first = DesktopStarts(setup_);
+  std::atomic<std::size_t> bytes{0};
+  std::atomic<bool> over{false};
+  TraceScreenSamples([&](std::size_t i, const std::vector<ScreenSample>& hits) {
+    if (over) return;
+    // A row's pixels come in order, from one thread.
+    ScreenSampleCache::Row& row = cache.rows[i / width_];
+    std::size_t add = hits.size() * (weighted ? 8 : 4);
+    if (row.start.empty()) {
+      row.start.assign(width_ + 1, 0);
+      add += 4 * (width_ + 1);
+    }
+    row.start[i % width_ + 1] = static_cast<uint32_t>(hits.size());
+    for (const ScreenSample& h : hits) {
+      row.index.push_back(first[h.screen] + h.index);
+      if (weighted) row.weight.push_back(h.weight);
+    }
+    if (bytes.fetch_add(add) + add > max_bytes) over = true;
+  });
+  if (over) return std::nullopt;
+  for (ScreenSampleCache::Row& row : cache.rows)  // counts -> offsets
+    for (std::size_t x = 1; x < row.start.size(); ++x)
+      row.start[x] += row.start[x - 1];
+  cache.weight = weighted ? 0.f : DefaultSampleWeight();
+  cache.bytes = bytes;
+  return cache;
+}
+
+float Renderer::DefaultSampleWeight() const {
+  const int f = options_.footprint_samples;
+  const int q = options_.perfect_mirror ? 1 : options_.lobe_samples;
+  return static_cast<float>(options_.specular) /
+         static_cast<float>(f * f * q * q);
+}
+
+Plane<float> Renderer::RenderCachedScreenImage(
+    const ScreenSampleCache& cache,
+    const std::vector<Plane<uint8_t>>& per_screen) const {
+  std::vector<std::vector<Plane<uint8_t>>> images(1);
+  for (const Plane<uint8_t>& p : per_screen) images[0].push_back(p.Clone());
+  CheckScreenImages(images);
+  MESO_CHECK(cache.width == width_ &&
+             static_cast<int>(cache.rows.size()) == height_);
+  const std::array<float, 256> lut = EmissionTable();
+  const std::vector<float> emission = DesktopEmission(per_screen, lut);
+  std::vector<Plane<float>> out;
+  out.emplace_back(width_, height_, 0.f);
+  ParallelFor(0, height_, [&](long y0, long y1) {
+    for (long y = y0; y < y1; ++y) {
+      const ScreenSampleCache::Row& row = cache.rows[y];
+      float* o = out[0].data() + y * width_;
+      if (row.start.empty()) continue;
+      for (int x = 0; x < width_; ++x) {
+        float sum = 0;
+        for (uint32_t k = row.start[x]; k < row.start[x + 1]; ++k)
+          sum += (row.weight.empty() ? cache.weight : row.weight[k]) *
+                 emission[row.index[k]];
+        o[x] = sum;
+      }
+    }
+  });
+  AddScreenDiffuseAndAmbient(images, lut, &out);
+  return std::move(out[0]);
 }
 
 double Renderer::ChooseExposure(const Plane<float>& brightest) const {

@@ -7,7 +7,9 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "mesoscan/geometry/light_grid.h"
@@ -51,6 +53,23 @@ struct RenderOptions {
   void Check() const;
 };
 
+// What RenderScreenImages traces per camera pixel, kept to render more
+// frames without tracing again: each sample's desktop pixel (the screens one
+// after the other, row by row) and weight. 4 bytes per sample that meets a
+// screen (8 with an LCD falloff, whose weight differs per sample), at most
+// footprint_samples^2 x lobe_samples^2 per pixel, plus 4 bytes per pixel.
+struct ScreenSampleCache {
+  struct Row {
+    std::vector<uint32_t> start;  // width + 1 offsets (empty: no samples)
+    std::vector<uint32_t> index;
+    std::vector<float> weight;  // empty: every sample weighs `weight`
+  };
+  int width = 0;
+  std::vector<Row> rows;
+  float weight = 0;
+  std::size_t bytes = 0;
+};
+
 class Renderer {
  public:
   // Throws InputError for bad options.
@@ -78,6 +97,15 @@ class Renderer {
   // the irradiance of screen cells. Needs the sample (sub-pixel normals).
   std::vector<Plane<float>> RenderScreenImages(
       const std::vector<std::vector<Plane<uint8_t>>>& images) const;
+  // The samples RenderScreenImages traces, or nullopt when they would take
+  // more than max_bytes.
+  std::optional<ScreenSampleCache> CacheScreenSamples(
+      std::size_t max_bytes) const;
+  // RenderScreenImages of one shown image from the cache: the same radiance,
+  // bit for bit, without tracing.
+  Plane<float> RenderCachedScreenImage(
+      const ScreenSampleCache& cache,
+      const std::vector<Plane<uint8_t>>& per_screen) const;
 
   // Radiance -> 16-bit-scale intensity: exposure, noise, saturation and
   // quantisation to bit_depth (8-bit values are stored times 257).
@@ -100,6 +128,25 @@ class Renderer {
 
  private:
   double Emission(double weight) const;
+  // Emission of each 8-bit display value (measured response or gamma).
+  std::array<float, 256> EmissionTable() const;
+  // One screen sample of a camera pixel: pixel (row * width + column) of a
+  // screen, and weight.
+  struct ScreenSample {
+    uint32_t index;
+    uint32_t screen;
+    float weight;
+  };
+  // fn(pixel index, its samples that meet a screen, in a fixed order) for
+  // every pixel on the sample, rows in order within a thread.
+  template <typename PixelFn>
+  void TraceScreenSamples(PixelFn&& fn) const;
+  float DefaultSampleWeight() const;
+  void CheckScreenImages(
+      const std::vector<std::vector<Plane<uint8_t>>>& images) const;
+  void AddScreenDiffuseAndAmbient(
+      const std::vector<std::vector<Plane<uint8_t>>>& images,
+      const std::array<float, 256>& lut, std::vector<Plane<float>>* out) const;
   // The surface point and normal (camera frame) a ray meets: on the base
   // plane, or at the relief's height with relief_heights.
   bool SurfaceAt(const Eigen::Vector3d& ray, Eigen::Vector3d* p,

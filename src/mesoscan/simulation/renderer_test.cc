@@ -3,8 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <optional>
+#include <random>
 
 #include "mesoscan/geometry/default_setups.h"
+#include "mesoscan/geometry/tilt_range.h"
 #include "mesoscan/illumination/model.h"
 #include "mesoscan/util/error.h"
 
@@ -221,6 +224,111 @@ TEST(ScreenImageRendererTest, AGlossyLobeInsideTheScreenAveragesToKs) {
       EXPECT_NEAR(radiance[0](x, y), 1.0, 2e-3);
     }
   EXPECT_GT(checked, 50);
+}
+
+// The cached samples render what a fresh trace renders, bit for bit, for
+// random screen images: a glossy lobe with and without LCD falloff (the
+// per-sample weight), diffuse light and a black level; too small a budget
+// gives no cache.
+TEST(ScreenImageRendererTest, CachedSamplesRenderTheTracedRadianceExactly) {
+  const mesoscan::Setup setup = SmallSetup();
+  const auto sample = MakeBuiltInSample("bumps");
+  std::mt19937 rng(5);
+  std::vector<std::vector<Plane<uint8_t>>> images(2);
+  for (auto& per_screen : images)
+    for (const Screen& s : setup.screens) {
+      Plane<uint8_t> p(s.width_px, s.height_px);
+      for (std::size_t i = 0; i < p.size(); ++i) p.data()[i] = rng() & 255;
+      per_screen.push_back(std::move(p));
+    }
+  for (double falloff : {0.0, 2.0}) {
+    RenderOptions o;
+    o.phong_exponent = 300;
+    o.lobe_samples = 6;
+    o.footprint_samples = 2;
+    o.lcd_falloff = falloff;
+    o.diffuse_albedo = 0.1;
+    o.black_level = 0.02;
+    const Renderer renderer(setup, *sample, o);
+    const std::optional<ScreenSampleCache> cache =
+        renderer.CacheScreenSamples(std::size_t{1} << 30);
+    ASSERT_TRUE(cache.has_value());
+    // 4 bytes a sample (8 with a falloff) plus the row offsets.
+    EXPECT_LE(cache->bytes,
+              (falloff > 0 ? 8u : 4u) * 4 * 36 * 48 * 36 + 4u * 49 * 36);
+    EXPECT_GT(cache->bytes, 4u * 48 * 36);
+    const std::vector<Plane<float>> traced =
+        renderer.RenderScreenImages(images);
+    for (std::size_t j = 0; j < images.size(); ++j) {
+      const Plane<float> cached =
+          renderer.RenderCachedScreenImage(*cache, images[j]);
+      long lit = 0;
+      for (std::size_t i = 0; i < cached.size(); ++i) {
+        ASSERT_EQ(cached.data()[i], traced[j].data()[i]) << i;
+        lit += cached.data()[i] > 0.05f;
+      }
+      EXPECT_GT(lit, 100);  // the images show something
+    }
+    EXPECT_FALSE(renderer.CacheScreenSamples(1000).has_value());
+  }
+}
+
+// A flat mirror of constant normal (sample frame).
+class TiltedMirror : public Sample {
+ public:
+  explicit TiltedMirror(const Eigen::Vector3d& n) : n_(n) {}
+  Eigen::Vector3d NormalAt(double, double) const override { return n_; }
+
+ private:
+  Eigen::Vector3d n_;
+};
+
+// The tilt report's outlines against the renderer's own sees-screen truth:
+// flat mirrors tilted over a grid, at the image centre and corners (odd
+// camera sizes put a pixel centre on the report's points), for the thesis's
+// parallel setup and a wedge.
+TEST(ScreenImageRendererTest, TiltReportAgreesWithRenderedMirrors) {
+  TwoScreenOptions o;
+  o.camera_width = 49;
+  o.camera_height = 37;
+  for (double wedge : {0.0, 20.0}) {
+    o.sample_tilt_deg = wedge;
+    const mesoscan::Setup setup = MakeTwoScreenSetup(o);
+    const TiltReport report = MeasurableTilts(setup, TiltRangeOptions());
+    const int pixels[5][2] = {{24, 18}, {0, 0}, {48, 0}, {0, 36}, {48, 36}};
+    int agree = 0, inside = 0, near = 0;
+    for (double tx = -40; tx <= 40; tx += 4)
+      for (double ty = -40; ty <= 40; ty += 4) {
+        const Eigen::Vector2d t(tx, ty);
+        const TiltedMirror mirror(NormalOfTilt(t));
+        RenderOptions ro;
+        ro.perfect_mirror = true;
+        const Renderer renderer(setup, mirror, ro);
+        for (int k = 0; k < 5; ++k) {
+          const TiltAtPoint& at = report.points[k];
+          double nearest = 1e9;
+          bool in = false;
+          for (const TiltRegion& r : at.screens) {
+            for (const Eigen::Vector2d& q : r.outline)
+              nearest = std::min(nearest, (q - t).norm());
+            in |= InsideTiltRegion(r, t);
+          }
+          if (nearest < 1.0) {  // on the outline: either answer
+            ++near;
+            continue;
+          }
+          const bool sees =
+              renderer.sees_screen()(pixels[k][0], pixels[k][1]) != 0;
+          EXPECT_EQ(sees, in) << "wedge " << wedge << " " << at.where
+                              << " tilt " << t.transpose();
+          agree += sees == in;
+          inside += sees;
+        }
+      }
+    EXPECT_GT(agree, 1500);
+    EXPECT_GT(inside, 200);
+    EXPECT_LT(near, 500);
+  }
 }
 
 }  // namespace
