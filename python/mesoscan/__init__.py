@@ -32,6 +32,7 @@ from ._mesoscan import (  # noqa: F401
     InputError,
     IntegrateOptions,
     LobeCorrectionOptions,
+    MergedViews,
     Mesh,
     Model,
     NeighbourOptions,
@@ -193,6 +194,15 @@ def recover_images(setup, model, patterns, black=None, white=None,
     mask.png."""
     return _mesoscan._recover_images(
         setup, model, list(patterns), black, white, mask,
+        _options(RecoverOptions, options, kwargs, "recover"))
+
+
+def merge_captures(captures, options=None, **kwargs):
+    """Recovers two or more captures of one sample (camera fixed to the
+    sample, the screens elsewhere in each) and merges them, per pixel the
+    best-lit decode (`mesoscan merge`); RecoverOptions keywords."""
+    return _mesoscan._merge_captures(
+        [str(c) for c in captures],
         _options(RecoverOptions, options, kwargs, "recover"))
 
 

@@ -536,3 +536,35 @@ def test_cmake_install_gives_an_importable_package(tmp_path):
         [sys.executable, "-c", "import mesoscan; print(mesoscan.__file__)"],
         check=True, capture_output=True, text=True, env=env, cwd=tmp_path).stdout
     assert out.startswith(str(package))
+
+
+def test_merging_two_views_covers_more_than_either(tmp_path):
+    """The camera fixed to the sample, the screens turned about it: the merge
+    has every normal either view has, each one view's own."""
+    a = mesoscan.two_screen_setup(camera_width=48, camera_height=36)
+    b = mesoscan.two_screen_setup(camera_width=48, camera_height=36)
+    c, s = np.cos(0.3), np.sin(0.3)
+    turn = np.eye(4)
+    turn[:3, :3] = [[c, 0, s], [0, 1, 0], [-s, 0, c]]
+    p = np.eye(4)
+    p[:3, 3] = a.sample.point
+    q = np.eye(4)
+    q[:3, 3] = -a.sample.point
+    screens = b.screens
+    for screen in screens:
+        screen.camera_from_screen = p @ turn @ q @ screen.camera_from_screen
+    b.screens = screens
+    model = mesoscan.create_model("CODEDILLUMINATION_GRAY_COMPLEMENTS", 16, 16)
+    for name, setup in (("a", a), ("b", b)):
+        mesoscan.simulate(tmp_path / name, setup, model, sample="coin")
+    m = mesoscan.merge_captures([tmp_path / "a", tmp_path / "b"])
+    ra, rb = mesoscan.recover(tmp_path / "a"), mesoscan.recover(tmp_path / "b")
+    have = lambda n: np.isfinite(n).all(axis=2)
+    merged = m.recovery.normals
+    assert (have(merged) == (have(ra.normals) | have(rb.normals))).all()
+    assert m.merged_count > max(m.count) and sum(m.won) == m.merged_count
+    from_a = m.view == 1
+    assert np.array_equal(merged[from_a], ra.normals[from_a])
+    assert np.array_equal(merged[m.view == 2], rb.normals[m.view == 2])
+    m.write(tmp_path / "merged")
+    assert (tmp_path / "merged" / "view.png").exists()

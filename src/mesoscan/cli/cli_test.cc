@@ -2,6 +2,7 @@
 // one-line errors for bad input.
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <chrono>
 #include <cmath>
 #include <csignal>
@@ -549,6 +550,14 @@ TEST(CliTest, SetupReportsTheMeasurableTilts) {
               3)
         << form;
     EXPECT_TRUE(j["report"]["warnings"].empty()) << form;
+    // setup.png beside it: the two scene views and the tilt map.
+    const Plane<uint16_t> picture = ReadIntensity(dir / "auto.png");
+    EXPECT_EQ(picture.width(), 1200);
+    EXPECT_EQ(picture.height(), 420);
+    long drawn = 0;
+    for (std::size_t i = 0; i < picture.size(); ++i)
+      drawn += picture.data()[i] < 60000;
+    EXPECT_GT(drawn, 5000) << form;
     ASSERT_EQ(Mesoscan({"setup", form, "--out", d + "/parallel.json",
                         "--camera-px", "64x48", "--sample-tilt-deg", "0"}),
               0);
@@ -572,6 +581,50 @@ TEST(CliTest, SetupReportsTheMeasurableTilts) {
                       "--sample-tilt-deg", "80"}),
             0);
   EXPECT_FALSE(fs::exists(dir / "bad.json"));
+}
+
+// `merge` recovers two views and writes recover's files plus view.png;
+// views of another camera are refused, writing nothing.
+TEST(CliTest, MergeTwoViews) {
+  const fs::path dir = FreshTempDir("cli_merge");
+  const std::string d = dir.string();
+  ASSERT_EQ(Mesoscan({"model", "create", "--type",
+                      "CODEDILLUMINATION_GRAY_COMPLEMENTS", "--horizontal",
+                      "16", "--vertical", "16", "--out", d + "/m.xml"}),
+            0);
+  for (const char* tilt : {"0", "15"}) {
+    ASSERT_EQ(
+        Mesoscan({"setup", "two-screen", "--out", d + "/s" + tilt + ".json",
+                  "--camera-px", "48x36", "--sample-tilt-deg", tilt}),
+        0);
+  }
+  // The same camera and sample plane, the screens elsewhere: the second
+  // view's screens as the first view's, turned about the sample.
+  mesoscan::Setup a = ReadSetup(dir / "s0.json"), b = a;
+  for (Screen& s : b.screens)
+    s.camera_from_screen = Eigen::Translation3d(a.sample.point) *
+                           Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitY()) *
+                           Eigen::Translation3d(-a.sample.point) *
+                           s.camera_from_screen;
+  WriteSetup(dir / "b.json", b);
+  for (const char* v : {"a", "b"})
+    ASSERT_EQ(Mesoscan({"simulate", "--setup",
+                        std::string(v) == "a" ? d + "/s0.json" : d + "/b.json",
+                        "--model", d + "/m.xml", "--out", d + "/" + v,
+                        "--sample", "coin"}),
+              0);
+  ASSERT_EQ(Mesoscan({"merge", "--captures", d + "/a", d + "/b", "--out",
+                      d + "/merged"}),
+            0);
+  EXPECT_TRUE(fs::exists(dir / "merged" / "view.png"));
+  EXPECT_TRUE(fs::exists(dir / "merged" / "normals.npy"));
+  ASSERT_EQ(Mesoscan({"simulate", "--setup", d + "/s15.json", "--model",
+                      d + "/m.xml", "--out", d + "/c", "--sample", "coin"}),
+            0);
+  EXPECT_NE(Mesoscan({"merge", "--captures", d + "/a", d + "/c", "--out",
+                      d + "/refused"}),
+            0);
+  EXPECT_FALSE(fs::exists(dir / "refused"));
 }
 
 TEST(CliTest, ImportSofastThenRecoverWithDefaults) {

@@ -67,6 +67,8 @@ int RunMain(int argc, char** argv) {
       {"import", RunImport,
        "another system's measurement as a capture folder (OpenCSP SOFAST)"},
       {"recover", RunRecover, "decode a capture folder into a normal map"},
+      {"merge", RunMerge,
+       "recover several views of one sample and merge their normal maps"},
       {"filter", RunFilter, "bilateral-filter a normal map"},
       {"integrate", RunIntegrate,
        "normal map -> height map, mesh, relit picture and scan figure"},

@@ -17,6 +17,7 @@ int RunModel(int argc, char** argv);
 int RunPatterns(int argc, char** argv);
 int RunSimulate(int argc, char** argv);
 int RunRecover(int argc, char** argv);
+int RunMerge(int argc, char** argv);
 int RunFilter(int argc, char** argv);
 int RunEvaluate(int argc, char** argv);
 int RunExperiments(int argc, char** argv);

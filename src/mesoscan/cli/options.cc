@@ -1,5 +1,6 @@
 #include "mesoscan/cli/options.h"
 
+#include <cmath>
 #include <sstream>
 
 #include "mesoscan/util/error.h"
@@ -43,6 +44,16 @@ void AddRenderOptions(CLI::App* app, RenderOptions* o) {
                 "plane (built-in and height-map samples)");
   app->add_flag("--perfect-mirror", o->perfect_mirror,
                 "screen images: a lobe of width 0 (ignores --phong)");
+}
+
+double ParseDegrees(const std::string& text, const std::string& option) {
+  try {
+    std::size_t used = 0;
+    const double v = std::stod(text, &used);
+    if (used == text.size() && std::isfinite(v)) return v;
+  } catch (const std::exception&) {
+  }
+  throw InputError(option + ": '" + text + "' is neither auto nor degrees");
 }
 
 void AddRecoverOptions(CLI::App* app, RecoverOptions* o, RecoverFlags* f) {

@@ -22,6 +22,10 @@ CLI::App* AddSubcommand(CLI::App* app, const std::string& name,
 
 void AddRenderOptions(CLI::App* app, RenderOptions* o);
 
+// A number of degrees (the caller handles "auto"); throws InputError naming
+// `option` otherwise.
+double ParseDegrees(const std::string& text, const std::string& option);
+
 // Options of `recover`; `method` and `rule` are parsed by FinishRecoverOptions.
 struct RecoverFlags {
   std::string method = "auto";

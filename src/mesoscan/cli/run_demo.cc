@@ -43,6 +43,12 @@ int RunDemo(int argc, char** argv) {
          "--rig", rig,
          "two-screen (thesis fig. 5.1b-c) or camera-above-screen (5.1a)")
       ->capture_default_str();
+  std::string sample_tilt = "0";
+  app.add_option("--sample-tilt-deg", sample_tilt,
+                 "the sample's tilt toward the (left) screen, as `setup` "
+                 "takes it: auto centres the flat base's reflection on it; "
+                 "0 is the thesis's parallel sample")
+      ->capture_default_str();
   AddRenderOptions(&app, &sim.render);
   return RunParsed("demo", &app, argc, argv, [&] {
     const auto start = std::chrono::steady_clock::now();
@@ -52,10 +58,18 @@ int RunDemo(int argc, char** argv) {
     if (rig == "two-screen") {
       TwoScreenOptions two;
       ParseSize(size, "--size", &two.camera_width, &two.camera_height);
+      two.sample_tilt_deg =
+          sample_tilt == "auto"
+              ? CentringSampleTilt(two)
+              : ParseDegrees(sample_tilt, "--sample-tilt-deg");
       setup = MakeTwoScreenSetup(two);
     } else {
       CameraAboveScreenOptions above;
       ParseSize(size, "--size", &above.camera_width, &above.camera_height);
+      above.sample_tilt_deg =
+          sample_tilt == "auto"
+              ? CentringSampleTilt(above)
+              : ParseDegrees(sample_tilt, "--sample-tilt-deg");
       setup = MakeCameraAboveScreenSetup(above);
     }
     const ModelType model_type = ParseModelType(type);
@@ -122,6 +136,9 @@ int RunDemo(int argc, char** argv) {
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
             .count();
     std::printf("\n%s\n", table.c_str());
+    const SampleCoverage coverage = CoverageOfSample(r, &truth);
+    std::printf("sample coverage: %.1f %% of the sample's %ld pixels\n",
+                coverage.percent(), coverage.sample_pixels);
     std::printf(
         "inputs:   %s/ (pattern_*.png, manifest.json, setup.json, model.xml, "
         "truth/)\n",

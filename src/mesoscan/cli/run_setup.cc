@@ -4,24 +4,12 @@
 
 #include "mesoscan/cli/command.h"
 #include "mesoscan/cli/options.h"
+#include "mesoscan/evaluation/setup_figure.h"
 #include "mesoscan/geometry/default_setups.h"
 #include "mesoscan/geometry/tilt_range.h"
 #include "mesoscan/util/error.h"
 
 namespace mesoscan {
-namespace {
-
-double ParseDegrees(const std::string& text, const std::string& option) {
-  try {
-    std::size_t used = 0;
-    const double v = std::stod(text, &used);
-    if (used == text.size() && std::isfinite(v)) return v;
-  } catch (const std::exception&) {
-  }
-  throw InputError(option + ": '" + text + "' is neither auto nor degrees");
-}
-
-}  // namespace
 
 int RunSetup(int argc, char** argv) {
   CLI::App app("Write setup.json for a measured setup.", "mesoscan setup");
@@ -121,11 +109,15 @@ int RunSetup(int argc, char** argv) {
     }
     const TiltReport report = MeasurableTilts(setup, TiltRangeOptions(), path);
     WriteSetup(path, setup, &report);
+    const std::filesystem::path picture =
+        std::filesystem::path(path).replace_extension(".png");
+    WriteSetupFigure(picture, setup, report);
     std::printf("%s", FormatTiltReport(report).c_str());
     for (const std::string& w : report.warnings)
       std::fprintf(stderr, "setup: warning: %s\n", w.c_str());
-    std::printf("sample tilt %.1f deg; wrote %s\n",
-                *above ? a.sample_tilt_deg : o.sample_tilt_deg, path.c_str());
+    std::printf("sample tilt %.1f deg; wrote %s and %s\n",
+                *above ? a.sample_tilt_deg : o.sample_tilt_deg, path.c_str(),
+                picture.string().c_str());
     return 0;
   });
 }

@@ -1,4 +1,5 @@
 add_library(mesoscan_evaluation metrics.cc experiments.cc visualize.cc
+  setup_figure.cc
   model_comparison.cc
   calibration_experiments.cc)
 target_link_libraries(mesoscan_evaluation

@@ -11,6 +11,7 @@
 #include "mesoscan/python/arrays.h"
 #include "mesoscan/python/bindings.h"
 #include "mesoscan/recovery/capture_recovery.h"
+#include "mesoscan/recovery/merge_views.h"
 #include "mesoscan/surface/integrate.h"
 #include "mesoscan/surface/mesh.h"
 #include "mesoscan/surface/relight.h"
@@ -181,6 +182,46 @@ void BindRecovery(py::module_& m) {
       },
       py::arg("setup"), py::arg("model"), py::arg("patterns"), py::arg("black"),
       py::arg("white"), py::arg("mask"), py::arg("options"));
+
+  // Several views merged.
+  py::class_<MergedViews, std::shared_ptr<MergedViews>> merged(
+      m, "MergedViews",
+      "Views of one sample merged: per pixel the best-lit decode.");
+  merged
+      .def_property_readonly(
+          "recovery",
+          [](const std::shared_ptr<MergedViews>& v) {
+            // Shares the merge's ownership: its arrays stay views.
+            return std::shared_ptr<Recovery>(v, &v->merged);
+          },
+          "the merge as a Recovery")
+      .def_readonly("count", &MergedViews::count,
+                    "per view: its pixels with a normal")
+      .def_readonly("won", &MergedViews::won,
+                    "per view: the pixels it gave the merge")
+      .def_readonly("merged_count", &MergedViews::merged_count)
+      .def(
+          "write",
+          [](const MergedViews& v, const fs::path& dir) {
+            py::gil_scoped_release release;
+            WriteMergedViews(dir, v);
+          },
+          py::arg("dir"), "Writes what `mesoscan merge` writes.");
+  merged.def_property_readonly(
+      "view",
+      [](const py::object& self) {
+        return View<uint8_t>(self.cast<const MergedViews&>().view, 1, self);
+      },
+      "H x W uint8: index + 1 of the view each normal came from (0: none)");
+  m.def(
+      "_merge_captures",
+      [](const std::vector<fs::path>& captures, const RecoverOptions& options) {
+        options.Check();
+        py::gil_scoped_release release;
+        return std::make_shared<MergedViews>(
+            MergeCaptures(captures, options, MergeOptions()));
+      },
+      py::arg("captures"), py::arg("options"));
 
   // Evaluation.
   m.def(

@@ -496,40 +496,43 @@ void LinearisePhotos(const DisplayResponse& response, const std::string& where,
 }
 
 void WriteRecovery(const fs::path& dir, const Recovery& r) {
-  WriteFolderAtomically(dir, [&](const fs::path& out_dir) {
-    WriteNormalsNpy(out_dir / "normals.npy", r.normals);
-    WriteNormalsPng(out_dir / "normals.png", r.normals,
-                    r.setup.SampleFromCamera().cast<float>());
-    if (r.diffuse.empty()) {
-      WriteMaskPng(out_dir / "mask.png", r.normals);
-    } else {
-      Plane<uint8_t> mask(r.normals.width(), r.normals.height(), 0);
-      for (std::size_t i = 0; i < mask.size(); ++i)
-        if (HasNormal(r.normals.data()[i]))
-          mask.data()[i] = r.diffuse.data()[i] ? 128 : 255;
-      WriteGray8(out_dir / "mask.png", mask);
-    }
-    Plane<uint8_t> c(r.normals.width(), r.normals.height());
-    for (std::size_t i = 0; i < c.size(); ++i)
-      c.data()[i] =
-          r.confidence.empty()
-              ? (HasNormal(r.normals.data()[i]) ? 255 : 0)
-              : static_cast<uint8_t>(std::lround(
-                    255 * std::clamp(r.confidence.data()[i], 0.f, 1.f)));
-    WriteGray8(out_dir / "confidence.png", c);
-    if (!r.gloss.empty())
-      WriteNpy(out_dir / "gloss.npy",
-               {std::size_t(r.gloss.height()), std::size_t(r.gloss.width())},
-               r.gloss.data());
-    const std::size_t h = r.normals.height(), w = r.normals.width();
-    const std::vector<float> slopes = SlopesInSampleFrame(r.setup, r.normals);
-    WriteNpy(out_dir / "slopes.npy", {h, w, 2}, slopes.data());
-    if (!r.screen_points.point.empty()) {
-      WriteNpy(out_dir / "screen_points.npy", {h, w, 3},
-               r.screen_points.point.data()->data());
-      WriteGray8(out_dir / "screen_index.png", r.screen_points.screen);
-    }
-  });
+  WriteFolderAtomically(
+      dir, [&](const fs::path& stage) { WriteRecoveryFiles(stage, r); });
+}
+
+void WriteRecoveryFiles(const fs::path& out_dir, const Recovery& r) {
+  WriteNormalsNpy(out_dir / "normals.npy", r.normals);
+  WriteNormalsPng(out_dir / "normals.png", r.normals,
+                  r.setup.SampleFromCamera().cast<float>());
+  if (r.diffuse.empty()) {
+    WriteMaskPng(out_dir / "mask.png", r.normals);
+  } else {
+    Plane<uint8_t> mask(r.normals.width(), r.normals.height(), 0);
+    for (std::size_t i = 0; i < mask.size(); ++i)
+      if (HasNormal(r.normals.data()[i]))
+        mask.data()[i] = r.diffuse.data()[i] ? 128 : 255;
+    WriteGray8(out_dir / "mask.png", mask);
+  }
+  Plane<uint8_t> c(r.normals.width(), r.normals.height());
+  for (std::size_t i = 0; i < c.size(); ++i)
+    c.data()[i] =
+        r.confidence.empty()
+            ? (HasNormal(r.normals.data()[i]) ? 255 : 0)
+            : static_cast<uint8_t>(std::lround(
+                  255 * std::clamp(r.confidence.data()[i], 0.f, 1.f)));
+  WriteGray8(out_dir / "confidence.png", c);
+  if (!r.gloss.empty())
+    WriteNpy(out_dir / "gloss.npy",
+             {std::size_t(r.gloss.height()), std::size_t(r.gloss.width())},
+             r.gloss.data());
+  const std::size_t h = r.normals.height(), w = r.normals.width();
+  const std::vector<float> slopes = SlopesInSampleFrame(r.setup, r.normals);
+  WriteNpy(out_dir / "slopes.npy", {h, w, 2}, slopes.data());
+  if (!r.screen_points.point.empty()) {
+    WriteNpy(out_dir / "screen_points.npy", {h, w, 3},
+             r.screen_points.point.data()->data());
+    WriteGray8(out_dir / "screen_index.png", r.screen_points.screen);
+  }
 }
 
 }  // namespace mesoscan

@@ -150,5 +150,8 @@ SampleCoverage CoverageOfSample(const Recovery& recovery,
 // into `out_dir`, all or none: staged beside it, then moved in.
 void WriteRecovery(const std::filesystem::path& out_dir,
                    const Recovery& recovery);
+// The same files written straight into an existing folder (a stage).
+void WriteRecoveryFiles(const std::filesystem::path& dir,
+                        const Recovery& recovery);
 
 }  // namespace mesoscan
