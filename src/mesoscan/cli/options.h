@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "mesoscan/acquisition/rig.h"
+#include "mesoscan/geometry/default_setups.h"
 #include "mesoscan/recovery/capture_recovery.h"
 #include "mesoscan/simulation/renderer.h"
 
@@ -22,9 +23,16 @@ CLI::App* AddSubcommand(CLI::App* app, const std::string& name,
 
 void AddRenderOptions(CLI::App* app, RenderOptions* o);
 
-// A number of degrees (the caller handles "auto"); throws InputError naming
-// `option` otherwise.
+// A number of degrees; throws InputError naming `option` otherwise.
 double ParseDegrees(const std::string& text, const std::string& option);
+
+// --sample-tilt-deg of a setup form's options: "auto" (CentringSampleTilt)
+// or degrees.
+template <typename SetupOptions>
+double SampleTiltOf(const std::string& text, const SetupOptions& options) {
+  return text == "auto" ? CentringSampleTilt(options)
+                        : ParseDegrees(text, "--sample-tilt-deg");
+}
 
 // Options of `recover`; `method` and `rule` are parsed by FinishRecoverOptions.
 struct RecoverFlags {

@@ -58,18 +58,12 @@ int RunDemo(int argc, char** argv) {
     if (rig == "two-screen") {
       TwoScreenOptions two;
       ParseSize(size, "--size", &two.camera_width, &two.camera_height);
-      two.sample_tilt_deg =
-          sample_tilt == "auto"
-              ? CentringSampleTilt(two)
-              : ParseDegrees(sample_tilt, "--sample-tilt-deg");
+      two.sample_tilt_deg = SampleTiltOf(sample_tilt, two);
       setup = MakeTwoScreenSetup(two);
     } else {
       CameraAboveScreenOptions above;
       ParseSize(size, "--size", &above.camera_width, &above.camera_height);
-      above.sample_tilt_deg =
-          sample_tilt == "auto"
-              ? CentringSampleTilt(above)
-              : ParseDegrees(sample_tilt, "--sample-tilt-deg");
+      above.sample_tilt_deg = SampleTiltOf(sample_tilt, above);
       setup = MakeCameraAboveScreenSetup(above);
     }
     const ModelType model_type = ParseModelType(type);

@@ -45,7 +45,7 @@ int RunSetup(int argc, char** argv) {
                   "the left screen's middle; 0: the thesis's parallel sample")
       ->capture_default_str();
   two->add_option("--camera-pitch-deg", o.camera_pitch_deg,
-                  "the camera turned toward the right screen")
+                  "the camera turned toward the left screen")
       ->capture_default_str();
   CLI::App* above = app.add_subcommand(
       "camera-above-screen",
@@ -93,17 +93,13 @@ int RunSetup(int argc, char** argv) {
       ParseSize(a_camera, "--camera-px", &a.camera_width, &a.camera_height);
       ParseSize(a_screen, "--screen-px", &a.screen_width_px,
                 &a.screen_height_px);
-      a.sample_tilt_deg = above_tilt == "auto"
-                              ? CentringSampleTilt(a)
-                              : ParseDegrees(above_tilt, "--sample-tilt-deg");
+      a.sample_tilt_deg = SampleTiltOf(above_tilt, a);
       setup = MakeCameraAboveScreenSetup(a);
       path = a_out;
     } else {
       ParseSize(camera, "--camera-px", &o.camera_width, &o.camera_height);
       ParseSize(screen, "--screen-px", &o.screen_width_px, &o.screen_height_px);
-      o.sample_tilt_deg = two_tilt == "auto"
-                              ? CentringSampleTilt(o)
-                              : ParseDegrees(two_tilt, "--sample-tilt-deg");
+      o.sample_tilt_deg = SampleTiltOf(two_tilt, o);
       setup = MakeTwoScreenSetup(o);
       path = out;
     }

@@ -54,7 +54,7 @@ Setup MakeTwoScreenSetup(const TwoScreenOptions& o) {
         Eigen::Vector3d(x0, -h / 2, o.screen_offset_mm);
     setup.screens.push_back(s);
   }
-  // The camera turned toward the right screen (-x) looks at the point its
+  // The camera turned toward the left screen (+x) looks at the point its
   // axis meets at distance_mm; the world frame is the screens'.
   const double pitch = o.camera_pitch_deg * M_PI / 180;
   const Eigen::Matrix3d world_from_camera =
@@ -142,8 +142,8 @@ Setup MakeCameraAboveScreenSetup(const CameraAboveScreenOptions& o) {
 namespace {
 
 // Bisection on tilt in [0, 60] deg for the base plane's reflection at the
-// sample point to reach `target` along `axis` of the screen frame (a
-// monotonic function of the tilt for these setups).
+// sample point to reach the first screen's middle along `axis` of its frame
+// (a monotonic function of the tilt for these setups).
 template <typename Options>
 double Centre(Options o, int axis, const std::string& where) {
   auto offset = [&](double tilt_deg) {

@@ -26,9 +26,9 @@ struct TwoScreenOptions {
   // sample, whose flat base reflects the gap (CentringSampleTilt centres it
   // on the left screen).
   double sample_tilt_deg = 0;
-  // The camera turned about its y axis toward the right screen by this much,
-  // looking at the sample point where its axis meets the screens' parallel
-  // plane at distance_mm.
+  // The camera turned about its y axis toward the left screen (+x) by this
+  // much, looking at the sample point where its axis meets the screens'
+  // parallel plane at distance_mm.
   double camera_pitch_deg = 0;
   void Check() const;
 };

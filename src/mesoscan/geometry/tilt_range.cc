@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <limits>
 
+#include "mesoscan/geometry/polygon.h"
 #include "mesoscan/util/error.h"
 
 namespace mesoscan {
@@ -22,19 +23,6 @@ double SegmentDistance(const Eigen::Vector2d& p, const Eigen::Vector2d& a,
           ? std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0)
           : 0.0;
   return (a + t * ab - p).norm();
-}
-
-// Even-odd rule.
-bool Inside(const std::vector<Eigen::Vector2d>& poly,
-            const Eigen::Vector2d& p) {
-  bool in = false;
-  for (std::size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++)
-    if ((poly[i].y() > p.y()) != (poly[j].y() > p.y()) &&
-        p.x() < (poly[j].x() - poly[i].x()) * (p.y() - poly[i].y()) /
-                        (poly[j].y() - poly[i].y()) +
-                    poly[i].x())
-      in = !in;
-  return in;
 }
 
 // The sample-frame normal that reflects the camera (at the origin) at `p`
@@ -66,7 +54,7 @@ void TiltRangeOptions::Check() const {
 }
 
 bool InsideTiltRegion(const TiltRegion& region, const Eigen::Vector2d& tilt) {
-  return Inside(region.outline, tilt);
+  return InsidePolygon(region.outline, tilt);
 }
 
 bool ReflectsAScreen(const Setup& setup, const Eigen::Vector3d& p,
@@ -139,7 +127,8 @@ TiltReport MeasurableTilts(const Setup& setup, const TiltRangeOptions& options,
             SegmentDistance(zero, region.outline[i],
                             region.outline[(i + 1) % region.outline.size()]));
       }
-      region.base_margin_deg = Inside(region.outline, zero) ? margin : -margin;
+      region.base_margin_deg =
+          InsidePolygon(region.outline, zero) ? margin : -margin;
       at.base_margin_deg = std::max(at.base_margin_deg, region.base_margin_deg);
       at.screens.push_back(std::move(region));
     }

@@ -37,6 +37,13 @@ void PlaneLayout(const Plane<T>& plane, int channels,
   }
 }
 
+// `a` with numpy's writeable flag cleared: views of a shared result.
+inline py::array ReadOnly(py::array a) {
+  py::detail::array_proxy(a.ptr())->flags &=
+      ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
+  return a;
+}
+
 // A read-only numpy view of `plane`, kept alive by `owner` (the Python object
 // that holds it). None for an empty plane.
 template <typename Scalar, typename T>
@@ -46,9 +53,7 @@ py::object View(const Plane<T>& plane, int channels, const py::object& owner) {
   PlaneLayout<Scalar>(plane, channels, &shape, &strides);
   py::array a(py::dtype::of<Scalar>(), shape, strides,
               reinterpret_cast<const Scalar*>(plane.data()), owner);
-  py::detail::array_proxy(a.ptr())->flags &=
-      ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
-  return a;
+  return ReadOnly(a);
 }
 
 // Read-only views of each plane, as a list.
@@ -83,9 +88,7 @@ py::array RowsView(const std::vector<Eigen::Matrix<Scalar, 3, 1>>& rows,
               {static_cast<py::ssize_t>(3 * sizeof(Scalar)),
                static_cast<py::ssize_t>(sizeof(Scalar))},
               reinterpret_cast<const Scalar*>(rows.data()), owner);
-  py::detail::array_proxy(a.ptr())->flags &=
-      ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
-  return a;
+  return ReadOnly(a);
 }
 
 // A writeable numpy array that owns `plane` (moved, not copied). None for an

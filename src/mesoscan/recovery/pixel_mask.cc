@@ -5,6 +5,7 @@
 #include <opencv2/imgproc.hpp>
 #include <vector>
 
+#include "mesoscan/geometry/polygon.h"
 #include "mesoscan/util/error.h"
 
 namespace mesoscan {
@@ -58,19 +59,9 @@ Plane<uint8_t> PixelMask(PlaneView<const float> level, double noise,
 Plane<uint8_t> PolygonMask(const std::vector<Eigen::Vector2d>& polygon,
                            int width, int height) {
   Plane<uint8_t> out(width, height, 0);
-  const std::size_t n = polygon.size();
   for (int y = 0; y < height; ++y)
-    for (int x = 0; x < width; ++x) {
-      bool inside = false;
-      for (std::size_t i = 0, j = n - 1; i < n; j = i++) {
-        const Eigen::Vector2d& a = polygon[i];
-        const Eigen::Vector2d& b = polygon[j];
-        if ((a.y() > y) != (b.y() > y) &&
-            x < (b.x() - a.x()) * (y - a.y()) / (b.y() - a.y()) + a.x())
-          inside = !inside;
-      }
-      out(x, y) = inside ? 255 : 0;
-    }
+    for (int x = 0; x < width; ++x)
+      out(x, y) = InsidePolygon(polygon, Eigen::Vector2d(x, y)) ? 255 : 0;
   return out;
 }
 

@@ -376,19 +376,17 @@ std::vector<uint32_t> DesktopStarts(const Setup& setup) {
 
 }  // namespace
 
-void Renderer::CheckScreenImages(
-    const std::vector<std::vector<Plane<uint8_t>>>& images) const {
-  for (const auto& per_screen : images) {
-    MESO_CHECK(per_screen.size() == setup_.screens.size());
-    for (std::size_t s = 0; s < per_screen.size(); ++s)
-      MESO_CHECK(per_screen[s].width() == setup_.screens[s].width_px &&
-                 per_screen[s].height() == setup_.screens[s].height_px);
-  }
+void Renderer::CheckScreenImage(
+    const std::vector<Plane<uint8_t>>& per_screen) const {
+  MESO_CHECK(per_screen.size() == setup_.screens.size());
+  for (std::size_t s = 0; s < per_screen.size(); ++s)
+    MESO_CHECK(per_screen[s].width() == setup_.screens[s].width_px &&
+               per_screen[s].height() == setup_.screens[s].height_px);
 }
 
 std::vector<Plane<float>> Renderer::RenderScreenImages(
     const std::vector<std::vector<Plane<uint8_t>>>& images) const {
-  CheckScreenImages(images);
+  for (const auto& per_screen : images) CheckScreenImage(per_screen);
   const int m = static_cast<int>(images.size());
   const std::array<float, 256> lut = EmissionTable();
   std::vector<Plane<float>> out;
@@ -409,6 +407,7 @@ void Renderer::AddScreenDiffuseAndAmbient(
     const std::vector<std::vector<Plane<uint8_t>>>& images,
     const std::array<float, 256>& lut, std::vector<Plane<float>>* out) const {
   if (options_.diffuse_albedo > 0) {
+    MESO_CHECK(images.size() == out->size());
     // Screen cells as small emitters with their average emission.
     std::vector<std::array<int, 5>> extents;
     const Emitters cells =
@@ -463,9 +462,7 @@ float Renderer::DefaultSampleWeight() const {
 Plane<float> Renderer::RenderCachedScreenImage(
     const ScreenSampleCache& cache,
     const std::vector<Plane<uint8_t>>& per_screen) const {
-  std::vector<std::vector<Plane<uint8_t>>> images(1);
-  for (const Plane<uint8_t>& p : per_screen) images[0].push_back(p.Clone());
-  CheckScreenImages(images);
+  CheckScreenImage(per_screen);
   MESO_CHECK(cache.width == width_ &&
              static_cast<int>(cache.rows.size()) == height_);
   const std::array<float, 256> lut = EmissionTable();
@@ -486,6 +483,12 @@ Plane<float> Renderer::RenderCachedScreenImage(
       }
     }
   });
+  // Only the diffuse term reads the images, as a set of one.
+  std::vector<std::vector<Plane<uint8_t>>> images;
+  if (options_.diffuse_albedo > 0) {
+    images.emplace_back();
+    for (const Plane<uint8_t>& p : per_screen) images[0].push_back(p.Clone());
+  }
   AddScreenDiffuseAndAmbient(images, lut, &out);
   return std::move(out[0]);
 }

@@ -142,8 +142,9 @@ class Renderer {
   template <typename PixelFn>
   void TraceScreenSamples(PixelFn&& fn) const;
   float DefaultSampleWeight() const;
-  void CheckScreenImages(
-      const std::vector<std::vector<Plane<uint8_t>>>& images) const;
+  void CheckScreenImage(const std::vector<Plane<uint8_t>>& per_screen) const;
+  // The diffuse light of `images` (read only with a diffuse albedo) and the
+  // ambient light, added to `out`.
   void AddScreenDiffuseAndAmbient(
       const std::vector<std::vector<Plane<uint8_t>>>& images,
       const std::array<float, 256>& lut, std::vector<Plane<float>>* out) const;

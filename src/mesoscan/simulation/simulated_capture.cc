@@ -29,6 +29,11 @@ void WriteCaptureImage(const fs::path& path, const Plane<uint16_t>& image,
   WriteGray8(path, eight);
 }
 
+// A SINGLE model's patterns are the single-source images.
+bool RendersSingleSources(const Model& model, const SimulateOptions& options) {
+  return options.single_sources || model.type == ModelType::kSingle;
+}
+
 std::string Numbered(const char* stem, int i) {
   char name[64];
   std::snprintf(name, sizeof(name), "%s_%04d.png", stem, i);
@@ -55,17 +60,13 @@ SimulatedTruth RenderSimulatedCapture(const Setup& setup, const Model& model,
   model.Check();
   setup.Check();
   const bool screen_images = options.screen_images || model.IsPhaseShift();
-  Require(!screen_images ||
-              !(options.single_sources || model.type == ModelType::kSingle),
-          "simulate",
+  const bool single = RendersSingleSources(model, options);
+  Require(!screen_images || !single, "simulate",
           "screen images are for pattern models, not single lights");
   const std::optional<LightGrid> grid = LightGridOf(model, setup);
   const Renderer renderer = grid
                                 ? Renderer(setup, *grid, sample, options.render)
                                 : Renderer(setup, sample, options.render);
-  // A SINGLE model's patterns are the single-source images.
-  const bool single =
-      options.single_sources || model.type == ModelType::kSingle;
   auto emit = [&](SimulatedFrame frame, int index, const Plane<float>& radiance,
                   double exposure, uint64_t noise_index) {
     sink(frame, index, renderer.Expose(radiance, exposure, noise_index));
@@ -143,7 +144,7 @@ int WriteSimulatedCapture(const fs::path& dir, const Setup& setup,
   WriteSetup(manifest.setup, setup);
   WriteModel(manifest.model, model);
   const int bits = options.render.bit_depth;
-  int count = 0;
+  const bool single = RendersSingleSources(model, options);
   const SimulatedTruth truth = RenderSimulatedCapture(
       setup, model, sample, options,
       [&](SimulatedFrame frame, int index, Plane<uint16_t> image) {
@@ -153,11 +154,8 @@ int WriteSimulatedCapture(const fs::path& dir, const Setup& setup,
         } else if (frame == SimulatedFrame::kWhite) {
           path = manifest.white = dir / "white.png";
         } else {
-          const bool single =
-              options.single_sources || model.type == ModelType::kSingle;
           path = dir / Numbered(single ? "light" : "pattern", index);
           manifest.images.push_back(path);
-          ++count;
         }
         WriteCaptureImage(path, image, bits);
       });
@@ -169,7 +167,7 @@ int WriteSimulatedCapture(const fs::path& dir, const Setup& setup,
                   setup.SampleFromCamera().cast<float>());
   WriteGray8(manifest.truth_sees_screen, truth.sees_screen);
   WriteCaptureManifest(dir, manifest);
-  return count;
+  return static_cast<int>(manifest.images.size());
 }
 
 }  // namespace mesoscan
