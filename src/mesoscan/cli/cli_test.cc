@@ -426,6 +426,27 @@ TEST(CliTest, DemoRunsSmallWithItsDefaultRelativeFolder) {
   EXPECT_TRUE(fs::exists(dir / "mesoscan-demo" / "result" / "height.npy"));
 }
 
+// Every rig runs; an unknown rig or an impossible tilt writes nothing.
+TEST(CliTest, DemoRigsAndBadRigs) {
+  const fs::path dir = FreshTempDir("cli_demo_rigs");
+  for (const std::string rig : {"monitor", "laptop", "two-screen"}) {
+    const std::string out = (dir / rig).string();
+    EXPECT_EQ(Mesoscan({"demo", "--out", out, "--size", "48x36", "--lights",
+                        "8", "--rig", rig}),
+              0)
+        << rig;
+    EXPECT_TRUE(fs::exists(dir / rig / "metrics.md")) << rig;
+  }
+  for (const auto& args : std::vector<std::vector<std::string>>{
+           {"--rig", "webcam"}, {"--sample-tilt-deg", "95"}}) {
+    std::vector<std::string> argv = {"demo", "--out", (dir / "bad").string(),
+                                     "--size", "48x36"};
+    argv.insert(argv.end(), args.begin(), args.end());
+    EXPECT_EQ(Mesoscan(argv), 1) << args[0];
+    EXPECT_FALSE(fs::exists(dir / "bad")) << args[0];
+  }
+}
+
 TEST(CliTest, CalibrateCameraMergesIntoSetup) {
   const fs::path data = fs::path(MESOSCAN_SHARED_DATA) / "circle-grid-640x512";
   if (!fs::exists(data)) GTEST_SKIP() << "no shared data";

@@ -22,15 +22,14 @@ namespace fs = std::filesystem;
 
 int RunDemo(int argc, char** argv) {
   CLI::App app(
-      "Simulate a scan of a built-in sample in the thesis's two-screen "
-      "setup, recover "
-      "its normal map, and report the accuracy against ground truth. No "
-      "hardware.",
+      "Simulate a scan of a built-in sample (a webcam above a desk monitor, "
+      "the thesis's two screens, or a laptop), recover its normal map, and "
+      "report the accuracy against ground truth. No hardware.",
       "mesoscan demo");
   std::string out = "mesoscan-demo", sample = "coin", size = "640x480",
               type = "CODEDILLUMINATION_GRAY_COMPLEMENTS";
   int lights = 64;
-  std::string rig = "two-screen";
+  std::string rig = "monitor";
   SimulateOptions sim;
   app.add_option("--out", out, "output folder")->capture_default_str();
   app.add_option("--sample", sample, "wall, bumps, coin or flat")
@@ -41,28 +40,39 @@ int RunDemo(int argc, char** argv) {
   app.add_option("--type", type, "model type")->capture_default_str();
   app.add_option(
          "--rig", rig,
-         "two-screen (thesis fig. 5.1b-c) or camera-above-screen (5.1a)")
+         "monitor: a webcam above a 27\" 2560x1440 monitor, the sample 150 mm "
+         "in front (setup camera-above-screen --screen-px 2560x1440 "
+         "--pitch-mm 0.2331 --distance-mm 150); laptop: setup "
+         "camera-above-screen's defaults (a 15.6\" panel at 250 mm); "
+         "two-screen: the thesis's two screens (fig. 5.1b-c)")
       ->capture_default_str();
-  std::string sample_tilt = "0";
+  std::string sample_tilt = "auto";
   app.add_option("--sample-tilt-deg", sample_tilt,
                  "the sample's tilt toward the (left) screen, as `setup` "
                  "takes it: auto centres the flat base's reflection on it; "
-                 "0 is the thesis's parallel sample")
+                 "0 is the thesis's parallel sample (with --rig two-screen, "
+                 "the thesis's tables)")
       ->capture_default_str();
   AddRenderOptions(&app, &sim.render);
   return RunParsed("demo", &app, argc, argv, [&] {
     const auto start = std::chrono::steady_clock::now();
-    Require(rig == "two-screen" || rig == "camera-above-screen", "--rig",
-            "'" + rig + "': use two-screen or camera-above-screen");
+    Require(rig == "monitor" || rig == "laptop" || rig == "two-screen", "--rig",
+            "'" + rig + "': use monitor, laptop or two-screen");
+    int width = 0, height = 0;
+    ParseSize(size, "--size", &width, &height);
     Setup setup;
     if (rig == "two-screen") {
       TwoScreenOptions two;
-      ParseSize(size, "--size", &two.camera_width, &two.camera_height);
+      two.camera_width = width;
+      two.camera_height = height;
       two.sample_tilt_deg = SampleTiltOf(sample_tilt, two);
       setup = MakeTwoScreenSetup(two);
     } else {
-      CameraAboveScreenOptions above;
-      ParseSize(size, "--size", &above.camera_width, &above.camera_height);
+      CameraAboveScreenOptions above = rig == "monitor"
+                                           ? DeskMonitorOptions(width, height)
+                                           : CameraAboveScreenOptions();
+      above.camera_width = width;
+      above.camera_height = height;
       above.sample_tilt_deg = SampleTiltOf(sample_tilt, above);
       setup = MakeCameraAboveScreenSetup(above);
     }

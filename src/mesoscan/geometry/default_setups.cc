@@ -186,4 +186,17 @@ double CentringSampleTilt(const CameraAboveScreenOptions& options) {
   return Centre(options, 1, "camera-above-screen setup");
 }
 
+CameraAboveScreenOptions DeskMonitorOptions(int camera_width,
+                                            int camera_height) {
+  CameraAboveScreenOptions o;
+  o.camera_width = camera_width;
+  o.camera_height = camera_height;
+  o.screen_width_px = 2560;
+  o.screen_height_px = 1440;
+  o.pixel_pitch_mm = 0.2331;
+  o.distance_mm = 150;
+  o.sample_tilt_deg = CentringSampleTilt(o);
+  return o;
+}
+
 }  // namespace mesoscan

@@ -64,6 +64,14 @@ struct CameraAboveScreenOptions {
 
 Setup MakeCameraAboveScreenSetup(const CameraAboveScreenOptions& options);
 
+// A webcam on top of a 27" 2560x1440 desk monitor (0.2331 mm pitch), the
+// sample 150 mm in front of the screen and tilted toward it by
+// CentringSampleTilt: the screen spans about +-25 degrees of surface tilt
+// around the base plane, enough for a coin's relief (the laptop defaults
+// span about +-10).
+CameraAboveScreenOptions DeskMonitorOptions(int camera_width,
+                                            int camera_height);
+
 // The sample tilt (deg) that puts the base plane's mirror reflection, seen
 // at the sample centre, on the middle of the (left) screen, found by
 // bisection on the setup the options make; throws InputError when no tilt

@@ -945,3 +945,63 @@ TEST(SampleCoverageTest, CountsTheSamplesPixelsByTruthMaskOrImage) {
 
 }  // namespace
 }  // namespace mesoscan
+
+namespace mesoscan {
+namespace {
+
+struct RigCoverage {
+  double share = 0;     // of the coin's pixels, with a normal
+  double mean_deg = 0;  // over those
+};
+
+// The demo's scan (coin, Gray code + complements 64 x 64, the renderer's
+// defaults) at 160 x 120 in `setup`, recovered with the defaults.
+RigCoverage CoinCoverage(const std::string& name, const Setup& setup) {
+  const fs::path dir = FreshTempDir(name);
+  WriteSimulatedCapture(dir, setup,
+                        CreateModel(ModelType::kGrayComplements, 64, 64),
+                        *MakeBuiltInSample("coin"), SimulateOptions());
+  const Recovery r = RecoverCapture(dir, RecoverOptions());
+  const NormalMap truth = ReadNormalsNpy(dir / "truth" / "normals.npy");
+  RigCoverage c;
+  c.share = CoverageOfSample(r, &truth).percent() / 100;
+  long count = 0;
+  c.mean_deg = MeanDegrees(r.normals, truth, &count);
+  return c;
+}
+
+// The demo's rig, a webcam above a 27" monitor with the sample tilted to
+// centre the base plane's reflection, gives 90 % of the coin a normal
+// (94 %); without the tilt (90 %: the flat base's reflection falls near the
+// camera, at the screen's top edge), with the laptop's smaller panel (76 %)
+// or in the thesis's parallel two-screen setup (52 %) it does not. The mean
+// error (0.66 degrees at 160 to 640 pixels wide) is the Phong-200 lobe's: it
+// spans more than a light, so the finest bits are ambiguous; 0.75 bounds it.
+TEST(SampleCoverageTest, TheDeskMonitorRigCoversNinetyPercentOfTheCoin) {
+  CameraAboveScreenOptions monitor = DeskMonitorOptions(160, 120);
+  EXPECT_GT(monitor.sample_tilt_deg, 5);
+  const RigCoverage tilted =
+      CoinCoverage("coverage_monitor", MakeCameraAboveScreenSetup(monitor));
+  EXPECT_GE(tilted.share, 0.90);
+  EXPECT_LE(tilted.mean_deg, 0.75);
+  monitor.sample_tilt_deg = 0;
+  EXPECT_LT(
+      CoinCoverage("coverage_monitor_flat", MakeCameraAboveScreenSetup(monitor))
+          .share,
+      0.91);
+  CameraAboveScreenOptions laptop;
+  laptop.camera_width = 160;
+  laptop.camera_height = 120;
+  laptop.sample_tilt_deg = CentringSampleTilt(laptop);
+  EXPECT_LT(
+      CoinCoverage("coverage_laptop", MakeCameraAboveScreenSetup(laptop)).share,
+      0.85);
+  TwoScreenOptions thesis;
+  thesis.camera_width = 160;
+  thesis.camera_height = 120;
+  EXPECT_LT(CoinCoverage("coverage_thesis", MakeTwoScreenSetup(thesis)).share,
+            0.6);
+}
+
+}  // namespace
+}  // namespace mesoscan
