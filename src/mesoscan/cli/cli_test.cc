@@ -604,8 +604,9 @@ TEST(CliTest, SetupReportsTheMeasurableTilts) {
   EXPECT_FALSE(fs::exists(dir / "bad.json"));
 }
 
-// `merge` recovers two views and writes recover's files plus view.png;
-// views of another camera are refused, writing nothing.
+// `merge` recovers two views and writes recover's files plus view.png; a
+// view of the sample tilted otherwise is registered; views of another
+// camera are refused, writing nothing.
 TEST(CliTest, MergeTwoViews) {
   const fs::path dir = FreshTempDir("cli_merge");
   const std::string d = dir.string();
@@ -642,7 +643,17 @@ TEST(CliTest, MergeTwoViews) {
   ASSERT_EQ(Mesoscan({"simulate", "--setup", d + "/s15.json", "--model",
                       d + "/m.xml", "--out", d + "/c", "--sample", "coin"}),
             0);
-  EXPECT_NE(Mesoscan({"merge", "--captures", d + "/a", d + "/c", "--out",
+  EXPECT_EQ(Mesoscan({"merge", "--captures", d + "/a", d + "/c", "--out",
+                      d + "/tilted"}),
+            0);
+  EXPECT_TRUE(fs::exists(dir / "tilted" / "view.png"));
+  ASSERT_EQ(Mesoscan({"setup", "two-screen", "--out", d + "/small.json",
+                      "--camera-px", "40x30"}),
+            0);
+  ASSERT_EQ(Mesoscan({"simulate", "--setup", d + "/small.json", "--model",
+                      d + "/m.xml", "--out", d + "/e", "--sample", "coin"}),
+            0);
+  EXPECT_NE(Mesoscan({"merge", "--captures", d + "/a", d + "/e", "--out",
                       d + "/refused"}),
             0);
   EXPECT_FALSE(fs::exists(dir / "refused"));

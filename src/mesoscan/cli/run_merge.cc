@@ -9,9 +9,10 @@ namespace mesoscan {
 
 int RunMerge(int argc, char** argv) {
   CLI::App app(
-      "Recover two or more captures of the same sample, taken with the "
-      "camera fixed to the sample and the screens in different places, and "
-      "merge them: per pixel the best-lit decode.",
+      "Recover two or more captures of the same sample, taken with the same "
+      "camera, the screens in different places or the sample tilted (each "
+      "setup.json's sample plane), and merge them into the first view's "
+      "pixels: per pixel the best-lit decode.",
       "mesoscan merge");
   std::vector<std::string> captures;
   std::string out;

@@ -4,6 +4,7 @@
 
 #include "mesoscan/io/capture_manifest.h"
 #include "mesoscan/io/image_io.h"
+#include "mesoscan/recovery/normals.h"
 #include "mesoscan/util/check.h"
 #include "mesoscan/util/error.h"
 #include "mesoscan/util/file.h"
@@ -13,10 +14,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// Throws InputError naming `view` when its camera or sample plane is not the
-// first view's: then its pixels see other surface points.
-void RequireSameView(const Setup& first, const Setup& other,
-                     const std::string& view, double tol) {
+// Throws InputError naming `view` when its camera is not the first view's.
+void RequireSameCamera(const Setup& first, const Setup& other,
+                       const std::string& view, double tol) {
   const Camera& a = first.camera;
   const Camera& b = other.camera;
   Require(a.width == b.width && a.height == b.height, view,
@@ -29,13 +29,12 @@ void RequireSameView(const Setup& first, const Setup& other,
   Require(same, view,
           "its camera's intrinsics differ from the first view's: the views "
           "must be taken with the same camera and lens setting");
-  const double scale = std::max(1.0, first.sample.point.norm());
-  Require((first.sample.point - other.sample.point).norm() <= tol * scale &&
-              (first.sample.normal - other.sample.normal).norm() <= tol,
-          view,
-          "its sample plane (camera frame) differs from the first view's: the "
-          "camera must stay fixed to the sample (move the screens, or tilt "
-          "the sample with its camera)");
+}
+
+bool SameSamplePlane(const Setup& a, const Setup& b, double tol) {
+  const double scale = std::max(1.0, a.sample.point.norm());
+  return (a.sample.point - b.sample.point).norm() <= tol * scale &&
+         (a.sample.normal - b.sample.normal).norm() <= tol;
 }
 
 // Highlight level of a capture: (white - black) / full scale, per pixel.
@@ -55,6 +54,40 @@ Plane<float> LevelOf(const fs::path& capture) {
 
 }  // namespace
 
+ViewRegistration RegisterView(const Setup& first, const Setup& other,
+                              const std::string& view, double tolerance) {
+  const double tol = tolerance;
+  ViewRegistration reg;
+  if (SameSamplePlane(first, other, tol)) return reg;
+  reg.identity = false;
+  const Eigen::Matrix3d other_from_first =
+      other.SampleFromCamera().transpose() * first.SampleFromCamera();
+  reg.first_from_other = other_from_first.transpose().cast<float>();
+  const int w = first.camera.width, h = first.camera.height;
+  const SurfacePoints points(first);
+  reg.source.assign(static_cast<std::size_t>(w) * h, -1);
+  long overlap = 0;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const Eigen::Vector3f p = points(x, y);
+      if (!p.allFinite()) continue;
+      const Eigen::Vector3d q =
+          other.sample.point +
+          other_from_first * (p.cast<double>() - first.sample.point);
+      if (q.z() <= 0) continue;
+      const Eigen::Vector2d uv = other.camera.Project(q);
+      const long u = std::lround(uv.x()), v = std::lround(uv.y());
+      if (u < 0 || v < 0 || u >= w || v >= h) continue;
+      reg.source[static_cast<std::size_t>(y) * w + x] =
+          static_cast<int>(v * w + u);
+      ++overlap;
+    }
+  Require(overlap > 0, view,
+          "its sample plane puts none of the first view's sample in its "
+          "image: the views must see the same sample");
+  return reg;
+}
+
 void MergeOptions::Check() const {
   Require(tolerance >= 0 && std::isfinite(tolerance), "merge",
           "tolerance must be >= 0");
@@ -66,12 +99,15 @@ MergedViews MergeViews(const std::vector<View>& views,
   Require(views.size() >= 2, "merge", "needs two or more views");
   const Recovery& first = views[0].recovery;
   const int w = first.normals.width(), h = first.normals.height();
+  std::vector<ViewRegistration> regs;
   for (const View& v : views) {
-    RequireSameView(first.setup, v.recovery.setup, v.name, options.tolerance);
+    RequireSameCamera(first.setup, v.recovery.setup, v.name, options.tolerance);
     MESO_CHECK(v.recovery.normals.width() == w &&
                v.recovery.normals.height() == h);
     MESO_CHECK(v.level.empty() ||
                (v.level.width() == w && v.level.height() == h));
+    regs.push_back(
+        RegisterView(first.setup, v.recovery.setup, v.name, options.tolerance));
   }
   MergedViews out;
   out.count.assign(views.size(), 0);
@@ -89,34 +125,42 @@ MergedViews MergeViews(const std::vector<View>& views,
   if (gloss) m.gloss = Plane<float>(w, h, NAN);
   for (std::size_t i = 0; i < m.normals.size(); ++i) {
     int best = -1;
+    long best_j = -1;
     float best_score = -1;
     for (std::size_t k = 0; k < views.size(); ++k) {
       const Recovery& r = views[k].recovery;
-      if (!HasNormal(r.normals.data()[i])) continue;
+      const long j =
+          regs[k].identity ? static_cast<long>(i) : regs[k].source[i];
+      if (j < 0 || !HasNormal(r.normals.data()[j])) continue;
       ++out.count[k];
       const float confidence =
-          r.confidence.empty() ? 1.f : r.confidence.data()[i];
+          r.confidence.empty() ? 1.f : r.confidence.data()[j];
       const float level =
-          views[k].level.empty() ? 1.f : views[k].level.data()[i];
+          views[k].level.empty() ? 1.f : views[k].level.data()[j];
       const float score = confidence * level;
       if (score > best_score) {
         best_score = score;
         best = static_cast<int>(k);
+        best_j = j;
       }
     }
     if (best < 0) continue;
     const Recovery& r = views[best].recovery;
+    const long j = best_j;
     ++out.won[best];
     ++out.merged_count;
     out.view.data()[i] = static_cast<uint8_t>(best + 1);
-    m.normals.data()[i] = r.normals.data()[i];
+    m.normals.data()[i] = regs[best].identity
+                              ? r.normals.data()[j]
+                              : Eigen::Vector3f(regs[best].first_from_other *
+                                                r.normals.data()[j]);
     m.confidence.data()[i] =
-        r.confidence.empty() ? 1.f : r.confidence.data()[i];
+        r.confidence.empty() ? 1.f : r.confidence.data()[j];
     if (!r.screen_points.point.empty()) {
-      m.screen_points.point.data()[i] = r.screen_points.point.data()[i];
-      m.screen_points.screen.data()[i] = r.screen_points.screen.data()[i];
+      m.screen_points.point.data()[i] = r.screen_points.point.data()[j];
+      m.screen_points.screen.data()[i] = r.screen_points.screen.data()[j];
     }
-    if (gloss && !r.gloss.empty()) m.gloss.data()[i] = r.gloss.data()[i];
+    if (gloss && !r.gloss.empty()) m.gloss.data()[i] = r.gloss.data()[j];
   }
   return out;
 }
@@ -135,8 +179,8 @@ MergedViews MergeCaptures(const std::vector<fs::path>& captures,
     v.recovery = RecoverCapture(c, recover);
     v.level = LevelOf(c);
     if (!views.empty())
-      RequireSameView(views[0].recovery.setup, v.recovery.setup, v.name,
-                      options.tolerance);
+      RequireSameCamera(views[0].recovery.setup, v.recovery.setup, v.name,
+                        options.tolerance);
     views.push_back(std::move(v));
   }
   return MergeViews(views, options);

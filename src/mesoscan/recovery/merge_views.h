@@ -1,9 +1,14 @@
 // Several views of one sample merged into one normal map: captures taken
-// with the screens in different places (moved, or the sample stage with
-// its camera tilted in front of them), each recovered on its own. Where
-// more than one view has a normal, the best-lit decode wins: the one with
-// the highest highlight level (white - black, as a share of full scale)
-// times its confidence.
+// with the same camera, the screens in different places or the sample
+// tilted or moved (each setup.json's sample plane), each recovered on its
+// own. Views whose sample plane differs from the first's are registered to
+// it through the sample frames: each setup's SampleFromCamera about its
+// sample point is the same material frame (exact for a tilt about the
+// camera's x or y axis, as `setup` makes it), and their normals
+// are turned back into the first view's frame. Where more than one view
+// has a normal, the best-lit decode wins: the one with the highest
+// highlight level (white - black, as a share of full scale) times its
+// confidence.
 #pragma once
 
 #include <filesystem>
@@ -23,22 +28,42 @@ struct View {
 };
 
 struct MergeOptions {
-  // Two views' camera intrinsics and sample planes must agree this closely
-  // (relative, and mm / radians) for their pixels to see the same points.
+  // Two views' camera intrinsics must agree this closely (relative) to be
+  // merged, and sample planes this closely (relative, and radians) to be
+  // taken as the same without registration.
   double tolerance = 1e-6;
   void Check() const;  // throws InputError
 };
 
 struct MergedViews {
-  Recovery merged;          // the first view's setup, the winners' values
+  Recovery merged;          // the first view's setup and pixels, the winners'
+                            // values
   Plane<uint8_t> view;      // per pixel: index + 1 of the winning view, 0: none
-  std::vector<long> count;  // per view: its pixels with a normal
+  std::vector<long> count;  // per view: the first view's pixels it has a
+                            // normal for
   std::vector<long> won;    // per view: the pixels it gave the merge
   long merged_count = 0;    // pixels with a normal in the merge
 };
 
-// Throws InputError naming the view for images of another size, or a
-// camera or sample plane that differs from the first view's.
+// Where each of the first view's pixels lies in another view of the same
+// camera: the sample frame (SampleFromCamera about the sample point) of
+// each setup is the same material frame, so a base-plane point of the
+// first view maps into the other view's camera frame; nearest pixel.
+struct ViewRegistration {
+  bool identity = true;  // the same sample plane: the same pixels
+  Eigen::Matrix3f first_from_other = Eigen::Matrix3f::Identity();
+  std::vector<int> source;  // per first-view pixel: the view's pixel, or -1
+};
+
+// Identity when the sample planes agree within `tolerance` (relative, and
+// radians); throws InputError naming `view` when none of the first view's
+// sample falls in the other view's image.
+ViewRegistration RegisterView(const Setup& first, const Setup& other,
+                              const std::string& view, double tolerance);
+
+// Throws InputError naming the view for a camera that differs from the
+// first view's, or a sample plane that shows none of the first view's
+// sample.
 MergedViews MergeViews(const std::vector<View>& views,
                        const MergeOptions& options);
 
