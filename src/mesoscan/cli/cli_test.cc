@@ -437,8 +437,11 @@ TEST(CliTest, DemoRigsAndBadRigs) {
         << rig;
     EXPECT_TRUE(fs::exists(dir / rig / "metrics.md")) << rig;
   }
-  for (const auto& args : std::vector<std::vector<std::string>>{
-           {"--rig", "webcam"}, {"--sample-tilt-deg", "95"}}) {
+  for (const auto& args :
+       std::vector<std::vector<std::string>>{{"--rig", "webcam"},
+                                             {"--sample-tilt-deg", "95"},
+                                             {"--lights", "many"},
+                                             {"--lights", "0"}}) {
     std::vector<std::string> argv = {"demo", "--out", (dir / "bad").string(),
                                      "--size", "48x36"};
     argv.insert(argv.end(), args.begin(), args.end());

@@ -28,14 +28,17 @@ int RunDemo(int argc, char** argv) {
       "mesoscan demo");
   std::string out = "mesoscan-demo", sample = "coin", size = "640x480",
               type = "CODEDILLUMINATION_GRAY_COMPLEMENTS";
-  int lights = 64;
+  std::string lights_text = "auto";
   std::string rig = "monitor";
   SimulateOptions sim;
   app.add_option("--out", out, "output folder")->capture_default_str();
   app.add_option("--sample", sample, "wall, bumps, coin or flat")
       ->capture_default_str();
   app.add_option("--size", size, "camera size")->capture_default_str();
-  app.add_option("--lights", lights, "lights per side (lights x lights in all)")
+  app.add_option("--lights", lights_text,
+                 "lights per side (lights x lights in all); auto: 96 on the "
+                 "monitor, whose screen spans twice the laptop's angle, 64 "
+                 "(the thesis's) on the others")
       ->capture_default_str();
   app.add_option("--type", type, "model type")->capture_default_str();
   app.add_option(
@@ -75,6 +78,17 @@ int RunDemo(int argc, char** argv) {
       above.camera_height = height;
       above.sample_tilt_deg = SampleTiltOf(sample_tilt, above);
       setup = MakeCameraAboveScreenSetup(above);
+    }
+    int lights = rig == "monitor" ? 96 : 64;
+    if (lights_text != "auto") {
+      std::size_t used = 0;
+      try {
+        lights = std::stoi(lights_text, &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      Require(used == lights_text.size() && lights > 0, "--lights",
+              "'" + lights_text + "' is neither auto nor a light count");
     }
     const ModelType model_type = ParseModelType(type);
     // PHASESHIFT: 3 periods x 4 steps per axis, coarsest over the desktop.

@@ -954,13 +954,14 @@ struct RigCoverage {
   double mean_deg = 0;  // over those
 };
 
-// The demo's scan (coin, Gray code + complements 64 x 64, the renderer's
-// defaults) at 160 x 120 in `setup`, recovered with the defaults.
-RigCoverage CoinCoverage(const std::string& name, const Setup& setup) {
+// The demo's scan (coin, Gray code + complements, `lights` per side, the
+// renderer's defaults) at 160 x 120 in `setup`, recovered with the defaults.
+RigCoverage CoinCoverage(const std::string& name, const Setup& setup,
+                         int lights = 64) {
   const fs::path dir = FreshTempDir(name);
-  WriteSimulatedCapture(dir, setup,
-                        CreateModel(ModelType::kGrayComplements, 64, 64),
-                        *MakeBuiltInSample("coin"), SimulateOptions());
+  WriteSimulatedCapture(
+      dir, setup, CreateModel(ModelType::kGrayComplements, lights, lights),
+      *MakeBuiltInSample("coin"), SimulateOptions());
   const Recovery r = RecoverCapture(dir, RecoverOptions());
   const NormalMap truth = ReadNormalsNpy(dir / "truth" / "normals.npy");
   RigCoverage c;
@@ -974,21 +975,21 @@ RigCoverage CoinCoverage(const std::string& name, const Setup& setup) {
 // centre the base plane's reflection, gives 90 % of the coin a normal
 // (94 %); without the tilt (90 %: the flat base's reflection falls near the
 // camera, at the screen's top edge), with the laptop's smaller panel (76 %)
-// or in the thesis's parallel two-screen setup (52 %) it does not. The mean
-// error (0.66 degrees at 160 to 640 pixels wide) is the Phong-200 lobe's: it
-// spans more than a light, so the finest bits are ambiguous; 0.75 bounds it.
+// or in the thesis's parallel two-screen setup (52 %) it does not. With the
+// demo's 96 lights per side the mean error is 0.49 degrees (160 x 120 to
+// 640 x 480), under the thesis rig's 0.61; 0.6 bounds it.
 TEST(SampleCoverageTest, TheDeskMonitorRigCoversNinetyPercentOfTheCoin) {
   CameraAboveScreenOptions monitor = DeskMonitorOptions(160, 120);
   EXPECT_GT(monitor.sample_tilt_deg, 5);
   const RigCoverage tilted =
-      CoinCoverage("coverage_monitor", MakeCameraAboveScreenSetup(monitor));
+      CoinCoverage("coverage_monitor", MakeCameraAboveScreenSetup(monitor), 96);
   EXPECT_GE(tilted.share, 0.90);
-  EXPECT_LE(tilted.mean_deg, 0.75);
+  EXPECT_LE(tilted.mean_deg, 0.6);
   monitor.sample_tilt_deg = 0;
-  EXPECT_LT(
-      CoinCoverage("coverage_monitor_flat", MakeCameraAboveScreenSetup(monitor))
-          .share,
-      0.91);
+  EXPECT_LT(CoinCoverage("coverage_monitor_flat",
+                         MakeCameraAboveScreenSetup(monitor), 96)
+                .share,
+            0.91);
   CameraAboveScreenOptions laptop;
   laptop.camera_width = 160;
   laptop.camera_height = 120;
