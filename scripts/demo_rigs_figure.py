@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
 """The README's demo-in-four-rigs figure: the recovered normals of the demo's
-coin (640 x 480, Gray code + complements, the demo's lights) in each rig, labelled with
-the share of the coin's pixels that got a normal, as `mesoscan demo` prints
-it. A development tool (Debian python3-opencv, python3-numpy), not run by
+coin (640 x 480, Gray code + complements, the demo's lights) in each rig,
+labelled with the share of the coin's pixels that got a normal, as
+`mesoscan demo` prints it. A development tool (Debian python3-opencv, python3-numpy), not run by
 the tests; about a minute.
 
 usage: scripts/demo_rigs_figure.py MESOSCAN WORK_DIR OUT_PNG
