@@ -41,6 +41,7 @@ constexpr int kMaxPeriods = 16;  // per axis (the model's limit)
 // the fades a Gaussian lobe gives each period relative to each coarser one.
 struct AxisPlan {
   std::vector<double> periods;
+  std::vector<double> inv_periods;  // 1 / periods
   std::vector<int> coarse_to_fine;
   double extent = 0;
   // fade[c * n + f] = GaussianFade(P_c, P_f).
@@ -48,7 +49,10 @@ struct AxisPlan {
   explicit AxisPlan(const PhaseAxisOnDesktop& axis)
       : periods(axis.periods), extent(axis.extent) {
     const int n = static_cast<int>(periods.size());
-    for (int f = 0; f < n; ++f) coarse_to_fine.push_back(f);
+    for (int f = 0; f < n; ++f) {
+      coarse_to_fine.push_back(f);
+      inv_periods.push_back(1 / periods[f]);
+    }
     std::stable_sort(coarse_to_fine.begin(), coarse_to_fine.end(),
                      [&](int a, int b) { return periods[a] > periods[b]; });
     fade.resize(static_cast<std::size_t>(n) * n);
@@ -74,6 +78,7 @@ AxisResult DecodeAxis(const AxisPlan& plan, const double* w, const double* r,
                       std::vector<std::pair<double, double>>* consistent) {
   AxisResult out;
   const std::vector<double>& periods = plan.periods;
+  const double* inv_periods = plan.inv_periods.data();
   const int nf = static_cast<int>(periods.size());
   // Levels with contrast, coarse to fine. Contrast counts relative to the
   // best period's: a dielectric's white level is mostly diffuse light.
@@ -135,7 +140,7 @@ AxisResult DecodeAxis(const AxisPlan& plan, const double* w, const double* r,
     for (int u = 0; u < num; ++u) {
       const int f = order[u];
       const double p = periods[f];
-      const double xf = UnwrapNear(w[f], p, x);
+      const double xf = UnwrapNear(w[f], p, inv_periods[f], x);
       if (sum_w > 0 && std::abs(xf - x) > options.max_disagreement * p) {
         // Left out, but not to leave the coarsest period alone: a period
         // with this much contrast is not washed out by a wide lobe, so its
@@ -146,7 +151,7 @@ AxisResult DecodeAxis(const AxisPlan& plan, const double* w, const double* r,
       }
       unwrapped[used++] = xf;
       mask |= uint32_t{1} << f;
-      const double wf = UnwrapWeight(r[f], p);
+      const double wf = r[f] * r[f] * (inv_periods[f] * inv_periods[f]);
       sum_w += wf;
       sum_wx += wf * xf;
       x = sum_wx / sum_w;
@@ -159,7 +164,7 @@ AxisResult DecodeAxis(const AxisPlan& plan, const double* w, const double* r,
     bool tight = true;
     for (int u = 0; u < used; ++u) {
       const int f = order[u];
-      const double d = (unwrapped[u] - x) / periods[f];
+      const double d = (unwrapped[u] - x) * inv_periods[f];
       cost += r[f] * r[f] * d * d;
       worst = std::max(worst, std::abs(d));
       tight = tight && std::abs(d) <= tolerance[u];

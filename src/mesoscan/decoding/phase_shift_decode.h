@@ -109,6 +109,17 @@ std::string CoarseContrastWarning(const PhaseMap& map,
 // must decode as the decoder does): a period's wrapped position moved to the
 // place nearest the running estimate x, and the weight it gets in that
 // estimate, its precision (contrast / period)^2.
+// The same with the period's reciprocal given: a product in place of a
+// division, for loops that unwrap many pixels against the same periods.
+inline double UnwrapNear(double wrapped, double period, double inv_period,
+                         double x) {
+  // Nearest whole number of periods, half away from zero (std::round is a
+  // library call on baseline x86-64).
+  const double n = (x - wrapped) * inv_period;
+  return wrapped + static_cast<double>(
+                       static_cast<long long>(n + (n >= 0 ? 0.5 : -0.5))) *
+                       period;
+}
 inline double UnwrapNear(double wrapped, double period, double x) {
   // Nearest whole number of periods, half away from zero (std::round is a
   // library call on baseline x86-64).

@@ -1,5 +1,6 @@
 #include "mesoscan/io/image_io.h"
 
+#include <cstring>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -57,16 +58,22 @@ Plane<uint16_t> IntensityFromPixels(const void* pixels, int width, int height,
   for (int y = 0; y < height; ++y) {
     uint16_t* dst = out.Row(y);
     const auto* row = static_cast<const uint8_t*>(pixels) + y * row_bytes;
-    if (bytes_per_channel == 1) {
+    // One channel: the mean of one value is itself (8 bits: scaled by 257).
+    if (ch == 1 && bytes_per_channel == 2) {
+      std::memcpy(dst, row, static_cast<std::size_t>(width) * 2);
+    } else if (ch == 1) {
+      for (int x = 0; x < width; ++x)
+        dst[x] = static_cast<uint16_t>(row[x] * 257);
+    } else if (bytes_per_channel == 1) {
       const uint8_t* src = row;
       for (int x = 0; x < width; ++x, src += ch) {
-        const int v = ch == 1 ? src[0] * 3 : src[0] + src[1] + src[2];
+        const int v = src[0] + src[1] + src[2];
         dst[x] = static_cast<uint16_t>((v * 257 + 1) / 3);
       }
     } else {
       const auto* src = reinterpret_cast<const uint16_t*>(row);
       for (int x = 0; x < width; ++x, src += ch) {
-        const int v = ch == 1 ? src[0] * 3 : src[0] + src[1] + src[2];
+        const int v = src[0] + src[1] + src[2];
         dst[x] = static_cast<uint16_t>((v + 1) / 3);
       }
     }

@@ -44,14 +44,6 @@ void SubtractBlack(Plane<uint16_t>* image, PlaneView<const uint16_t> black) {
           std::max(0, int((*image)(x, y)) - int(black(x, y))));
 }
 
-// Reads an optional frame of the camera's size; empty when not listed.
-Plane<uint16_t> ReadOptionalFrame(const fs::path& path, const Setup& setup) {
-  if (path.empty()) return {};
-  Plane<uint16_t> image = ReadIntensity(path);
-  RequireCameraSize(setup.camera, image.width(), image.height(), path.string());
-  return image;
-}
-
 // Phong exponent of a lobe of `sigma_px` on the screen seen from `p`.
 float GlossFromBlur(const Setup& setup, const Eigen::Vector3f& p, double dx,
                     double dy, double sigma_px) {
@@ -371,14 +363,28 @@ Recovery RecoverCapture(const fs::path& dir, const RecoverOptions& options) {
   Require(phase || options.refine_height == 0, where,
           "--refine-height is for PHASESHIFT models (light blocks are "
           "coarser than what it corrects)");
-  Plane<uint16_t> black = options.subtract_black
-                              ? ReadOptionalFrame(manifest.black, r.setup)
-                              : Plane<uint16_t>();
-  Plane<uint16_t> white = ReadOptionalFrame(manifest.white, r.setup);
+  const bool read_black = options.subtract_black && !manifest.black.empty();
+  const bool single = r.method == RecoveryMethod::kSingle;
+  // Patterns are read with black and white in one batch over the threads;
+  // single-source images stream after them.
+  std::vector<fs::path> paths;
+  if (!single) paths = manifest.images;
+  if (read_black) paths.push_back(manifest.black);
+  if (!manifest.white.empty()) paths.push_back(manifest.white);
+  std::vector<Plane<uint16_t>> images = ReadAll(paths, r.setup);
+  Plane<uint16_t> white, black;
+  if (!manifest.white.empty()) {
+    white = std::move(images.back());
+    images.pop_back();
+  }
+  if (read_black) {
+    black = std::move(images.back());
+    images.pop_back();
+  }
   r.mask =
       MaskOf(r.setup, options, ReadCaptureMask(manifest.mask, r.setup.camera),
              white.View(), black.View());
-  if (r.method == RecoveryMethod::kSingle) {
+  if (single) {
     Require(!options.diffuse_fallback, where,
             "the diffuse fallback needs pattern images, not single lights");
     // Streamed in batches of one image per thread: memory stays flat in N.
@@ -387,12 +393,14 @@ Recovery RecoverCapture(const fs::path& dir, const RecoverOptions& options) {
     const long batch = NumThreads();
     for (long b = 0; b < expected; b += batch) {
       const long e = std::min<long>(expected, b + batch);
-      std::vector<fs::path> paths(manifest.images.begin() + b,
-                                  manifest.images.begin() + e);
-      std::vector<Plane<uint16_t>> images = ReadAll(paths, r.setup);
+      std::vector<Plane<uint16_t>> batch_images =
+          ReadAll(std::vector<fs::path>(manifest.images.begin() + b,
+                                        manifest.images.begin() + e),
+                  r.setup);
       for (long i = b; i < e; ++i) {
-        if (!black.empty()) SubtractBlack(&images[i - b], black.View());
-        accumulator.Add(static_cast<int>(i), images[i - b].View());
+        Plane<uint16_t>& image = batch_images[i - b];
+        if (!black.empty()) SubtractBlack(&image, black.View());
+        accumulator.Add(static_cast<int>(i), image.View());
       }
     }
     r.lights = accumulator.TakeResult();
@@ -408,7 +416,6 @@ Recovery RecoverCapture(const fs::path& dir, const RecoverOptions& options) {
       r.normals = BilateralFilterNormals(r.normals, options.bilateral);
     return r;
   }
-  std::vector<Plane<uint16_t>> images = ReadAll(manifest.images, r.setup);
   RecoverPatterns(&images, &black, &white, options, where, &r);
   return r;
 }

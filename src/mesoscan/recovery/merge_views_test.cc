@@ -159,11 +159,12 @@ TEST(MergeViewsTest, ViewsOfATiltedSampleAreRegistered) {
   // 6720); its second-view normals are the registered ones.
   EXPECT_GT(m.merged_count, m.count[0] * 1.05);
   EXPECT_GT(m.merged_count, m.count[1] * 1.05);
-  for (std::size_t i = 0; i < truth.size(); ++i)
-    if (m.view.data()[i] == 2)
-      EXPECT_EQ(m.merged.normals.data()[i],
-                Eigen::Vector3f(reg.first_from_other *
-                                second.normals.data()[reg.source[i]]));
+  for (std::size_t i = 0; i < truth.size(); ++i) {
+    if (m.view.data()[i] != 2) continue;
+    EXPECT_EQ(m.merged.normals.data()[i],
+              Eigen::Vector3f(reg.first_from_other *
+                              second.normals.data()[reg.source[i]]));
+  }
 }
 
 TEST(MergeViewsTest, ViewsOfAnotherCameraAreRefusedByName) {

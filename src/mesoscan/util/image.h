@@ -1,6 +1,7 @@
 // Owning single-channel planes and the non-owning views that kernels take.
 #pragma once
 
+#include <algorithm>
 #include <cstddef>
 #include <memory>
 #include <new>
@@ -9,6 +10,7 @@
 #include <vector>
 
 #include "mesoscan/util/check.h"
+#include "mesoscan/util/parallel.h"
 
 namespace mesoscan {
 
@@ -33,9 +35,11 @@ struct PlaneView {
   bool empty() const { return data == nullptr || width == 0 || height == 0; }
 };
 
-// Large buffers: 2 MiB aligned and, on Linux, backed by transparent huge
-// pages, so that first touching a 13.5 MP image costs a few page faults
-// instead of tens of thousands.
+// Large buffers, page aligned. Transparent huge pages are not requested:
+// under Linux's default defrag policy (madvise) such a request compacts
+// memory synchronously, and with a capture's photos in the page cache that
+// cost more than the page faults it saves (bench_recover: phase 5.9 s with
+// them, 5.2 s without; Gray 1.83 s and 1.57 s).
 void* AllocateLarge(std::size_t bytes);
 void FreeLarge(void* p, std::size_t bytes);
 constexpr std::size_t kLargeAllocation = std::size_t{4} << 20;
@@ -71,6 +75,23 @@ struct DefaultInitAllocator : std::allocator<T> {
   }
 };
 
+// Calls fn(b, e) over [0, n) elements of T: from all threads (chunks of at
+// least 1 MiB) when the range is a large allocation, else at once.
+template <typename T, typename Fn>
+void ForLargeRange(std::size_t n, const Fn& fn) {
+  if (n * sizeof(T) < kLargeAllocation) {
+    fn(std::size_t{0}, n);
+    return;
+  }
+  const long grain = static_cast<long>((std::size_t{1} << 20) / sizeof(T));
+  ParallelFor(
+      0, static_cast<long>(n),
+      [&fn](long b, long e) {
+        fn(static_cast<std::size_t>(b), static_cast<std::size_t>(e));
+      },
+      grain);
+}
+
 // Owning, contiguous plane. Copies are explicit (Clone) to keep large images
 // from being duplicated by accident.
 template <typename T>
@@ -84,11 +105,16 @@ class Plane {
         data_(static_cast<std::size_t>(width) * height) {
     MESO_CHECK(width >= 0 && height >= 0);
   }
+  // Large planes are filled (their pages first touched) by all threads.
   Plane(int width, int height, T fill)
       : width_(width),
         height_(height),
-        data_(static_cast<std::size_t>(width) * height, fill) {
+        data_(static_cast<std::size_t>(width) * height) {
     MESO_CHECK(width >= 0 && height >= 0);
+    T* d = data_.data();
+    ForLargeRange<T>(data_.size(), [d, &fill](std::size_t b, std::size_t e) {
+      std::fill(d + b, d + e, fill);
+    });
   }
   Plane(Plane&&) noexcept = default;
   Plane& operator=(Plane&&) noexcept = default;
@@ -97,7 +123,11 @@ class Plane {
 
   Plane Clone() const {
     Plane copy(width_, height_);
-    copy.data_ = data_;
+    const T* from = data_.data();
+    T* to = copy.data_.data();
+    ForLargeRange<T>(data_.size(), [from, to](std::size_t b, std::size_t e) {
+      std::copy(from + b, from + e, to);
+    });
     return copy;
   }
 

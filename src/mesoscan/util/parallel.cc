@@ -10,6 +10,9 @@
 namespace mesoscan {
 namespace {
 std::atomic<int> g_num_threads{0};
+// Set in the workers of a ParallelFor that uses every thread: a nested call
+// there runs inline rather than start threads for cores that are busy.
+thread_local bool t_in_parallel = false;
 }  // namespace
 
 int NumThreads() {
@@ -28,7 +31,7 @@ void ParallelFor(long begin, long end,
   const long max_chunks = std::max(1L, count / grain);
   const int threads =
       static_cast<int>(std::min<long>(NumThreads(), max_chunks));
-  if (threads <= 1) {
+  if (threads <= 1 || t_in_parallel) {
     fn(begin, end);
     return;
   }
@@ -37,7 +40,9 @@ void ParallelFor(long begin, long end,
   std::atomic<long> next{0};
   std::exception_ptr error;
   std::mutex error_mutex;
+  const bool all_threads = threads >= NumThreads();
   auto worker = [&] {
+    if (all_threads) t_in_parallel = true;
     for (long c = next++; c < chunks; c = next++) {
       const long b = begin + count * c / chunks;
       const long e = begin + count * (c + 1) / chunks;
@@ -52,6 +57,7 @@ void ParallelFor(long begin, long end,
   std::vector<std::thread> pool;
   for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
   worker();
+  t_in_parallel = false;
   for (auto& t : pool) t.join();
   if (error) std::rethrow_exception(error);
 }

@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <chrono>
 #include <stdexcept>
+#include <thread>
 #include <vector>
 
 namespace mesoscan {
@@ -18,6 +20,36 @@ TEST(ParallelForTest, CoversEveryIndexExactlyOnce) {
     });
     for (auto& h : hits) EXPECT_EQ(h.load(), 1);
   }
+  SetNumThreads(0);
+}
+
+// Inside a call that uses every thread, a nested call covers its range on
+// the calling thread; inside one that leaves threads idle it may use them.
+TEST(ParallelForTest, NestedCallsInsideAFullCallRunInline) {
+  SetNumThreads(4);
+  std::vector<std::atomic<int>> hits(64 * 97);
+  std::atomic<int> other_thread{0};
+  ParallelFor(0, 64, [&](long b, long e) {
+    for (long i = b; i < e; ++i) {
+      const std::thread::id outer = std::this_thread::get_id();
+      ParallelFor(0, 97, [&](long ib, long ie) {
+        other_thread += std::this_thread::get_id() != outer;
+        for (long j = ib; j < ie; ++j) hits[i * 97 + j]++;
+      });
+    }
+  });
+  for (auto& h : hits) EXPECT_EQ(h.load(), 1);
+  EXPECT_EQ(other_thread.load(), 0);
+  // Two chunks of a 4-thread pool: the nested calls still spread.
+  std::atomic<int> spread{0};
+  ParallelFor(0, 2, [&](long, long) {
+    const std::thread::id outer = std::this_thread::get_id();
+    ParallelFor(0, 400, [&](long, long) {
+      spread += std::this_thread::get_id() != outer;
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    });
+  });
+  EXPECT_GT(spread.load(), 0);
   SetNumThreads(0);
 }
 
