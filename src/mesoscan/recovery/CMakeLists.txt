@@ -8,4 +8,9 @@ target_link_libraries(mesoscan_recovery
 mesoscan_add_test(recovery_test
   SOURCES normals_test.cc bilateral_filter_test.cc capture_recovery_test.cc
     falloff_fit_test.cc pixel_mask_test.cc merge_views_test.cc
+    reference_render_test.cc
   LINKS mesoscan_recovery mesoscan_simulation)
+if(TARGET recovery_test)
+  target_compile_definitions(recovery_test PRIVATE
+    MESOSCAN_TESTDATA="${PROJECT_SOURCE_DIR}/testdata")
+endif()

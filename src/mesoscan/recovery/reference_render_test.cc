@@ -1,0 +1,120 @@
+// Recovery of captures path-traced by Blender's Cycles
+// (tools/blender_reference), committed under testdata/reference: light
+// that mesoscan's own renderer did not make.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <vector>
+
+#include "mesoscan/recovery/capture_recovery.h"
+
+namespace mesoscan {
+namespace {
+namespace fs = std::filesystem;
+
+const fs::path kReference = fs::path(MESOSCAN_TESTDATA) / "reference";
+
+// A flat mirror in the desk-monitor rig, 160 x 120, phase shift 4096, 256,
+// 32 px x 4 steps, 128 Cycles samples per pixel: each decoded screen
+// position against where the pixel's mirror ray, reflected at the setup's
+// sample plane, meets the screen. The renderer's and mesoscan's conventions
+// (camera, screen frame and pixel origin, texture rows) agree when the
+// decode is unbiased: measured median 0.020, p95 0.041 screen pixels, mean
+// offset under 0.001 on both axes (the rest is Cycles's sampling of each
+// pixel's 3-pixel footprint on the screen).
+TEST(ReferenceRenderTest, FlatMirrorDecodesWhereTheGeometrySays) {
+  const fs::path capture = kReference / "mirror_flat_phase_160x120";
+  ASSERT_TRUE(fs::exists(capture / "manifest.json")) << capture;
+  const Recovery r = RecoverCapture(capture, RecoverOptions());
+  const mesoscan::Setup& setup = r.setup;
+  ASSERT_EQ(setup.screens.size(), 1u);
+  const Screen& screen = setup.screens[0];
+  const Eigen::Isometry3d screen_from_camera =
+      screen.camera_from_screen.inverse();
+  const int w = setup.camera.width, h = setup.camera.height;
+  std::vector<double> distance;
+  double sum_dx = 0, sum_dy = 0;
+  long sees = 0;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const Eigen::Vector3d ray = setup.camera.PixelRay(x, y);
+      const double t = setup.sample.point.dot(setup.sample.normal) /
+                       ray.dot(setup.sample.normal);
+      const Eigen::Vector3d p = t * ray;
+      const Eigen::Vector3d d =
+          ray - 2 * ray.dot(setup.sample.normal) * setup.sample.normal;
+      const auto hit = screen.Trace(p, d);
+      if (!hit) continue;
+      ++sees;
+      const Eigen::Vector3f& q = r.screen_points.point(x, y);
+      if (!q.allFinite()) continue;
+      const Eigen::Vector3d local = screen_from_camera * q.cast<double>();
+      const double dx = local.x() / screen.pixel_pitch_mm.x() - hit->x();
+      const double dy = local.y() / screen.pixel_pitch_mm.y() - hit->y();
+      distance.push_back(std::hypot(dx, dy));
+      sum_dx += dx;
+      sum_dy += dy;
+    }
+  ASSERT_EQ(sees, long{w} * h);  // the rig puts the whole view on the screen
+  const long n = static_cast<long>(distance.size());
+  EXPECT_GE(n, 0.99 * sees);
+  std::sort(distance.begin(), distance.end());
+  EXPECT_LE(distance[n / 2], 0.05);
+  EXPECT_LE(distance[static_cast<long>(0.95 * (n - 1))], 0.1);
+  EXPECT_LE(std::abs(sum_dx / n), 0.01);
+  EXPECT_LE(std::abs(sum_dy / n), 0.01);
+}
+
+struct FlatErrors {
+  double coverage = 0;  // share of the pixels with a normal
+  double mean_deg = 0, max_deg = 0;
+};
+
+// Each normal against the flat sample's (every pixel sees it).
+FlatErrors AgainstTheFlatNormal(const Recovery& r) {
+  FlatErrors e;
+  const Eigen::Vector3f n = r.setup.sample.normal.cast<float>();
+  long count = 0;
+  for (std::size_t i = 0; i < r.normals.size(); ++i) {
+    const Eigen::Vector3f& m = r.normals.data()[i];
+    if (!HasNormal(m)) continue;
+    const double deg = std::acos(std::clamp(m.dot(n), -1.f, 1.f)) * 180 / M_PI;
+    e.mean_deg += deg;
+    e.max_deg = std::max(e.max_deg, deg);
+    ++count;
+  }
+  e.coverage = double(count) / r.normals.size();
+  e.mean_deg /= std::max(1L, count);
+  return e;
+}
+
+// The same mirror under Gray code + complements, 64 x 64 lights: each
+// normal is a light block's centre, so the error is the block's: a light
+// spans about 2.8 degrees of reflection here (597 mm / 64 at about 190 mm),
+// 1.4 of normal, and the mean distance to a block's centre is about 0.38
+// of its width, about 0.53 degrees. Measured: mean 0.550, p95 0.94.
+TEST(ReferenceRenderTest, FlatMirrorUnderGrayCodeIsWithinItsLightBlocks) {
+  const Recovery r =
+      RecoverCapture(kReference / "mirror_flat_gray_160x120", RecoverOptions());
+  const FlatErrors e = AgainstTheFlatNormal(r);
+  EXPECT_EQ(e.coverage, 1.0);
+  EXPECT_LE(e.mean_deg, 0.65);
+  EXPECT_LE(e.max_deg, 1.5);
+}
+
+// Rough metal (GGX roughness 0.1, base colour 0.9) under the phase model:
+// the lobe is symmetric about the mirror direction on a flat sample, so
+// the decode stays on it. Measured: every pixel, mean 0.020 degrees.
+TEST(ReferenceRenderTest, FlatRoughMetalUnderPhaseShifting) {
+  const Recovery r =
+      RecoverCapture(kReference / "metal_flat_phase_160x120", RecoverOptions());
+  const FlatErrors e = AgainstTheFlatNormal(r);
+  EXPECT_EQ(e.coverage, 1.0);
+  EXPECT_LE(e.mean_deg, 0.05);
+  EXPECT_LE(e.max_deg, 0.3);
+}
+
+}  // namespace
+}  // namespace mesoscan
