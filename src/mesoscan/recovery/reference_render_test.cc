@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <string>
 #include <vector>
 
 #include "mesoscan/recovery/capture_recovery.h"
@@ -67,53 +68,41 @@ TEST(ReferenceRenderTest, FlatMirrorDecodesWhereTheGeometrySays) {
   EXPECT_LE(std::abs(sum_dy / n), 0.01);
 }
 
-struct FlatErrors {
-  double coverage = 0;  // share of the pixels with a normal
-  double mean_deg = 0, max_deg = 0;
-};
-
-// Each normal against the flat sample's (every pixel sees it).
-FlatErrors AgainstTheFlatNormal(const Recovery& r) {
-  FlatErrors e;
+// Recovers `capture` (a flat sample) with the defaults: every pixel gets a
+// normal, their mean and largest angles to the plane's within the bounds.
+void ExpectFlatRecovered(const std::string& capture, double max_mean_deg,
+                         double max_deg) {
+  const Recovery r = RecoverCapture(kReference / capture, RecoverOptions());
   const Eigen::Vector3f n = r.setup.sample.normal.cast<float>();
+  double sum = 0, worst = 0;
   long count = 0;
   for (std::size_t i = 0; i < r.normals.size(); ++i) {
     const Eigen::Vector3f& m = r.normals.data()[i];
     if (!HasNormal(m)) continue;
     const double deg = std::acos(std::clamp(m.dot(n), -1.f, 1.f)) * 180 / M_PI;
-    e.mean_deg += deg;
-    e.max_deg = std::max(e.max_deg, deg);
+    sum += deg;
+    worst = std::max(worst, deg);
     ++count;
   }
-  e.coverage = double(count) / r.normals.size();
-  e.mean_deg /= std::max(1L, count);
-  return e;
+  EXPECT_EQ(count, static_cast<long>(r.normals.size())) << capture;
+  EXPECT_LE(sum / std::max(1L, count), max_mean_deg) << capture;
+  EXPECT_LE(worst, max_deg) << capture;
 }
 
 // The same mirror under Gray code + complements, 64 x 64 lights: each
 // normal is a light block's centre, so the error is the block's: a light
 // spans about 2.8 degrees of reflection here (597 mm / 64 at about 190 mm),
 // 1.4 of normal, and the mean distance to a block's centre is about 0.38
-// of its width, about 0.53 degrees. Measured: mean 0.550, p95 0.94.
+// of its width, about 0.53 degrees. Measured: mean 0.550, max 1.10.
 TEST(ReferenceRenderTest, FlatMirrorUnderGrayCodeIsWithinItsLightBlocks) {
-  const Recovery r =
-      RecoverCapture(kReference / "mirror_flat_gray_160x120", RecoverOptions());
-  const FlatErrors e = AgainstTheFlatNormal(r);
-  EXPECT_EQ(e.coverage, 1.0);
-  EXPECT_LE(e.mean_deg, 0.65);
-  EXPECT_LE(e.max_deg, 1.5);
+  ExpectFlatRecovered("mirror_flat_gray_160x120", 0.65, 1.5);
 }
 
 // Rough metal (GGX roughness 0.1, base colour 0.9) under the phase model:
 // the lobe is symmetric about the mirror direction on a flat sample, so
-// the decode stays on it. Measured: every pixel, mean 0.020 degrees.
+// the decode stays on it. Measured: mean 0.020 degrees, max 0.12.
 TEST(ReferenceRenderTest, FlatRoughMetalUnderPhaseShifting) {
-  const Recovery r =
-      RecoverCapture(kReference / "metal_flat_phase_160x120", RecoverOptions());
-  const FlatErrors e = AgainstTheFlatNormal(r);
-  EXPECT_EQ(e.coverage, 1.0);
-  EXPECT_LE(e.mean_deg, 0.05);
-  EXPECT_LE(e.max_deg, 0.3);
+  ExpectFlatRecovered("metal_flat_phase_160x120", 0.05, 0.3);
 }
 
 }  // namespace
