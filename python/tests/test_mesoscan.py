@@ -228,28 +228,34 @@ def larger_capture(tmp_path_factory):
     return d
 
 
-def test_recoveries_in_two_threads_overlap(larger_capture):
-    """With the GIL released, two recoveries in two Python threads take less
-    than twice one (each alone uses one thread here)."""
+def test_recovery_releases_the_gil(larger_capture):
+    """While a recovery runs in another Python thread, this thread keeps
+    running Python: the binding releases the GIL for the C++ call. Counted,
+    not timed against a speed-up, so that a loaded machine does not fail
+    it: with the GIL held the loop below would stall for the whole call."""
     d = larger_capture
     mesoscan.set_threads(1)
     try:
         start = time.perf_counter()
-        for _ in range(2):
-            mesoscan.recover(d)
-        serial = time.perf_counter() - start
-        threads = [threading.Thread(target=mesoscan.recover, args=(d,))
-                   for _ in range(2)]
+        count = 0
+        while time.perf_counter() - start < 0.05:
+            count += 1
+        idle_rate = count / (time.perf_counter() - start)
+        t = threading.Thread(target=mesoscan.recover, args=(d,))
+        t.start()
         start = time.perf_counter()
-        for t in threads:
-            t.start()
-        for t in threads:
-            t.join()
-        parallel = time.perf_counter() - start
+        count = 0
+        while t.is_alive():
+            count += 1
+        busy = time.perf_counter() - start
+        t.join()
     finally:
         mesoscan.set_threads(0)
-    if os.cpu_count() and os.cpu_count() >= 2:
-        assert parallel < 0.8 * serial, (parallel, serial)
+    assert busy > 0.01
+    # Released, this loop gets about half its idle rate (0.55 measured on 2
+    # cores); held, it runs only in the call's Python parts (a C call,
+    # sorted() of 4 million floats, holding the GIL for 84 ms left it 0.05).
+    assert count > 0.2 * idle_rate * busy, (count, idle_rate, busy)
 
 
 @pytest.mark.parametrize("script", ["coin_normals.py", "recover_arrays.py"])
