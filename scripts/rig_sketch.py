@@ -146,8 +146,8 @@ def main(setup_path, out):
     pc = view(cam)[0]
     label(img, "webcam", pc + [-30, -22])
     ps = view(point)[0]
-    label(img, f"sample, tilted {tilt:.1f} deg", ps + [80, 40])
-    label(img, "toward the screen", ps + [80, 58])
+    label(img, f"sample, leaning back {tilt:.1f} deg", ps + [80, 40])
+    label(img, "(its face up, toward the camera)", ps + [80, 58])
     label(img, f'{inch:.0f}" monitor, {screen["width_px"]}x'
           f'{screen["height_px"]}, showing a pattern;', (20, H - 60))
     label(img, f"sample {-point[2] if point[2] < 0 else point[2]:.0f} mm "
