@@ -1,7 +1,8 @@
 add_library(mesoscan_cli
   command.cc options.cc run_demo.cc run_model.cc run_patterns.cc run_simulate.cc
   run_recover.cc run_merge.cc run_filter.cc run_evaluate.cc run_experiments.cc run_setup.cc
-  run_calibrate.cc run_integrate.cc run_capture.cc run_display.cc run_import.cc)
+  run_calibrate.cc run_integrate.cc run_capture.cc run_display.cc run_import.cc
+  run_sample.cc)
 target_link_libraries(mesoscan_cli
   PUBLIC mesoscan_interop mesoscan_acquisition mesoscan_calibration mesoscan_evaluation mesoscan_surface mesoscan_recovery mesoscan_simulation mesoscan_illumination
          mesoscan_geometry mesoscan_io mesoscan_util

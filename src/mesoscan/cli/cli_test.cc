@@ -19,6 +19,7 @@
 #include "mesoscan/illumination/model_io.h"
 #include "mesoscan/io/image_io.h"
 #include "mesoscan/io/normal_map_io.h"
+#include "mesoscan/io/npy.h"
 #include "mesoscan/util/file.h"
 #include "mesoscan/util/test_util.h"
 
@@ -447,6 +448,35 @@ TEST(CliTest, DemoRigsAndBadRigs) {
     argv.insert(argv.end(), args.begin(), args.end());
     EXPECT_EQ(Mesoscan(argv), 1) << args[0];
     EXPECT_FALSE(fs::exists(dir / "bad")) << args[0];
+  }
+}
+
+// `sample` writes a built-in relief's heights as .npy, which `simulate
+// --height-map` reads back; bad names and grids write nothing.
+TEST(CliTest, SampleWritesAHeightMapThatSimulateReads) {
+  const fs::path dir = FreshTempDir("cli_sample");
+  const std::string d = dir.string();
+  ASSERT_EQ(Mesoscan({"sample", "--name", "coin", "--size", "40x30",
+                      "--mm-per-pixel", "0.5", "--out", d + "/coin.npy"}),
+            0);
+  const NpyArray a = ReadNpy(dir / "coin.npy");
+  EXPECT_EQ(a.shape, (std::vector<std::size_t>{30, 40}));
+  ASSERT_EQ(Mesoscan({"setup", "two-screen", "--out", d + "/s.json",
+                      "--camera-px", "32x24"}),
+            0);
+  ASSERT_EQ(Mesoscan({"model", "create", "--horizontal", "8", "--vertical", "8",
+                      "--out", d + "/m.xml"}),
+            0);
+  EXPECT_EQ(Mesoscan({"simulate", "--setup", d + "/s.json", "--model",
+                      d + "/m.xml", "--out", d + "/cap", "--height-map",
+                      d + "/coin.npy", "--mm-per-pixel", "0.5"}),
+            0);
+  for (const auto& args : std::vector<std::vector<std::string>>{
+           {"--name", "moon"}, {"--size", "1x5"}, {"--mm-per-pixel", "0"}}) {
+    std::vector<std::string> argv = {"sample", "--out", d + "/bad.npy"};
+    argv.insert(argv.end(), args.begin(), args.end());
+    EXPECT_EQ(Mesoscan(argv), 1) << args[0];
+    EXPECT_FALSE(fs::exists(dir / "bad.npy")) << args[0];
   }
 }
 

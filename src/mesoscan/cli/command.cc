@@ -58,6 +58,7 @@ int RunMain(int argc, char** argv) {
        "write a model's pattern images for each screen"},
       {"simulate", RunSimulate,
        "render a capture folder of a sample (built-in, normal or height map)"},
+      {"sample", RunSample, "write a built-in sample's height map (.npy)"},
       {"capture", RunCapture,
        "show the patterns and photograph them into a capture folder"},
       {"display", RunDisplay,

@@ -19,6 +19,7 @@ int RunSimulate(int argc, char** argv);
 int RunRecover(int argc, char** argv);
 int RunMerge(int argc, char** argv);
 int RunFilter(int argc, char** argv);
+int RunSample(int argc, char** argv);
 int RunEvaluate(int argc, char** argv);
 int RunExperiments(int argc, char** argv);
 int RunSetup(int argc, char** argv);

@@ -6,6 +6,7 @@
 #include "mesoscan/io/normal_map_io.h"
 #include "mesoscan/io/npy.h"
 #include "mesoscan/util/error.h"
+#include "mesoscan/util/parallel.h"
 
 namespace mesoscan {
 namespace fs = std::filesystem;
@@ -159,6 +160,26 @@ std::unique_ptr<Sample> LoadNormalMapSample(const fs::path& path,
   }
   return std::make_unique<GridNormalSample>(map.width(), map.height(),
                                             mm_per_pixel, std::move(normals));
+}
+
+Plane<float> BuiltInHeightMap(const std::string& name, int width, int height,
+                              double mm_per_pixel) {
+  const std::unique_ptr<Sample> sample = MakeBuiltInSample(name);
+  Require(width >= 2 && height >= 2 && width <= 16384 && height <= 16384,
+          "height map", "size must be 2x2 to 16384x16384");
+  Require(mm_per_pixel > 0 && std::isfinite(mm_per_pixel), "height map",
+          "mm per pixel must be positive");
+  const auto* field = dynamic_cast<const HeightFieldSample*>(sample.get());
+  Plane<float> map(width, height, 0.f);
+  if (!field) return map;  // the flat sample
+  ParallelFor(0, height, [&](long y0, long y1) {
+    for (long y = y0; y < y1; ++y)
+      for (int x = 0; x < width; ++x)
+        map(x, static_cast<int>(y)) = static_cast<float>(
+            field->HeightAt((x - (width - 1) / 2.0) * mm_per_pixel,
+                            -(y - (height - 1) / 2.0) * mm_per_pixel));
+  });
+  return map;
 }
 
 std::unique_ptr<Sample> LoadHeightMapSample(const fs::path& path,

@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "mesoscan/util/image.h"
+
 namespace mesoscan {
 
 class Sample {
@@ -44,5 +46,13 @@ class HeightFieldSample : public Sample {
   virtual double HeightAt(double u, double v) const = 0;
   Eigen::Vector3d NormalAt(double u, double v) const override;
 };
+
+// The heights (mm) of built-in sample `name` on a width x height grid of
+// `mm_per_pixel`, in LoadHeightMapSample's layout (pixel (x, y) centred at
+// u = (x - (W-1)/2) p, v = -(y - (H-1)/2) p: row 0 on top), so that the
+// map loads back as the same relief. "flat" is all zeros. Throws
+// InputError for an unknown name or a bad grid.
+Plane<float> BuiltInHeightMap(const std::string& name, int width, int height,
+                              double mm_per_pixel);
 
 }  // namespace mesoscan

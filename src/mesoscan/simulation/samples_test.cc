@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+
 #include "mesoscan/io/normal_map_io.h"
 #include "mesoscan/io/npy.h"
 #include "mesoscan/util/error.h"
@@ -58,6 +61,45 @@ TEST(SamplesTest, HeightMapPlaneGivesItsSlope) {
   values[5] = std::numeric_limits<float>::quiet_NaN();
   WriteNpy(dir / "nan.npy", {size_t(h), size_t(w)}, values.data());
   EXPECT_THROW(LoadHeightMapSample(dir / "nan.npy", 0.2, 0.1), InputError);
+}
+
+// A built-in relief written as a height map and loaded back is the same
+// relief: at every grid point away from the border the loaded normal
+// (central differences of the grid) matches the analytic one (measured max
+// 0.006 degrees on the bumps, 0.041 on the coin at 0.05 mm); a flipped row
+// order or axis would cost degrees.
+TEST(SamplesTest, BuiltInHeightMapLoadsBackAsTheSameRelief) {
+  const std::filesystem::path dir = FreshTempDir("height_map_round_trip");
+  const int w = 120, h = 90;
+  const double pitch = 0.05;
+  for (const std::string name : {"bumps", "coin"}) {
+    const Plane<float> map = BuiltInHeightMap(name, w, h, pitch);
+    const std::filesystem::path path = dir / (name + ".npy");
+    WriteNpy(path, {std::size_t(h), std::size_t(w)}, map.data());
+    const std::unique_ptr<Sample> loaded = LoadHeightMapSample(path, pitch, 1);
+    const std::unique_ptr<Sample> truth = MakeBuiltInSample(name);
+    double worst = 0, sum = 0;
+    long count = 0;
+    for (int y = 1; y + 1 < h; ++y)
+      for (int x = 1; x + 1 < w; ++x) {
+        const double u = (x - (w - 1) / 2.0) * pitch;
+        const double v = -(y - (h - 1) / 2.0) * pitch;
+        const double deg =
+            std::acos(std::clamp(
+                loaded->NormalAt(u, v).dot(truth->NormalAt(u, v)), -1.0, 1.0)) *
+            180 / M_PI;
+        worst = std::max(worst, deg);
+        sum += deg;
+        ++count;
+      }
+    EXPECT_LT(worst, 0.5) << name;
+    EXPECT_LT(sum / count, 0.1) << name;
+  }
+  const Plane<float> flat = BuiltInHeightMap("flat", 4, 3, 0.1);
+  for (std::size_t i = 0; i < flat.size(); ++i) EXPECT_EQ(flat.data()[i], 0.f);
+  EXPECT_THROW(BuiltInHeightMap("nope", 4, 3, 0.1), InputError);
+  EXPECT_THROW(BuiltInHeightMap("wall", 1, 3, 0.1), InputError);
+  EXPECT_THROW(BuiltInHeightMap("wall", 4, 3, 0), InputError);
 }
 
 TEST(SamplesTest, NormalMapPngIsSampledAtItsPixels) {
