@@ -126,7 +126,7 @@ class Plane {
     const T* from = data_.data();
     T* to = copy.data_.data();
     ForLargeRange<T>(data_.size(), [from, to](std::size_t b, std::size_t e) {
-      std::copy(from + b, from + e, to);
+      std::copy(from + b, from + e, to + b);
     });
     return copy;
   }

@@ -2,6 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <random>
+
+#include "mesoscan/util/parallel.h"
+
 namespace mesoscan {
 namespace {
 
@@ -17,6 +21,27 @@ TEST(PlaneTest, ViewAliasesAndCloneCopies) {
   EXPECT_EQ(a(0, 0), 1);
   EXPECT_EQ(b(2, 1), 9);
   EXPECT_EQ(b.Row(1)[2], 9);
+}
+
+// Planes of a large allocation are filled and cloned in chunks over the
+// threads: every element, at its own place (seeded random contents).
+TEST(PlaneTest, LargePlanesFillAndCloneEveryElement) {
+  SetNumThreads(4);
+  const int w = 1500, h = 1000;  // 6 MB of floats: above kLargeAllocation
+  ASSERT_GE(sizeof(float) * w * h, kLargeAllocation);
+  const Plane<float> filled(w, h, 2.5f);
+  for (std::size_t i = 0; i < filled.size(); ++i)
+    ASSERT_EQ(filled.data()[i], 2.5f) << i;
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> value(-1, 1);
+  Plane<float> a(w, h);
+  for (std::size_t i = 0; i < a.size(); ++i) a.data()[i] = value(rng);
+  const Plane<float> b = a.Clone();
+  ASSERT_EQ(b.width(), w);
+  ASSERT_EQ(b.height(), h);
+  for (std::size_t i = 0; i < a.size(); ++i)
+    ASSERT_EQ(b.data()[i], a.data()[i]) << i;
+  SetNumThreads(0);
 }
 
 }  // namespace
