@@ -1,4 +1,5 @@
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cstdio>
 
 #include "mesoscan/cli/command.h"
@@ -32,13 +33,11 @@ int RunSample(int argc, char** argv) {
         out,
         {static_cast<std::size_t>(height), static_cast<std::size_t>(width)},
         map.data());
-    float lo = map.data()[0], hi = lo;
-    for (std::size_t i = 0; i < map.size(); ++i) {
-      lo = std::min(lo, map.data()[i]);
-      hi = std::max(hi, map.data()[i]);
-    }
+    const auto [lo, hi] =
+        std::minmax_element(map.data(), map.data() + map.size());
     std::printf("wrote %s: %s, %dx%d at %.4g mm, heights %.4g to %.4g mm\n",
-                out.c_str(), name.c_str(), width, height, mm_per_pixel, lo, hi);
+                out.c_str(), name.c_str(), width, height, mm_per_pixel, *lo,
+                *hi);
     return 0;
   });
 }

@@ -151,7 +151,7 @@ AxisResult DecodeAxis(const AxisPlan& plan, const double* w, const double* r,
       }
       unwrapped[used++] = xf;
       mask |= uint32_t{1} << f;
-      const double wf = r[f] * r[f] * (inv_periods[f] * inv_periods[f]);
+      const double wf = UnwrapWeightOfReciprocal(r[f], inv_periods[f]);
       sum_w += wf;
       sum_wx += wf * xf;
       x = sum_wx / sum_w;

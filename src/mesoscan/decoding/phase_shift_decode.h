@@ -109,27 +109,28 @@ std::string CoarseContrastWarning(const PhaseMap& map,
 // must decode as the decoder does): a period's wrapped position moved to the
 // place nearest the running estimate x, and the weight it gets in that
 // estimate, its precision (contrast / period)^2.
-// The same with the period's reciprocal given: a product in place of a
-// division, for loops that unwrap many pixels against the same periods.
-inline double UnwrapNear(double wrapped, double period, double inv_period,
-                         double x) {
-  // Nearest whole number of periods, half away from zero (std::round is a
-  // library call on baseline x86-64).
-  const double n = (x - wrapped) * inv_period;
-  return wrapped + static_cast<double>(
-                       static_cast<long long>(n + (n >= 0 ? 0.5 : -0.5))) *
+// `periods_away` = (x - wrapped) / period, rounded to the nearest whole
+// number half away from zero (std::round is a library call on baseline
+// x86-64).
+inline double UnwrapBy(double wrapped, double period, double periods_away) {
+  return wrapped + static_cast<double>(static_cast<long long>(
+                       periods_away + (periods_away >= 0 ? 0.5 : -0.5))) *
                        period;
 }
 inline double UnwrapNear(double wrapped, double period, double x) {
-  // Nearest whole number of periods, half away from zero (std::round is a
-  // library call on baseline x86-64).
-  const double n = (x - wrapped) / period;
-  return wrapped + static_cast<double>(
-                       static_cast<long long>(n + (n >= 0 ? 0.5 : -0.5))) *
-                       period;
+  return UnwrapBy(wrapped, period, (x - wrapped) / period);
 }
 inline double UnwrapWeight(double contrast, double period) {
   return (contrast / period) * (contrast / period);
+}
+// The same two with the period's reciprocal given: products in place of
+// divisions, for loops that unwrap many pixels against the same periods.
+inline double UnwrapNear(double wrapped, double period, double inv_period,
+                         double x) {
+  return UnwrapBy(wrapped, period, (x - wrapped) * inv_period);
+}
+inline double UnwrapWeightOfReciprocal(double contrast, double inv_period) {
+  return contrast * contrast * (inv_period * inv_period);
 }
 
 // How much more a Gaussian lobe of sigma pixels fades the fine period's

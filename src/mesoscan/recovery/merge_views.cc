@@ -56,9 +56,8 @@ Plane<float> LevelOf(const fs::path& capture) {
 
 ViewRegistration RegisterView(const Setup& first, const Setup& other,
                               const std::string& view, double tolerance) {
-  const double tol = tolerance;
   ViewRegistration reg;
-  if (SameSamplePlane(first, other, tol)) return reg;
+  if (SameSamplePlane(first, other, tolerance)) return reg;
   reg.identity = false;
   const Eigen::Matrix3d other_from_first =
       other.SampleFromCamera().transpose() * first.SampleFromCamera();
