@@ -236,16 +236,13 @@ def add_sample(scene, setup, args):
             i = r * cols + c
             faces.append((i, i + cols, i + cols + 1, i + 1))
     mesh = bpy.data.meshes.new("sample")
+    # Wound down a row, then along it: (-v) x (+u) = +z, the sample normal,
+    # so the faces look at the camera.
     mesh.from_pydata(verts, [], faces)
-    # Faces toward the camera (the sample normal points at it).
     mesh.polygons.foreach_set("use_smooth", [True] * len(faces))
     obj = bpy.data.objects.new("sample", mesh)
     obj.data.materials.append(sample_material(args))
     scene.collection.objects.link(obj)
-    bpy.context.view_layer.update()
-    normal = np.array(mesh.polygons[0].normal) if faces else frame[2]
-    if np.dot(normal, frame[2]) < 0:
-        mesh.flip_normals()
     return obj
 
 
