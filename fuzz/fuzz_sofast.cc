@@ -124,7 +124,7 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
       std::fprintf(stderr,
                    "fuzz_sofast: %s missing; set MESOSCAN_SOFAST_DATA\n",
                    path.c_str());
-      std::exit(2);
+      std::exit(77);  // the skip code of its ctest and of scripts/fuzz.sh
     }
     std::vector<std::string> names;
     H5::H5File f(path.string(), H5F_ACC_RDONLY);
