@@ -111,6 +111,10 @@ void AddRecoverOptions(CLI::App* app, RecoverOptions* o, RecoverFlags* f) {
   app->add_flag("--diffuse-fallback", o->diffuse_fallback,
                 "photometric-stereo normals for pixels without a highlight "
                 "(mask.png 128)");
+  app->add_flag("--no-diffuse-removal{false}", o->diffuse_removal.enabled,
+                "decode the photos as recorded, without subtracting the lit "
+                "screens' predicted diffuse reflection (Gray or coded "
+                "complements, phase)");
   app->add_option("--min-coarse-contrast", o->phase.min_coarse_contrast,
                   "phase: contrast a period of half the desktop or more needs "
                   "(less: diffuse light shifted it; 0: off)")

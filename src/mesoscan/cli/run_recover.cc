@@ -40,6 +40,13 @@ int RunRecover(int argc, char** argv) {
               CoarseContrastWarning(r.positions, options.phase);
           !w.empty())
         std::fprintf(stderr, "recover: warning: %s\n", w.c_str());
+    if (r.diffuse_removal.applied)
+      std::printf(
+          "diffuse removal (a dielectric: median diffuse share of the white "
+          "level %.2f): %ld of %ld lit pixels refused (highlight below the "
+          "prediction's uncertainty)\n",
+          r.diffuse_removal.diffuse_share, r.diffuse_removal.refused,
+          r.diffuse_removal.lit);
     if (r.linearised)
       std::printf("photos linearised with the setup's display response\n");
     if (r.method == RecoveryMethod::kPhase && options.correct_lobes)

@@ -44,6 +44,14 @@ class DiffuseBasis {
                double lcd_falloff);
   int images() const { return m_; }
   Eigen::Vector3f At(int x, int y, int image) const;
+  // The grid: node (gx, gy) lies at pixel (gx, gy) * step (clamped to the
+  // image); At interpolates between nodes.
+  int step() const { return step_; }
+  int grid_width() const { return gw_; }
+  int grid_height() const { return gh_; }
+  const Eigen::Vector3f& Node(int gx, int gy, int image) const {
+    return grid_[(static_cast<std::size_t>(gy) * gw_ + gx) * m_ + image];
+  }
 
  private:
   int m_, step_, gw_, gh_;

@@ -118,7 +118,9 @@ Plane<uint8_t> MaskOf(const Setup& setup, const RecoverOptions& options,
 void RecoverPhaseShift(const std::vector<PlaneView<const uint16_t>>& images,
                        PlaneView<const uint16_t> black,
                        PlaneView<const uint16_t> white,
-                       const RecoverOptions& options, Recovery* out) {
+                       const RecoverOptions& options,
+                       const std::vector<PlaneView<const uint16_t>>& fallback,
+                       Recovery* out) {
   Recovery& r = *out;
   r.positions = DecodePhaseShift(r.model, r.setup, images, black, white,
                                  options.phase, r.mask.View());
@@ -144,7 +146,7 @@ void RecoverPhaseShift(const std::vector<PlaneView<const uint16_t>>& images,
   }
   r.screen_points = ScreenPointsFromPositions(r.setup, r.positions, r.normals);
   if (options.diffuse_fallback)
-    DiffuseFallback(r.model, r.setup, images, black, options.diffuse,
+    DiffuseFallback(r.model, r.setup, fallback, black, options.diffuse,
                     &r.normals, &r.diffuse);
   if (options.filter)
     r.normals = BilateralFilterNormals(r.normals, options.bilateral);
@@ -197,7 +199,9 @@ void MaskLights(const Plane<uint8_t>& mask, LightMap* lights) {
 void RecoverLightGrid(std::vector<Plane<uint16_t>>* images,
                       PlaneView<const uint16_t> black,
                       PlaneView<const uint16_t> white,
-                      const RecoverOptions& options, Recovery* out) {
+                      const RecoverOptions& options,
+                      const std::vector<Plane<uint16_t>>* fallback,
+                      Recovery* out) {
   Recovery& r = *out;
   const LightGrid grid(r.setup, r.model.horizontal_lights,
                        r.model.vertical_lights);
@@ -223,7 +227,8 @@ void RecoverLightGrid(std::vector<Plane<uint16_t>>* images,
   if (options.diffuse_fallback) {
     // Decoding subtracted black in place; codify read the raw images.
     const bool subtracted = r.method == RecoveryMethod::kDecode;
-    DiffuseFallback(r.model, r.setup, ViewsOf(*images),
+    DiffuseFallback(r.model, r.setup,
+                    ViewsOf(fallback->empty() ? *images : *fallback),
                     subtracted ? PlaneView<const uint16_t>() : black,
                     options.diffuse, &r.normals, &r.diffuse);
   }
@@ -278,8 +283,37 @@ void RecoverPatterns(std::vector<Plane<uint16_t>>* images,
                      const RecoverOptions& options, const std::string& where,
                      Recovery* r) {
   RecoverOptions effective = options;
+  // The fallback's photometric stereo needs the diffuse light the removal
+  // takes out: it reads a copy made before.
+  std::vector<Plane<uint16_t>> unremoved;
+  Plane<uint16_t> unremoved_white;
+  const bool removes = options.diffuse_removal.enabled &&
+                       RemovesDiffuse(r->model) &&
+                       (r->method == RecoveryMethod::kCodify ||
+                        r->method == RecoveryMethod::kPhase);
+  if (removes) {
+    if (options.diffuse_fallback) {
+      for (const auto& image : *images) unremoved.push_back(image.Clone());
+      unremoved_white = white->Clone();
+    }
+    std::array<float, 256> emitted;
+    const bool by_response = LinearisesByResponse(r->model, r->setup);
+    for (int v = 0; v < 256; ++v)
+      emitted[v] = static_cast<float>(
+          by_response               ? r->setup.response.ShareOfValue(v)
+          : r->model.IsPhaseShift() ? std::pow(v / 255.0, r->model.phase.gamma)
+                                    : v / 255.0);
+    r->diffuse_removal =
+        RemoveDiffuse(r->model, r->setup, emitted, options.diffuse_removal,
+                      images, black->View(), white, r->mask.View());
+  }
   if (LinearisesByResponse(r->model, r->setup)) {
     r->linearised = true;
+    if (!unremoved.empty()) {
+      Plane<uint16_t> b = black->Clone();
+      LinearisePhotos(r->setup.response, where, &unremoved, &b,
+                      &unremoved_white);
+    }
     // The decoder linearises as it fits (one pass over the photos); the
     // diffuse fallback reads the photos themselves, so they change in place.
     if (options.diffuse_fallback) {
@@ -291,9 +325,10 @@ void RecoverPatterns(std::vector<Plane<uint16_t>>* images,
   }
   if (r->model.IsPhaseShift())
     RecoverPhaseShift(ViewsOf(*images), black->View(), white->View(), effective,
-                      r);
+                      ViewsOf(unremoved.empty() ? *images : unremoved), r);
   else
-    RecoverLightGrid(images, black->View(), white->View(), options, r);
+    RecoverLightGrid(images, black->View(), white->View(), options, &unremoved,
+                     r);
 }
 
 }  // namespace
@@ -336,6 +371,7 @@ void RecoverOptions::Check() const {
   Require(refine_height >= 0 && refine_height <= 10, "--refine-height",
           "must be 0 to 10");
   diffuse.Check();
+  diffuse_removal.Check();
   spill.Check();
   bilateral.Check();
 }

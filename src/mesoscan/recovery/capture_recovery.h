@@ -14,6 +14,7 @@
 #include "mesoscan/io/normal_map_io.h"
 #include "mesoscan/recovery/bilateral_filter.h"
 #include "mesoscan/recovery/diffuse_fallback.h"
+#include "mesoscan/recovery/diffuse_removal.h"
 #include "mesoscan/recovery/lobe_correction.h"
 #include "mesoscan/recovery/normals.h"
 #include "mesoscan/recovery/pixel_mask.h"
@@ -51,6 +52,10 @@ struct RecoverOptions {
   int refine_height = 0;
   bool diffuse_fallback = false;  // photometric stereo where no highlight
   DiffuseFallbackOptions diffuse;
+  // kCodify with complements and kPhase: subtract the lit screens' predicted
+  // diffuse reflection from the photos before decoding (a dielectric's
+  // diffuse light would decide coarse bits and shift coarse phases).
+  DiffuseRemovalOptions diffuse_removal;
   bool filter = false;  // bilateral-filter the normal map
   BilateralOptions bilateral;
   // Which pixels may get a normal (needs a white frame; without one, all):
@@ -91,6 +96,8 @@ struct Recovery {
   ScreenPointMap screen_points;
   // The photos were linearised with the setup's display response.
   bool linearised = false;
+  // What the diffuse removal found and did.
+  DiffuseRemovalReport diffuse_removal;
 };
 
 // Throws InputError naming the file for a wrong image count, images of

@@ -368,21 +368,36 @@ TEST(PhaseRecoveryTest, MicroPeriodChanceAgreementsAreRejectedByNeighbours) {
   EXPECT_GT(WrongNormals(dir, RecoverCapture(dir, off), 5), 10);
 }
 
-TEST(PhaseRecoveryTest, DiffuseLightOnPlasticGivesNoPhaseNormals) {
+TEST(PhaseRecoveryTest, DiffuseLightOnPlasticIsRemovedBeforeDecoding) {
   // Plastic (albedo 0.25, a 4 % highlight): the screen-wide period's diffuse
   // reflection shifts its phase, and every finer period agrees with the
-  // shifted place. Its contrast gives it away; without the test nearly every
-  // pixel gets a normal degrees off.
+  // shifted place. The lit screen's predicted diffuse light is removed
+  // first (measured: median diffuse share 0.66), and a pixel whose
+  // highlight does not clear the prediction's uncertainty is refused.
   const fs::path dir = SimulatePhase("phase_plastic", "bumps", false, 200, 3,
                                      false, 96, 0.04, 0.25);
   const Recovery r = RecoverCapture(dir, RecoverOptions());
+  EXPECT_TRUE(r.diffuse_removal.applied);
+  EXPECT_GT(r.diffuse_removal.diffuse_share, 0.5);
+  // This simulator's highlight (Phong k_s 0.04 over albedo 0.25 lit by the
+  // whole screen) is below the prediction's uncertainty (20 % of the
+  // diffuse level) nearly everywhere: those pixels are refused, none is
+  // decoded wrong. (Measured: 6907 of 6912 refused. On Cycles's plastic,
+  // whose highlight is a third of its diffuse level, the removal decodes
+  // it: reference_render_test.cc.)
   EXPECT_EQ(WrongNormals(dir, r, 2), 0);
-  // The user is told why and what to do.
-  EXPECT_GT(r.positions.low_coarse_contrast, r.positions.lit / 2);
-  EXPECT_NE(CoarseContrastWarning(r.positions, PhaseDecodeOptions())
+  EXPECT_GT(r.diffuse_removal.refused, r.diffuse_removal.lit / 2);
+  // Without the removal the contrast test refuses most pixels, and the
+  // user is told why and what to do.
+  RecoverOptions off;
+  off.diffuse_removal.enabled = false;
+  const Recovery kept = RecoverCapture(dir, off);
+  EXPECT_EQ(WrongNormals(dir, kept, 2), 0);
+  EXPECT_GT(kept.positions.low_coarse_contrast, kept.positions.lit / 2);
+  EXPECT_NE(CoarseContrastWarning(kept.positions, PhaseDecodeOptions())
                 .find("--display-profile"),
             std::string::npos);
-  RecoverOptions off;
+  // Without that test too nearly every pixel gets a normal degrees off.
   off.phase.min_coarse_contrast = 0;
   // (The coarse contrast alone also says "a wide lobe": the edge margin of
   // one lobe sigma and the lobe fit reject most of them too. Both are off
@@ -601,7 +616,10 @@ TEST(DiffuseFallbackTest, MatteBumpsGetPhotometricStereoNormals) {
   EXPECT_EQ(diffuse, static_cast<long>(HasNormalCount(r.normals)));
   RecoverOptions plain;
   EXPECT_EQ(HasNormalCount(RecoverCapture(dir, plain).normals), 0);
-  plain.codify.min_strong_share = 0;  // the test can fail: without it
+  // The test can fail: without it (and without the diffuse removal, which
+  // finds no highlight above the diffuse light and refuses them too).
+  plain.codify.min_strong_share = 0;
+  plain.diffuse_removal.enabled = false;
   EXPECT_GT(HasNormalCount(RecoverCapture(dir, plain).normals), 96 * 72 / 2);
 }
 

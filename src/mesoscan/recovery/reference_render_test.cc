@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "mesoscan/io/normal_map_io.h"
 #include "mesoscan/recovery/capture_recovery.h"
 
 namespace mesoscan {
@@ -68,6 +69,28 @@ TEST(ReferenceRenderTest, FlatMirrorDecodesWhereTheGeometrySays) {
   EXPECT_LE(std::abs(sum_dy / n), 0.01);
 }
 
+// Angles of a recovery's normals to its flat sample's plane.
+struct FlatScore {
+  long count = 0, over_5 = 0;
+  double coverage = 0, mean_deg = 0;
+};
+FlatScore ScoreFlat(const Recovery& r) {
+  const Eigen::Vector3f n = r.setup.sample.normal.cast<float>();
+  FlatScore s;
+  double sum = 0;
+  for (std::size_t i = 0; i < r.normals.size(); ++i) {
+    const Eigen::Vector3f& m = r.normals.data()[i];
+    if (!HasNormal(m)) continue;
+    const double deg = std::acos(std::clamp(m.dot(n), -1.f, 1.f)) * 180 / M_PI;
+    sum += deg;
+    s.over_5 += deg > 5;
+    ++s.count;
+  }
+  s.coverage = double(s.count) / r.normals.size();
+  s.mean_deg = s.count ? sum / s.count : 0;
+  return s;
+}
+
 // Recovers `capture` (a flat sample) with the defaults: every pixel gets a
 // normal, their mean and largest angles to the plane's within the bounds.
 void ExpectFlatRecovered(const std::string& capture, double max_mean_deg,
@@ -103,6 +126,76 @@ TEST(ReferenceRenderTest, FlatMirrorUnderGrayCodeIsWithinItsLightBlocks) {
 // the decode stays on it. Measured: mean 0.020 degrees, max 0.12.
 TEST(ReferenceRenderTest, FlatRoughMetalUnderPhaseShifting) {
   ExpectFlatRecovered("metal_flat_phase_160x120", 0.05, 0.3);
+}
+
+// Plastic (albedo 0.25, 4 % Fresnel, GGX roughness 0.1), flat, under Gray
+// code + complements: about three quarters of the white level is the
+// diffuse reflection of the lit screen, and it decided the coarse bits
+// (recorded: 30.4 % of the normals more than 5 degrees off). With the lit
+// screen's predicted diffuse light removed every pixel decodes within its
+// light block, as on the mirror. Measured: 99.7 % with a normal, mean
+// 0.599, none > 5 deg; without the removal 93.9 %, mean 4.08, 30.4 % > 5.
+TEST(ReferenceRenderTest, FlatPlasticUnderGrayCodeDecodesOnceDiffuseIsRemoved) {
+  const fs::path capture = kReference / "plastic_flat_gray_160x120";
+  const Recovery r = RecoverCapture(capture, RecoverOptions());
+  EXPECT_TRUE(r.diffuse_removal.applied);
+  EXPECT_GT(r.diffuse_removal.diffuse_share, 0.6);
+  const FlatScore s = ScoreFlat(r);
+  EXPECT_GE(s.coverage, 0.99);
+  EXPECT_LE(s.mean_deg, 0.7);
+  EXPECT_EQ(s.over_5, 0);
+  RecoverOptions off;
+  off.diffuse_removal.enabled = false;
+  const FlatScore kept = ScoreFlat(RecoverCapture(capture, off));
+  EXPECT_GT(kept.over_5, 0.2 * kept.count);
+}
+
+// The same plastic under phase shifting 4096, 256, 32 px x 4: the
+// screen-wide period's phase is the diffuse light's (recorded: 20.7 % with
+// a normal, 83.8 % of them > 5 deg off). With the diffuse light removed
+// the pixels that decode are right; the rest are refused where the
+// 256-px period cannot place the removed coarse period's position (the
+// path tracer's diffuse noise, 128 samples) or the white test fails.
+// Measured: 47.5 %, mean 0.393 deg, none > 5.
+TEST(ReferenceRenderTest, FlatPlasticUnderPhaseShiftingOnceDiffuseIsRemoved) {
+  const fs::path capture = kReference / "plastic_flat_phase_160x120";
+  const Recovery r = RecoverCapture(capture, RecoverOptions());
+  EXPECT_TRUE(r.diffuse_removal.applied);
+  const FlatScore s = ScoreFlat(r);
+  EXPECT_GE(s.coverage, 0.4);
+  EXPECT_LE(s.mean_deg, 0.5);
+  EXPECT_EQ(s.over_5, 0);
+  RecoverOptions off;
+  off.diffuse_removal.enabled = false;
+  const FlatScore kept = ScoreFlat(RecoverCapture(capture, off));
+  EXPECT_GT(kept.over_5, 0.5 * kept.count);
+}
+
+// The brick wall in plastic under Gray code + complements: the diffuse
+// prediction takes each point as the base plane, and the bricks' bevels
+// tilt up to 40 degrees off it. Measured: 78.0 % with a normal, 5.6 % of
+// them > 5 deg off (recorded without the removal: 61.1 %, 23.7 %).
+TEST(ReferenceRenderTest, PlasticWallUnderGrayCodeHasFewerWrongNormals) {
+  const fs::path capture = kReference / "plastic_wall_gray_160x120";
+  auto over_5_share = [&](const Recovery& r) {
+    const NormalMap truth = ReadNormalsNpy(capture / "truth" / "normals.npy");
+    long count = 0, wrong = 0;
+    for (std::size_t i = 0; i < r.normals.size(); ++i) {
+      const Eigen::Vector3f& m = r.normals.data()[i];
+      const Eigen::Vector3f& t = truth.data()[i];
+      if (!HasNormal(m) || !HasNormal(t)) continue;
+      ++count;
+      wrong += std::acos(std::clamp(m.dot(t), -1.f, 1.f)) > 5 * M_PI / 180;
+    }
+    return count ? double(wrong) / count : 1.0;
+  };
+  const double removed =
+      over_5_share(RecoverCapture(capture, RecoverOptions()));
+  RecoverOptions off;
+  off.diffuse_removal.enabled = false;
+  const double kept = over_5_share(RecoverCapture(capture, off));
+  EXPECT_LE(removed, 0.08);
+  EXPECT_GE(kept, 0.2);
 }
 
 }  // namespace

@@ -1,0 +1,318 @@
+#include "mesoscan/recovery/diffuse_removal.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "mesoscan/illumination/patterns.h"
+#include "mesoscan/illumination/phase_shift.h"
+#include "mesoscan/illumination/screen_light.h"
+#include "mesoscan/util/check.h"
+#include "mesoscan/util/error.h"
+#include "mesoscan/util/parallel.h"
+
+namespace mesoscan {
+namespace {
+
+// The pattern sets whose contrast shows the specular level: complement
+// pairs (pattern, complement) or N-step periods (their steps).
+struct Group {
+  std::vector<int> patterns;  // a pair, or a period's steps
+};
+
+// Per node of the prediction grid and pattern j: the diffuse light of
+// pattern j at the node's base-plane point, as a share of the all-on
+// pattern's (the white frame's); the base plane's normal.
+class Shares {
+ public:
+  Shares(const DiffuseBasis& basis, const Eigen::Vector3f& normal,
+         int reference)
+      : m_(basis.images()),
+        step_(basis.step()),
+        gw_(basis.grid_width()),
+        gh_(basis.grid_height()),
+        grid_(static_cast<std::size_t>(gw_) * gh_ * m_, 0.f) {
+    for (int gy = 0; gy < gh_; ++gy)
+      for (int gx = 0; gx < gw_; ++gx) {
+        const float on = normal.dot(basis.Node(gx, gy, reference));
+        if (!(on > 0)) continue;
+        float* out = &grid_[(static_cast<std::size_t>(gy) * gw_ + gx) * m_];
+        for (int j = 0; j < m_; ++j)
+          out[j] = std::max(0.f, normal.dot(basis.Node(gx, gy, j))) / on;
+      }
+  }
+  // All m shares at pixel (x, y), bilinear between nodes.
+  void At(int x, int y, float* out) const {
+    const int gx = x / step_, gy = y / step_;
+    const float fx = float(x - gx * step_) / step_,
+                fy = float(y - gy * step_) / step_;
+    const float* a = Node(gx, gy);
+    const float* b = Node(gx + 1, gy);
+    const float* c = Node(gx, gy + 1);
+    const float* d = Node(gx + 1, gy + 1);
+    const float wa = (1 - fx) * (1 - fy), wb = fx * (1 - fy),
+                wc = (1 - fx) * fy, wd = fx * fy;
+    for (int j = 0; j < m_; ++j)
+      out[j] = wa * a[j] + wb * b[j] + wc * c[j] + wd * d[j];
+  }
+
+ private:
+  const float* Node(int gx, int gy) const {
+    gx = std::min(gx, gw_ - 1);
+    gy = std::min(gy, gh_ - 1);
+    return &grid_[(static_cast<std::size_t>(gy) * gw_ + gx) * m_];
+  }
+  int m_, step_, gw_, gh_;
+  std::vector<float> grid_;
+};
+
+// Contrast of a group's values v: a pair's |a - c|; a period's N-step
+// amplitude as a full swing, 4 |sum v_k e^(i d_k)| / N (`cos_d`, `sin_d`:
+// e^(i d_k) of the N steps).
+double Contrast(const std::vector<int>& group, const std::vector<double>& cos_d,
+                const std::vector<double>& sin_d, const float* v) {
+  if (group.size() == 2) return std::abs(v[group[0]] - v[group[1]]);
+  const int n = static_cast<int>(group.size());
+  double c = 0, s = 0;
+  for (int k = 0; k < n; ++k) {
+    c += v[group[k]] * cos_d[k];
+    s += v[group[k]] * sin_d[k];
+  }
+  return 4 * std::hypot(c, s) / n;
+}
+
+// The diffuse level D (camera units) that a coarse group's values v imply:
+// their contrast once D times the predicted shares g (of the reference
+// `ref`) are taken out must be the specular level's, full_contrast times
+// (level - D). A pair's sign is unknown: both roots are tried, and a pair
+// whose two roots both fit says nothing. -1: no root in [0, level].
+double CoarseDiffuse(const std::vector<int>& group,
+                     const std::vector<double>& cos_d,
+                     const std::vector<double>& sin_d, const float* v,
+                     const float* g, double ref, double level,
+                     double full_contrast) {
+  if (group.size() == 2) {
+    const double d = v[group[0]] - v[group[1]];
+    const double dg = (g[group[0]] - g[group[1]]) / ref;
+    int roots = 0;
+    double root = -1;
+    for (const double sign : {1.0, -1.0}) {
+      // sign (d - D dg) = level - D.
+      const double denom = 1 - sign * dg;
+      if (!(std::abs(denom) > 1e-6)) continue;
+      const double r = (level - sign * d) / denom;
+      if (r >= 0 && r <= level) {
+        ++roots;
+        root = r;
+      }
+    }
+    return roots == 1 ? root : -1;
+  }
+  const int n = static_cast<int>(group.size());
+  double zc = 0, zs = 0, gc = 0, gs = 0;
+  for (int k = 0; k < n; ++k) {
+    zc += v[group[k]] * cos_d[k];
+    zs += v[group[k]] * sin_d[k];
+    gc += g[group[k]] / ref * cos_d[k];
+    gs += g[group[k]] / ref * sin_d[k];
+  }
+  // h(D) = 4 |z - D g| / n - full_contrast (level - D) is convex and
+  // grows from h(0) to h(level): bisect for its root.
+  auto h = [&](double d) {
+    return 4 * std::hypot(zc - d * gc, zs - d * gs) / n -
+           full_contrast * (level - d);
+  };
+  if (h(0) >= 0) return 0;
+  if (h(level) < 0) return -1;
+  double lo = 0, hi = level;
+  for (int i = 0; i < 30; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (h(mid) < 0 ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+}  // namespace
+
+void DiffuseRemovalOptions::Check() const {
+  const std::string w = "diffuse removal options";
+  Require(cell_px >= 1, w, "cell size must be >= 1");
+  Require(grid >= 2, w, "grid must be >= 2");
+  Require(quiet >= 0 && quiet < 1, w, "quiet must be in [0, 1)");
+  Require(accuracy >= 0 && accuracy < 1, w, "accuracy must be in [0, 1)");
+  Require(dielectric_share >= 0 && dielectric_share <= 1, w,
+          "dielectric share must be in [0, 1]");
+  Require(lcd_falloff >= 0, w, "LCD falloff must be >= 0");
+}
+
+bool RemovesDiffuse(const Model& model) {
+  return model.IsPhaseShift() || (model.IsCoded() && model.HasComplements());
+}
+
+DiffuseRemovalReport RemoveDiffuse(const Model& model, const Setup& setup,
+                                   const std::array<float, 256>& emitted,
+                                   const DiffuseRemovalOptions& options,
+                                   std::vector<Plane<uint16_t>>* patterns,
+                                   PlaneView<const uint16_t> black,
+                                   Plane<uint16_t>* white,
+                                   PlaneView<const uint8_t> mask) {
+  options.Check();
+  DiffuseRemovalReport report;
+  if (!options.enabled || !RemovesDiffuse(model)) return report;
+  const int m = model.num_patterns();
+  MESO_CHECK(static_cast<int>(patterns->size()) == m);
+  const int w = setup.camera.width, h = setup.camera.height;
+  // The level: the all-on pattern against its all-off complement, or white
+  // against black.
+  int on = -1, off = -1;
+  if (!model.IsPhaseShift()) {
+    const int k = model.num_code_bits();
+    for (int j = 0; j < k && on < 0; ++j)
+      if (model.multiplex.row(j).isOnes()) on = j;
+    MESO_CHECK(on >= 0);
+    off = on + k;
+  } else if (white->empty()) {
+    return report;
+  }
+  // Groups: complement pairs but the level's, or every period's steps.
+  std::vector<Group> groups;
+  if (model.IsPhaseShift()) {
+    for (int a = 0; a < 2; ++a)
+      for (int f = 0; f < model.phase.NumPeriods(a); ++f) {
+        Group g;
+        for (int s = 0; s < model.phase.steps; ++s)
+          g.patterns.push_back(PhasePatternIndex(model, a, f, s));
+        groups.push_back(g);
+      }
+  } else {
+    const int k = model.num_code_bits();
+    for (int j = 0; j < k; ++j)
+      if (j != on) groups.push_back({{j, j + k}});
+  }
+  // The prediction: every pattern's emission by screen cell, plus the white
+  // frame's (index m) as the reference.
+  std::vector<std::vector<Plane<uint8_t>>> shown =
+      RenderPatternImages(model, setup);
+  shown.push_back(UniformScreenImages(setup, 255));
+  std::vector<std::array<int, 5>> extents;
+  const Emitters cells = ScreenCells(setup, options.cell_px, &extents);
+  const int step = std::max(
+      1, static_cast<int>(std::ceil(double(std::max(w, h)) / options.grid)));
+  const DiffuseBasis basis(setup, cells, CellEmission(extents, shown, emitted),
+                           m + 1, step, options.lcd_falloff);
+  shown.clear();
+  const Shares shares(basis, setup.sample.normal.cast<float>(), m);
+
+  std::vector<double> cos_d, sin_d;
+  if (model.IsPhaseShift())
+    for (int k = 0; k < model.phase.steps; ++k) {
+      cos_d.push_back(std::cos(2 * M_PI * k / model.phase.steps));
+      sin_d.push_back(std::sin(2 * M_PI * k / model.phase.steps));
+    }
+  // A highlight's contrast under a period much wider than its lobe, as a
+  // share of its white level (below 1 when the values span less than the
+  // full range).
+  const double full_contrast =
+      model.IsPhaseShift() ? model.phase.FullContrast() : 1.0;
+  std::vector<Plane<uint16_t>>& photos = *patterns;
+  // A pixel's level (white minus black), its diffuse level from the quiet
+  // groups (the white level minus their largest contrast; the whole level
+  // without quiet groups) and from the coarse ones (-1: none tells); false
+  // for a pixel without a level or a prediction. `g` and `v` are scratch:
+  // the shares and the values on return.
+  auto estimate = [&](int x, int y, float* g, float* v, double* level,
+                      double* quiet_diffuse, double* coarse_diffuse) {
+    const double hi = on >= 0 ? photos[on](x, y) : (*white)(x, y);
+    const double lo =
+        on >= 0 ? photos[off](x, y) : (black.empty() ? 0.0 : black(x, y));
+    *level = hi - lo;
+    if (!(*level > 0)) return false;
+    shares.At(x, y, g);
+    const float ref = on >= 0 ? g[on] : g[m];
+    if (!(ref > 0)) return false;
+    for (int j = 0; j < m; ++j) v[j] = photos[j](x, y);
+    double specular = -1, coarse = -1;
+    for (const Group& group : groups) {
+      if (Contrast(group.patterns, cos_d, sin_d, g) <= options.quiet * ref) {
+        specular =
+            std::max(specular, Contrast(group.patterns, cos_d, sin_d, v));
+      } else {
+        const double d = CoarseDiffuse(group.patterns, cos_d, sin_d, v, g, ref,
+                                       *level, full_contrast);
+        if (d >= 0) coarse = coarse < 0 ? d : std::min(coarse, d);
+      }
+    }
+    *quiet_diffuse = specular < 0 ? *level : std::max(0.0, *level - specular);
+    *coarse_diffuse = coarse;
+    return true;
+  };
+  // Is the capture a dielectric's? The coarse groups' estimate, over a
+  // lattice of pixels: a highlight that fades under fine patterns (a wide
+  // lobe, a blurred footprint) looks like diffuse light to the quiet
+  // groups, not to the coarse ones. Models with no coarse pattern (XOR
+  // codes, micro periods) show every pixel the diffuse light of about half
+  // the screen: nothing to remove.
+  {
+    const int lattice =
+        std::max(1, static_cast<int>(std::sqrt(double(w) * h / 20000.0)));
+    std::vector<float> g(m + 1), v(m), coarse_shares;
+    for (int y = lattice / 2; y < h; y += lattice)
+      for (int x = lattice / 2; x < w; x += lattice) {
+        if (!mask.empty() && !mask(x, y)) continue;
+        double level, quiet_diffuse, coarse_diffuse;
+        if (!estimate(x, y, g.data(), v.data(), &level, &quiet_diffuse,
+                      &coarse_diffuse))
+          continue;
+        if (coarse_diffuse >= 0)
+          coarse_shares.push_back(static_cast<float>(coarse_diffuse / level));
+      }
+    if (coarse_shares.empty()) return report;
+    std::nth_element(coarse_shares.begin(),
+                     coarse_shares.begin() + coarse_shares.size() / 2,
+                     coarse_shares.end());
+    report.diffuse_share = coarse_shares[coarse_shares.size() / 2];
+    if (report.diffuse_share < options.dielectric_share) return report;
+  }
+  report.applied = true;
+  std::vector<long> lit(h, 0), refused(h, 0);
+  ParallelFor(0, h, [&](long y0, long y1) {
+    std::vector<float> g(m + 1), v(m);
+    for (long yl = y0; yl < y1; ++yl) {
+      const int y = static_cast<int>(yl);
+      for (int x = 0; x < w; ++x) {
+        if (!mask.empty() && !mask(x, y)) continue;
+        double level, diffuse, coarse_diffuse;
+        if (!estimate(x, y, g.data(), v.data(), &level, &diffuse,
+                      &coarse_diffuse))
+          continue;
+        ++lit[y];
+        // Refused unless both estimates leave a highlight above the
+        // prediction's uncertainty (a matte pixel's quiet patterns can show
+        // contrast where its normal is tilted off the base plane's).
+        const double most = std::max(diffuse, coarse_diffuse);
+        if (level - most < options.accuracy * most) {
+          ++refused[y];
+          if (on >= 0)
+            photos[on](x, y) = photos[off](x, y);
+          else
+            (*white)(x, y) = black.empty() ? 0 : black(x, y);
+          continue;
+        }
+        if (!(diffuse > 0)) continue;
+        const double scale = diffuse / (on >= 0 ? g[on] : g[m]);
+        for (int j = 0; j < m; ++j)
+          photos[j](x, y) = static_cast<uint16_t>(
+              std::clamp(std::lround(v[j] - scale * g[j]), 0L, 65535L));
+        if (on < 0)
+          (*white)(x, y) = static_cast<uint16_t>(
+              std::clamp(std::lround((*white)(x, y) - diffuse), 0L, 65535L));
+      }
+    }
+  });
+  for (int y = 0; y < h; ++y) {
+    report.lit += lit[y];
+    report.refused += refused[y];
+  }
+  return report;
+}
+
+}  // namespace mesoscan
