@@ -3,6 +3,7 @@
 // PHASESHIFT models the sinusoid at each pixel centre, gamma pre-compensated.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <filesystem>
 #include <optional>
@@ -29,6 +30,17 @@ std::vector<Plane<uint8_t>> RenderPatternScreens(const Model& model,
 // Every pattern on every screen: [pattern][screen].
 std::vector<std::vector<Plane<uint8_t>>> RenderPatternImages(
     const Model& model, const Setup& setup);
+
+// The mean emitted light (`lut` of the shown value) over each screen cell
+// (`extents`: screen, x0, y0, x1, y1, as ScreenCells makes them) of every
+// pattern and then the white frame: result[cell * (patterns + 1) + j],
+// j = patterns for white. What CellEmission gives for the rendered
+// pattern images, without rendering them (a cell spans few lights; a phase
+// pattern varies along one axis).
+std::vector<float> PatternCellEmission(
+    const Model& model, const Setup& setup,
+    const std::vector<std::array<int, 5>>& extents,
+    const std::array<float, 256>& lut);
 
 // Every screen all at `value` (0: the black frame, 255: the white frame).
 std::vector<Plane<uint8_t>> UniformScreenImages(const Setup& setup,

@@ -2,9 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <nlohmann/json.hpp>
 
 #include "mesoscan/geometry/default_setups.h"
+#include "mesoscan/illumination/screen_light.h"
 #include "mesoscan/io/image_io.h"
 #include "mesoscan/util/file.h"
 #include "mesoscan/util/test_util.h"
@@ -33,6 +35,31 @@ TEST(PatternsTest, PixelsShowTheirLightsWeight) {
           EXPECT_EQ(image(x, y),
                     m.multiplex(p, grid.LightAtPixel(s, x, y)) * 255);
     }
+}
+
+// The cell means computed from the light grid's runs and the phase lines
+// equal those of the rendered images, for cells that cut lights and
+// periods anywhere (5 px cells on 8 px lights; fractional periods).
+TEST(PatternsTest, CellEmissionWithoutRenderingEqualsTheRenderedImages) {
+  const mesoscan::Setup setup = SmallTwoScreens();
+  std::array<float, 256> lut;
+  for (int v = 0; v < 256; ++v) lut[v] = std::pow(v / 255.f, 2.2f);
+  Model phase = CreatePhaseShiftModel({40, 7.3}, 3);
+  phase.phase.value_min = 30;
+  for (const Model& model :
+       {CreateModel(ModelType::kGrayComplements, 16, 4), phase}) {
+    std::vector<std::array<int, 5>> extents;
+    ScreenCells(setup, 5, &extents);
+    std::vector<std::vector<Plane<uint8_t>>> images =
+        RenderPatternImages(model, setup);
+    images.push_back(UniformScreenImages(setup, 255));
+    const std::vector<float> expected = CellEmission(extents, images, lut);
+    const std::vector<float> got =
+        PatternCellEmission(model, setup, extents, lut);
+    ASSERT_EQ(got.size(), expected.size());
+    for (std::size_t i = 0; i < got.size(); ++i)
+      ASSERT_NEAR(got[i], expected[i], 1e-5) << model.name << " at " << i;
+  }
 }
 
 TEST(PatternsTest, WritesEveryPatternAndAManifest) {

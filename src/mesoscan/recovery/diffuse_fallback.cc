@@ -37,10 +37,10 @@ long DiffuseFallback(const Model& model, const Setup& setup,
     lut[v] = static_cast<float>(std::pow(v / 255.0, gamma));
   std::vector<std::array<int, 5>> extents;
   const Emitters cells = ScreenCells(setup, o.cell_px, &extents);
-  const DiffuseBasis basis(
-      setup, cells,
-      CellEmission(extents, RenderPatternImages(model, setup), lut), m, o.step,
-      o.lcd_falloff);
+  // (Its last column, the white frame's, goes unused.)
+  const DiffuseBasis basis(setup, cells,
+                           PatternCellEmission(model, setup, extents, lut),
+                           m + 1, o.step, o.lcd_falloff);
   *diffuse = Plane<uint8_t>(w, h, 0);
   std::atomic<long> filled{0};
   constexpr double kScale = 1.0 / 65535.0;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include "mesoscan/illumination/patterns.h"
 #include "mesoscan/illumination/phase_shift.h"
@@ -189,19 +190,23 @@ DiffuseRemovalReport RemoveDiffuse(const Model& model, const Setup& setup,
       if (j != on) groups.push_back({{j, j + k}});
   }
   // The prediction: every pattern's emission by screen cell, plus the white
-  // frame's (index m) as the reference.
-  std::vector<std::vector<Plane<uint8_t>>> shown =
-      RenderPatternImages(model, setup);
-  shown.push_back(UniformScreenImages(setup, 255));
+  // frame's (index m) as the reference. The test for a dielectric needs
+  // only a coarse grid (16 nodes along the longer side); the removal the
+  // full one, nodes at least 8 pixels apart.
   std::vector<std::array<int, 5>> extents;
   const Emitters cells = ScreenCells(setup, options.cell_px, &extents);
-  const int step = std::max(
-      1, static_cast<int>(std::ceil(double(std::max(w, h)) / options.grid)));
-  const DiffuseBasis basis(setup, cells, CellEmission(extents, shown, emitted),
-                           m + 1, step, options.lcd_falloff);
-  shown.clear();
-  const Shares shares(basis, setup.sample.normal.cast<float>(), m);
-
+  const std::vector<float> emission =
+      PatternCellEmission(model, setup, extents, emitted);
+  auto step_of = [&](int nodes) {
+    return std::max(
+        1, static_cast<int>(std::ceil(double(std::max(w, h)) / nodes)));
+  };
+  const Eigen::Vector3f normal = setup.sample.normal.cast<float>();
+  std::optional<Shares> shares;
+  shares.emplace(
+      DiffuseBasis(setup, cells, emission, m + 1,
+                   step_of(std::min(16, options.grid)), options.lcd_falloff),
+      normal, m);
   std::vector<double> cos_d, sin_d;
   if (model.IsPhaseShift())
     for (int k = 0; k < model.phase.steps; ++k) {
@@ -226,7 +231,7 @@ DiffuseRemovalReport RemoveDiffuse(const Model& model, const Setup& setup,
         on >= 0 ? photos[off](x, y) : (black.empty() ? 0.0 : black(x, y));
     *level = hi - lo;
     if (!(*level > 0)) return false;
-    shares.At(x, y, g);
+    shares->At(x, y, g);
     const float ref = on >= 0 ? g[on] : g[m];
     if (!(ref > 0)) return false;
     for (int j = 0; j < m; ++j) v[j] = photos[j](x, y);
@@ -272,6 +277,10 @@ DiffuseRemovalReport RemoveDiffuse(const Model& model, const Setup& setup,
     report.diffuse_share = coarse_shares[coarse_shares.size() / 2];
     if (report.diffuse_share < options.dielectric_share) return report;
   }
+  shares.emplace(
+      DiffuseBasis(setup, cells, emission, m + 1,
+                   std::max(8, step_of(options.grid)), options.lcd_falloff),
+      normal, m);
   report.applied = true;
   std::vector<long> lit(h, 0), refused(h, 0);
   ParallelFor(0, h, [&](long y0, long y1) {
