@@ -1,5 +1,6 @@
 #include "mesoscan/recovery/diffuse_removal.h"
 
+#include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
 #include <optional>
@@ -277,14 +278,24 @@ DiffuseRemovalReport RemoveDiffuse(const Model& model, const Setup& setup,
     report.diffuse_share = coarse_shares[coarse_shares.size() / 2];
     if (report.diffuse_share < options.dielectric_share) return report;
   }
-  shares.emplace(
-      DiffuseBasis(setup, cells, emission, m + 1,
-                   std::max(8, step_of(options.grid)), options.lcd_falloff),
-      normal, m);
+  const DiffuseBasis full(setup, cells, emission, m + 1,
+                          std::max(8, step_of(options.grid)),
+                          options.lcd_falloff);
+  shares.emplace(full, normal, m);
   report.applied = true;
+  // Complement codes: the bits whose patterns light the screens' halves
+  // differently see the diffuse light of a point whose normal and albedo
+  // are this pixel's, not the base plane's. Fitted to them (a vector g =
+  // albedo x normal, DiffuseBasis's linear form), with the signs the bits
+  // then take, from the base plane's prediction.
+  std::vector<int> coarse_bits;
+  if (on >= 0 && options.fit_normal)
+    for (const Group& group : groups) coarse_bits.push_back(group.patterns[0]);
+  const int k_bits = on >= 0 ? model.num_code_bits() : 0;
   std::vector<long> lit(h, 0), refused(h, 0);
   ParallelFor(0, h, [&](long y0, long y1) {
     std::vector<float> g(m + 1), v(m);
+    std::vector<Eigen::Vector3d> basis_at(m + 1);
     for (long yl = y0; yl < y1; ++yl) {
       const int y = static_cast<int>(yl);
       for (int x = 0; x < w; ++x) {
@@ -308,6 +319,49 @@ DiffuseRemovalReport RemoveDiffuse(const Model& model, const Setup& setup,
         }
         if (!(diffuse > 0)) continue;
         const double scale = diffuse / (on >= 0 ? g[on] : g[m]);
+        if (!coarse_bits.empty()) {
+          for (int j = 0; j < m; ++j)
+            basis_at[j] = full.At(x, y, j).cast<double>();
+          Eigen::Vector3d gv = scale * normal.cast<double>();
+          const Eigen::Vector3d& d_on = basis_at[on];
+          for (int it = 0; it < 3; ++it) {
+            Eigen::Matrix3d ata = Eigen::Matrix3d::Zero();
+            Eigen::Vector3d atb = Eigen::Vector3d::Zero();
+            int used = 0;
+            for (int j : coarse_bits) {
+              const Eigen::Vector3d dd = basis_at[j] - basis_at[j + k_bits];
+              const double pred = gv.dot(dd);
+              if (std::abs(dd.dot(normal.cast<double>())) <=
+                  options.quiet * d_on.dot(normal.cast<double>()))
+                continue;
+              const double d = v[j] - v[j + k_bits];
+              const double sign = d - pred >= 0 ? 1 : -1;
+              // d - sign level = g . (dd - sign d_on)
+              const Eigen::Vector3d row = dd - sign * d_on;
+              ata += row * row.transpose();
+              atb += row * (d - sign * level);
+              ++used;
+            }
+            if (used < 2) break;
+            const double prior = 0.3 * d_on.squaredNorm();
+            ata += prior * Eigen::Matrix3d::Identity();
+            atb += prior * gv;
+            const Eigen::Vector3d next = ata.ldlt().solve(atb);
+            if (!next.allFinite()) break;
+            gv = next;
+          }
+          const double fitted = gv.dot(d_on);
+          if (!(fitted > 0 && fitted < level)) {
+            ++refused[y];
+            photos[on](x, y) = photos[off](x, y);
+            continue;
+          }
+          for (int j = 0; j < m; ++j)
+            photos[j](x, y) = static_cast<uint16_t>(std::clamp(
+                std::lround(v[j] - std::max(0.0, gv.dot(basis_at[j]))), 0L,
+                65535L));
+          continue;
+        }
         for (int j = 0; j < m; ++j)
           photos[j](x, y) = static_cast<uint16_t>(
               std::clamp(std::lround(v[j] - scale * g[j]), 0L, 65535L));

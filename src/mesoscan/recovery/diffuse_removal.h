@@ -40,6 +40,8 @@ struct DiffuseRemovalOptions {
   // patterns' faded contrast is not diffuse light.
   double dielectric_share = 0.3;
   double lcd_falloff = 0;  // the display's emission falloff cos^k
+  bool fit_normal = true;  // complement codes: fit each pixel's albedo x
+                           // normal to its coarse bits
   void Check() const;      // throws InputError
 };
 

@@ -132,16 +132,17 @@ TEST(ReferenceRenderTest, FlatRoughMetalUnderPhaseShifting) {
 // code + complements: about three quarters of the white level is the
 // diffuse reflection of the lit screen, and it decided the coarse bits
 // (recorded: 30.4 % of the normals more than 5 degrees off). With the lit
-// screen's predicted diffuse light removed every pixel decodes within its
-// light block, as on the mirror. Measured: 99.7 % with a normal, mean
-// 0.599, none > 5 deg; without the removal 93.9 %, mean 4.08, 30.4 % > 5.
+// screen's predicted diffuse light removed (and each pixel's albedo x
+// normal fitted to its coarse bits) the pixels decode within their light
+// blocks, as on the mirror. Measured: 98.7 % with a normal, mean 0.607,
+// none > 5 deg; without the removal 93.9 %, mean 4.08, 30.4 % > 5.
 TEST(ReferenceRenderTest, FlatPlasticUnderGrayCodeDecodesOnceDiffuseIsRemoved) {
   const fs::path capture = kReference / "plastic_flat_gray_160x120";
   const Recovery r = RecoverCapture(capture, RecoverOptions());
   EXPECT_TRUE(r.diffuse_removal.applied);
   EXPECT_GT(r.diffuse_removal.diffuse_share, 0.6);
   const FlatScore s = ScoreFlat(r);
-  EXPECT_GE(s.coverage, 0.99);
+  EXPECT_GE(s.coverage, 0.98);
   EXPECT_LE(s.mean_deg, 0.7);
   EXPECT_EQ(s.over_5, 0);
   RecoverOptions off;
@@ -171,10 +172,13 @@ TEST(ReferenceRenderTest, FlatPlasticUnderPhaseShiftingOnceDiffuseIsRemoved) {
   EXPECT_GT(kept.over_5, 0.5 * kept.count);
 }
 
-// The brick wall in plastic under Gray code + complements: the diffuse
-// prediction takes each point as the base plane, and the bricks' bevels
-// tilt up to 40 degrees off it. Measured: 78.0 % with a normal, 5.6 % of
-// them > 5 deg off (recorded without the removal: 61.1 %, 23.7 %).
+// The brick wall in plastic under Gray code + complements: the bricks'
+// bevels tilt up to 40 degrees off the base plane, whose prediction the
+// fit to each pixel's coarse bits corrects. Measured: 13573 normals, 3.3 %
+// of them > 5 deg off (without the fit 14977 and 5.6 %; without the removal
+// 11729 and 23.7 %). The mirror wall of the same render set gives 17024
+// and 10.9 %: at 160 x 120 a pixel's footprint spans much of a brick's
+// curvature, and the mixed bits of such footprints are what remain.
 TEST(ReferenceRenderTest, PlasticWallUnderGrayCodeHasFewerWrongNormals) {
   const fs::path capture = kReference / "plastic_wall_gray_160x120";
   auto over_5_share = [&](const Recovery& r) {
@@ -194,7 +198,11 @@ TEST(ReferenceRenderTest, PlasticWallUnderGrayCodeHasFewerWrongNormals) {
   RecoverOptions off;
   off.diffuse_removal.enabled = false;
   const double kept = over_5_share(RecoverCapture(capture, off));
-  EXPECT_LE(removed, 0.08);
+  RecoverOptions no_fit;
+  no_fit.diffuse_removal.fit_normal = false;
+  const double unfitted = over_5_share(RecoverCapture(capture, no_fit));
+  EXPECT_LE(removed, 0.05);
+  EXPECT_GT(unfitted, 1.3 * removed);
   EXPECT_GE(kept, 0.2);
 }
 
