@@ -44,6 +44,11 @@ void AddRenderOptions(CLI::App* app, RenderOptions* o) {
                 "plane (built-in and height-map samples)");
   app->add_flag("--perfect-mirror", o->perfect_mirror,
                 "screen images: a lobe of width 0 (ignores --phong)");
+  app->add_option_function<double>(
+         "--ggx-roughness", [o](const double& r) { o->ggx_alpha = r * r; },
+         "screen images: a GGX lobe of this roughness r (alpha = r^2, "
+         "Blender's convention) instead of the Phong lobe")
+      ->check(CLI::Range(0.0, 1.0));
 }
 
 double ParseDegrees(const std::string& text, const std::string& option) {

@@ -9,8 +9,13 @@
 #include <string>
 #include <vector>
 
+#include "mesoscan/illumination/model_io.h"
+#include "mesoscan/io/capture_manifest.h"
+#include "mesoscan/io/image_io.h"
 #include "mesoscan/io/normal_map_io.h"
 #include "mesoscan/recovery/capture_recovery.h"
+#include "mesoscan/simulation/samples.h"
+#include "mesoscan/simulation/simulated_capture.h"
 
 namespace mesoscan {
 namespace {
@@ -204,6 +209,54 @@ TEST(ReferenceRenderTest, PlasticWallUnderGrayCodeHasFewerWrongNormals) {
   EXPECT_LE(removed, 0.05);
   EXPECT_GT(unfitted, 1.3 * removed);
   EXPECT_GE(kept, 0.2);
+}
+
+// mesoscan's screen-image renderer against Cycles on the same flat metal
+// (base colour 0.9, roughness 0.1): each photo as a share of its pixel's
+// white - black level, so that exposure drops out. The GGX lobe (alpha =
+// 0.01) fades the 32-px period as Cycles does; a Phong lobe of the nominally
+// equivalent exponent (2 / alpha^2 - 2 = 20000) is much narrower, for want
+// of GGX's tail. Measured RMS differences: GGX 0.0076, Phong 0.090
+// (tools/blender_reference/compare_captures.py gives the same).
+TEST(ReferenceRenderTest, TheRenderersGgxLobeMatchesCyclesOnMetal) {
+  const fs::path capture = kReference / "metal_flat_phase_160x120";
+  const CaptureManifest manifest = ReadCaptureManifest(capture);
+  const mesoscan::Setup setup = ReadSetup(manifest.setup);
+  const Model model = ReadModel(manifest.model);
+  const Plane<uint16_t> black = ReadIntensity(manifest.black);
+  const Plane<uint16_t> white = ReadIntensity(manifest.white);
+  std::vector<Plane<uint16_t>> photos;
+  for (const fs::path& p : manifest.images) photos.push_back(ReadIntensity(p));
+  auto rms = [&](const RenderOptions& render) {
+    SimulateOptions o;
+    o.render = render;
+    o.render.specular = 0.9;
+    o.render.footprint_samples = 2;
+    o.render.lobe_samples = 12;
+    const SimulatedCapture sim =
+        SimulateCapture(setup, model, *MakeBuiltInSample("flat"), o);
+    double sum = 0;
+    long n = 0;
+    for (std::size_t j = 0; j < photos.size(); ++j)
+      for (std::size_t i = 0; i < black.size(); ++i) {
+        const double ref_level = double(white.data()[i]) - black.data()[i];
+        const double sim_level =
+            double(sim.white.data()[i]) - sim.black.data()[i];
+        if (!(ref_level > 0 && sim_level > 0)) continue;
+        const double d =
+            (double(photos[j].data()[i]) - black.data()[i]) / ref_level -
+            (double(sim.images[j].data()[i]) - sim.black.data()[i]) / sim_level;
+        sum += d * d;
+        ++n;
+      }
+    return std::sqrt(sum / std::max(1L, n));
+  };
+  RenderOptions ggx;
+  ggx.ggx_alpha = 0.01;
+  RenderOptions phong;
+  phong.phong_exponent = 20000;
+  EXPECT_LE(rms(ggx), 0.015);
+  EXPECT_GE(rms(phong), 0.05);
 }
 
 }  // namespace

@@ -32,6 +32,7 @@ void RenderOptions::Check() const {
   Require(diffuse_step >= 1, w, "diffuse step must be >= 1");
   Require(footprint_samples >= 1 && footprint_samples <= 16, w,
           "footprint samples must be 1 to 16");
+  Require(ggx_alpha >= 0 && ggx_alpha <= 1, w, "GGX alpha must be in [0, 1]");
   Require(lobe_samples >= 1 && lobe_samples <= 64, w,
           "lobe samples must be 1 to 64 per axis");
   Require(diffuse_cell_px >= 1, w, "diffuse cell size must be >= 1 pixel");
@@ -280,22 +281,37 @@ void Renderer::TraceScreenSamples(PixelFn&& fn) const {
           const double nv = -n.dot(ray);
           if (nv <= 0) continue;
           const Eigen::Vector3d r = 2 * nv * n + ray;
+          const bool ggx = options_.ggx_alpha > 0;
           Eigen::Vector3d t1, t2;
-          FrameAbout(r, &t1, &t2);
+          FrameAbout(ggx ? n : r, &t1, &t2);
           const uint64_t h = SplitMix64(options_.seed ^ SplitMix64(i * 64 + a));
           const double o1 = UnitFromBits(h), o2 = UnitFromBits(SplitMix64(h));
           const Eigen::Vector3f pf = p.cast<float>();
           for (int k = 0; k < q * q; ++k) {
             Eigen::Vector3d dir = r;
             if (!options_.perfect_mirror) {
-              // Phong importance sampling on a rotated q x q grid.
+              // Importance sampling on a rotated q x q grid: Phong about R,
+              // or GGX half vectors about N.
               const double u1 = std::fmod((k % q + 0.5) / q + o1, 1.0);
               const double u2 = std::fmod((k / q + 0.5) / q + o2, 1.0);
-              const double cos_a = std::pow(u1, exponent);
-              const double sin_a = std::sqrt(std::max(0.0, 1 - cos_a * cos_a));
               const double phi = 2 * M_PI * u2;
-              dir =
-                  cos_a * r + sin_a * (std::cos(phi) * t1 + std::sin(phi) * t2);
+              if (ggx) {
+                const double a2 = options_.ggx_alpha * options_.ggx_alpha;
+                const double tan2 = a2 * u1 / std::max(1e-12, 1 - u1);
+                const double cos_h = 1 / std::sqrt(1 + tan2);
+                const double sin_h =
+                    std::sqrt(std::max(0.0, 1 - cos_h * cos_h));
+                const Eigen::Vector3d hv =
+                    cos_h * n +
+                    sin_h * (std::cos(phi) * t1 + std::sin(phi) * t2);
+                dir = ray - 2 * ray.dot(hv) * hv;
+              } else {
+                const double cos_a = std::pow(u1, exponent);
+                const double sin_a =
+                    std::sqrt(std::max(0.0, 1 - cos_a * cos_a));
+                dir = cos_a * r +
+                      sin_a * (std::cos(phi) * t1 + std::sin(phi) * t2);
+              }
               if (dir.dot(n) <= 0) continue;  // below the surface
             }
             const Eigen::Vector3f df = dir.cast<float>();

@@ -46,7 +46,14 @@ struct RenderOptions {
   int lobe_samples = 16;        // lobe directions per axis and sub-pixel ray
                                 // (16 x 16 = 256 per ray)
   bool perfect_mirror = false;  // lobe of width 0 (k_s times what R sees)
-  int diffuse_cell_px = 32;     // screen cells (pixels a side) for diffuse
+  // GGX (Trowbridge-Reitz) microfacet lobe of this roughness alpha instead
+  // of the Phong lobe (0: Phong): the half vector drawn from the GGX
+  // distribution about the normal, the view reflected about it, every
+  // sample of equal weight (the shadowing and Jacobian factors, within a
+  // few % of 1 near the mirror direction, are left out). Blender's
+  // roughness r is alpha = r^2.
+  double ggx_alpha = 0;
+  int diffuse_cell_px = 32;  // screen cells (pixels a side) for diffuse
   // Surface points at the relief's height (height-field samples) instead of
   // on the base plane, as the thesis's renderer (and recovery) assume.
   bool relief_heights = false;
