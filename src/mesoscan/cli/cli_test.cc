@@ -112,6 +112,28 @@ TEST(CliTest, PhaseShiftScanIntegratesIntoHeightMeshAndFigure) {
   EXPECT_FALSE(fs::exists(dir / "bad.xml"));
 }
 
+TEST(CliTest, ModelCreateRecommendsAModelPerMaterial) {
+  const fs::path dir = FreshTempDir("cli_material");
+  const std::string d = dir.string();
+  ASSERT_EQ(Mesoscan({"model", "create", "--material", "plastic", "--out",
+                      d + "/plastic.xml"}),
+            0);
+  const Model plastic = ReadModel(dir / "plastic.xml");
+  EXPECT_EQ(plastic.type, ModelType::kPhaseShift);
+  EXPECT_EQ(plastic.phase.periods,
+            RecommendedModel(Material::kDielectric).periods);
+  // Given values win over the recommendation.
+  ASSERT_EQ(Mesoscan({"model", "create", "--material", "mirror", "--periods",
+                      "2048,128", "--out", d + "/mirror.xml"}),
+            0);
+  EXPECT_EQ(ReadModel(dir / "mirror.xml").phase.periods,
+            (std::vector<double>{2048, 128}));
+  EXPECT_EQ(Mesoscan({"model", "create", "--material", "wood", "--out",
+                      d + "/wood.xml"}),
+            1);
+  EXPECT_FALSE(fs::exists(dir / "wood.xml"));
+}
+
 TEST(CliTest, CaptureWithTheSimulatedCameraFeedsRecover) {
   const fs::path dir = FreshTempDir("cli_capture");
   const std::string d = dir.string();

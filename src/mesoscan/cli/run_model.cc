@@ -32,6 +32,12 @@ int RunModel(int argc, char** argv) {
           "CODEDILLUMINATION_GRAY, CODEDILLUMINATION_GRAY_COMPLEMENTS, "
           "CODEDILLUMINATION_XOR_COMPLEMENTS, HADAMARD, PHASESHIFT")
       ->capture_default_str();
+  std::string material;
+  create->add_option(
+      "--material", material,
+      "what the sample is made of: mirror, metal or dielectric (plastic, "
+      "paint, lacquer, tape, leather, skin); picks the recommended --type and "
+      "--periods unless they are given");
   create->add_option("--horizontal", horizontal, "lights across (all screens)")
       ->capture_default_str();
   create->add_option("--vertical", vertical, "lights down")
@@ -93,6 +99,18 @@ int RunModel(int argc, char** argv) {
                    "squares (eq. 4.13) "
                    "instead of the closed form");
   return RunParsed("model", &app, argc, argv, [&] {
+    if (!material.empty()) {
+      const ModelRecommendation rec =
+          RecommendedModel(ParseMaterial(material, "--material"));
+      if (create->count("--type") == 0) type = ModelTypeName(rec.type);
+      if (create->count("--periods") == 0) periods = rec.periods;
+      if (create->count("--steps") == 0) steps = rec.steps;
+      std::printf("recommended for %s: %s", material.c_str(),
+                  ModelTypeName(rec.type).c_str());
+      for (std::size_t i = 0; i < rec.periods.size(); ++i)
+        std::printf("%s%g", i ? "," : " ", rec.periods[i]);
+      std::printf(" x %d (%s)\n", rec.steps, rec.why.c_str());
+    }
     const ModelType model_type = ParseModelType(type);
     if (!profile_path.empty()) {
       Require(model_type == ModelType::kPhaseShift, "--display-profile",

@@ -332,4 +332,41 @@ int CodeBook::Lookup(uint64_t code) const {
   return it != sorted_.end() && it->first == code ? it->second : -1;
 }
 
+Material ParseMaterial(const std::string& name, const std::string& where) {
+  if (name == "mirror") return Material::kMirror;
+  if (name == "metal") return Material::kMetal;
+  for (const char* d :
+       {"dielectric", "plastic", "paint", "lacquer", "tape", "leather", "skin"})
+    if (name == d) return Material::kDielectric;
+  throw InputError(where + ": unknown material '" + name +
+                   "': use mirror, metal or dielectric (plastic, paint, "
+                   "lacquer, tape, leather, skin)");
+}
+
+ModelRecommendation RecommendedModel(Material material) {
+  ModelRecommendation r;
+  switch (material) {
+    case Material::kMirror:
+      r.periods = {4096, 256, 32};
+      r.why =
+          "sub-pixel screen positions; 0.006 deg on a path-traced flat "
+          "mirror";
+      break;
+    case Material::kMetal:
+      r.periods = {4096, 256, 32};
+      r.why =
+          "the fine period a glossy lobe washes out is left out; 0.020 deg "
+          "on path-traced metal of roughness 0.1";
+      break;
+    case Material::kDielectric:
+      r.periods = {4096, 1024, 256, 64};
+      r.why =
+          "periods a factor 4 apart place each other once the diffuse "
+          "light is removed; 0.061 deg over 100 % of a path-traced flat "
+          "plastic";
+      break;
+  }
+  return r;
+}
+
 }  // namespace mesoscan

@@ -74,6 +74,27 @@ std::string ModelTypeName(ModelType type);
 // Throws InputError for an unknown name.
 ModelType ParseModelType(const std::string& name);
 
+// What a sample is made of, as far as choosing a model goes.
+enum class Material {
+  kMirror,      // polished metal, glass, a coin
+  kMetal,       // brushed or rough metal: a glossy lobe
+  kDielectric,  // plastic, paint, lacquer, tape, leather, skin: a weak
+                // highlight over the diffuse reflection of the lit screen
+};
+// mirror, metal, dielectric (or plastic, paint, lacquer, tape, leather,
+// skin); throws InputError naming `where` otherwise.
+Material ParseMaterial(const std::string& name, const std::string& where);
+
+// The model recommended for a material, and why (one line with the figure
+// measured on a path-traced reference).
+struct ModelRecommendation {
+  ModelType type = ModelType::kPhaseShift;
+  std::vector<double> periods;  // PHASESHIFT: desktop pixels, coarse first
+  int steps = 4;
+  std::string why;
+};
+ModelRecommendation RecommendedModel(Material material);
+
 // The most lights a model may have: a 4K screen per light is 8.3 million.
 constexpr int kMaxLights = 1 << 25;
 

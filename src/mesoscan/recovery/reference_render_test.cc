@@ -177,6 +177,26 @@ TEST(ReferenceRenderTest, FlatPlasticUnderPhaseShiftingOnceDiffuseIsRemoved) {
   EXPECT_GT(kept.over_5, 0.5 * kept.count);
 }
 
+// The model `model create --material dielectric` writes, phase shift
+// 4096, 1024, 256, 64 px x 4 (steps of 4 between periods, so that each
+// period places the next even after the diffuse light is removed), on the
+// same flat plastic rendered with 1024 samples per pixel (the 128-sample
+// renders' diffuse noise moves the 256-px period by 5 px, past the 64-px
+// period's tolerance). Measured: 19199 of 19200 pixels, mean 0.061 deg,
+// none > 5; without the removal none.
+TEST(ReferenceRenderTest, FlatPlasticUnderTheDielectricPhaseModel) {
+  const fs::path capture = kReference / "plastic_flat_dielectric_phase_160x120";
+  const Recovery r = RecoverCapture(capture, RecoverOptions());
+  EXPECT_TRUE(r.diffuse_removal.applied);
+  const FlatScore s = ScoreFlat(r);
+  EXPECT_GE(s.coverage, 0.99);
+  EXPECT_LE(s.mean_deg, 0.1);
+  EXPECT_EQ(s.over_5, 0);
+  RecoverOptions off;
+  off.diffuse_removal.enabled = false;
+  EXPECT_LE(ScoreFlat(RecoverCapture(capture, off)).coverage, 0.05);
+}
+
 // The brick wall in plastic under Gray code + complements: the bricks'
 // bevels tilt up to 40 degrees off the base plane, whose prediction the
 // fit to each pixel's coarse bits corrects. Measured: 13573 normals, 3.3 %
