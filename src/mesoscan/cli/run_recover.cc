@@ -47,6 +47,8 @@ int RunRecover(int argc, char** argv) {
           "prediction's uncertainty)\n",
           r.diffuse_removal.diffuse_share, r.diffuse_removal.refused,
           r.diffuse_removal.lit);
+    if (const std::string w = DielectricWarning(r); !w.empty())
+      std::fprintf(stderr, "recover: warning: %s\n", w.c_str());
     if (r.linearised)
       std::printf("photos linearised with the setup's display response\n");
     if (r.method == RecoveryMethod::kPhase && options.correct_lobes)

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 #include "mesoscan/decoding/photo_linearisation.h"
@@ -472,6 +473,42 @@ Recovery RecoverImages(const Setup& setup, const Model& model,
   r.mask = MaskOf(setup, options, capture_mask, white.View(), black.View());
   RecoverPatterns(&patterns, &black, &white, options, "recover images", &r);
   return r;
+}
+
+std::string DielectricWarning(const Recovery& r) {
+  const DiffuseRemovalReport& d = r.diffuse_removal;
+  if (!d.applied) return "";
+  char share[32];
+  std::snprintf(share, sizeof(share), "%.2f", d.diffuse_share);
+  const std::string looks = "the capture looks dielectric (diffuse light is " +
+                            std::string(share) + " of the white level)";
+  if (r.model.IsPhaseShift()) {
+    double step = 1;
+    for (int a = 0; a < 2; ++a) {
+      std::vector<double> p = PhaseAxisOf(r.model, r.setup, a).periods;
+      std::sort(p.rbegin(), p.rend());
+      for (std::size_t i = 1; i < p.size(); ++i)
+        step = std::max(step, p[i - 1] / p[i]);
+    }
+    if (step > 4.5) {
+      char text[64];
+      std::snprintf(text, sizeof(text), "%.0fx", step);
+      return looks + " and model '" + r.model.name +
+             "' steps its periods by up to " + text +
+             ": without the diffuse light the coarse period is too imprecise "
+             "to place the next; `mesoscan model create --material "
+             "dielectric` makes one that suits it";
+    }
+  }
+  if (d.lit > 0 && d.refused * 4 >= d.lit) {
+    char text[32];
+    std::snprintf(text, sizeof(text), "%.0f %%", 100.0 * d.refused / d.lit);
+    return looks + "; " + text +
+           " of the lit pixels show a highlight weaker than a fifth of their "
+           "diffuse light and got no normal (a matte finish, or the sample "
+           "tilted so that the screen's reflection misses them)";
+  }
+  return "";
 }
 
 SampleCoverage CoverageOfSample(const Recovery& r, const NormalMap* truth) {

@@ -135,6 +135,13 @@ void LinearisePhotos(const DisplayResponse& response, const std::string& where,
                      std::vector<Plane<uint16_t>>* photos,
                      Plane<uint16_t>* black, Plane<uint16_t>* white);
 
+// Empty, or a one-line warning when the capture is a dielectric's (the
+// diffuse removal ran) and its model suits one poorly: a phase model whose
+// periods step by more than 4.5x on an axis (the coarse position left once
+// the diffuse light is removed cannot place the next period), or a quarter
+// of the lit pixels refused; says what to do.
+std::string DielectricWarning(const Recovery& recovery);
+
 // The share of the sample's pixels with a normal. The sample's pixels are
 // those with a true normal when `truth` is given (a simulated capture),
 // else those the mask lets get one, else all.

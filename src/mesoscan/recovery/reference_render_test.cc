@@ -171,6 +171,9 @@ TEST(ReferenceRenderTest, FlatPlasticUnderPhaseShiftingOnceDiffuseIsRemoved) {
   EXPECT_GE(s.coverage, 0.4);
   EXPECT_LE(s.mean_deg, 0.5);
   EXPECT_EQ(s.over_5, 0);
+  // The user is told that this model suits plastic poorly, and what does.
+  EXPECT_NE(DielectricWarning(r).find("--material dielectric"),
+            std::string::npos);
   RecoverOptions off;
   off.diffuse_removal.enabled = false;
   const FlatScore kept = ScoreFlat(RecoverCapture(capture, off));
@@ -192,6 +195,7 @@ TEST(ReferenceRenderTest, FlatPlasticUnderTheDielectricPhaseModel) {
   EXPECT_GE(s.coverage, 0.99);
   EXPECT_LE(s.mean_deg, 0.1);
   EXPECT_EQ(s.over_5, 0);
+  EXPECT_EQ(DielectricWarning(r), "");
   RecoverOptions off;
   off.diffuse_removal.enabled = false;
   EXPECT_LE(ScoreFlat(RecoverCapture(capture, off)).coverage, 0.05);
