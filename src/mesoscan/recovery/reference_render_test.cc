@@ -96,6 +96,22 @@ FlatScore ScoreFlat(const Recovery& r) {
   return s;
 }
 
+// A flat capture recovered with the defaults and without the diffuse
+// removal.
+struct WithAndWithout {
+  Recovery removed;
+  FlatScore with, without;
+};
+WithAndWithout RecoverWithAndWithoutRemoval(const fs::path& capture) {
+  WithAndWithout w;
+  w.removed = RecoverCapture(capture, RecoverOptions());
+  w.with = ScoreFlat(w.removed);
+  RecoverOptions off;
+  off.diffuse_removal.enabled = false;
+  w.without = ScoreFlat(RecoverCapture(capture, off));
+  return w;
+}
+
 // Recovers `capture` (a flat sample) with the defaults: every pixel gets a
 // normal, their mean and largest angles to the plane's within the bounds.
 void ExpectFlatRecovered(const std::string& capture, double max_mean_deg,
@@ -142,18 +158,14 @@ TEST(ReferenceRenderTest, FlatRoughMetalUnderPhaseShifting) {
 // blocks, as on the mirror. Measured: 98.7 % with a normal, mean 0.607,
 // none > 5 deg; without the removal 93.9 %, mean 4.08, 30.4 % > 5.
 TEST(ReferenceRenderTest, FlatPlasticUnderGrayCodeDecodesOnceDiffuseIsRemoved) {
-  const fs::path capture = kReference / "plastic_flat_gray_160x120";
-  const Recovery r = RecoverCapture(capture, RecoverOptions());
-  EXPECT_TRUE(r.diffuse_removal.applied);
-  EXPECT_GT(r.diffuse_removal.diffuse_share, 0.6);
-  const FlatScore s = ScoreFlat(r);
-  EXPECT_GE(s.coverage, 0.98);
-  EXPECT_LE(s.mean_deg, 0.7);
-  EXPECT_EQ(s.over_5, 0);
-  RecoverOptions off;
-  off.diffuse_removal.enabled = false;
-  const FlatScore kept = ScoreFlat(RecoverCapture(capture, off));
-  EXPECT_GT(kept.over_5, 0.2 * kept.count);
+  const WithAndWithout w =
+      RecoverWithAndWithoutRemoval(kReference / "plastic_flat_gray_160x120");
+  EXPECT_TRUE(w.removed.diffuse_removal.applied);
+  EXPECT_GT(w.removed.diffuse_removal.diffuse_share, 0.6);
+  EXPECT_GE(w.with.coverage, 0.98);
+  EXPECT_LE(w.with.mean_deg, 0.7);
+  EXPECT_EQ(w.with.over_5, 0);
+  EXPECT_GT(w.without.over_5, 0.2 * w.without.count);
 }
 
 // The same plastic under phase shifting 4096, 256, 32 px x 4: the
@@ -164,20 +176,16 @@ TEST(ReferenceRenderTest, FlatPlasticUnderGrayCodeDecodesOnceDiffuseIsRemoved) {
 // path tracer's diffuse noise, 128 samples) or the white test fails.
 // Measured: 47.5 %, mean 0.393 deg, none > 5.
 TEST(ReferenceRenderTest, FlatPlasticUnderPhaseShiftingOnceDiffuseIsRemoved) {
-  const fs::path capture = kReference / "plastic_flat_phase_160x120";
-  const Recovery r = RecoverCapture(capture, RecoverOptions());
-  EXPECT_TRUE(r.diffuse_removal.applied);
-  const FlatScore s = ScoreFlat(r);
-  EXPECT_GE(s.coverage, 0.4);
-  EXPECT_LE(s.mean_deg, 0.5);
-  EXPECT_EQ(s.over_5, 0);
+  const WithAndWithout w =
+      RecoverWithAndWithoutRemoval(kReference / "plastic_flat_phase_160x120");
+  EXPECT_TRUE(w.removed.diffuse_removal.applied);
+  EXPECT_GE(w.with.coverage, 0.4);
+  EXPECT_LE(w.with.mean_deg, 0.5);
+  EXPECT_EQ(w.with.over_5, 0);
   // The user is told that this model suits plastic poorly, and what does.
-  EXPECT_NE(DielectricWarning(r).find("--material dielectric"),
+  EXPECT_NE(DielectricWarning(w.removed).find("--material dielectric"),
             std::string::npos);
-  RecoverOptions off;
-  off.diffuse_removal.enabled = false;
-  const FlatScore kept = ScoreFlat(RecoverCapture(capture, off));
-  EXPECT_GT(kept.over_5, 0.5 * kept.count);
+  EXPECT_GT(w.without.over_5, 0.5 * w.without.count);
 }
 
 // The model `model create --material dielectric` writes, phase shift
@@ -188,17 +196,14 @@ TEST(ReferenceRenderTest, FlatPlasticUnderPhaseShiftingOnceDiffuseIsRemoved) {
 // period's tolerance). Measured: 19199 of 19200 pixels, mean 0.061 deg,
 // none > 5; without the removal none.
 TEST(ReferenceRenderTest, FlatPlasticUnderTheDielectricPhaseModel) {
-  const fs::path capture = kReference / "plastic_flat_dielectric_phase_160x120";
-  const Recovery r = RecoverCapture(capture, RecoverOptions());
-  EXPECT_TRUE(r.diffuse_removal.applied);
-  const FlatScore s = ScoreFlat(r);
-  EXPECT_GE(s.coverage, 0.99);
-  EXPECT_LE(s.mean_deg, 0.1);
-  EXPECT_EQ(s.over_5, 0);
-  EXPECT_EQ(DielectricWarning(r), "");
-  RecoverOptions off;
-  off.diffuse_removal.enabled = false;
-  EXPECT_LE(ScoreFlat(RecoverCapture(capture, off)).coverage, 0.05);
+  const WithAndWithout w = RecoverWithAndWithoutRemoval(
+      kReference / "plastic_flat_dielectric_phase_160x120");
+  EXPECT_TRUE(w.removed.diffuse_removal.applied);
+  EXPECT_GE(w.with.coverage, 0.99);
+  EXPECT_LE(w.with.mean_deg, 0.1);
+  EXPECT_EQ(w.with.over_5, 0);
+  EXPECT_EQ(DielectricWarning(w.removed), "");
+  EXPECT_LE(w.without.coverage, 0.05);
 }
 
 // The brick wall in plastic under Gray code + complements: the bricks'
