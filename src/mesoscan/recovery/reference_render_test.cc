@@ -96,6 +96,21 @@ FlatScore ScoreFlat(const Recovery& r) {
   return s;
 }
 
+// The share of a recovery's normals more than 5 degrees from `truth`
+// (where both have one); `count` gets how many were compared.
+double Over5Share(const Recovery& r, const NormalMap& truth, long* count) {
+  long wrong = 0;
+  *count = 0;
+  for (std::size_t i = 0; i < r.normals.size(); ++i) {
+    const Eigen::Vector3f& m = r.normals.data()[i];
+    const Eigen::Vector3f& t = truth.data()[i];
+    if (!HasNormal(m) || !HasNormal(t)) continue;
+    ++*count;
+    wrong += std::acos(std::clamp(m.dot(t), -1.f, 1.f)) > 5 * M_PI / 180;
+  }
+  return *count ? double(wrong) / *count : 1.0;
+}
+
 // A flat capture recovered with the defaults and without the diffuse
 // removal.
 struct WithAndWithout {
@@ -215,17 +230,10 @@ TEST(ReferenceRenderTest, FlatPlasticUnderTheDielectricPhaseModel) {
 // curvature, and the mixed bits of such footprints are what remain.
 TEST(ReferenceRenderTest, PlasticWallUnderGrayCodeHasFewerWrongNormals) {
   const fs::path capture = kReference / "plastic_wall_gray_160x120";
+  const NormalMap truth = ReadNormalsNpy(capture / "truth" / "normals.npy");
+  long count = 0;
   auto over_5_share = [&](const Recovery& r) {
-    const NormalMap truth = ReadNormalsNpy(capture / "truth" / "normals.npy");
-    long count = 0, wrong = 0;
-    for (std::size_t i = 0; i < r.normals.size(); ++i) {
-      const Eigen::Vector3f& m = r.normals.data()[i];
-      const Eigen::Vector3f& t = truth.data()[i];
-      if (!HasNormal(m) || !HasNormal(t)) continue;
-      ++count;
-      wrong += std::acos(std::clamp(m.dot(t), -1.f, 1.f)) > 5 * M_PI / 180;
-    }
-    return count ? double(wrong) / count : 1.0;
+    return Over5Share(r, truth, &count);
   };
   const double removed =
       over_5_share(RecoverCapture(capture, RecoverOptions()));
@@ -286,6 +294,23 @@ TEST(ReferenceRenderTest, TheRenderersGgxLobeMatchesCyclesOnMetal) {
   phong.phong_exponent = 20000;
   EXPECT_LE(rms(ggx), 0.015);
   EXPECT_GE(rms(phong), 0.05);
+}
+
+// The brick wall in plastic under the dielectric phase model (512 samples
+// per pixel): the phase prediction takes the base plane's normal, which
+// the bevels' tilt defeats, so most bevel pixels are refused; those that
+// decode are right. Measured: 3338 normals, 0.60 % > 5 deg off, mean 0.49
+// deg; without the removal 3569, 57 % > 5 deg off.
+TEST(ReferenceRenderTest, PlasticWallUnderTheDielectricPhaseModel) {
+  const fs::path capture = kReference / "plastic_wall_dielectric_phase_160x120";
+  const NormalMap truth = ReadNormalsNpy(capture / "truth" / "normals.npy");
+  long with = 0, without = 0;
+  EXPECT_LE(Over5Share(RecoverCapture(capture, RecoverOptions()), truth, &with),
+            0.01);
+  EXPECT_GT(with, 3000);
+  RecoverOptions off;
+  off.diffuse_removal.enabled = false;
+  EXPECT_GE(Over5Share(RecoverCapture(capture, off), truth, &without), 0.4);
 }
 
 }  // namespace
