@@ -19,7 +19,25 @@ namespace {
 // pairs (pattern, complement) or N-step periods (their steps).
 struct Group {
   std::vector<int> patterns;  // a pair, or a period's steps
+  // Screen-wide: a period of half the desktop or more, or stripes of a
+  // quarter of the screens or wider (at most two edges along the code's
+  // lights). Any lobe is much narrower, so the highlight keeps its full
+  // contrast; finer patterns fade under a wide lobe, which would pass for
+  // diffuse light in the coarse estimate.
+  bool screen_wide = false;
 };
+
+// Edges of a light-grid pattern along the lights' columns (first row) and
+// rows (first column).
+int StripeEdges(const Model& model, int pattern) {
+  const int h = model.horizontal_lights, v = model.vertical_lights;
+  int edges = 0;
+  for (int c = 1; c < h; ++c)
+    edges += model.Weight(pattern, c) != model.Weight(pattern, c - 1);
+  for (int r = 1; r < v; ++r)
+    edges += model.Weight(pattern, r * h) != model.Weight(pattern, (r - 1) * h);
+  return edges;
+}
 
 // Per node of the prediction grid and pattern j: the diffuse light of
 // pattern j at the node's base-plane point, as a share of the all-on
@@ -178,17 +196,20 @@ DiffuseRemovalReport RemoveDiffuse(const Model& model, const Setup& setup,
   // Groups: complement pairs but the level's, or every period's steps.
   std::vector<Group> groups;
   if (model.IsPhaseShift()) {
+    const PhaseAxisOnDesktop axes[2] = {PhaseAxisOf(model, setup, 0),
+                                        PhaseAxisOf(model, setup, 1)};
     for (int a = 0; a < 2; ++a)
       for (int f = 0; f < model.phase.NumPeriods(a); ++f) {
         Group g;
         for (int s = 0; s < model.phase.steps; ++s)
           g.patterns.push_back(PhasePatternIndex(model, a, f, s));
+        g.screen_wide = axes[a].periods[f] >= 0.5 * axes[a].extent;
         groups.push_back(g);
       }
   } else {
     const int k = model.num_code_bits();
     for (int j = 0; j < k; ++j)
-      if (j != on) groups.push_back({{j, j + k}});
+      if (j != on) groups.push_back({{j, j + k}, StripeEdges(model, j) <= 2});
   }
   // The prediction: every pattern's emission by screen cell, plus the white
   // frame's (index m) as the reference. The test for a dielectric needs
@@ -222,7 +243,7 @@ DiffuseRemovalReport RemoveDiffuse(const Model& model, const Setup& setup,
   std::vector<Plane<uint16_t>>& photos = *patterns;
   // A pixel's level (white minus black), its diffuse level from the quiet
   // groups (the white level minus their largest contrast; the whole level
-  // without quiet groups) and from the coarse ones (-1: none tells); false
+  // without quiet groups) and from the screen-wide ones (-1: none tells); false
   // for a pixel without a level or a prediction. `g` and `v` are scratch:
   // the shares and the values on return.
   auto estimate = [&](int x, int y, float* g, float* v, double* level,
@@ -241,7 +262,7 @@ DiffuseRemovalReport RemoveDiffuse(const Model& model, const Setup& setup,
       if (Contrast(group.patterns, cos_d, sin_d, g) <= options.quiet * ref) {
         specular =
             std::max(specular, Contrast(group.patterns, cos_d, sin_d, v));
-      } else {
+      } else if (group.screen_wide) {
         const double d = CoarseDiffuse(group.patterns, cos_d, sin_d, v, g, ref,
                                        *level, full_contrast);
         if (d >= 0) coarse = coarse < 0 ? d : std::min(coarse, d);
@@ -251,7 +272,7 @@ DiffuseRemovalReport RemoveDiffuse(const Model& model, const Setup& setup,
     *coarse_diffuse = coarse;
     return true;
   };
-  // Is the capture a dielectric's? The coarse groups' estimate, over a
+  // Is the capture a dielectric's? The screen-wide groups' estimate, over a
   // lattice of pixels: a highlight that fades under fine patterns (a wide
   // lobe, a blurred footprint) looks like diffuse light to the quiet
   // groups, not to the coarse ones. Models with no coarse pattern (XOR

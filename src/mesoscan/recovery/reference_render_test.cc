@@ -223,7 +223,7 @@ TEST(ReferenceRenderTest, FlatPlasticUnderTheDielectricPhaseModel) {
 
 // The brick wall in plastic under Gray code + complements: the bricks'
 // bevels tilt up to 40 degrees off the base plane, whose prediction the
-// fit to each pixel's coarse bits corrects. Measured: 13573 normals, 3.3 %
+// fit to each pixel's coarse bits corrects. Measured: 13560 normals, 3.3 %
 // of them > 5 deg off (without the fit 14977 and 5.6 %; without the removal
 // 11729 and 23.7 %). The mirror wall of the same render set gives 17024
 // and 10.9 %: at 160 x 120 a pixel's footprint spans much of a brick's
