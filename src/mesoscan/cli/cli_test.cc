@@ -134,6 +134,27 @@ TEST(CliTest, ModelCreateRecommendsAModelPerMaterial) {
   EXPECT_FALSE(fs::exists(dir / "wood.xml"));
 }
 
+TEST(CliTest, SimulateTakesAGgxLobeAndRefusesABadRoughness) {
+  const fs::path dir = FreshTempDir("cli_ggx");
+  const std::string d = dir.string();
+  ASSERT_EQ(Mesoscan({"setup", "camera-above-screen", "--out",
+                      d + "/setup.json", "--camera-px", "32x24"}),
+            0);
+  ASSERT_EQ(Mesoscan({"model", "create", "--material", "metal", "--out",
+                      d + "/m.xml"}),
+            0);
+  ASSERT_EQ(Mesoscan({"simulate", "--setup", d + "/setup.json", "--model",
+                      d + "/m.xml", "--out", d + "/ggx", "--sample", "flat",
+                      "--ggx-roughness", "0.1", "--lobe-samples", "4"}),
+            0);
+  EXPECT_TRUE(fs::exists(dir / "ggx" / "manifest.json"));
+  EXPECT_NE(Mesoscan({"simulate", "--setup", d + "/setup.json", "--model",
+                      d + "/m.xml", "--out", d + "/bad", "--sample", "flat",
+                      "--ggx-roughness", "2"}),
+            0);
+  EXPECT_FALSE(fs::exists(dir / "bad"));
+}
+
 TEST(CliTest, CaptureWithTheSimulatedCameraFeedsRecover) {
   const fs::path dir = FreshTempDir("cli_capture");
   const std::string d = dir.string();
