@@ -133,17 +133,29 @@ void BM_DecodePhasePngFiles(benchmark::State& state) {
   for (auto _ : state) DecodeFiles(m);
 }
 
-void BM_RecoverPhaseCapture(benchmark::State& state) {
+void RecoverPhase(benchmark::State& state, const RecoverOptions& options) {
   const fs::path dir = PhaseCaptureDir();
   long with_normal = 0;
   for (auto _ : state) {
-    Recovery r = RecoverCapture(dir, RecoverOptions());
+    Recovery r = RecoverCapture(dir, options);
     benchmark::DoNotOptimize(r.normals.data());
     with_normal = 0;
     for (std::size_t i = 0; i < r.normals.size(); ++i)
       with_normal += HasNormal(r.normals.data()[i]);
   }
   state.counters["normals_share"] = double(with_normal) / (kWidth * kHeight);
+}
+
+void BM_RecoverPhaseCapture(benchmark::State& state) {
+  RecoverPhase(state, RecoverOptions());
+}
+
+// The same without the diffuse removal: what its test for a dielectric
+// costs on a mirror capture (where it then removes nothing).
+void BM_RecoverPhaseCaptureWithoutDiffuseRemoval(benchmark::State& state) {
+  RecoverOptions options;
+  options.diffuse_removal.enabled = false;
+  RecoverPhase(state, options);
 }
 
 void BM_DecodePngFiles(benchmark::State& state) {
@@ -172,6 +184,10 @@ BENCHMARK(BM_DecodePhasePngFiles)
     ->UseRealTime()
     ->MinTime(5);
 BENCHMARK(BM_RecoverPhaseCapture)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MinTime(5);
+BENCHMARK(BM_RecoverPhaseCaptureWithoutDiffuseRemoval)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->MinTime(5);
