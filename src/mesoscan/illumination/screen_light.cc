@@ -75,17 +75,17 @@ DiffuseBasis::DiffuseBasis(const Setup& setup, const Emitters& e,
   grid_.assign(static_cast<std::size_t>(gw_) * gh_ * m,
                Eigen::Vector3f::Zero());
   const float falloff = static_cast<float>(lcd_falloff);
-  const Plane<Eigen::Vector3f> rays = ComputeRayMap(setup.camera);
+  // Rays of the nodes alone (a ray map of a 13.5 MP camera is 162 MB).
   const int n = e.size();
   ParallelFor(0, gh_, [&](long g0, long g1) {
     for (long gy = g0; gy < g1; ++gy)
       for (int gx = 0; gx < gw_; ++gx) {
         const int px = std::min(gx * step, width - 1),
                   py = std::min(static_cast<int>(gy) * step, height - 1);
-        const auto t = setup.RayToSample(rays(px, py).cast<double>());
+        const Eigen::Vector3d ray = setup.camera.PixelRay(px, py);
+        const auto t = setup.RayToSample(ray);
         if (!t) continue;
-        const Eigen::Vector3f p =
-            (*t * rays(px, py).cast<double>()).cast<float>();
+        const Eigen::Vector3f p = (*t * ray).cast<float>();
         Eigen::Vector3f* d_out = &grid_[(gy * gw_ + gx) * m];
         for (int l = 0; l < n; ++l) {
           Eigen::Vector3f d(e.x[l] - p.x(), e.y[l] - p.y(), e.z[l] - p.z());
