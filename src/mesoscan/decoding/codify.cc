@@ -302,9 +302,7 @@ void Codify(const Model& model,
           "the thesis rule is defined for models without complements");
   const int k = model.num_code_bits();
   Require(k <= 32, "codify", "codes of more than 32 bits are not supported");
-  int on_row = -1;
-  for (int j = 0; j < k && on_row < 0; ++j)
-    if (model.multiplex.row(j).isOnes()) on_row = j;
+  const int on_row = model.AllOnRow();
   MESO_CHECK(on_row >= 0);
   const CodeBook book(model);
   const int w = patterns[0].width, h = patterns[0].height;

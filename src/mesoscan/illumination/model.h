@@ -123,6 +123,12 @@ struct Model {
                                       : multiplex(pattern, light);
   }
   bool IsCoded() const;  // one of the five coded types
+  // The first code row (pattern) that lights every light; -1: none.
+  int AllOnRow() const {
+    for (int j = 0; j < num_code_bits(); ++j)
+      if (multiplex.row(j).isOnes()) return j;
+    return -1;
+  }
   bool HasComplements() const {
     return type == ModelType::kCodedComplements ||
            type == ModelType::kGrayComplements ||

@@ -94,6 +94,14 @@ Plane<uint8_t> RenderPatternImage(const Model& model, const LightGrid* grid,
   return image;
 }
 
+std::array<float, 256> ShownLight(const Model& model) {
+  const double gamma = model.IsPhaseShift() ? model.phase.gamma : 1.0;
+  std::array<float, 256> lut;
+  for (int v = 0; v < 256; ++v)
+    lut[v] = static_cast<float>(std::pow(v / 255.0, gamma));
+  return lut;
+}
+
 std::vector<float> PatternCellEmission(
     const Model& model, const Setup& setup,
     const std::vector<std::array<int, 5>>& extents,

@@ -31,6 +31,10 @@ std::vector<Plane<uint8_t>> RenderPatternScreens(const Model& model,
 std::vector<std::vector<Plane<uint8_t>>> RenderPatternImages(
     const Model& model, const Setup& setup);
 
+// Emitted light (share of full on) of each shown value, through the gamma
+// the patterns were made for: 0/255 for codes, pre-compensated sinusoids.
+std::array<float, 256> ShownLight(const Model& model);
+
 // The mean emitted light (`lut` of the shown value) over each screen cell
 // (`extents`: screen, x0, y0, x1, y1, as ScreenCells makes them) of every
 // pattern and then the white frame: result[cell * (patterns + 1) + j],

@@ -9,6 +9,7 @@
 #include "mesoscan/decoding/single_source.h"
 #include "mesoscan/geometry/light_grid.h"
 #include "mesoscan/illumination/model_io.h"
+#include "mesoscan/illumination/patterns.h"
 #include "mesoscan/illumination/phase_shift.h"
 #include "mesoscan/io/capture_manifest.h"
 #include "mesoscan/io/image_io.h"
@@ -201,7 +202,7 @@ void RecoverLightGrid(std::vector<Plane<uint16_t>>* images,
                       PlaneView<const uint16_t> black,
                       PlaneView<const uint16_t> white,
                       const RecoverOptions& options,
-                      const std::vector<Plane<uint16_t>>* fallback,
+                      const std::vector<PlaneView<const uint16_t>>& fallback,
                       Recovery* out) {
   Recovery& r = *out;
   const LightGrid grid(r.setup, r.model.horizontal_lights,
@@ -228,8 +229,7 @@ void RecoverLightGrid(std::vector<Plane<uint16_t>>* images,
   if (options.diffuse_fallback) {
     // Decoding subtracted black in place; codify read the raw images.
     const bool subtracted = r.method == RecoveryMethod::kDecode;
-    DiffuseFallback(r.model, r.setup,
-                    ViewsOf(fallback->empty() ? *images : *fallback),
+    DiffuseFallback(r.model, r.setup, fallback,
                     subtracted ? PlaneView<const uint16_t>() : black,
                     options.diffuse, &r.normals, &r.diffuse);
   }
@@ -297,13 +297,12 @@ void RecoverPatterns(std::vector<Plane<uint16_t>>* images,
       for (const auto& image : *images) unremoved.push_back(image.Clone());
       unremoved_white = white->Clone();
     }
-    std::array<float, 256> emitted;
-    const bool by_response = LinearisesByResponse(r->model, r->setup);
-    for (int v = 0; v < 256; ++v)
-      emitted[v] = static_cast<float>(
-          by_response               ? r->setup.response.ShareOfValue(v)
-          : r->model.IsPhaseShift() ? std::pow(v / 255.0, r->model.phase.gamma)
-                                    : v / 255.0);
+    // Photos of patterns not pre-compensated show light by the measured
+    // response.
+    std::array<float, 256> emitted = ShownLight(r->model);
+    if (LinearisesByResponse(r->model, r->setup))
+      for (int v = 0; v < 256; ++v)
+        emitted[v] = static_cast<float>(r->setup.response.ShareOfValue(v));
     r->diffuse_removal =
         RemoveDiffuse(r->model, r->setup, emitted, options.diffuse_removal,
                       images, black->View(), white, r->mask.View());
@@ -324,11 +323,14 @@ void RecoverPatterns(std::vector<Plane<uint16_t>>* images,
       effective.phase.linearise = true;
     }
   }
+  // (Views of the images see decoding's in-place black subtraction.)
+  const std::vector<PlaneView<const uint16_t>> fallback =
+      ViewsOf(unremoved.empty() ? *images : unremoved);
   if (r->model.IsPhaseShift())
     RecoverPhaseShift(ViewsOf(*images), black->View(), white->View(), effective,
-                      ViewsOf(unremoved.empty() ? *images : unremoved), r);
+                      fallback, r);
   else
-    RecoverLightGrid(images, black->View(), white->View(), options, &unremoved,
+    RecoverLightGrid(images, black->View(), white->View(), options, fallback,
                      r);
 }
 

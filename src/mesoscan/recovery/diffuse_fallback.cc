@@ -29,12 +29,8 @@ long DiffuseFallback(const Model& model, const Setup& setup,
   const int m = model.num_patterns();
   MESO_CHECK(static_cast<int>(patterns.size()) == m);
   const int w = normals->width(), h = normals->height();
-  // What each pattern emits, cell by cell: shown values through the gamma
-  // they were made for (0/255 for codes; pre-compensated sinusoids).
-  const double gamma = model.IsPhaseShift() ? model.phase.gamma : 1.0;
-  std::array<float, 256> lut;
-  for (int v = 0; v < 256; ++v)
-    lut[v] = static_cast<float>(std::pow(v / 255.0, gamma));
+  // What each pattern emits, cell by cell.
+  const std::array<float, 256> lut = ShownLight(model);
   std::vector<std::array<int, 5>> extents;
   const Emitters cells = ScreenCells(setup, o.cell_px, &extents);
   // (Its last column, the white frame's, goes unused.)

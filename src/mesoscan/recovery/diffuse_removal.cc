@@ -185,11 +185,9 @@ DiffuseRemovalReport RemoveDiffuse(const Model& model, const Setup& setup,
   // against black.
   int on = -1, off = -1;
   if (!model.IsPhaseShift()) {
-    const int k = model.num_code_bits();
-    for (int j = 0; j < k && on < 0; ++j)
-      if (model.multiplex.row(j).isOnes()) on = j;
+    on = model.AllOnRow();
     MESO_CHECK(on >= 0);
-    off = on + k;
+    off = on + model.num_code_bits();
   } else if (white->empty()) {
     return report;
   }
@@ -313,6 +311,15 @@ DiffuseRemovalReport RemoveDiffuse(const Model& model, const Setup& setup,
   if (on >= 0 && options.fit_normal)
     for (const Group& group : groups) coarse_bits.push_back(group.patterns[0]);
   const int k_bits = on >= 0 ? model.num_code_bits() : 0;
+  const Eigen::Vector3d normal_d = normal.cast<double>();
+  // A refused pixel gets no level: its all-on pattern (or white) as dark as
+  // its all-off one (or black).
+  auto refuse = [&](int x, int y) {
+    if (on >= 0)
+      photos[on](x, y) = photos[off](x, y);
+    else
+      (*white)(x, y) = black.empty() ? 0 : black(x, y);
+  };
   std::vector<long> lit(h, 0), refused(h, 0);
   ParallelFor(0, h, [&](long y0, long y1) {
     std::vector<float> g(m + 1), v(m);
@@ -332,10 +339,7 @@ DiffuseRemovalReport RemoveDiffuse(const Model& model, const Setup& setup,
         const double most = std::max(diffuse, coarse_diffuse);
         if (level - most < options.accuracy * most) {
           ++refused[y];
-          if (on >= 0)
-            photos[on](x, y) = photos[off](x, y);
-          else
-            (*white)(x, y) = black.empty() ? 0 : black(x, y);
+          refuse(x, y);
           continue;
         }
         if (!(diffuse > 0)) continue;
@@ -343,7 +347,7 @@ DiffuseRemovalReport RemoveDiffuse(const Model& model, const Setup& setup,
         if (!coarse_bits.empty()) {
           for (int j = 0; j < m; ++j)
             basis_at[j] = full.At(x, y, j).cast<double>();
-          Eigen::Vector3d gv = scale * normal.cast<double>();
+          Eigen::Vector3d gv = scale * normal_d;
           const Eigen::Vector3d& d_on = basis_at[on];
           for (int it = 0; it < 3; ++it) {
             Eigen::Matrix3d ata = Eigen::Matrix3d::Zero();
@@ -352,8 +356,8 @@ DiffuseRemovalReport RemoveDiffuse(const Model& model, const Setup& setup,
             for (int j : coarse_bits) {
               const Eigen::Vector3d dd = basis_at[j] - basis_at[j + k_bits];
               const double pred = gv.dot(dd);
-              if (std::abs(dd.dot(normal.cast<double>())) <=
-                  options.quiet * d_on.dot(normal.cast<double>()))
+              if (std::abs(dd.dot(normal_d)) <=
+                  options.quiet * d_on.dot(normal_d))
                 continue;
               const double d = v[j] - v[j + k_bits];
               const double sign = d - pred >= 0 ? 1 : -1;
@@ -374,7 +378,7 @@ DiffuseRemovalReport RemoveDiffuse(const Model& model, const Setup& setup,
           const double fitted = gv.dot(d_on);
           if (!(fitted > 0 && fitted < level)) {
             ++refused[y];
-            photos[on](x, y) = photos[off](x, y);
+            refuse(x, y);
             continue;
           }
           for (int j = 0; j < m; ++j)
