@@ -1,5 +1,5 @@
 add_library(mesoscan_evaluation metrics.cc experiments.cc visualize.cc
-  setup_figure.cc
+  setup_figure.cc result_folder.cc
   model_comparison.cc
   calibration_experiments.cc)
 target_link_libraries(mesoscan_evaluation
@@ -7,5 +7,5 @@ target_link_libraries(mesoscan_evaluation
   PRIVATE mesoscan_calibration opencv_core opencv_imgproc)
 
 mesoscan_add_test(evaluation_test
-  SOURCES metrics_test.cc experiments_test.cc calibration_experiments_test.cc
+  SOURCES metrics_test.cc result_folder_test.cc experiments_test.cc calibration_experiments_test.cc
   LINKS mesoscan_evaluation)

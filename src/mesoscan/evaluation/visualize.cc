@@ -37,7 +37,7 @@ std::vector<uint8_t> ErrorMapRgb(const NormalMap& recovered,
 
 namespace {
 
-using Rgb = Eigen::Matrix<uint8_t, 3, 1>;
+using Rgb = Rgb8;
 
 // Nearest-neighbour resize of fn(x, y) (source w x h) into a panel.
 template <typename F>
@@ -83,10 +83,7 @@ Plane<Rgb> MakeScanFigure(const ScanFigure& f) {
         Blit(
             f.normals_in_sample.width(), f.normals_in_sample.height(),
             [&](int x, int y) {
-              const Eigen::Vector3f n = f.normals_in_sample(x, y);
-              if (!HasNormal(n)) return Rgb(0, 0, 0);
-              const Eigen::Vector3f c = 127.5f * (n + Eigen::Vector3f::Ones());
-              return Rgb(c.x(), c.y(), c.z());
+              return NormalColour(f.normals_in_sample(x, y));
             },
             px, py, kPanel, kPanel, &out);
         break;
@@ -100,10 +97,7 @@ Plane<Rgb> MakeScanFigure(const ScanFigure& f) {
             [&](int x, int y) {
               const float v = f.height(x, y);
               if (!std::isfinite(v)) return Rgb(0, 0, 0);
-              const float t = hi > lo ? (v - lo) / (hi - lo) : 0.5f;
-              // Blue (low) to yellow (high) through magenta.
-              return Rgb(255 * std::min(1.f, 2 * t),
-                         255 * std::max(0.f, 2 * t - 1), 255 * (1 - t));
+              return RampColour(hi > lo ? (v - lo) / (hi - lo) : 0.5f);
             },
             px, py, kPanel, kPanel, &out);
         break;

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <cstdint>
 #include <filesystem>
 #include <string>
@@ -11,6 +12,21 @@
 #include "mesoscan/util/image.h"
 
 namespace mesoscan {
+
+using Rgb8 = Eigen::Matrix<uint8_t, 3, 1>;
+
+// A normal's colour by thesis eq. 5.7, (n + 1) / 2; black for none.
+inline Rgb8 NormalColour(const Eigen::Vector3f& n) {
+  if (!HasNormal(n)) return Rgb8(0, 0, 0);
+  const Eigen::Vector3f c = 127.5f * (n + Eigen::Vector3f::Ones());
+  return Rgb8(c.x(), c.y(), c.z());
+}
+// The ramp of heights and other scalars: t in [0, 1] from blue (low) to
+// yellow (high) through magenta.
+inline Rgb8 RampColour(float t) {
+  return Rgb8(255 * std::min(1.f, 2 * t), 255 * std::max(0.f, 2 * t - 1),
+              255 * (1 - t));
+}
 
 // RGB8 (width*height*3): angular error from 0 (blue) to max_deg (red) and
 // beyond (white); black where either map has no normal.
@@ -26,7 +42,7 @@ struct ScanFigure {
   Plane<float> height;  // mm
   std::string title;
 };
-Plane<Eigen::Matrix<uint8_t, 3, 1>> MakeScanFigure(const ScanFigure& figure);
+Plane<Rgb8> MakeScanFigure(const ScanFigure& figure);
 // MakeScanFigure written as an RGB PNG.
 void WriteScanFigure(const std::filesystem::path& path,
                      const ScanFigure& figure);

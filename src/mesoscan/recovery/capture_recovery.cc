@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <nlohmann/json.hpp>
 
 #include "mesoscan/decoding/photo_linearisation.h"
 #include "mesoscan/decoding/single_source.h"
@@ -383,6 +384,7 @@ Recovery RecoverCapture(const fs::path& dir, const RecoverOptions& options) {
   options.Check();
   const CaptureManifest manifest = ReadCaptureManifest(dir);
   Recovery r;
+  r.capture_dir = fs::absolute(dir).lexically_normal();
   r.setup = ReadSetup(manifest.setup);
   r.model = ReadModel(manifest.model);
   const std::string where = (dir / "manifest.json").string();
@@ -615,6 +617,11 @@ void WriteRecoveryFiles(const fs::path& out_dir, const Recovery& r) {
              r.screen_points.point.data()->data());
     WriteGray8(out_dir / "screen_index.png", r.screen_points.screen);
   }
+  WriteSetup(out_dir / "setup.json", r.setup);
+  nlohmann::json about = {{"method", RecoveryMethodName(r.method)},
+                          {"capture", nullptr}};
+  if (!r.capture_dir.empty()) about["capture"] = r.capture_dir.string();
+  WriteTextFile(out_dir / "recovery.json", about.dump(2) + "\n");
 }
 
 }  // namespace mesoscan

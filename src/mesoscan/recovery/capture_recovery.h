@@ -70,6 +70,7 @@ struct RecoverOptions {
 };
 
 struct Recovery {
+  std::filesystem::path capture_dir;  // the folder read; empty for images
   Setup setup;
   Model model;
   RecoveryMethod method = RecoveryMethod::kAuto;
@@ -160,8 +161,10 @@ SampleCoverage CoverageOfSample(const Recovery& recovery,
 // from a highlight, 128: from the diffuse fallback), confidence.png,
 // slopes.npy (H x W x 2, dz/dx and dz/dy in the sample frame),
 // screen_points.npy (H x W x 3, camera frame, mm; NaN: none),
-// screen_index.png (screen index + 1; 0: none) and, for kPhase, gloss.npy
-// into `out_dir`, all or none: staged beside it, then moved in.
+// screen_index.png (screen index + 1; 0: none), for kPhase gloss.npy, the
+// setup (setup.json) and recovery.json (the method and the capture folder,
+// absolute, or null) into `out_dir`, all or none: staged beside it, then
+// moved in.
 void WriteRecovery(const std::filesystem::path& out_dir,
                    const Recovery& recovery);
 // The same files written straight into an existing folder (a stage).
