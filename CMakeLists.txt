@@ -11,6 +11,7 @@ endif()
 option(MESOSCAN_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(MESOSCAN_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(MESOSCAN_BUILD_PYTHON "Build the Python module (pybind11)" ON)
+option(MESOSCAN_BUILD_GUI "Build mesoscan-gui (Qt 6 Widgets)" ON)
 # Debian's python3 is the one with python3-numpy and python3-pytest; a pyenv
 # or venv first on PATH usually has neither.
 if(NOT Python_EXECUTABLE AND EXISTS /usr/bin/python3)
@@ -33,6 +34,13 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio calib3d a
 find_package(nlohmann_json 3 REQUIRED)
 find_package(pugixml REQUIRED)
 find_package(CLI11 REQUIRED)
+# Not in sanitizer or fuzzer builds: Qt's own allocations would be reported.
+if(MESOSCAN_BUILD_FUZZERS OR MESOSCAN_SANITIZE)
+  set(MESOSCAN_BUILD_GUI OFF)
+endif()
+if(MESOSCAN_BUILD_GUI)
+  find_package(Qt6 REQUIRED COMPONENTS Widgets Concurrent Test)
+endif()
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 # sqrt without errno lets the normal kernels vectorise; nothing reads errno.

@@ -268,10 +268,19 @@ CaptureReport CaptureScan(const fs::path& dir, const Model& model,
       }
       if (frame.pattern == -2) report.saturated = SaturatedShare(image);
       WriteGray16(dir / frame.file, image);
-      if (frame.pattern == -1) black = std::move(image);
       state.done.push_back(frame.file);
       state.times[frame.file] = Now();
       WriteCaptureProgress(progress_path, model, state);
+      if (options.on_frame) {
+        const double per = std::chrono::duration<double>(
+                               std::chrono::steady_clock::now() - started)
+                               .count() /
+                           (report.taken + 1);
+        options.on_frame(
+            CaptureStep{static_cast<int>(f), static_cast<int>(frames.size()),
+                        frame.file, &image, per * (frames.size() - f - 1)});
+      }
+      if (frame.pattern == -1) black = std::move(image);
     } catch (
         const InputError& e) {  // camera, display or disk: say what is kept
       throw InputError(std::string(e.what()) + " (" +

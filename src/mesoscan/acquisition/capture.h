@@ -40,7 +40,20 @@ struct CaptureOptions {
   // Set from another thread or a signal handler (Ctrl-C): the capture stops
   // before its next photo, keeping what it took. May be null.
   const std::atomic<bool>* stop = nullptr;
+  // Called on the capturing thread after each photo is written (a GUI's
+  // progress bar and thumbnails); may be empty.
+  std::function<void(const struct CaptureStep&)> on_frame;
   void Check() const;  // throws InputError
+};
+
+// One frame just taken: its place among all of the capture's frames, the
+// file, the photo and the time the rest will take at the pace so far.
+struct CaptureStep {
+  int frame = 0;   // 0-based, in the order taken (black, white, patterns)
+  int frames = 0;  // all of them
+  std::string file;
+  const Plane<uint16_t>* photo = nullptr;
+  double seconds_left = 0;
 };
 
 struct CaptureReport {

@@ -108,8 +108,23 @@ TEST(CaptureTest, AnInterruptedCaptureResumesAndIsNeverTakenAsFinished) {
   EXPECT_TRUE(fs::exists(dir / "pattern_0002.png"));  // 5th frame kept
   EXPECT_FALSE(fs::exists(dir / "pattern_0003.png"));
   EXPECT_THROW(RecoverCapture(dir, RecoverOptions()), InputError);
+  // The callback sees each frame taken now, in order, with its photo.
+  std::vector<CaptureStep> steps;
+  std::vector<uint16_t> first_values;
+  o.on_frame = [&](const CaptureStep& step) {
+    steps.push_back(step);
+    first_values.push_back((*step.photo)(0, 0));
+  };
   const CaptureReport report =
       CaptureScan(dir, model, setup, &display, &camera, o);
+  ASSERT_EQ(static_cast<int>(steps.size()), report.taken);
+  for (std::size_t i = 0; i < steps.size(); ++i) {
+    EXPECT_EQ(steps[i].frame, 5 + static_cast<int>(i));
+    EXPECT_EQ(steps[i].frames, model.num_patterns() + 2);
+    EXPECT_GE(steps[i].seconds_left, 0);
+    EXPECT_EQ(first_values[i], ReadIntensity(dir / steps[i].file)(0, 0));
+  }
+  EXPECT_EQ(steps.back().seconds_left, 0);
   EXPECT_EQ(report.resumed, 5);
   EXPECT_EQ(report.taken, model.num_patterns() + 2 - 5);
   ASSERT_TRUE(fs::exists(dir / "manifest.json"));

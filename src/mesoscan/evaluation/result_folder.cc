@@ -51,11 +51,6 @@ std::pair<float, float> Range(const Plane<float>& p) {
   return {lo, hi};
 }
 
-Eigen::Matrix3f SampleFromCamera(const ResultFolder& r) {
-  if (!r.setup) return Eigen::Matrix3f::Identity();
-  return r.setup->SampleFromCamera().cast<float>();
-}
-
 }  // namespace
 
 ResultFolder ReadResultFolder(const fs::path& dir_in) {
@@ -115,6 +110,22 @@ ResultFolder ReadResultFolder(const fs::path& dir_in) {
   return r;
 }
 
+Eigen::Matrix3f SampleFromCameraOf(const ResultFolder& r) {
+  if (!r.setup) return Eigen::Matrix3f::Identity();
+  return r.setup->SampleFromCamera().cast<float>();
+}
+
+NormalMap NormalsInSampleFrame(const ResultFolder& r) {
+  const Eigen::Matrix3f sample_from_camera = SampleFromCameraOf(r);
+  NormalMap n(r.width(), r.height_px());
+  for (std::size_t i = 0; i < n.size(); ++i)
+    n.data()[i] =
+        HasNormal(r.normals.data()[i])
+            ? Eigen::Vector3f(sample_from_camera * r.normals.data()[i])
+            : NoNormal();
+  return n;
+}
+
 std::vector<ResultLayer> AllResultLayers() {
   return {ResultLayer::kNormals,        ResultLayer::kMask,
           ResultLayer::kConfidence,     ResultLayer::kGloss,
@@ -169,9 +180,9 @@ Plane<Rgb8> ResultLayerImage(const ResultFolder& r, ResultLayer layer) {
   auto grey = [](uint8_t v) { return Rgb8(v, v, v); };
   switch (layer) {
     case ResultLayer::kNormals: {
-      const Eigen::Matrix3f sample_from_camera = SampleFromCamera(r);
+      const NormalMap n = NormalsInSampleFrame(r);
       for (std::size_t i = 0; i < out.size(); ++i)
-        out.data()[i] = NormalColour(sample_from_camera * r.normals.data()[i]);
+        out.data()[i] = NormalColour(n.data()[i]);
       break;
     }
     case ResultLayer::kMask:
@@ -243,7 +254,7 @@ PixelReport InspectPixel(const ResultFolder& r, int x, int y) {
   p.has_normal = HasNormal(n);
   if (p.has_normal) {
     p.normal_in_camera = n;
-    p.normal_in_sample = SampleFromCamera(r) * n;
+    p.normal_in_sample = SampleFromCameraOf(r) * n;
     p.tilt_deg = AngleDeg(p.normal_in_sample, Eigen::Vector3f::UnitZ());
     if (!r.truth.empty() && HasNormal(r.truth(x, y)))
       p.error_deg = AngleDeg(n, r.truth(x, y));

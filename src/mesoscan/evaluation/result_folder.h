@@ -39,6 +39,11 @@ struct ResultFolder {
 // without normals.npy or a file whose size differs from the normals'.
 ResultFolder ReadResultFolder(const std::filesystem::path& dir);
 
+// The rotation to the sample frame (identity without a setup) and the
+// normals in that frame, as normals.png and relighting show them.
+Eigen::Matrix3f SampleFromCameraOf(const ResultFolder& result);
+NormalMap NormalsInSampleFrame(const ResultFolder& result);
+
 enum class ResultLayer {
   kNormals,         // sample-frame colours (thesis eq. 5.7)
   kMask,            // white: highlight, grey: diffuse fallback

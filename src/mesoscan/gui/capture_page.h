@@ -1,0 +1,72 @@
+// Capture: the camera and model, a scan folder (capture/ and result/ in it,
+// as `mesoscan demo` lays them out), start, pause, resume and cancel with a
+// progress bar, time left and a thumbnail of each photo; then recover.
+// The sim camera gives a dry run with no hardware.
+#pragma once
+
+#include <QComboBox>
+#include <QLabel>
+#include <QLineEdit>
+#include <QListWidget>
+#include <QProgressBar>
+#include <QPushButton>
+#include <QWidget>
+#include <atomic>
+#include <functional>
+#include <memory>
+
+#include "mesoscan/geometry/setup.h"
+#include "mesoscan/illumination/model.h"
+
+namespace mesoscan::gui {
+
+class CapturePage : public QWidget {
+  Q_OBJECT
+ public:
+  // `setup` gives the setup (and the monitors) at the time a capture starts.
+  CapturePage(std::function<Setup()> setup,
+              std::function<std::vector<int>()> monitors,
+              QWidget* parent = nullptr);
+  enum class State { kIdle, kRunning, kPaused, kDone };
+  State state() const { return state_; }
+  void SetScanFolder(const QString& dir);
+  QString scan_folder() const { return folder_->text(); }
+  QComboBox* camera() { return camera_; }
+  QComboBox* sample() { return sample_; }
+  QComboBox* material() { return material_; }
+  // The model the page would capture now (a dialog and nullopt if invalid).
+  std::optional<Model> CurrentModel();
+  void Start();    // also resumes a paused capture
+  void Pause();    // stops before the next photo, keeping the photos
+  void Cancel();   // the same, then back to idle
+  void Recover();  // recovers capture/ into result/
+  int thumbnails() const { return thumbs_->count(); }
+  QProgressBar* progress() { return progress_; }
+
+ signals:
+  void CaptureFinished();  // manifest.json written
+  void CaptureStopped();   // paused or cancelled
+  void RecoveryWritten(const QString& scan_folder);
+
+ private:
+  void SetState(State state);
+  void OnFrame(int frame, int frames, const QString& file, const QImage& thumb,
+               double seconds_left);
+
+  std::function<Setup()> setup_;
+  std::function<std::vector<int>()> monitors_;
+  QComboBox* camera_;
+  QComboBox* sample_;
+  QComboBox* material_;
+  QLineEdit* model_file_;
+  QLineEdit* folder_;
+  QPushButton *start_, *pause_, *cancel_, *recover_;
+  QProgressBar* progress_;
+  QLabel* status_;
+  QListWidget* thumbs_;
+  State state_ = State::kIdle;
+  bool cancelling_ = false;
+  std::shared_ptr<std::atomic<bool>> stop_;
+};
+
+}  // namespace mesoscan::gui

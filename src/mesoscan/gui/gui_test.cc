@@ -1,0 +1,359 @@
+// The GUI under a private X server: every page on the demo's output, the
+// inspector and relighting against the library, a scripted sim scan against
+// the CLI, bad input, calibration on real photos, and a screenshot of each
+// page.
+#include <QApplication>
+#include <QMessageBox>
+#include <QProcess>
+#include <QSignalSpy>
+#include <QTemporaryDir>
+#include <QtTest/QtTest>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "mesoscan/gui/main_window.h"
+#include "mesoscan/io/normal_map_io.h"
+#include "mesoscan/surface/relight.h"
+
+namespace mesoscan::gui {
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string FileBytes(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// The text of the error dialogs shown over `w`, which are then closed.
+QStringList TakeErrors(QWidget* w) {
+  QStringList texts;
+  for (QMessageBox* box : w->window()->findChildren<QMessageBox*>("error")) {
+    texts << box->text();
+    box->close();
+    delete box;
+  }
+  return texts;
+}
+
+bool RunCli(const QStringList& args) {
+  QProcess p;
+  p.start(MESOSCAN_CLI, args);
+  return p.waitForFinished(120000) && p.exitStatus() == QProcess::NormalExit &&
+         p.exitCode() == 0;
+}
+
+}  // namespace
+
+class GuiTest : public QObject {
+  Q_OBJECT
+
+ private:
+  QTemporaryDir tmp_;
+  QString demo_;
+  fs::path Tmp() const { return tmp_.path().toStdString(); }
+
+ private slots:
+  void initTestCase() {
+    QVERIFY(tmp_.isValid());
+    demo_ = tmp_.filePath("demo");
+    QVERIFY(RunCli({"demo", "--out", demo_, "--size", "160x120"}));
+  }
+
+  void EveryPageOpensOnTheDemoFolder() {
+    MainWindow w;
+    w.show();
+    QVERIFY(w.OpenFolder(demo_));
+    ResultsPage* r = w.results_page();
+    QCOMPARE(w.tabs()->currentWidget(), r);
+    QVERIFY(r->has_result());
+    // The demo integrates a height and has truth: every layer is there.
+    for (const char* name : {"normals", "mask", "confidence", "height",
+                             "error against truth", "relit", "screen position"})
+      QVERIFY2(r->LayerNames().contains(name), name);
+    for (const QString& name : r->LayerNames()) {
+      QVERIFY(r->ShowLayer(name));
+      QCOMPARE(r->view()->image().size(), QSize(160, 120));
+    }
+    // The capture folder's setup opens in Setup.
+    QVERIFY(w.OpenFolder(demo_ + "/capture"));
+    QCOMPARE(w.tabs()->currentWidget(), w.setup_page());
+    QCOMPARE(int(w.setup_page()->Field("camera width")->value()), 160);
+    for (int i = 0; i < w.tabs()->count(); ++i) {
+      w.tabs()->setCurrentIndex(i);
+      QApplication::processEvents();
+      QVERIFY(w.tabs()->currentWidget()->isVisible());
+    }
+    QVERIFY(TakeErrors(&w).isEmpty());
+  }
+
+  void InspectorShowsNormalsNpyAtAClickedPixel() {
+    MainWindow w;
+    w.show();
+    QVERIFY(w.OpenFolder(demo_));
+    ResultsPage* r = w.results_page();
+    const NormalMap n = ReadNormalsNpy(fs::path(demo_.toStdString()) /
+                                       "result" / "normals.npy");
+    // The first pixel with a normal from the centre row, clicked on screen.
+    int x = 80, y = 60;
+    while (!HasNormal(n(x, y)) && x < 159) ++x;
+    QVERIFY(HasNormal(n(x, y)));
+    ImageView* v = r->view();
+    const QPoint at = v->WidgetPointOf(QPointF(x + 0.5, y + 0.5)).toPoint();
+    QCOMPARE(v->PixelAt(at), QPoint(x, y));
+    QSignalSpy photos(r, &ResultsPage::PhotoValuesShown);
+    QTest::mouseClick(v, Qt::LeftButton, {}, at);
+    QVERIFY(r->inspected().has_value());
+    QCOMPARE(r->inspected()->x, x);
+    QCOMPARE(r->inspected()->y, y);
+    QCOMPARE(r->inspected()->normal_in_camera, n(x, y));
+    QVERIFY(r->InspectorText().contains(QString::number(n(x, y).x(), 'f', 4)));
+    // Its photo values: black, white and the 30 patterns of the demo.
+    QVERIFY(photos.wait(10000));
+    QCOMPARE(r->plot()->values().size(), 32);
+  }
+
+  void ZoomAndPanKeepThePixelUnderTheCursor() {
+    MainWindow w;
+    w.show();
+    QVERIFY(w.OpenFolder(demo_));
+    ImageView* v = w.results_page()->view();
+    const QPointF at(100, 80);
+    const QPoint before = v->PixelAt(at);
+    v->ZoomAt(4, at);
+    QCOMPARE(v->PixelAt(at), before);
+    const double zoom = v->zoom();
+    v->PanBy(QPointF(zoom * 10, 0));
+    QCOMPARE(v->PixelAt(at), before - QPoint(10, 0));
+  }
+
+  void RelightMatchesTheLibrary() {
+    MainWindow w;
+    w.show();
+    QVERIFY(w.OpenFolder(demo_));
+    ResultsPage* r = w.results_page();
+    QSignalSpy relit(r, &ResultsPage::Relit);
+    HemisphereWidget* h = r->hemisphere();
+    // A drag to the hemisphere's right-hand side: light from +x.
+    QTest::mousePress(h, Qt::LeftButton, {},
+                      QPoint(h->width() / 2, h->height() / 2));
+    QTest::mouseMove(h, QPoint(h->width() - 20, h->height() / 2));
+    QVERIFY(h->light().x() > 0.5);
+    QTest::mouseRelease(h, Qt::LeftButton, {},
+                        QPoint(h->width() - 20, h->height() / 2));
+    QTRY_VERIFY_WITH_TIMEOUT(relit.count() > 0 && !r->relit().empty(), 10000);
+    // Settle on the last light.
+    QTest::qWait(200);
+    // The library's relight of the folder's normals as ReadResultFolder
+    // reads them, independently of the page.
+    const ResultFolder f = ReadResultFolder(demo_.toStdString());
+    RelightOptions o;
+    o.light = h->light();
+    const Plane<uint8_t> want = Relight(NormalsInSampleFrame(f), o);
+    int worst = 0;
+    for (std::size_t i = 0; i < want.size(); ++i)
+      worst = std::max(
+          worst, std::abs(int(want.data()[i]) - int(r->relit().data()[i])));
+    QVERIFY2(worst <= 1, qPrintable(QString("worst %1").arg(worst)));
+    QVERIFY(r->ShowLayer("relit"));
+    const QImage shown = r->view()->image();
+    QCOMPARE(qGray(shown.pixel(80, 60)), int(r->relit()(80, 60)));
+  }
+
+  void ScriptedScanGivesTheCliNormals() {
+    MainWindow w;
+    w.show();
+    SetupPage* setup = w.setup_page();
+    setup->TapeField("camera width")->setValue(96);
+    setup->TapeField("camera height")->setValue(72);
+    QVERIFY(setup->MakeFromTapeMeasure("two-screen"));
+    QCOMPARE(int(setup->setup().camera.width), 96);
+    CapturePage* c = w.capture_page();
+    const QString scan = tmp_.filePath("scan");
+    c->SetScanFolder(scan);
+    c->camera()->setCurrentText("sim");
+    c->sample()->setCurrentText("coin");
+    c->material()->setCurrentText("mirror");
+    QSignalSpy stopped(c, &CapturePage::CaptureStopped);
+    QSignalSpy finished(c, &CapturePage::CaptureFinished);
+    // Paused at once: it stops before its next photo, then resumes.
+    c->Start();
+    c->Pause();
+    QVERIFY(stopped.wait(30000) || finished.count() > 0);
+    if (finished.count() == 0) {
+      QCOMPARE(c->state(), CapturePage::State::kPaused);
+      c->Start();
+      QVERIFY(finished.wait(60000));
+    }
+    QCOMPARE(c->state(), CapturePage::State::kDone);
+    const std::optional<Model> model = c->CurrentModel();
+    QVERIFY(model.has_value());
+    QCOMPARE(c->progress()->value(), model->num_patterns() + 2);
+    QVERIFY(c->thumbnails() > 0);
+    QSignalSpy written(c, &CapturePage::RecoveryWritten);
+    c->Recover();
+    QVERIFY(written.wait(60000));
+    QCOMPARE(w.tabs()->currentWidget(), w.results_page());
+    QVERIFY(w.results_page()->has_result());
+    // The CLI on the same capture writes the same normals.npy, byte for byte.
+    const fs::path s = scan.toStdString();
+    QVERIFY(RunCli({"recover", "--captures",
+                    QString::fromStdString((s / "capture").string()), "--out",
+                    QString::fromStdString((s / "cli").string())}));
+    const std::string gui = FileBytes(s / "result" / "normals.npy");
+    QVERIFY(gui.size() > 96 * 72 * 12);
+    QVERIFY(gui == FileBytes(s / "cli" / "normals.npy"));
+  }
+
+  void BadFoldersFilesAndValuesGiveADialogAndChangeNothing() {
+    MainWindow w;
+    w.show();
+    QVERIFY(w.OpenFolder(demo_));
+    ResultsPage* r = w.results_page();
+    const std::string shown = r->result().dir.string();
+    // Not a result nor a capture.
+    QVERIFY(!w.OpenFolder(tmp_.filePath("nothing-here")));
+    QStringList e = TakeErrors(&w);
+    QCOMPARE(e.size(), 1);
+    QVERIFY(e[0].contains("nothing-here"));
+    // A result whose mask has another size: named, and the open one stays.
+    const fs::path bad = Tmp() / "bad-result";
+    fs::create_directories(bad);
+    fs::copy_file(fs::path(demo_.toStdString()) / "result" / "normals.npy",
+                  bad / "normals.npy");
+    { std::ofstream(bad / "mask.png") << "not a png"; }
+    QVERIFY(!r->Open(QString::fromStdString(bad.string())));
+    e = TakeErrors(&w);
+    QCOMPARE(e.size(), 1);
+    QVERIFY2(e[0].contains("mask.png"), qPrintable(e[0]));
+    QCOMPARE(r->result().dir.string(), shown);
+    // A broken setup.json: named, the setup unchanged.
+    const int width = w.setup_page()->setup().camera.width;
+    { std::ofstream(bad / "setup.json") << "{ \"camera\": 3 }"; }
+    QVERIFY(!w.setup_page()->Load(
+        QString::fromStdString((bad / "setup.json").string())));
+    e = TakeErrors(&w);
+    QCOMPARE(e.size(), 1);
+    QVERIFY(e[0].contains("setup.json"));
+    QCOMPARE(w.setup_page()->setup().camera.width, width);
+    // A value the setup refuses: the drawing says why, and Save writes
+    // nothing.
+    QSignalSpy redrawn(w.setup_page(), &SetupPage::Redrawn);
+    w.setup_page()->Field("sample normal z")->setValue(1);  // faces away
+    w.setup_page()->Field("sample normal x")->setValue(0);
+    w.setup_page()->Field("sample normal y")->setValue(0);
+    QVERIFY(redrawn.wait(5000));
+    QVERIFY(!w.setup_page()->drawing_message().isEmpty());
+    const QString out =
+        QString::fromStdString((Tmp() / "refused.json").string());
+    QVERIFY(!w.setup_page()->Save(out));
+    QVERIFY(!fs::exists(out.toStdString()));
+    QCOMPARE(TakeErrors(&w).size(), 1);
+    // A capture with a model file that does not exist.
+    CapturePage* c = w.capture_page();
+    c->findChild<QLineEdit*>()->setText("/no/such/model.xml");
+    QVERIFY(!c->CurrentModel());
+    e = TakeErrors(&w);
+    QCOMPARE(e.size(), 1);
+    QVERIFY(e[0].contains("model.xml"));
+  }
+
+  void CalibratesTheRealCircleGridPhotos() {
+    const fs::path data =
+        fs::path(MESOSCAN_SHARED_DATA) / "circle-grid-640x512";
+    if (!fs::exists(data))
+      QSKIP("../shared/data/circle-grid-640x512 is absent");
+    MainWindow w;
+    w.show();
+    CalibratePage* p = w.calibrate_page();
+    QStringList photos;
+    for (int i = 1; i <= 12; ++i)
+      photos << QString::fromStdString(
+          (data / QString("left%1.jpg").arg(i, 2, 10, QChar('0')).toStdString())
+              .string());
+    p->SetPhotos(photos);
+    QSignalSpy done(p, &CalibratePage::Calibrated);
+    p->Calibrate();
+    QVERIFY(done.wait(60000));
+    const CameraCalibration first = *p->calibration();
+    QCOMPARE(first.camera.width, 640);
+    QVERIFY(first.rms_px < 0.5);
+    QVERIFY(!p->table()->item(0, 4)->text().isEmpty());
+    // Leave out the photo with the worst RMS and recompute: fewer photos.
+    int worst = 0;
+    for (std::size_t i = 1; i < first.images.size(); ++i)
+      if (first.images[i].rms_px > first.images[worst].rms_px) worst = int(i);
+    p->SetUsed(worst, false);
+    p->Calibrate();
+    QVERIFY(done.wait(60000));
+    QCOMPARE(p->calibration()->images.size(), first.images.size() - 1);
+    QVERIFY(p->table()->item(worst, 4)->text().isEmpty());
+    // The detected target over a photo.
+    QSignalSpy shown(p, &CalibratePage::PhotoShown);
+    p->ShowPhoto(0);
+    QVERIFY(shown.wait(10000));
+    QCOMPARE(p->photo_view()->image().size(), QSize(640, 512));
+  }
+
+  void SetupDrawingFollowsTheForm() {
+    MainWindow w;
+    w.show();
+    SetupPage* s = w.setup_page();
+    QSignalSpy redrawn(s, &SetupPage::Redrawn);
+    QVERIFY(redrawn.wait(5000));
+    const QImage before = s->drawing()->image();
+    QVERIFY(!before.isNull());
+    s->Field("sample z")->setValue(s->Field("sample z")->value() + 60);
+    QVERIFY(redrawn.wait(5000));
+    QCOMPARE(s->setup().sample.point.z(), s->Field("sample z")->value());
+    QVERIFY(s->drawing()->image() != before);
+    // Saved and read back: the same numbers.
+    const fs::path out = Tmp() / "saved-setup.json";
+    QVERIFY(s->Save(QString::fromStdString(out.string())));
+    const Setup back = ReadSetup(out);
+    QCOMPARE(back.sample.point.z(), s->setup().sample.point.z());
+    QCOMPARE(back.screens.size(), s->setup().screens.size());
+  }
+
+  void Screenshots() {
+    // Into docs/images with MESOSCAN_UPDATE_SCREENSHOTS=1, else a temporary.
+    const fs::path dir =
+        qEnvironmentVariableIsSet("MESOSCAN_UPDATE_SCREENSHOTS")
+            ? fs::path(MESOSCAN_SCREENSHOTS)
+            : Tmp() / "screenshots";
+    fs::create_directories(dir);
+    MainWindow w;
+    w.resize(1280, 800);
+    w.show();
+    QVERIFY(w.OpenFolder(demo_));
+    ResultsPage* r = w.results_page();
+    const NormalMap n = ReadNormalsNpy(fs::path(demo_.toStdString()) /
+                                       "result" / "normals.npy");
+    QSignalSpy photos(r, &ResultsPage::PhotoValuesShown);
+    r->Inspect(80, 60);
+    QVERIFY(photos.wait(10000));
+    const char* names[] = {"gui_setup.png", "gui_calibrate.png",
+                           "gui_capture.png", "gui_results.png"};
+    for (int i = 0; i < 4; ++i) {
+      w.tabs()->setCurrentIndex(i);
+      QTest::qWait(300);
+      const QImage shot = w.grab().toImage();
+      QVERIFY(shot.width() >= 1000);
+      // Not blank: more than a handful of distinct greys.
+      QSet<QRgb> colours;
+      for (int y = 0; y < shot.height(); y += 7)
+        for (int x = 0; x < shot.width(); x += 7)
+          colours.insert(shot.pixel(x, y));
+      QVERIFY(colours.size() > 20);
+      QVERIFY(shot.save(QString::fromStdString((dir / names[i]).string())));
+    }
+  }
+};
+
+}  // namespace mesoscan::gui
+
+QTEST_MAIN(mesoscan::gui::GuiTest)
+#include "gui_test.moc"

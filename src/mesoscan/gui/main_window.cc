@@ -1,0 +1,73 @@
+#include "mesoscan/gui/main_window.h"
+
+#include <QFileDialog>
+#include <QMenuBar>
+#include <QStatusBar>
+#include <filesystem>
+
+#include "mesoscan/gui/errors.h"
+
+namespace mesoscan::gui {
+namespace fs = std::filesystem;
+
+MainWindow::MainWindow() {
+  setWindowTitle("mesoscan");
+  tabs_ = new QTabWidget;
+  setup_ = new SetupPage;
+  calibrate_ = new CalibratePage;
+  capture_ = new CapturePage([this] { return setup_->setup(); },
+                             [this] { return setup_->Monitors(); });
+  results_ = new ResultsPage;
+  tabs_->addTab(setup_, "Setup");
+  tabs_->addTab(calibrate_, "Calibrate");
+  tabs_->addTab(capture_, "Capture");
+  tabs_->addTab(results_, "Results");
+  setCentralWidget(tabs_);
+  resize(1200, 800);
+
+  QMenu* file = menuBar()->addMenu("&File");
+  file->addAction("&Open folder...", this, [this] {
+    const QString d = QFileDialog::getExistingDirectory(this, "Open folder");
+    if (!d.isEmpty()) OpenFolder(d);
+  });
+  file->addAction("&Quit", this, &QWidget::close);
+
+  connect(calibrate_, &CalibratePage::CameraReady, this,
+          [this](const Camera& camera) {
+            Setup s = setup_->setup();
+            s.camera = camera;
+            setup_->SetSetup(s);
+            statusBar()->showMessage("camera set in the setup");
+          });
+  connect(capture_, &CapturePage::RecoveryWritten, this,
+          [this](const QString& scan) {
+            if (results_->Open(scan)) tabs_->setCurrentWidget(results_);
+          });
+  connect(results_, &ResultsPage::Opened, this, [this](const QString& d) {
+    statusBar()->showMessage("opened " + d);
+  });
+}
+
+bool MainWindow::OpenFolder(const QString& dir) {
+  const fs::path d = dir.toStdString();
+  if (fs::exists(d / "normals.npy") ||
+      fs::exists(d / "result" / "normals.npy")) {
+    if (!results_->Open(dir)) return false;
+    // The folder's setup is the one to edit next (a scan of the same rig).
+    if (results_->result().setup) setup_->SetSetup(*results_->result().setup);
+    tabs_->setCurrentWidget(results_);
+    return true;
+  }
+  if (fs::exists(d / "setup.json")) {
+    if (!setup_->Load(QString::fromStdString((d / "setup.json").string())))
+      return false;
+    tabs_->setCurrentWidget(setup_);
+    return true;
+  }
+  ShowError(this, dir +
+                      ": neither a result (normals.npy) nor a capture "
+                      "(setup.json) folder");
+  return false;
+}
+
+}  // namespace mesoscan::gui

@@ -1,0 +1,316 @@
+#include "mesoscan/gui/results_page.h"
+
+#include <QFileDialog>
+#include <QGroupBox>
+#include <QHBoxLayout>
+#include <QPushButton>
+#include <QSplitter>
+#include <QVBoxLayout>
+
+#include "mesoscan/gui/errors.h"
+#include "mesoscan/gui/worker.h"
+#include "mesoscan/io/image_io.h"
+#include "mesoscan/surface/relight.h"
+#include "mesoscan/util/error.h"
+#include "mesoscan/util/file.h"
+
+namespace mesoscan::gui {
+namespace {
+
+constexpr char kRelit[] = "relit";
+
+QString Number(double v, int digits) {
+  return std::isfinite(v) ? QString::number(v, 'f', digits) : "-";
+}
+
+QString Vector(const Eigen::Vector3f& v, int digits) {
+  if (!v.allFinite()) return "-";
+  return QString("(%1, %2, %3)")
+      .arg(v.x(), 0, 'f', digits)
+      .arg(v.y(), 0, 'f', digits)
+      .arg(v.z(), 0, 'f', digits);
+}
+
+}  // namespace
+
+ResultsPage::ResultsPage(QWidget* parent) : QWidget(parent) {
+  auto* open = new QPushButton("Open result...");
+  auto* compare = new QPushButton("Compare with...");
+  auto* fit = new QPushButton("Fit");
+  auto* save = new QPushButton("Export layer...");
+  layers_ = new QComboBox;
+  layers_->setObjectName("layers");
+  title_ = new QLabel("No result open: File > Open, or run a scan.");
+  auto* bar = new QHBoxLayout;
+  bar->addWidget(open);
+  bar->addWidget(compare);
+  bar->addWidget(new QLabel("Layer:"));
+  bar->addWidget(layers_);
+  bar->addWidget(fit);
+  bar->addWidget(save);
+  bar->addStretch();
+
+  view_ = new ImageView;
+  second_view_ = new ImageView;
+  second_view_->hide();
+  auto* views = new QSplitter(Qt::Horizontal);
+  views->addWidget(view_);
+  views->addWidget(second_view_);
+
+  inspector_ = new QLabel("Click a pixel.");
+  inspector_->setObjectName("inspector");
+  inspector_->setTextInteractionFlags(Qt::TextSelectableByMouse);
+  inspector_->setAlignment(Qt::AlignTop | Qt::AlignLeft);
+  inspector_->setMinimumWidth(260);
+  plot_ = new PlotWidget;
+  hemisphere_ = new HemisphereWidget;
+  auto* relight_box = new QGroupBox("Relight (drag the light)");
+  auto* relight_layout = new QVBoxLayout(relight_box);
+  relight_layout->addWidget(hemisphere_, 0, Qt::AlignHCenter);
+  auto* side = new QVBoxLayout;
+  side->addWidget(inspector_, 1);
+  side->addWidget(plot_);
+  side->addWidget(relight_box);
+  auto* side_widget = new QWidget;
+  side_widget->setLayout(side);
+  side_widget->setMaximumWidth(340);
+
+  auto* body = new QHBoxLayout;
+  body->addWidget(views, 1);
+  body->addWidget(side_widget);
+  auto* layout = new QVBoxLayout(this);
+  layout->addLayout(bar);
+  layout->addWidget(title_);
+  layout->addLayout(body, 1);
+
+  connect(open, &QPushButton::clicked, this, [this] {
+    const QString d = QFileDialog::getExistingDirectory(this, "Result folder");
+    if (!d.isEmpty()) Open(d);
+  });
+  connect(compare, &QPushButton::clicked, this, [this] {
+    const QString d =
+        QFileDialog::getExistingDirectory(this, "Second result folder");
+    if (!d.isEmpty()) OpenSecond(d);
+  });
+  connect(fit, &QPushButton::clicked, view_, &ImageView::FitToWindow);
+  connect(save, &QPushButton::clicked, this, [this] {
+    const QString p =
+        QFileDialog::getSaveFileName(this, "Export layer", "", "PNG (*.png)");
+    if (!p.isEmpty()) ExportLayer(p);
+  });
+  connect(layers_, &QComboBox::currentTextChanged, this,
+          [this] { ShowCurrentLayer(); });
+  connect(view_, &ImageView::PixelClicked, this, &ResultsPage::Inspect);
+  connect(second_view_, &ImageView::PixelClicked, this, &ResultsPage::Inspect);
+  // The two views pan and zoom together.
+  connect(view_, &ImageView::ViewChanged, second_view_, &ImageView::SetView);
+  connect(second_view_, &ImageView::ViewChanged, view_, &ImageView::SetView);
+  connect(hemisphere_, &HemisphereWidget::LightChanged, this,
+          &ResultsPage::RequestRelight);
+}
+
+bool ResultsPage::Open(const QString& dir) {
+  try {
+    result_ = std::make_shared<const ResultFolder>(
+        ReadResultFolder(dir.toStdString()));
+  } catch (const std::exception& e) {
+    ShowError(this, e.what());
+    return false;
+  }
+  const QString current = layers_->currentText();
+  layers_->blockSignals(true);
+  layers_->clear();
+  for (ResultLayer l : AllResultLayers())
+    if (HasResultLayer(*result_, l))
+      layers_->addItem(QString::fromStdString(ResultLayerName(l)));
+  layers_->addItem(kRelit);
+  const int keep = layers_->findText(current);
+  layers_->setCurrentIndex(keep >= 0 ? keep : 0);
+  layers_->blockSignals(false);
+  title_->setText(
+      QString("%1  (%2 x %3)%4")
+          .arg(QString::fromStdString(result_->dir.string()))
+          .arg(result_->width())
+          .arg(result_->height_px())
+          .arg(result_->capture_dir.empty()
+                   ? "  no capture found"
+                   : "  capture: " + QString::fromStdString(
+                                         result_->capture_dir.string())));
+  inspected_.reset();
+  inspector_->setText("Click a pixel.");
+  plot_->SetValues({}, {}, "");
+  view_->SetMarker({-1, -1});
+  relit_ = Plane<uint8_t>();
+  ShowCurrentLayer();
+  view_->FitToWindow();
+  RequestRelight();
+  emit Opened(dir);
+  return true;
+}
+
+bool ResultsPage::OpenSecond(const QString& dir) {
+  try {
+    auto r = std::make_shared<const ResultFolder>(
+        ReadResultFolder(dir.toStdString()));
+    if (result_ && (r->width() != result_->width() ||
+                    r->height_px() != result_->height_px()))
+      throw std::runtime_error(
+          dir.toStdString() + ": its normals are " +
+          std::to_string(r->width()) + " x " + std::to_string(r->height_px()) +
+          ", the open result's " + std::to_string(result_->width()) + " x " +
+          std::to_string(result_->height_px()));
+    second_ = std::move(r);
+  } catch (const std::exception& e) {
+    ShowError(this, e.what());
+    return false;
+  }
+  second_view_->show();
+  ShowCurrentLayer();
+  second_view_->SetView(view_->zoom(), view_->offset());
+  return true;
+}
+
+QStringList ResultsPage::LayerNames() const {
+  QStringList names;
+  for (int i = 0; i < layers_->count(); ++i) names << layers_->itemText(i);
+  return names;
+}
+
+bool ResultsPage::ShowLayer(const QString& name) {
+  const int i = layers_->findText(name);
+  if (i < 0) return false;
+  layers_->setCurrentIndex(i);
+  ShowCurrentLayer();
+  return true;
+}
+
+QString ResultsPage::layer() const { return layers_->currentText(); }
+
+QImage ResultsPage::LayerImage(const ResultFolder& r,
+                               const QString& name) const {
+  if (name == kRelit)
+    return &r == result_.get() && !relit_.empty() ? ToQImage(relit_) : QImage();
+  for (ResultLayer l : AllResultLayers())
+    if (QString::fromStdString(ResultLayerName(l)) == name)
+      return ToQImage(ResultLayerImage(r, l));
+  return QImage();
+}
+
+void ResultsPage::ShowCurrentLayer() {
+  if (!result_) return;
+  const QImage image = LayerImage(*result_, layer());
+  if (!image.isNull()) view_->SetImage(image);
+  if (second_) {
+    // The second result's relit image is not computed: its normals instead.
+    const QString name = layer() == kRelit ? "normals" : layer();
+    second_view_->SetImage(LayerImage(*second_, name));
+  }
+}
+
+void ResultsPage::Inspect(int x, int y) {
+  if (!result_ || x < 0 || y < 0 || x >= result_->width() ||
+      y >= result_->height_px())
+    return;
+  inspected_ = InspectPixel(*result_, x, y);
+  view_->SetMarker({x, y});
+  second_view_->SetMarker({x, y});
+  inspector_->setText(InspectorText());
+  // The photos are read off the GUI thread; only the latest click shows.
+  plot_->SetValues({}, {}, "reading the photos...");
+  if (result_->capture_dir.empty()) {
+    plot_->SetValues({}, {}, "no capture: no photo values");
+    return;
+  }
+  const int request = ++photo_request_;
+  const std::filesystem::path capture = result_->capture_dir;
+  RunInBackground<std::vector<PhotoValue>>(
+      this, [capture, x, y] { return PhotoValuesAt(capture, x, y); },
+      [this, request, x, y](std::vector<PhotoValue> v) {
+        if (request != photo_request_) return;
+        QVector<double> values;
+        QStringList labels;
+        for (const PhotoValue& p : v) {
+          values << p.value;
+          labels << QString::fromStdString(p.name);
+        }
+        plot_->SetValues(values, labels,
+                         QString("photo values at (%1, %2)").arg(x).arg(y));
+        emit PhotoValuesShown();
+      },
+      [this](QString error) {
+        plot_->SetValues({}, {}, "");
+        ShowError(this, error);
+      });
+}
+
+QString ResultsPage::InspectorText() const {
+  if (!inspected_) return "Click a pixel.";
+  const PixelReport& p = *inspected_;
+  QString t = QString("<b>pixel (%1, %2)</b><br>").arg(p.x).arg(p.y);
+  if (!p.has_normal) return t + "no normal";
+  t += "normal (camera): " + Vector(p.normal_in_camera, 4) + "<br>";
+  t += "normal (sample): " + Vector(p.normal_in_sample, 4) + "<br>";
+  t += QString("slope dz/dx, dz/dy: %1, %2<br>")
+           .arg(Number(p.slope.x(), 4), Number(p.slope.y(), 4));
+  t += "angle to base plane: " + Number(p.tilt_deg, 2) + " deg<br>";
+  t += "confidence: " + Number(p.confidence, 3) + "<br>";
+  t += "gloss (Phong n): " + Number(p.gloss, 0) + "<br>";
+  t += "height: " + Number(p.height, 4) + " mm<br>";
+  t += "screen point: " +
+       (p.screen >= 0 ? QString("screen %1 ").arg(p.screen) +
+                            Vector(p.screen_point, 2) + " mm"
+                      : QString("-")) +
+       "<br>";
+  t += "error against truth: " + Number(p.error_deg, 3) + " deg";
+  return t;
+}
+
+void ResultsPage::RequestRelight() {
+  if (!result_) return;
+  if (relighting_) {
+    relight_pending_ = true;  // the newest light goes next
+    return;
+  }
+  relighting_ = true;
+  RelightOptions options;
+  options.light = hemisphere_->light();
+  auto result = result_;
+  RunInBackground<Plane<uint8_t>>(
+      this,
+      [result, options] {
+        return Relight(NormalsInSampleFrame(*result), options);
+      },
+      [this, result](Plane<uint8_t> image) {
+        relighting_ = false;
+        if (result == result_) {
+          relit_ = std::move(image);
+          if (layer() == kRelit) ShowCurrentLayer();
+          if (!relight_pending_) emit Relit();
+        }
+        if (relight_pending_) {
+          relight_pending_ = false;
+          RequestRelight();
+        }
+      },
+      [this](QString error) {
+        relighting_ = false;
+        ShowError(this, error);
+      });
+}
+
+bool ResultsPage::ExportLayer(const QString& path) {
+  const QImage image = view_->image();
+  try {
+    Require(!image.isNull(), path.toStdString(), "no layer is shown");
+    WriteAtomically(path.toStdString(), [&](const std::filesystem::path& t) {
+      Require(image.save(QString::fromStdString(t.string()), "PNG"),
+              path.toStdString(), "cannot be written");
+    });
+  } catch (const std::exception& e) {
+    ShowError(this, e.what());
+    return false;
+  }
+  return true;
+}
+
+}  // namespace mesoscan::gui

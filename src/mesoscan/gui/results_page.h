@@ -1,0 +1,68 @@
+// Results: a result folder's layers with zoom and pan, a pixel inspector
+// with the pixel's photo values plotted, relighting with a light dragged
+// over the hemisphere (thesis 5.10), and a second result side by side.
+#pragma once
+
+#include <QComboBox>
+#include <QLabel>
+#include <QWidget>
+#include <memory>
+#include <optional>
+
+#include "mesoscan/evaluation/result_folder.h"
+#include "mesoscan/gui/widgets.h"
+
+namespace mesoscan::gui {
+
+class ResultsPage : public QWidget {
+  Q_OBJECT
+ public:
+  explicit ResultsPage(QWidget* parent = nullptr);
+  // Reads the folder; on failure shows the error and keeps what was shown.
+  bool Open(const QString& dir);
+  bool OpenSecond(const QString& dir);  // the right-hand view
+  bool has_result() const { return result_ != nullptr; }
+  const ResultFolder& result() const { return *result_; }
+  // Layer names as the layer box lists them ("relit" last).
+  QStringList LayerNames() const;
+  bool ShowLayer(const QString& name);
+  QString layer() const;
+  // What clicking pixel (x, y) does.
+  void Inspect(int x, int y);
+  const std::optional<PixelReport>& inspected() const { return inspected_; }
+  QString InspectorText() const;
+  PlotWidget* plot() { return plot_; }
+  ImageView* view() { return view_; }
+  ImageView* second_view() { return second_view_; }
+  HemisphereWidget* hemisphere() { return hemisphere_; }
+  // The last relit image (sample-frame normals under the hemisphere's light).
+  const Plane<uint8_t>& relit() const { return relit_; }
+  // Writes the shown layer as a PNG (atomically); false (and a dialog) on
+  // failure.
+  bool ExportLayer(const QString& path);
+
+ signals:
+  void Opened(const QString& dir);
+  void Relit();             // relit() is the current light's
+  void PhotoValuesShown();  // the plot shows the inspected pixel's photos
+
+ private:
+  void ShowCurrentLayer();
+  void RequestRelight();
+  QImage LayerImage(const ResultFolder& r, const QString& name) const;
+
+  std::shared_ptr<const ResultFolder> result_, second_;
+  QComboBox* layers_;
+  ImageView* view_;
+  ImageView* second_view_;
+  QLabel* inspector_;
+  QLabel* title_;
+  PlotWidget* plot_;
+  HemisphereWidget* hemisphere_;
+  std::optional<PixelReport> inspected_;
+  Plane<uint8_t> relit_;
+  bool relighting_ = false, relight_pending_ = false;
+  int photo_request_ = 0;
+};
+
+}  // namespace mesoscan::gui
