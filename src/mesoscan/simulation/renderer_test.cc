@@ -9,6 +9,8 @@
 #include "mesoscan/geometry/default_setups.h"
 #include "mesoscan/geometry/tilt_range.h"
 #include "mesoscan/illumination/model.h"
+#include "mesoscan/simulation/samples.h"
+#include "mesoscan/simulation/simulated_capture.h"
 #include "mesoscan/util/error.h"
 
 namespace mesoscan {
@@ -329,6 +331,60 @@ TEST(ScreenImageRendererTest, TiltReportAgreesWithRenderedMirrors) {
     EXPECT_GT(inside, 200);
     EXPECT_LT(near, 500);
   }
+}
+
+}  // namespace
+}  // namespace mesoscan
+
+namespace mesoscan {
+namespace {
+
+// A flat sample's photos are what rendering its own (flat) normals predicts,
+// pattern by pattern, to a count; a relief's true normals predict its photos
+// far better than a flat base does (a pixel's one normal cannot show how its
+// footprint spreads over screen edges, so not to a count).
+TEST(RenderFromNormalsTest, PredictsTheSimulatedPhotosFromTheTrueNormals) {
+  TwoScreenOptions o;
+  o.camera_width = 80;
+  o.camera_height = 60;
+  o.sample_tilt_deg = CentringSampleTilt(o);
+  const mesoscan::Setup setup = MakeTwoScreenSetup(o);
+  const Model model = CreateModel(ModelType::kGrayComplements, 16, 16);
+  SimulateOptions so;
+  so.screen_images = true;
+  const NormalMap flat_normals = [&] {
+    const SimulatedCapture flat =
+        SimulateCapture(setup, model, *MakeBuiltInSample("flat"), so);
+    for (int j :
+         {0, 5, model.num_patterns() - 1, kWhitePattern, kBlackPattern}) {
+      const Plane<uint16_t> predicted = RenderFromNormals(
+          setup, flat.truth.normals, model, j, RenderOptions());
+      const Plane<uint16_t>& photo =
+          j >= 0 ? flat.images[j]
+                 : (j == kWhitePattern ? flat.white : flat.black);
+      for (std::size_t i = 0; i < photo.size(); ++i)
+        EXPECT_LE(std::abs(int(predicted.data()[i]) - int(photo.data()[i])), 1)
+            << "pattern " << j;
+    }
+    return flat.truth.normals.Clone();
+  }();
+  const SimulatedCapture bumps =
+      SimulateCapture(setup, model, *MakeBuiltInSample("bumps"), so);
+  for (int j : {5, model.num_patterns() - 1, kWhitePattern}) {
+    const Plane<uint16_t>& photo = j >= 0 ? bumps.images[j] : bumps.white;
+    double error[2] = {0, 0};
+    for (int k = 0; k < 2; ++k) {
+      const Plane<uint16_t> predicted =
+          RenderFromNormals(setup, k == 0 ? bumps.truth.normals : flat_normals,
+                            model, j, RenderOptions());
+      for (std::size_t i = 0; i < photo.size(); ++i)
+        error[k] += std::abs(int(predicted.data()[i]) - int(photo.data()[i]));
+    }
+    EXPECT_LT(error[0], 0.4 * error[1]) << "pattern " << j;
+  }
+  EXPECT_THROW(RenderFromNormals(setup, flat_normals, model,
+                                 model.num_patterns(), RenderOptions()),
+               InputError);
 }
 
 }  // namespace

@@ -170,4 +170,65 @@ int WriteSimulatedCapture(const fs::path& dir, const Setup& setup,
   return static_cast<int>(manifest.images.size());
 }
 
+namespace {
+
+// A recovery's normals as a sample: the pixel nearest a plane point's
+// projection gives its normal (the footprint's sub-pixel rays share it).
+class PixelNormalSample : public Sample {
+ public:
+  PixelNormalSample(const Setup& setup, const NormalMap& normals)
+      : camera_(setup.camera),
+        origin_(setup.sample.point),
+        sample_from_camera_(setup.SampleFromCamera()),
+        normals_(normals) {}
+  Eigen::Vector3d NormalAt(double u, double v) const override {
+    const Eigen::Vector3d p =
+        origin_ + sample_from_camera_.transpose() * Eigen::Vector3d(u, v, 0);
+    const Eigen::Vector2d px = camera_.Project(p);
+    const int x = static_cast<int>(std::floor(px.x())),
+              y = static_cast<int>(std::floor(px.y()));
+    if (x < 0 || y < 0 || x >= normals_.width() || y >= normals_.height() ||
+        !HasNormal(normals_(x, y)))
+      return Eigen::Vector3d::UnitZ();
+    return (sample_from_camera_ * normals_(x, y).cast<double>()).normalized();
+  }
+
+ private:
+  const Camera& camera_;
+  Eigen::Vector3d origin_;
+  Eigen::Matrix3d sample_from_camera_;
+  const NormalMap& normals_;
+};
+
+}  // namespace
+
+Plane<uint16_t> RenderFromNormals(const Setup& setup,
+                                  const NormalMap& normals_in_camera,
+                                  const Model& model, int pattern,
+                                  const RenderOptions& options) {
+  setup.Check();
+  model.Check();
+  options.Check();
+  Require(pattern >= kWhitePattern && pattern < model.num_patterns(),
+          "render from normals",
+          "pattern " + std::to_string(pattern) + " is not one of model '" +
+              model.name + "''s " + std::to_string(model.num_patterns()));
+  MESO_CHECK(normals_in_camera.width() == setup.camera.width &&
+             normals_in_camera.height() == setup.camera.height);
+  const PixelNormalSample sample(setup, normals_in_camera);
+  const Renderer renderer(setup, sample, options);
+  const std::optional<LightGrid> grid = LightGridOf(model, setup);
+  // The white frame sets the exposure, as a capture's brightest photo would.
+  std::vector<std::vector<Plane<uint8_t>>> shown;
+  shown.push_back(UniformScreenImages(setup, 255));
+  if (pattern >= 0)
+    shown.push_back(
+        RenderPatternScreens(model, grid ? &*grid : nullptr, setup, pattern));
+  else if (pattern == kBlackPattern)
+    shown.push_back(UniformScreenImages(setup, 0));
+  const std::vector<Plane<float>> radiance = renderer.RenderScreenImages(shown);
+  const double exposure = renderer.ChooseExposure(radiance[0]);
+  return renderer.Expose(radiance.back(), exposure, 0);
+}
+
 }  // namespace mesoscan

@@ -71,4 +71,16 @@ int WriteSimulatedCapture(const std::filesystem::path& dir, const Setup& setup,
                           const Model& model, const Sample& sample,
                           const SimulateOptions& options);
 
+// Thesis 5.10: the photo the renderer predicts under pattern `pattern` of
+// `model` (kBlackPattern, kWhitePattern: the black and white frames) for a
+// sample whose normals are a recovery's (camera frame, one per pixel; flat
+// where none), exposed as a capture's photos are: set against the photo to
+// see where the normals do not explain it. Throws InputError for a pattern
+// the model lacks.
+constexpr int kBlackPattern = -1, kWhitePattern = -2;
+Plane<uint16_t> RenderFromNormals(const Setup& setup,
+                                  const NormalMap& normals_in_camera,
+                                  const Model& model, int pattern,
+                                  const RenderOptions& options);
+
 }  // namespace mesoscan
