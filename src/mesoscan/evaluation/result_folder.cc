@@ -9,6 +9,7 @@
 #include "mesoscan/io/image_io.h"
 #include "mesoscan/io/json_file.h"
 #include "mesoscan/io/npy.h"
+#include "mesoscan/surface/mesh.h"
 #include "mesoscan/util/error.h"
 
 namespace mesoscan {

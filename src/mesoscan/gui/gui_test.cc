@@ -13,7 +13,9 @@
 #include <sstream>
 
 #include "mesoscan/gui/main_window.h"
+#include "mesoscan/illumination/model_io.h"
 #include "mesoscan/io/normal_map_io.h"
+#include "mesoscan/simulation/simulated_capture.h"
 #include "mesoscan/surface/relight.h"
 
 namespace mesoscan::gui {
@@ -26,6 +28,11 @@ std::string FileBytes(const fs::path& p) {
   std::stringstream s;
   s << in.rdbuf();
   return s.str();
+}
+
+// Whether an error dialog is shown over `w`.
+bool HasError(QWidget* w) {
+  return !w->window()->findChildren<QMessageBox*>("error").isEmpty();
 }
 
 // The text of the error dialogs shown over `w`, which are then closed.
@@ -53,7 +60,7 @@ class GuiTest : public QObject {
 
  private:
   QTemporaryDir tmp_;
-  QString demo_;
+  QString demo_, recovered_;
   fs::path Tmp() const { return tmp_.path().toStdString(); }
 
  private slots:
@@ -61,6 +68,68 @@ class GuiTest : public QObject {
     QVERIFY(tmp_.isValid());
     demo_ = tmp_.filePath("demo");
     QVERIFY(RunCli({"demo", "--out", demo_, "--size", "160x120"}));
+    // A plain recovery of the demo's capture: no height yet.
+    recovered_ = tmp_.filePath("recovered");
+    QVERIFY(RunCli(
+        {"recover", "--captures", demo_ + "/capture", "--out", recovered_}));
+  }
+
+  void IntegrateAndExportWriteTheLibrarysFiles() {
+    MainWindow w;
+    w.show();
+    ResultsPage* r = w.results_page();
+    QVERIFY(r->Open(recovered_));
+    QVERIFY(!r->LayerNames().contains("height"));
+    QSignalSpy integrated(r, &ResultsPage::Integrated);
+    r->Integrate();
+    QVERIFY(integrated.wait(30000));
+    QVERIFY(r->LayerNames().contains("height"));
+    QCOMPARE(r->layer(), QString("height"));
+    const fs::path dir = recovered_.toStdString();
+    for (const char* f : {"height.npy", "height.exr", "mesh.ply", "mesh.obj"})
+      QVERIFY2(fs::exists(dir / f), f);
+    // Exports: the same mesh as integrate wrote.
+    QSignalSpy exported(r, &ResultsPage::Exported);
+    for (const char* f : {"out.ply", "out.obj", "out.exr"}) {
+      r->ExportSurface(QString::fromStdString((Tmp() / f).string()));
+      QVERIFY(exported.wait(30000));
+    }
+    QVERIFY(FileBytes(Tmp() / "out.ply") == FileBytes(dir / "mesh.ply"));
+    QVERIFY(FileBytes(Tmp() / "out.obj") == FileBytes(dir / "mesh.obj"));
+    QVERIFY(FileBytes(Tmp() / "out.exr") == FileBytes(dir / "height.exr"));
+    QVERIFY(
+        r->ExportLayer(QString::fromStdString((Tmp() / "layer.png").string())));
+    QCOMPARE(
+        QImage(QString::fromStdString((Tmp() / "layer.png").string())).size(),
+        QSize(160, 120));
+    // A kind it cannot write: a dialog, no file.
+    r->ExportSurface(QString::fromStdString((Tmp() / "out.stl").string()));
+    QTRY_VERIFY_WITH_TIMEOUT(HasError(&w), 10000);
+    QVERIFY(TakeErrors(&w)[0].contains("out.stl"));
+    QVERIFY(!fs::exists(Tmp() / "out.stl"));
+  }
+
+  void PredictedPhotoIsTheLibrarysRendering() {
+    MainWindow w;
+    w.show();
+    ResultsPage* r = w.results_page();
+    QVERIFY(r->Open(demo_));
+    QSignalSpy predicted(r, &ResultsPage::Predicted);
+    r->PredictPhoto(7);
+    QVERIFY(predicted.wait(30000));
+    QCOMPARE(r->layer(), QString("predicted photo"));
+    QVERIFY(!r->second_view()->isHidden());  // the photo beside it
+    QCOMPARE(r->second_view()->image().size(), QSize(160, 120));
+    const ResultFolder f = ReadResultFolder(demo_.toStdString());
+    const Plane<uint16_t> want = RenderFromNormals(
+        *f.setup, f.normals, ReadModel(f.capture_dir / "model.xml"), 7,
+        RenderOptions());
+    QVERIFY(std::equal(want.data(), want.data() + want.size(),
+                       r->predicted().data()));
+    // A pattern the model lacks: a dialog.
+    r->PredictPhoto(1000);
+    QTRY_VERIFY_WITH_TIMEOUT(HasError(&w), 10000);
+    QVERIFY(TakeErrors(&w)[0].contains("1000"));
   }
 
   void EveryPageOpensOnTheDemoFolder() {

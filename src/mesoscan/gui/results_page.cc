@@ -3,13 +3,21 @@
 #include <QFileDialog>
 #include <QGroupBox>
 #include <QHBoxLayout>
+#include <QMenu>
 #include <QPushButton>
+#include <QSpinBox>
 #include <QSplitter>
+#include <QToolButton>
 #include <QVBoxLayout>
 
 #include "mesoscan/gui/errors.h"
 #include "mesoscan/gui/worker.h"
+#include "mesoscan/illumination/model_io.h"
+#include "mesoscan/io/capture_manifest.h"
 #include "mesoscan/io/image_io.h"
+#include "mesoscan/simulation/simulated_capture.h"
+#include "mesoscan/surface/integrate.h"
+#include "mesoscan/surface/mesh.h"
 #include "mesoscan/surface/relight.h"
 #include "mesoscan/util/error.h"
 #include "mesoscan/util/file.h"
@@ -18,6 +26,35 @@ namespace mesoscan::gui {
 namespace {
 
 constexpr char kRelit[] = "relit";
+constexpr char kPredicted[] = "predicted photo";
+
+QImage Gray16ToQImage(const Plane<uint16_t>& p) {
+  QImage image(p.width(), p.height(), QImage::Format_Grayscale16);
+  for (int y = 0; y < p.height(); ++y)
+    std::copy_n(p.Row(y), p.width(),
+                reinterpret_cast<uint16_t*>(image.scanLine(y)));
+  return image.convertToFormat(QImage::Format_Grayscale8);
+}
+
+// The capture's model and its photo of `pattern` (-1 black, -2 white).
+struct CapturePhoto {
+  Model model;
+  Plane<uint16_t> photo;
+};
+CapturePhoto ReadCapturePhoto(const std::filesystem::path& capture,
+                              int pattern) {
+  const CaptureManifest m = ReadCaptureManifest(capture);
+  CapturePhoto c{ReadModel(m.model), {}};
+  const std::filesystem::path path =
+      pattern >= 0 ? (pattern < static_cast<int>(m.images.size())
+                          ? m.images[pattern]
+                          : std::filesystem::path())
+                   : (pattern == kBlackPattern ? m.black : m.white);
+  Require(!path.empty(), (capture / "manifest.json").string(),
+          "has no photo of pattern " + std::to_string(pattern));
+  c.photo = ReadIntensity(path);
+  return c;
+}
 
 QString Number(double v, int digits) {
   return std::isfinite(v) ? QString::number(v, 'f', digits) : "-";
@@ -37,7 +74,12 @@ ResultsPage::ResultsPage(QWidget* parent) : QWidget(parent) {
   auto* open = new QPushButton("Open result...");
   auto* compare = new QPushButton("Compare with...");
   auto* fit = new QPushButton("Fit");
-  auto* save = new QPushButton("Export layer...");
+  auto* save = new QToolButton;
+  save->setText("Export");
+  save->setPopupMode(QToolButton::InstantPopup);
+  auto* export_menu = new QMenu(save);
+  save->setMenu(export_menu);
+  auto* integrate = new QPushButton("Integrate");
   layers_ = new QComboBox;
   layers_->setObjectName("layers");
   title_ = new QLabel("No result open: File > Open, or run a scan.");
@@ -48,6 +90,7 @@ ResultsPage::ResultsPage(QWidget* parent) : QWidget(parent) {
   bar->addWidget(layers_);
   bar->addWidget(fit);
   bar->addWidget(save);
+  bar->addWidget(integrate);
   bar->addStretch();
 
   view_ = new ImageView;
@@ -67,10 +110,21 @@ ResultsPage::ResultsPage(QWidget* parent) : QWidget(parent) {
   auto* relight_box = new QGroupBox("Relight (drag the light)");
   auto* relight_layout = new QVBoxLayout(relight_box);
   relight_layout->addWidget(hemisphere_, 0, Qt::AlignHCenter);
+  auto* predict_box = new QGroupBox("Predicted photo (left) vs photo (right)");
+  auto* predict_layout = new QHBoxLayout(predict_box);
+  pattern_ = new QSpinBox;
+  pattern_->setRange(-2, 9999);
+  pattern_->setValue(-2);
+  pattern_->setToolTip("pattern index; -1 black, -2 white");
+  auto* predict = new QPushButton("Render");
+  predict_layout->addWidget(new QLabel("pattern"));
+  predict_layout->addWidget(pattern_);
+  predict_layout->addWidget(predict);
   auto* side = new QVBoxLayout;
   side->addWidget(inspector_, 1);
   side->addWidget(plot_);
   side->addWidget(relight_box);
+  side->addWidget(predict_box);
   auto* side_widget = new QWidget;
   side_widget->setLayout(side);
   side_widget->setMaximumWidth(340);
@@ -124,6 +178,7 @@ bool ResultsPage::Open(const QString& dir) {
     if (HasResultLayer(*result_, l))
       layers_->addItem(QString::fromStdString(ResultLayerName(l)));
   layers_->addItem(kRelit);
+  if (!result_->capture_dir.empty()) layers_->addItem(kPredicted);
   const int keep = layers_->findText(current);
   layers_->setCurrentIndex(keep >= 0 ? keep : 0);
   layers_->blockSignals(false);
@@ -141,6 +196,8 @@ bool ResultsPage::Open(const QString& dir) {
   plot_->SetValues({}, {}, "");
   view_->SetMarker({-1, -1});
   relit_ = Plane<uint8_t>();
+  predicted_ = Plane<uint16_t>();
+  predicted_image_ = photo_image_ = QImage();
   ShowCurrentLayer();
   view_->FitToWindow();
   RequestRelight();
@@ -200,10 +257,16 @@ void ResultsPage::ShowCurrentLayer() {
   if (!result_) return;
   const QImage image = LayerImage(*result_, layer());
   if (!image.isNull()) view_->SetImage(image);
-  if (second_) {
+  if (layer() == kPredicted && !photo_image_.isNull()) {
+    second_view_->show();
+    second_view_->SetImage(photo_image_);
+  } else if (second_) {
     // The second result's relit image is not computed: its normals instead.
-    const QString name = layer() == kRelit ? "normals" : layer();
+    const QString name =
+        layer() == kRelit || layer() == kPredicted ? "normals" : layer();
     second_view_->SetImage(LayerImage(*second_, name));
+  } else {
+    second_view_->hide();
   }
 }
 
@@ -311,6 +374,92 @@ bool ResultsPage::ExportLayer(const QString& path) {
     return false;
   }
   return true;
+}
+
+void ResultsPage::ExportSurface(const QString& path) {
+  if (!result_) return;
+  auto result = result_;
+  RunInBackground<bool>(
+      this,
+      [result, path] {
+        const std::filesystem::path out = path.toStdString();
+        const std::string ext = out.extension().string();
+        Require(ext == ".exr" || ext == ".ply" || ext == ".obj", out.string(),
+                "is not .exr, .ply or .obj");
+        Require(result->setup.has_value(), out.string(),
+                "needs the capture's setup to integrate (none found)");
+        // The folder's height when it has one, else the normals integrated.
+        const SurfaceResult s =
+            ReconstructSurface(result->normals, *result->setup,
+                               IntegrateOptions(), RelightOptions());
+        const Plane<float>& height =
+            result->height.empty() ? s.height : result->height;
+        if (ext == ".exr") {
+          WriteHeightExr(out, height);
+        } else {
+          const Mesh mesh =
+              MeshFromHeight(height, s.mm_per_pixel, s.normals_in_sample);
+          if (ext == ".ply")
+            WriteMeshPly(out, mesh);
+          else
+            WriteMeshObj(out, mesh);
+        }
+        return true;
+      },
+      [this, path](bool) { emit Exported(path); },
+      [this](QString error) { ShowError(this, error); });
+}
+
+void ResultsPage::Integrate() {
+  if (!result_) return;
+  auto result = result_;
+  RunInBackground<bool>(
+      this,
+      [result] {
+        Require(result->setup.has_value(), result->dir.string(),
+                "needs the capture's setup to integrate (none found)");
+        const SurfaceResult s =
+            ReconstructSurface(result->normals, *result->setup,
+                               IntegrateOptions(), RelightOptions());
+        WriteSurfaceResult(result->dir, s, true);
+        return true;
+      },
+      [this, result](bool) {
+        if (Open(QString::fromStdString(result->dir.string()))) {
+          ShowLayer("height");
+          emit Integrated();
+        }
+      },
+      [this](QString error) { ShowError(this, error); });
+}
+
+void ResultsPage::PredictPhoto(int pattern) {
+  if (!result_) return;
+  auto result = result_;
+  struct Prediction {
+    Plane<uint16_t> predicted, photo;
+  };
+  RunInBackground<Prediction>(
+      this,
+      [result, pattern] {
+        Require(!result->capture_dir.empty() && result->setup.has_value(),
+                result->dir.string(), "has no capture to predict photos of");
+        CapturePhoto c = ReadCapturePhoto(result->capture_dir, pattern);
+        Prediction p;
+        p.predicted = RenderFromNormals(*result->setup, result->normals,
+                                        c.model, pattern, RenderOptions());
+        p.photo = std::move(c.photo);
+        return p;
+      },
+      [this, result](Prediction p) {
+        if (result != result_) return;
+        predicted_ = std::move(p.predicted);
+        predicted_image_ = Gray16ToQImage(predicted_);
+        photo_image_ = Gray16ToQImage(p.photo);
+        ShowLayer(kPredicted);
+        emit Predicted();
+      },
+      [this](QString error) { ShowError(this, error); });
 }
 
 }  // namespace mesoscan::gui

@@ -5,6 +5,7 @@
 
 #include <QComboBox>
 #include <QLabel>
+#include <QSpinBox>
 #include <QWidget>
 #include <memory>
 #include <optional>
@@ -40,11 +41,25 @@ class ResultsPage : public QWidget {
   // Writes the shown layer as a PNG (atomically); false (and a dialog) on
   // failure.
   bool ExportLayer(const QString& path);
+  // Height as EXR, or the mesh as PLY / OBJ (integrating the normals when
+  // the folder has no height); in a worker, Exported() when written.
+  void ExportSurface(const QString& path);
+  // Integrates the normals into the result folder (height.npy, .png, .exr,
+  // relit.png, mesh.ply, mesh.obj), then reopens it; Integrated() after.
+  void Integrate();
+  // Thesis 5.10: the photo the renderer predicts from these normals under
+  // the capture's pattern `pattern` (-1 black, -2 white) as the "predicted
+  // photo" layer, the capture's own photo beside it; Predicted() after.
+  void PredictPhoto(int pattern);
+  const Plane<uint16_t>& predicted() const { return predicted_; }
 
  signals:
   void Opened(const QString& dir);
   void Relit();             // relit() is the current light's
   void PhotoValuesShown();  // the plot shows the inspected pixel's photos
+  void Exported(const QString& path);
+  void Integrated();
+  void Predicted();
 
  private:
   void ShowCurrentLayer();
@@ -61,6 +76,9 @@ class ResultsPage : public QWidget {
   HemisphereWidget* hemisphere_;
   std::optional<PixelReport> inspected_;
   Plane<uint8_t> relit_;
+  Plane<uint16_t> predicted_;
+  QImage predicted_image_, photo_image_;
+  QSpinBox* pattern_;
   bool relighting_ = false, relight_pending_ = false;
   int photo_request_ = 0;
 };
