@@ -153,13 +153,6 @@ Plane<uint16_t> TakeFrame(Camera16* camera, const Setup& setup,
 namespace {
 
 // The share of `image`'s pixels at or above kSaturatedLevel.
-double SaturatedShare(const Plane<uint16_t>& image) {
-  long high = 0;
-  for (std::size_t i = 0; i < image.size(); ++i)
-    high += image.data()[i] >= kSaturatedLevel * 65535;
-  return static_cast<double>(high) / image.size();
-}
-
 }  // namespace
 
 std::string FrameProblem(const Plane<uint16_t>& photo,

@@ -84,4 +84,19 @@ Plane<uint16_t> MergeBracket(const std::vector<Plane<uint16_t>>& photos,
   return out;
 }
 
+double SaturatedShare(const Plane<uint16_t>& image) {
+  long high = 0;
+  for (std::size_t i = 0; i < image.size(); ++i)
+    high += image.data()[i] >= kSaturatedLevel * 65535;
+  return image.size() ? static_cast<double>(high) / image.size() : 0;
+}
+
+std::vector<long> LevelHistogram(const Plane<uint16_t>& image, int bins) {
+  MESO_CHECK(bins >= 1 && bins <= 65536);
+  std::vector<long> counts(bins, 0);
+  for (std::size_t i = 0; i < image.size(); ++i)
+    ++counts[static_cast<long>(image.data()[i]) * bins / 65536];
+  return counts;
+}
+
 }  // namespace mesoscan

@@ -37,6 +37,12 @@ AutoExposureResult AutoExpose(Display* display,
                               Camera16* camera,
                               const AutoExposureOptions& options);
 
+// The share of the pixels at or above kSaturatedLevel.
+double SaturatedShare(const Plane<uint16_t>& image);
+// Pixel counts of `bins` equal bands of levels over 0..65535 (an exposure
+// histogram).
+std::vector<long> LevelHistogram(const Plane<uint16_t>& image, int bins);
+
 // The level (0..65535) below which `fraction` of the pixels lie.
 uint16_t Percentile(const Plane<uint16_t>& image, double fraction);
 

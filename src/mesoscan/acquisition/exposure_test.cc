@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 #include <thread>
 
 #include "mesoscan/acquisition/display_check.h"
@@ -58,6 +59,31 @@ TEST(ExposureTest, PercentileOfARamp) {
 // Highlights 5x over full scale: auto exposure must find an exposure with
 // the 99.9th percentile in [60 %, 90 %], i.e. a relative exposure in
 // [0.6, 0.9] / (5 * 0.999).
+TEST(ExposureTest, HistogramAndSaturatedShareCountEveryPixel) {
+  std::mt19937 rng(7);
+  std::uniform_int_distribution<int> level(0, 65535);
+  Plane<uint16_t> image(97, 31);
+  for (std::size_t i = 0; i < image.size(); ++i)
+    image.data()[i] = static_cast<uint16_t>(level(rng));
+  image.data()[0] = 65535;  // the top bin
+  image.data()[1] = 0;
+  for (int bins : {1, 16, 256}) {
+    const std::vector<long> h = LevelHistogram(image, bins);
+    ASSERT_EQ(static_cast<int>(h.size()), bins);
+    long total = 0, saturated = 0;
+    for (long c : h) total += c;
+    EXPECT_EQ(total, static_cast<long>(image.size()));
+    for (std::size_t i = 0; i < image.size(); ++i)
+      saturated += image.data()[i] >= 0.98 * 65535;
+    EXPECT_DOUBLE_EQ(SaturatedShare(image), double(saturated) / image.size());
+    // Each pixel in the band of its level.
+    long in_first = 0;
+    for (std::size_t i = 0; i < image.size(); ++i)
+      in_first += image.data()[i] < 65536 / bins;
+    EXPECT_EQ(h[0], in_first);
+  }
+}
+
 TEST(ExposureTest, AutoExposureBringsSaturatedHighlightsIntoRange) {
   for (double peak : {5.0, 0.05}) {  // over- and under-exposed
     RampCamera camera(peak, true);

@@ -8,10 +8,12 @@
 #include <filesystem>
 
 #include "mesoscan/acquisition/capture.h"
+#include "mesoscan/acquisition/exposure.h"
 #include "mesoscan/acquisition/rig.h"
 #include "mesoscan/gui/errors.h"
 #include "mesoscan/gui/worker.h"
 #include "mesoscan/illumination/model_io.h"
+#include "mesoscan/illumination/patterns.h"
 #include "mesoscan/recovery/capture_recovery.h"
 #include "mesoscan/simulation/samples.h"
 
@@ -82,12 +84,23 @@ CapturePage::CapturePage(std::function<Setup()> setup,
   thumbs_->setIconSize(QSize(96, 72));
   thumbs_->setResizeMode(QListView::Adjust);
 
-  auto* layout = new QVBoxLayout(this);
-  layout->addLayout(form);
-  layout->addLayout(buttons);
-  layout->addWidget(progress_);
-  layout->addWidget(status_);
-  layout->addWidget(thumbs_, 1);
+  preview_ = new QCheckBox("Live preview (white screens)");
+  preview_view_ = new ImageView;
+  histogram_ = new HistogramWidget;
+  auto* left = new QVBoxLayout;
+  left->addLayout(form);
+  left->addLayout(buttons);
+  left->addWidget(progress_);
+  left->addWidget(status_);
+  left->addWidget(thumbs_, 1);
+  auto* right = new QVBoxLayout;
+  right->addWidget(preview_);
+  right->addWidget(preview_view_, 1);
+  right->addWidget(histogram_);
+  auto* layout = new QHBoxLayout(this);
+  layout->addLayout(left, 1);
+  layout->addLayout(right, 1);
+  connect(preview_, &QCheckBox::toggled, this, &CapturePage::SetPreview);
 
   connect(model_browse, &QPushButton::clicked, this, [this] {
     const QString p =
@@ -103,6 +116,11 @@ CapturePage::CapturePage(std::function<Setup()> setup,
   connect(cancel_, &QPushButton::clicked, this, &CapturePage::Cancel);
   connect(recover_, &QPushButton::clicked, this, &CapturePage::Recover);
   SetState(State::kIdle);
+}
+
+CapturePage::~CapturePage() {
+  if (stop_) *stop_ = true;
+  if (preview_stop_) *preview_stop_ = true;
 }
 
 void CapturePage::SetScanFolder(const QString& dir) { folder_->setText(dir); }
@@ -137,6 +155,7 @@ void CapturePage::SetState(State state) {
 
 void CapturePage::Start() {
   if (state_ == State::kRunning) return;
+  preview_->setChecked(false);  // the capture needs the camera
   const std::optional<Model> model = CurrentModel();
   if (!model) return;
   const Setup setup = setup_();
@@ -246,6 +265,76 @@ void CapturePage::Recover() {
       [this](QString error) {
         recover_->setEnabled(true);
         status_->setText(error);
+        ShowError(this, error);
+      });
+}
+
+void CapturePage::SetPreview(bool on) {
+  if (preview_->isChecked() != on) {
+    preview_->setChecked(on);  // comes back here through toggled
+    return;
+  }
+  if (!on) {
+    if (preview_stop_) *preview_stop_ = true;
+    return;
+  }
+  if (state_ == State::kRunning) {
+    preview_->setChecked(false);
+    return;
+  }
+  const Setup setup = setup_();
+  RigOptions rig;
+  rig.camera = camera_->currentText().toStdString();
+  rig.sample = sample_->currentText().toStdString();
+  rig.sdl.monitors = monitors_();
+  auto stop = preview_stop_ = std::make_shared<std::atomic<bool>>(false);
+  auto busy = preview_busy_ = std::make_shared<std::atomic<bool>>(false);
+  QPointer<CapturePage> self(this);
+  RunInBackground<bool>(
+      this,
+      [=] {
+        RigOptions r = rig;
+        r.stop = stop.get();
+        Rig devices(setup, r);
+        devices.display()->Show(UniformScreenImages(setup, 255));
+        while (!stop->load()) {
+          const Plane<uint16_t> photo = devices.camera()->Grab();
+          if (busy->load()) continue;  // the GUI has not shown the last one
+          // 8-bit view with the clipped pixels red, and the histogram.
+          QImage view(photo.width(), photo.height(), QImage::Format_RGB888);
+          const uint16_t clip =
+              static_cast<uint16_t>(std::ceil(kSaturatedLevel * 65535));
+          for (int y = 0; y < photo.height(); ++y) {
+            uchar* row = view.scanLine(y);
+            for (int x = 0; x < photo.width(); ++x) {
+              const uint16_t v = photo(x, y);
+              const uchar g = static_cast<uchar>(v >> 8);
+              row[3 * x] = v >= clip ? 255 : g;
+              row[3 * x + 1] = row[3 * x + 2] = v >= clip ? 0 : g;
+            }
+          }
+          const std::vector<long> counts = LevelHistogram(photo, 64);
+          const double clipped = SaturatedShare(photo);
+          *busy = true;
+          QMetaObject::invokeMethod(
+              self,
+              [self, view, counts, clipped, busy] {
+                *busy = false;
+                if (!self) return;
+                self->preview_view_->SetImage(view);
+                self->histogram_->SetCounts(
+                    counts, QString("clipped: %1 % of the pixels")
+                                .arg(100 * clipped, 0, 'f', 2));
+                ++self->preview_frames_;
+                emit self->PreviewFrame();
+              },
+              Qt::QueuedConnection);
+        }
+        return true;
+      },
+      [](bool) {},
+      [this](QString error) {
+        preview_->setChecked(false);
         ShowError(this, error);
       });
 }

@@ -4,6 +4,7 @@
 // The sim camera gives a dry run with no hardware.
 #pragma once
 
+#include <QCheckBox>
 #include <QComboBox>
 #include <QLabel>
 #include <QLineEdit>
@@ -16,6 +17,7 @@
 #include <memory>
 
 #include "mesoscan/geometry/setup.h"
+#include "mesoscan/gui/widgets.h"
 #include "mesoscan/illumination/model.h"
 
 namespace mesoscan::gui {
@@ -27,6 +29,7 @@ class CapturePage : public QWidget {
   CapturePage(std::function<Setup()> setup,
               std::function<std::vector<int>()> monitors,
               QWidget* parent = nullptr);
+  ~CapturePage() override;  // stops a capture or preview at its next photo
   enum class State { kIdle, kRunning, kPaused, kDone };
   State state() const { return state_; }
   void SetScanFolder(const QString& dir);
@@ -41,12 +44,19 @@ class CapturePage : public QWidget {
   void Cancel();   // the same, then back to idle
   void Recover();  // recovers capture/ into result/
   int thumbnails() const { return thumbs_->count(); }
+  // Live preview: the camera's photos under white screens, as fast as it
+  // takes them, with their histogram and the clipped pixels in red.
+  void SetPreview(bool on);
+  int preview_frames() const { return preview_frames_; }
+  ImageView* preview_view() { return preview_view_; }
+  HistogramWidget* histogram() { return histogram_; }
   QProgressBar* progress() { return progress_; }
 
  signals:
   void CaptureFinished();  // manifest.json written
   void CaptureStopped();   // paused or cancelled
   void RecoveryWritten(const QString& scan_folder);
+  void PreviewFrame();  // a preview photo is shown
 
  private:
   void SetState(State state);
@@ -67,6 +77,12 @@ class CapturePage : public QWidget {
   State state_ = State::kIdle;
   bool cancelling_ = false;
   std::shared_ptr<std::atomic<bool>> stop_;
+  QCheckBox* preview_;
+  ImageView* preview_view_;
+  HistogramWidget* histogram_;
+  std::shared_ptr<std::atomic<bool>> preview_stop_;
+  std::shared_ptr<std::atomic<bool>> preview_busy_;  // a frame not yet shown
+  int preview_frames_ = 0;
 };
 
 }  // namespace mesoscan::gui

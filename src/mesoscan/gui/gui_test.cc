@@ -277,6 +277,39 @@ class GuiTest : public QObject {
     QVERIFY(gui == FileBytes(s / "cli" / "normals.npy"));
   }
 
+  void LivePreviewShowsPhotosWithTheirHistogram() {
+    MainWindow w;
+    w.show();
+    SetupPage* setup = w.setup_page();
+    setup->TapeField("camera width")->setValue(96);
+    setup->TapeField("camera height")->setValue(72);
+    QVERIFY(setup->MakeFromTapeMeasure("two-screen"));
+    CapturePage* c = w.capture_page();
+    c->camera()->setCurrentText("sim");
+    QSignalSpy frames(c, &CapturePage::PreviewFrame);
+    c->SetPreview(true);
+    QTRY_VERIFY_WITH_TIMEOUT(frames.count() >= 3, 30000);
+    QCOMPARE(c->preview_view()->image().size(), QSize(96, 72));
+    long total = 0;
+    for (long n : c->histogram()->counts()) total += n;
+    QCOMPARE(total, 96L * 72L);
+    // The sim exposes the white screens' highlights at 90 %: none clipped,
+    // none red.
+    QCOMPARE(c->histogram()->counts().back(), 0L);
+    const QImage view = c->preview_view()->image();
+    for (int y = 0; y < view.height(); ++y)
+      for (int x = 0; x < view.width(); ++x) {
+        const QRgb p = view.pixel(x, y);
+        QVERIFY(qRed(p) == qGreen(p) && qGreen(p) == qBlue(p));
+      }
+    c->SetPreview(false);
+    QTest::qWait(300);
+    const int after = c->preview_frames();
+    QTest::qWait(300);
+    QCOMPARE(c->preview_frames(), after);  // stopped
+    QVERIFY(TakeErrors(&w).isEmpty());
+  }
+
   void BadFoldersFilesAndValuesGiveADialogAndChangeNothing() {
     MainWindow w;
     w.show();

@@ -3,6 +3,8 @@
 #include <QFileDialog>
 #include <QMenuBar>
 #include <QStatusBar>
+#include <QThreadPool>
+#include <algorithm>
 #include <filesystem>
 
 #include "mesoscan/gui/errors.h"
@@ -12,6 +14,9 @@ namespace fs = std::filesystem;
 
 MainWindow::MainWindow() {
   setWindowTitle("mesoscan");
+  // A live preview holds a worker for as long as it runs: room for the rest.
+  QThreadPool* pool = QThreadPool::globalInstance();
+  pool->setMaxThreadCount(std::max(4, pool->maxThreadCount()));
   tabs_ = new QTabWidget;
   setup_ = new SetupPage;
   calibrate_ = new CalibratePage;

@@ -179,6 +179,36 @@ void PlotWidget::paintEvent(QPaintEvent*) {
                Qt::AlignLeft, labels_.front() + " ... " + labels_.back());
 }
 
+HistogramWidget::HistogramWidget(QWidget* parent) : QWidget(parent) {
+  setMinimumSize(200, 100);
+}
+
+void HistogramWidget::SetCounts(const std::vector<long>& counts,
+                                const QString& caption) {
+  counts_ = counts;
+  caption_ = caption;
+  update();
+}
+
+void HistogramWidget::paintEvent(QPaintEvent*) {
+  QPainter p(this);
+  p.fillRect(rect(), QColor(250, 250, 250));
+  p.setPen(Qt::black);
+  p.drawText(QRect(4, 2, width() - 8, 16), Qt::AlignLeft, caption_);
+  if (counts_.empty()) return;
+  // Square-root heights: the highlights' few pixels stay visible.
+  const long most = *std::max_element(counts_.begin(), counts_.end());
+  const QRectF area(4, 20, width() - 8, height() - 24);
+  const double w = area.width() / counts_.size();
+  for (std::size_t i = 0; i < counts_.size(); ++i) {
+    const double h =
+        most > 0 ? area.height() * std::sqrt(double(counts_[i]) / most) : 0;
+    const bool clipped = i + 1 == counts_.size() && counts_[i] > 0;
+    p.fillRect(QRectF(area.left() + i * w, area.bottom() - h, w, h),
+               clipped ? QColor(220, 40, 40) : QColor(90, 90, 90));
+  }
+}
+
 HemisphereWidget::HemisphereWidget(QWidget* parent) : QWidget(parent) {
   setMinimumSize(120, 120);
   light_.normalize();

@@ -9,6 +9,7 @@
 #include <QTransform>
 #include <QVector>
 #include <QWidget>
+#include <vector>
 
 #include "mesoscan/evaluation/visualize.h"
 #include "mesoscan/util/image.h"
@@ -78,6 +79,23 @@ class PlotWidget : public QWidget {
   QVector<double> values_;
   QStringList labels_;
   QString title_;
+};
+
+// Bars of a histogram (counts per band, left to right) with a caption; the
+// last band drawn red when it holds clipped pixels.
+class HistogramWidget : public QWidget {
+  Q_OBJECT
+ public:
+  explicit HistogramWidget(QWidget* parent = nullptr);
+  void SetCounts(const std::vector<long>& counts, const QString& caption);
+  const std::vector<long>& counts() const { return counts_; }
+
+ protected:
+  void paintEvent(QPaintEvent*) override;
+
+ private:
+  std::vector<long> counts_;
+  QString caption_;
 };
 
 // The hemisphere of light directions seen from above: dragging puts the
