@@ -39,7 +39,7 @@ if(MESOSCAN_BUILD_FUZZERS OR MESOSCAN_SANITIZE)
   set(MESOSCAN_BUILD_GUI OFF)
 endif()
 if(MESOSCAN_BUILD_GUI)
-  find_package(Qt6 REQUIRED COMPONENTS Widgets Concurrent Test)
+  find_package(Qt6 REQUIRED COMPONENTS Widgets OpenGLWidgets Concurrent Test)
 endif()
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)

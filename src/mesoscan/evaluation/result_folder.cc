@@ -9,6 +9,7 @@
 #include "mesoscan/io/image_io.h"
 #include "mesoscan/io/json_file.h"
 #include "mesoscan/io/npy.h"
+#include "mesoscan/surface/integrate.h"
 #include "mesoscan/surface/mesh.h"
 #include "mesoscan/util/error.h"
 
@@ -269,6 +270,22 @@ PixelReport InspectPixel(const ResultFolder& r, int x, int y) {
     p.screen = r.screen_index.empty() ? 0 : r.screen_index(x, y) - 1;
   }
   return p;
+}
+
+Mesh ViewMesh(const ResultFolder& r, int step) {
+  MESO_CHECK(step >= 1);
+  if (r.height.empty() || !r.setup) return Mesh();
+  const int w = (r.width() + step - 1) / step,
+            h = (r.height_px() + step - 1) / step;
+  const NormalMap n = NormalsInSampleFrame(r);
+  Plane<float> height(w, h);
+  NormalMap normals(w, h);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      height(x, y) = r.height(x * step, y * step);
+      normals(x, y) = n(x * step, y * step);
+    }
+  return MeshFromHeight(height, step * BasePlaneMmPerPixel(*r.setup), normals);
 }
 
 std::vector<PhotoValue> PhotoValuesAt(const fs::path& capture_dir, int x,

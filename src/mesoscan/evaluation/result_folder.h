@@ -78,6 +78,12 @@ struct PixelReport {
 // (x, y) must lie in the image.
 PixelReport InspectPixel(const ResultFolder& result, int x, int y);
 
+// The folder's height as a mesh to look at: every `step`-th pixel of each
+// axis (step >= 1), mm in the sample frame, with the sample-frame normals.
+// Empty without a height or a setup.
+struct Mesh;
+Mesh ViewMesh(const ResultFolder& result, int step);
+
 // One photo's value at a pixel, 0..1 of full scale.
 struct PhotoValue {
   std::string name;  // file name

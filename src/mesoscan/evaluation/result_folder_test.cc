@@ -11,6 +11,9 @@
 #include "mesoscan/recovery/capture_recovery.h"
 #include "mesoscan/simulation/samples.h"
 #include "mesoscan/simulation/simulated_capture.h"
+#include "mesoscan/surface/integrate.h"
+#include "mesoscan/surface/mesh.h"
+#include "mesoscan/surface/relight.h"
 #include "mesoscan/util/error.h"
 #include "mesoscan/util/test_util.h"
 
@@ -108,6 +111,36 @@ TEST(ResultFolderTest, InspectPixelReportsTheFilesValues) {
                 NormalColour(s));
     }
   EXPECT_GT(checked, 20);
+}
+
+TEST(ResultFolderTest, ViewMeshIsTheIntegratedHeightSubsampled) {
+  const fs::path dir = FreshTempDir("result_folder_mesh");
+  MakeResult(dir);
+  ResultFolder f = ReadResultFolder(dir);
+  EXPECT_TRUE(ViewMesh(f, 1).vertices.empty());  // no height yet
+  const SurfaceResult s = ReconstructSurface(
+      f.normals, *f.setup, IntegrateOptions(), RelightOptions());
+  f.height = s.height.Clone();
+  const Mesh full = ViewMesh(f, 1);
+  const Mesh direct =
+      MeshFromHeight(s.height, s.mm_per_pixel, NormalsInSampleFrame(f));
+  ASSERT_EQ(full.vertices.size(), direct.vertices.size());
+  EXPECT_EQ(full.triangles.size(), direct.triangles.size());
+  for (std::size_t i = 0; i < full.vertices.size(); ++i)
+    EXPECT_EQ(full.vertices[i], direct.vertices[i]);
+  // Every third pixel: about a ninth of the vertices, the same extent.
+  const Mesh coarse = ViewMesh(f, 3);
+  EXPECT_NEAR(double(coarse.vertices.size()), full.vertices.size() / 9.0,
+              0.2 * full.vertices.size() / 9.0);
+  auto extent = [](const Mesh& m) {
+    float lo = INFINITY, hi = -INFINITY;
+    for (const auto& v : m.vertices) {
+      lo = std::min(lo, v.x());
+      hi = std::max(hi, v.x());
+    }
+    return hi - lo;
+  };
+  EXPECT_NEAR(extent(coarse), extent(full), 3 * s.mm_per_pixel);
 }
 
 TEST(ResultFolderTest, PhotoValuesFollowTheManifest) {

@@ -3,11 +3,11 @@
 set(CMAKE_AUTOMOC ON)
 add_library(mesoscan_gui_pages STATIC
   widgets.cc errors.cc results_page.cc setup_page.cc capture_page.cc
-  calibrate_page.cc main_window.cc
+  calibrate_page.cc main_window.cc surface_view.cc
   widgets.h errors.h worker.h results_page.h setup_page.h capture_page.h
-  calibrate_page.h main_window.h)
+  calibrate_page.h main_window.h surface_view.h)
 target_link_libraries(mesoscan_gui_pages
-  PUBLIC Qt6::Widgets Qt6::Concurrent mesoscan_evaluation mesoscan_acquisition
+  PUBLIC Qt6::Widgets Qt6::OpenGLWidgets Qt6::Concurrent mesoscan_evaluation mesoscan_acquisition
          mesoscan_calibration mesoscan_recovery mesoscan_surface
          mesoscan_simulation mesoscan_illumination mesoscan_geometry
          mesoscan_io mesoscan_util)

@@ -109,6 +109,35 @@ class GuiTest : public QObject {
     QVERIFY(!fs::exists(Tmp() / "out.stl"));
   }
 
+  void HeightOrbitsAsAShadedSurface() {
+    MainWindow w;
+    w.resize(1200, 800);
+    w.show();
+    ResultsPage* r = w.results_page();
+    QVERIFY(w.OpenFolder(demo_));
+    SurfaceView* s = r->surface_view();
+    // The demo's height at 160 x 120 keeps every pixel.
+    const ResultFolder f = ReadResultFolder(demo_.toStdString());
+    QCOMPARE(s->triangles(), int(ViewMesh(f, 1).triangles.size()));
+    QVERIFY(s->triangles() > 1000);
+    r->ShowSurface(true);
+    QTest::qWait(200);
+    const QImage first = s->grabFramebuffer();
+    // The surface covers part of the view in shades of grey.
+    QSet<int> greys;
+    for (int y = 0; y < first.height(); y += 3)
+      for (int x = 0; x < first.width(); x += 3)
+        greys.insert(qGray(first.pixel(x, y)));
+    QVERIFY2(greys.size() > 20, qPrintable(QString::number(greys.size())));
+    // A drag turns it: another picture.
+    const double yaw = s->yaw();
+    QTest::mousePress(s, Qt::LeftButton, {}, QPoint(100, 100));
+    QTest::mouseMove(s, QPoint(200, 120));
+    QTest::mouseRelease(s, Qt::LeftButton, {}, QPoint(200, 120));
+    QVERIFY(s->yaw() > yaw + 10);
+    QVERIFY(s->grabFramebuffer() != first);
+  }
+
   void PredictedPhotoIsTheLibrarysRendering() {
     MainWindow w;
     w.show();
@@ -438,9 +467,11 @@ class GuiTest : public QObject {
     r->Inspect(80, 60);
     QVERIFY(photos.wait(10000));
     const char* names[] = {"gui_setup.png", "gui_calibrate.png",
-                           "gui_capture.png", "gui_results.png"};
-    for (int i = 0; i < 4; ++i) {
-      w.tabs()->setCurrentIndex(i);
+                           "gui_capture.png", "gui_results.png",
+                           "gui_surface.png"};
+    for (int i = 0; i < 5; ++i) {
+      w.tabs()->setCurrentIndex(std::min(i, 3));
+      r->ShowSurface(i == 4);
       QTest::qWait(300);
       const QImage shot = w.grab().toImage();
       QVERIFY(shot.width() >= 1000);

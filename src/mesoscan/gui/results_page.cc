@@ -1,5 +1,6 @@
 #include "mesoscan/gui/results_page.h"
 
+#include <QDoubleSpinBox>
 #include <QFileDialog>
 #include <QGroupBox>
 #include <QHBoxLayout>
@@ -7,6 +8,7 @@
 #include <QPushButton>
 #include <QSpinBox>
 #include <QSplitter>
+#include <QTabWidget>
 #include <QToolButton>
 #include <QVBoxLayout>
 
@@ -129,8 +131,22 @@ ResultsPage::ResultsPage(QWidget* parent) : QWidget(parent) {
   side_widget->setLayout(side);
   side_widget->setMaximumWidth(340);
 
+  surface_ = new SurfaceView;
+  auto* surface_page = new QWidget;
+  auto* surface_layout = new QVBoxLayout(surface_page);
+  auto* exaggeration = new QDoubleSpinBox;
+  exaggeration->setRange(0.1, 100);
+  exaggeration->setValue(1);
+  exaggeration->setPrefix("relief x ");
+  surface_layout->addWidget(surface_, 1);
+  surface_layout->addWidget(exaggeration);
+  connect(exaggeration, &QDoubleSpinBox::valueChanged, surface_,
+          &SurfaceView::SetHeightScale);
+  centre_ = new QTabWidget;
+  centre_->addTab(views, "Image");
+  centre_->addTab(surface_page, "3D surface (integrate first)");
   auto* body = new QHBoxLayout;
-  body->addWidget(views, 1);
+  body->addWidget(centre_, 1);
   body->addWidget(side_widget);
   auto* layout = new QVBoxLayout(this);
   layout->addLayout(bar);
@@ -200,6 +216,14 @@ bool ResultsPage::Open(const QString& dir) {
   predicted_image_ = photo_image_ = QImage();
   ShowCurrentLayer();
   view_->FitToWindow();
+  // At most about 512 vertices along the longer side: a 4500 x 3000 result
+  // orbits as smoothly as a small one.
+  const int step = std::max(
+      1, (std::max(result_->width(), result_->height_px()) + 511) / 512);
+  surface_->SetMesh(ViewMesh(*result_, step));
+  centre_->setTabText(1, result_->height.empty()
+                             ? "3D surface (integrate first)"
+                             : "3D surface");
   RequestRelight();
   emit Opened(dir);
   return true;
@@ -375,6 +399,8 @@ bool ResultsPage::ExportLayer(const QString& path) {
   }
   return true;
 }
+
+void ResultsPage::ShowSurface(bool on) { centre_->setCurrentIndex(on ? 1 : 0); }
 
 void ResultsPage::ExportSurface(const QString& path) {
   if (!result_) return;

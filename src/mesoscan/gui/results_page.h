@@ -11,6 +11,7 @@
 #include <optional>
 
 #include "mesoscan/evaluation/result_folder.h"
+#include "mesoscan/gui/surface_view.h"
 #include "mesoscan/gui/widgets.h"
 
 namespace mesoscan::gui {
@@ -36,6 +37,8 @@ class ResultsPage : public QWidget {
   ImageView* view() { return view_; }
   ImageView* second_view() { return second_view_; }
   HemisphereWidget* hemisphere() { return hemisphere_; }
+  SurfaceView* surface_view() { return surface_; }
+  void ShowSurface(bool on);  // the 3D tab instead of the image
   // The last relit image (sample-frame normals under the hemisphere's light).
   const Plane<uint8_t>& relit() const { return relit_; }
   // Writes the shown layer as a PNG (atomically); false (and a dialog) on
@@ -79,6 +82,8 @@ class ResultsPage : public QWidget {
   Plane<uint16_t> predicted_;
   QImage predicted_image_, photo_image_;
   QSpinBox* pattern_;
+  SurfaceView* surface_;
+  class QTabWidget* centre_;
   bool relighting_ = false, relight_pending_ = false;
   int photo_request_ = 0;
 };

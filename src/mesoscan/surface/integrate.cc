@@ -293,6 +293,16 @@ std::vector<std::vector<int>> ConnectedRegions(const Plane<float>& z) {
   return regions;
 }
 
+double BasePlaneMmPerPixel(const Setup& setup) {
+  // Base-plane distance between the central pixel and its right neighbour.
+  const double cx = setup.camera.K(0, 2), cy = setup.camera.K(1, 2);
+  const Eigen::Vector3d r0 = setup.camera.PixelRay(cx, cy),
+                        r1 = setup.camera.PixelRay(cx + 1, cy);
+  const auto t0 = setup.RayToSample(r0), t1 = setup.RayToSample(r1);
+  Require(t0 && t1, "setup", "the camera does not see the sample plane");
+  return (*t1 * r1 - *t0 * r0).norm();
+}
+
 Gradients GradientsFromNormals(const NormalMap& normals, const Setup& setup,
                                double min_nz) {
   RequireCameraSize(setup.camera, normals.width(), normals.height(),
@@ -301,13 +311,7 @@ Gradients GradientsFromNormals(const NormalMap& normals, const Setup& setup,
   const int w = normals.width(), h = normals.height();
   g.dx = Plane<float>(w, h, kNaN);
   g.dy = Plane<float>(w, h, kNaN);
-  // Base-plane distance between the central pixel and its right neighbour.
-  const double cx = setup.camera.K(0, 2), cy = setup.camera.K(1, 2);
-  const Eigen::Vector3d r0 = setup.camera.PixelRay(cx, cy),
-                        r1 = setup.camera.PixelRay(cx + 1, cy);
-  const auto t0 = setup.RayToSample(r0), t1 = setup.RayToSample(r1);
-  Require(t0 && t1, "setup", "the camera does not see the sample plane");
-  g.mm_per_pixel = (*t1 * r1 - *t0 * r0).norm();
+  g.mm_per_pixel = BasePlaneMmPerPixel(setup);
   const Eigen::Matrix3f sample_from_camera =
       setup.SampleFromCamera().cast<float>();
   const float mm = static_cast<float>(g.mm_per_pixel);

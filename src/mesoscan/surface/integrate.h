@@ -22,6 +22,10 @@ struct Gradients {
   Plane<float> dx, dy;  // mm of height per pixel step
   double mm_per_pixel = 0;
 };
+// The base plane's mm per pixel step at the image centre. Throws InputError
+// when the camera does not see the plane there.
+double BasePlaneMmPerPixel(const Setup& setup);
+
 // Normals in the camera frame; mm per pixel is the base plane's at the image
 // centre (the camera looks at the sample from far compared with its relief).
 Gradients GradientsFromNormals(const NormalMap& normals, const Setup& setup,
