@@ -7,11 +7,14 @@
 #include <QPainter>
 #include <QPushButton>
 #include <QVBoxLayout>
+#include <algorithm>
+#include <filesystem>
 
 #include "mesoscan/calibration/target.h"
 #include "mesoscan/gui/errors.h"
 #include "mesoscan/gui/worker.h"
 #include "mesoscan/io/image_io.h"
+#include "mesoscan/util/error.h"
 
 namespace mesoscan::gui {
 namespace {
@@ -20,7 +23,8 @@ enum Column { kUse, kPhoto, kFound, kPoints, kRms };
 
 }  // namespace
 
-CalibratePage::CalibratePage(QWidget* parent) : QWidget(parent) {
+CalibratePage::CalibratePage(std::function<Setup()> setup, QWidget* parent)
+    : QWidget(parent), setup_(std::move(setup)) {
   auto* add = new QPushButton("Add photos...");
   auto* calibrate = new QPushButton("Calibrate");
   auto* use = new QPushButton("Use in setup");
@@ -64,9 +68,66 @@ CalibratePage::CalibratePage(QWidget* parent) : QWidget(parent) {
   left->addLayout(form);
   left->addWidget(table_, 1);
   left->addWidget(summary_);
+  // The screen's pose and the sample plane.
+  screen_ = new QComboBox;
+  method_ = new QComboBox;
+  method_->addItems({"mirror", "bare mirror", "ball"});
+  radius_ = new QDoubleSpinBox;
+  radius_->setRange(1, 500);
+  radius_->setValue(25);
+  radius_->setSuffix(" mm");
+  thickness_ = new QDoubleSpinBox;
+  thickness_->setRange(0, 100);
+  thickness_->setSuffix(" mm");
+  auto* screen_photos = new QPushButton("Photos / place folders...");
+  auto* use_screen = new QPushButton("Use screen pose");
+  auto* sample_photo = new QPushButton("Sample plane from a photo...");
+  screen_summary_ = new QLabel(
+      "Screen by mirror: show screen-board.png (mesoscan calibrate "
+      "screen-pattern) full screen, hold the mirror with its board where the "
+      "sample goes, tilted so the camera sees the screen in it; one photo per "
+      "tilt (3 or more for a bare mirror). By ball: one folder of the code "
+      "photos per ball place.");
+  screen_summary_->setWordWrap(true);
+  auto* screen_form = new QFormLayout;
+  screen_form->addRow("screen", screen_);
+  screen_form->addRow("method", method_);
+  screen_form->addRow("ball radius", radius_);
+  screen_form->addRow(screen_photos, use_screen);
+  screen_form->addRow("target thickness", thickness_);
+  screen_form->addRow(sample_photo);
+  left->addLayout(screen_form);
+  left->addWidget(screen_summary_);
   auto* layout = new QHBoxLayout(this);
   layout->addLayout(left, 1);
   layout->addWidget(view_, 1);
+  connect(screen_photos, &QPushButton::clicked, this, [this] {
+    QStringList inputs;
+    if (method_->currentText() == "ball") {
+      for (;;) {  // one folder per place, until cancelled
+        const QString d = QFileDialog::getExistingDirectory(
+            this,
+            QString("Ball place %1 (cancel: done)").arg(inputs.size() + 1));
+        if (d.isEmpty()) break;
+        inputs << d;
+      }
+    } else {
+      inputs = QFileDialog::getOpenFileNames(
+          this, "Mirror photos", "",
+          "Images (*.png *.jpg *.jpeg *.tif *.tiff)");
+    }
+    if (!inputs.isEmpty())
+      CalibrateScreen(method_->currentText(), inputs, radius_->value());
+  });
+  connect(use_screen, &QPushButton::clicked, this, [this] {
+    if (screen_pose_) emit ScreenPoseReady(screen_index_, *screen_pose_);
+  });
+  connect(sample_photo, &QPushButton::clicked, this, [this] {
+    const QString p = QFileDialog::getOpenFileName(
+        this, "Photo of the target where the sample goes", "",
+        "Images (*.png *.jpg *.jpeg *.tif *.tiff)");
+    if (!p.isEmpty()) CalibrateSample(p, thickness_->value());
+  });
 
   connect(add, &QPushButton::clicked, this, [this] {
     const QStringList p = QFileDialog::getOpenFileNames(
@@ -216,6 +277,136 @@ bool CalibratePage::ImportOpenCv(const QString& path) {
     return false;
   }
   return true;
+}
+
+void CalibratePage::SetScreens(const Setup& setup) {
+  const int keep = screen_->currentIndex();
+  screen_->clear();
+  for (std::size_t i = 0; i < setup.screens.size(); ++i)
+    screen_->addItem(QString("%1 %2").arg(i).arg(
+        QString::fromStdString(setup.screens[i].name)));
+  if (keep >= 0 && keep < screen_->count()) screen_->setCurrentIndex(keep);
+}
+
+QString CalibratePage::screen_summary() const {
+  return screen_summary_->text();
+}
+
+void CalibratePage::CalibrateScreen(const QString& method,
+                                    const QStringList& inputs,
+                                    double ball_radius_mm) {
+  const Setup setup = setup_();
+  const int index = std::max(0, screen_->currentIndex());
+  if (index >= static_cast<int>(setup.screens.size())) {
+    ShowError(this, "setup: no screen to calibrate");
+    return;
+  }
+  std::vector<std::filesystem::path> paths;
+  for (const QString& p : inputs) paths.push_back(p.toStdString());
+  struct Result {
+    Eigen::Isometry3d pose;
+    QString text;
+  };
+  screen_summary_->setText("calibrating the screen...");
+  RunInBackground<Result>(
+      this,
+      [setup, index, paths, method, ball_radius_mm] {
+        const Screen& screen = setup.screens[index];
+        Result r;
+        if (method == "ball") {
+          std::vector<BallCapture> places;
+          for (const auto& dir : paths) {
+            Require(std::filesystem::is_directory(dir), dir.string(),
+                    "is not a folder of ball photos");
+            std::vector<std::filesystem::path> files;
+            for (const auto& e : std::filesystem::directory_iterator(dir))
+              if (e.is_regular_file()) files.push_back(e.path());
+            std::sort(files.begin(), files.end());
+            BallCapture place;
+            place.name = dir.string();
+            for (const auto& f : files) place.photos.push_back(ReadGray8(f));
+            places.push_back(std::move(place));
+          }
+          BallCalibrationOptions o;
+          o.radius_mm = ball_radius_mm;
+          const BallCalibration c =
+              CalibrateScreenWithBall(setup.camera, screen, places, o);
+          r.pose = c.camera_from_screen;
+          r.text = QString("%1 places, RMS %2 mm (%3 deg)")
+                       .arg(c.places.size())
+                       .arg(c.rms_mm, 0, 'f', 2)
+                       .arg(c.rms_deg, 0, 'f', 3);
+        } else {
+          std::vector<Plane<uint8_t>> photos;
+          for (const auto& p : paths) photos.push_back(ReadGray8(p));
+          MirrorCalibrationOptions o;
+          o.mirror_target = method == "mirror";
+          const MirrorCalibration c = CalibrateScreenWithMirror(
+              setup.camera, screen, MakeScreenBoard(screen), photos, paths, o);
+          r.pose = c.camera_from_screen;
+          r.text = QString(
+                       "%1 photos, RMS %2 px, spread between poses "
+                       "%3 deg / %4 mm")
+                       .arg(c.photos.size())
+                       .arg(c.rms_px, 0, 'f', 3)
+                       .arg(c.spread_deg, 0, 'f', 3)
+                       .arg(c.spread_mm, 0, 'f', 2);
+        }
+        const Eigen::Vector3d t = r.pose.translation();
+        r.text += QString("; screen corner at (%1, %2, %3) mm")
+                      .arg(t.x(), 0, 'f', 1)
+                      .arg(t.y(), 0, 'f', 1)
+                      .arg(t.z(), 0, 'f', 1);
+        return r;
+      },
+      [this, index](Result r) {
+        screen_pose_ = r.pose;
+        screen_index_ = index;
+        screen_summary_->setText(r.text);
+        emit ScreenCalibrated();
+      },
+      [this](QString error) {
+        screen_summary_->setText(error);
+        ShowError(this, error);
+      });
+}
+
+void CalibratePage::CalibrateSample(const QString& photo, double thickness_mm) {
+  const Setup setup = setup_();
+  TargetOptions target;
+  try {
+    target = Target();
+    target.Check();
+  } catch (const std::exception& e) {
+    ShowError(this, e.what());
+    return;
+  }
+  const std::filesystem::path path = photo.toStdString();
+  RunInBackground<SamplePoseResult>(
+      this,
+      [setup, path, target, thickness_mm] {
+        return EstimateSamplePlane(setup.camera, path, target, thickness_mm);
+      },
+      [this](SamplePoseResult r) {
+        SamplePlane plane;
+        plane.point = r.point;
+        plane.normal = r.normal;
+        sample_plane_ = plane;
+        screen_summary_->setText(
+            QString(
+                "sample plane through (%1, %2, %3) mm, normal (%4, %5, %6), "
+                "PnP RMS %7 px")
+                .arg(r.point.x(), 0, 'f', 2)
+                .arg(r.point.y(), 0, 'f', 2)
+                .arg(r.point.z(), 0, 'f', 2)
+                .arg(r.normal.x(), 0, 'f', 4)
+                .arg(r.normal.y(), 0, 'f', 4)
+                .arg(r.normal.z(), 0, 'f', 4)
+                .arg(r.rms_px, 0, 'f', 3));
+        emit SampleCalibrated();
+        emit SamplePlaneReady(plane);
+      },
+      [this](QString error) { ShowError(this, error); });
 }
 
 }  // namespace mesoscan::gui

@@ -12,8 +12,11 @@
 #include <fstream>
 #include <sstream>
 
+#include "mesoscan/calibration/least_squares.h"
+#include "mesoscan/calibration/synthetic_photos.h"
 #include "mesoscan/gui/main_window.h"
 #include "mesoscan/illumination/model_io.h"
+#include "mesoscan/io/image_io.h"
 #include "mesoscan/io/normal_map_io.h"
 #include "mesoscan/simulation/simulated_capture.h"
 #include "mesoscan/surface/relight.h"
@@ -427,6 +430,66 @@ class GuiTest : public QObject {
     p->ShowPhoto(0);
     QVERIFY(shown.wait(10000));
     QCOMPARE(p->photo_view()->image().size(), QSize(640, 512));
+  }
+
+  void ScreenAndSamplePlaneFromRenderedPhotos() {
+    // The calibration library's synthetic rig: a screen seen in a mirror
+    // with a board on it, three tilts, rendered with detection noise.
+    const MirrorRig rig = MakeMirrorRig(3, true);
+    QStringList photos;
+    for (std::size_t i = 0; i < rig.scenes.size(); ++i) {
+      PhotoRenderOptions o;
+      o.noise_sigma = 2;
+      o.seed = 10 + i;
+      const fs::path p = Tmp() / ("mirror" + std::to_string(i) + ".png");
+      WriteGray8(p, RenderMirrorPhoto(rig.camera, rig.scenes[i], o));
+      photos << QString::fromStdString(p.string());
+    }
+    MainWindow w;
+    w.show();
+    Setup setup;
+    setup.camera = rig.camera;
+    setup.screens = {rig.screen};
+    setup.screens[0].camera_from_screen.translation() +=
+        Eigen::Vector3d(30, 0, 0);
+    setup.sample.point = Eigen::Vector3d(0, 0, 300);
+    w.setup_page()->SetSetup(setup);
+    CalibratePage* p = w.calibrate_page();
+    QSignalSpy screen(p, &CalibratePage::ScreenCalibrated);
+    p->CalibrateScreen("mirror", photos);
+    QVERIFY(screen.wait(60000));
+    // The library's bound for three rendered poses with a board.
+    QVERIFY(RotationDifferenceDeg(*p->screen_pose(),
+                                  rig.screen.camera_from_screen) < 0.15);
+    QVERIFY(TranslationDifference(*p->screen_pose(),
+                                  rig.screen.camera_from_screen) < 1.2);
+    QVERIFY(p->screen_summary().contains("spread between poses"));
+    // Taken into the setup: the guessed 30 mm are gone.
+    emit p->ScreenPoseReady(0, *p->screen_pose());
+    QVERIFY(TranslationDifference(
+                w.setup_page()->setup().screens[0].camera_from_screen,
+                rig.screen.camera_from_screen) < 1.2);
+    // The sample plane from a photo of the target 2 mm thick, 280 mm away.
+    Eigen::Isometry3d camera_from_target = Eigen::Isometry3d::Identity();
+    camera_from_target.linear() =
+        Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitX()).toRotationMatrix();
+    camera_from_target.translation() = Eigen::Vector3d(-60, -80, 280);
+    const fs::path target_photo = Tmp() / "target.png";
+    WriteGray8(target_photo, RenderTarget(rig.camera, camera_from_target,
+                                          p->Target(), PhotoRenderOptions()));
+    const SamplePlane want = SamplePlaneFromTargetPose(camera_from_target, 2.0);
+    QSignalSpy sample(p, &CalibratePage::SampleCalibrated);
+    p->CalibrateSample(QString::fromStdString(target_photo.string()), 2.0);
+    QVERIFY(sample.wait(30000));
+    const SamplePlane got = w.setup_page()->setup().sample;
+    QVERIFY(std::acos(std::min(1.0, got.normal.dot(want.normal))) * 180 / M_PI <
+            0.3);
+    QVERIFY(std::abs((got.point - want.point).dot(want.normal)) < 0.5);
+    // A folder that is not one: a dialog.
+    p->CalibrateScreen("ball", {QString::fromStdString(target_photo.string())},
+                       25);
+    QTRY_VERIFY_WITH_TIMEOUT(HasError(&w), 10000);
+    QVERIFY(TakeErrors(&w)[0].contains("not a folder"));
   }
 
   void SetupDrawingFollowsTheForm() {

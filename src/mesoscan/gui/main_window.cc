@@ -19,7 +19,7 @@ MainWindow::MainWindow() {
   pool->setMaxThreadCount(std::max(4, pool->maxThreadCount()));
   tabs_ = new QTabWidget;
   setup_ = new SetupPage;
-  calibrate_ = new CalibratePage;
+  calibrate_ = new CalibratePage([this] { return setup_->setup(); });
   capture_ = new CapturePage([this] { return setup_->setup(); },
                              [this] { return setup_->Monitors(); });
   results_ = new ResultsPage;
@@ -44,6 +44,25 @@ MainWindow::MainWindow() {
             setup_->SetSetup(s);
             statusBar()->showMessage("camera set in the setup");
           });
+  // The sample plane replaces the setup's when found; a screen pose when
+  // the user takes it ("Use screen pose").
+  connect(calibrate_, &CalibratePage::SamplePlaneReady, this,
+          [this](const SamplePlane& plane) {
+            Setup s = setup_->setup();
+            s.sample = plane;
+            setup_->SetSetup(s);
+            statusBar()->showMessage("sample plane set in the setup");
+          });
+  connect(calibrate_, &CalibratePage::ScreenPoseReady, this,
+          [this](int screen, const Eigen::Isometry3d& pose) {
+            Setup s = setup_->setup();
+            s.screens[screen].camera_from_screen = pose;
+            setup_->SetSetup(s);
+            statusBar()->showMessage("screen pose set in the setup");
+          });
+  connect(setup_, &SetupPage::SetupChanged, this,
+          [this] { calibrate_->SetScreens(setup_->setup()); });
+  calibrate_->SetScreens(setup_->setup());
   connect(capture_, &CapturePage::RecoveryWritten, this,
           [this](const QString& scan) {
             if (results_->Open(scan)) tabs_->setCurrentWidget(results_);
