@@ -25,3 +25,9 @@ target_link_libraries(bench_capture PRIVATE mesoscan_acquisition mesoscan_simula
 add_executable(bench_lobe bench_lobe.cc)
 target_include_directories(bench_lobe PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(bench_lobe PRIVATE mesoscan_recovery mesoscan_simulation benchmark::benchmark)
+
+if(TARGET mesoscan_gui_pages)
+  add_executable(bench_gui bench_gui.cc)
+  target_include_directories(bench_gui PRIVATE ${PROJECT_SOURCE_DIR})
+  target_link_libraries(bench_gui PRIVATE mesoscan_gui_pages benchmark::benchmark)
+endif()

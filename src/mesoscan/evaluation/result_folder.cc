@@ -3,6 +3,8 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <exception>
+#include <functional>
 
 #include "mesoscan/evaluation/visualize.h"
 #include "mesoscan/io/capture_manifest.h"
@@ -12,6 +14,7 @@
 #include "mesoscan/surface/integrate.h"
 #include "mesoscan/surface/mesh.h"
 #include "mesoscan/util/error.h"
+#include "mesoscan/util/parallel.h"
 
 namespace mesoscan {
 namespace fs = std::filesystem;
@@ -55,7 +58,7 @@ std::pair<float, float> Range(const Plane<float>& p) {
 
 }  // namespace
 
-ResultFolder ReadResultFolder(const fs::path& dir_in) {
+ResultFolder ReadResultFolder(const fs::path& dir_in, ResultParts parts) {
   fs::path dir = dir_in;
   if (!fs::exists(dir / "normals.npy") && fs::exists(dir / "result"))
     dir /= "result";
@@ -65,7 +68,6 @@ ResultFolder ReadResultFolder(const fs::path& dir_in) {
   ResultFolder r;
   r.dir = dir;
   r.normals = ReadNormalsNpy(dir / "normals.npy");
-  const int w = r.normals.width(), h = r.normals.height();
   // The capture: recovery.json's, else a capture/ beside the result.
   if (fs::exists(dir / "recovery.json")) {
     const nlohmann::json about = ReadJsonFile(dir / "recovery.json");
@@ -81,35 +83,59 @@ ResultFolder ReadResultFolder(const fs::path& dir_in) {
     r.setup = ReadSetup(dir / "setup.json");
   else if (!r.capture_dir.empty() && fs::exists(r.capture_dir / "setup.json"))
     r.setup = ReadSetup(r.capture_dir / "setup.json");
-  if (!r.capture_dir.empty() &&
-      fs::exists(r.capture_dir / "truth" / "normals.npy")) {
-    r.truth = ReadNormalsNpy(r.capture_dir / "truth" / "normals.npy");
-    if (r.truth.width() != w || r.truth.height() != h) r.truth = NormalMap();
-  }
-  if (fs::exists(dir / "mask.png"))
-    r.mask = ReadSizedGray(dir / "mask.png", w, h);
-  if (fs::exists(dir / "confidence.png"))
-    r.confidence = ReadSizedGray(dir / "confidence.png", w, h);
-  if (fs::exists(dir / "screen_index.png"))
-    r.screen_index = ReadSizedGray(dir / "screen_index.png", w, h);
-  for (const char* name : {"gloss.npy", "height.npy"}) {
-    if (!fs::exists(dir / name)) continue;
-    const NpyArray a = ReadSized(dir / name, w, h, 1);
-    Plane<float>& p = name[0] == 'g' ? r.gloss : r.height;
-    p = Plane<float>(w, h);
-    std::copy(a.values.begin(), a.values.end(), p.data());
-  }
-  if (fs::exists(dir / "slopes.npy")) {
-    const NpyArray a = ReadSized(dir / "slopes.npy", w, h, 2);
-    r.slopes = Plane<Eigen::Vector2f>(w, h);
-    std::copy(a.values.begin(), a.values.end(), r.slopes.data()->data());
-  }
-  if (fs::exists(dir / "screen_points.npy")) {
-    const NpyArray a = ReadSized(dir / "screen_points.npy", w, h, 3);
-    r.screen_points = Plane<Eigen::Vector3f>(w, h);
-    std::copy(a.values.begin(), a.values.end(), r.screen_points.data()->data());
-  }
+  if (parts == ResultParts::kAll) ReadResultLayers(&r);
   return r;
+}
+
+void ReadResultLayers(ResultFolder* result) {
+  ResultFolder& r = *result;
+  const fs::path& dir = r.dir;
+  const int w = r.normals.width(), h = r.normals.height();
+  // One task per file, read over the threads; the first error is thrown.
+  std::vector<std::function<void()>> tasks;
+  if (!r.capture_dir.empty() &&
+      fs::exists(r.capture_dir / "truth" / "normals.npy"))
+    tasks.push_back([&] {
+      r.truth = ReadNormalsNpy(r.capture_dir / "truth" / "normals.npy");
+      if (r.truth.width() != w || r.truth.height() != h) r.truth = NormalMap();
+    });
+  for (auto [name, plane] : {std::pair{"mask.png", &r.mask},
+                             std::pair{"confidence.png", &r.confidence},
+                             std::pair{"screen_index.png", &r.screen_index}})
+    if (fs::exists(dir / name))
+      tasks.push_back(
+          [&, name, plane] { *plane = ReadSizedGray(dir / name, w, h); });
+  for (auto [name, plane] :
+       {std::pair{"gloss.npy", &r.gloss}, std::pair{"height.npy", &r.height}})
+    if (fs::exists(dir / name))
+      tasks.push_back([&, name, plane] {
+        const NpyArray a = ReadSized(dir / name, w, h, 1);
+        *plane = Plane<float>(w, h);
+        std::copy(a.values.begin(), a.values.end(), plane->data());
+      });
+  if (fs::exists(dir / "slopes.npy"))
+    tasks.push_back([&] {
+      const NpyArray a = ReadSized(dir / "slopes.npy", w, h, 2);
+      r.slopes = Plane<Eigen::Vector2f>(w, h);
+      std::copy(a.values.begin(), a.values.end(), r.slopes.data()->data());
+    });
+  if (fs::exists(dir / "screen_points.npy"))
+    tasks.push_back([&] {
+      const NpyArray a = ReadSized(dir / "screen_points.npy", w, h, 3);
+      r.screen_points = Plane<Eigen::Vector3f>(w, h);
+      std::copy(a.values.begin(), a.values.end(),
+                r.screen_points.data()->data());
+    });
+  std::vector<std::exception_ptr> errors(tasks.size());
+  ParallelFor(0, static_cast<long>(tasks.size()), [&](long b, long e) {
+    for (long i = b; i < e; ++i) try {
+        tasks[i]();
+      } catch (...) {
+        errors[i] = std::current_exception();
+      }
+  });
+  for (const std::exception_ptr& e : errors)
+    if (e) std::rethrow_exception(e);
 }
 
 Eigen::Matrix3f SampleFromCameraOf(const ResultFolder& r) {
@@ -275,17 +301,9 @@ PixelReport InspectPixel(const ResultFolder& r, int x, int y) {
 Mesh ViewMesh(const ResultFolder& r, int step) {
   MESO_CHECK(step >= 1);
   if (r.height.empty() || !r.setup) return Mesh();
-  const int w = (r.width() + step - 1) / step,
-            h = (r.height_px() + step - 1) / step;
-  const NormalMap n = NormalsInSampleFrame(r);
-  Plane<float> height(w, h);
-  NormalMap normals(w, h);
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) {
-      height(x, y) = r.height(x * step, y * step);
-      normals(x, y) = n(x * step, y * step);
-    }
-  return MeshFromHeight(height, step * BasePlaneMmPerPixel(*r.setup), normals);
+  return MeshFromHeight(Subsample(r.height, step),
+                        step * BasePlaneMmPerPixel(*r.setup),
+                        Subsample(NormalsInSampleFrame(r), step));
 }
 
 std::vector<PhotoValue> PhotoValuesAt(const fs::path& capture_dir, int x,

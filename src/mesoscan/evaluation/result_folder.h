@@ -37,7 +37,13 @@ struct ResultFolder {
 // demo's). The capture is the one recovery.json names, else a capture/
 // beside the result. Throws InputError naming the file for a folder
 // without normals.npy or a file whose size differs from the normals'.
-ResultFolder ReadResultFolder(const std::filesystem::path& dir);
+// kNormals reads the normals, setup and capture only (what a viewer shows
+// first); ReadResultLayers reads the rest (truth, mask, confidence, screen
+// index, gloss, height, slopes, screen points), its files over the threads.
+enum class ResultParts { kAll, kNormals };
+ResultFolder ReadResultFolder(const std::filesystem::path& dir,
+                              ResultParts parts = ResultParts::kAll);
+void ReadResultLayers(ResultFolder* result);
 
 // The rotation to the sample frame (identity without a setup) and the
 // normals in that frame, as normals.png and relighting show them.

@@ -34,6 +34,26 @@ QImage Thumbnail(const Plane<uint16_t>& photo) {
 
 }  // namespace
 
+PreviewPicture MakePreviewPicture(const Plane<uint16_t>& photo) {
+  PreviewPicture p;
+  p.view = QImage(photo.width(), photo.height(), QImage::Format_RGB888);
+  const uint16_t clip =
+      static_cast<uint16_t>(std::ceil(kSaturatedLevel * 65535));
+  for (int y = 0; y < photo.height(); ++y) {
+    uchar* row = p.view.scanLine(y);
+    const uint16_t* in = photo.Row(y);
+    for (int x = 0; x < photo.width(); ++x) {
+      const uint16_t v = in[x];
+      const uchar g = static_cast<uchar>(v >> 8);
+      row[3 * x] = v >= clip ? 255 : g;
+      row[3 * x + 1] = row[3 * x + 2] = v >= clip ? 0 : g;
+    }
+  }
+  p.histogram = LevelHistogram(photo, 64);
+  p.clipped = SaturatedShare(photo);
+  return p;
+}
+
 CapturePage::CapturePage(std::function<Setup()> setup,
                          std::function<std::vector<int>()> monitors,
                          QWidget* parent)
@@ -300,31 +320,18 @@ void CapturePage::SetPreview(bool on) {
         while (!stop->load()) {
           const Plane<uint16_t> photo = devices.camera()->Grab();
           if (busy->load()) continue;  // the GUI has not shown the last one
-          // 8-bit view with the clipped pixels red, and the histogram.
-          QImage view(photo.width(), photo.height(), QImage::Format_RGB888);
-          const uint16_t clip =
-              static_cast<uint16_t>(std::ceil(kSaturatedLevel * 65535));
-          for (int y = 0; y < photo.height(); ++y) {
-            uchar* row = view.scanLine(y);
-            for (int x = 0; x < photo.width(); ++x) {
-              const uint16_t v = photo(x, y);
-              const uchar g = static_cast<uchar>(v >> 8);
-              row[3 * x] = v >= clip ? 255 : g;
-              row[3 * x + 1] = row[3 * x + 2] = v >= clip ? 0 : g;
-            }
-          }
-          const std::vector<long> counts = LevelHistogram(photo, 64);
-          const double clipped = SaturatedShare(photo);
+          PreviewPicture picture = MakePreviewPicture(photo);
           *busy = true;
           QMetaObject::invokeMethod(
               self,
-              [self, view, counts, clipped, busy] {
+              [self, picture, busy] {
                 *busy = false;
                 if (!self) return;
-                self->preview_view_->SetImage(view);
+                self->preview_view_->SetImage(picture.view);
                 self->histogram_->SetCounts(
-                    counts, QString("clipped: %1 % of the pixels")
-                                .arg(100 * clipped, 0, 'f', 2));
+                    picture.histogram,
+                    QString("clipped: %1 % of the pixels")
+                        .arg(100 * picture.clipped, 0, 'f', 2));
                 ++self->preview_frames_;
                 emit self->PreviewFrame();
               },

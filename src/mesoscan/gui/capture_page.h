@@ -22,6 +22,15 @@
 
 namespace mesoscan::gui {
 
+// What the live preview shows of one photo: 8-bit grey with the clipped
+// pixels red, its 64-band histogram and the clipped share.
+struct PreviewPicture {
+  QImage view;
+  std::vector<long> histogram;
+  double clipped = 0;
+};
+PreviewPicture MakePreviewPicture(const Plane<uint16_t>& photo);
+
 class CapturePage : public QWidget {
   Q_OBJECT
  public:

@@ -49,6 +49,16 @@ QStringList TakeErrors(QWidget* w) {
   return texts;
 }
 
+// Opens `dir` in the window (or the page) and waits for its layers.
+bool OpenAndWait(MainWindow* w, const QString& dir) {
+  QSignalSpy loaded(w->results_page(), &ResultsPage::LayersLoaded);
+  return w->OpenFolder(dir) && loaded.wait(30000);
+}
+bool OpenAndWait(ResultsPage* r, const QString& dir) {
+  QSignalSpy loaded(r, &ResultsPage::LayersLoaded);
+  return r->Open(dir) && loaded.wait(30000);
+}
+
 bool RunCli(const QStringList& args) {
   QProcess p;
   p.start(MESOSCAN_CLI, args);
@@ -81,7 +91,7 @@ class GuiTest : public QObject {
     MainWindow w;
     w.show();
     ResultsPage* r = w.results_page();
-    QVERIFY(r->Open(recovered_));
+    QVERIFY(OpenAndWait(r, recovered_));
     QVERIFY(!r->LayerNames().contains("height"));
     QSignalSpy integrated(r, &ResultsPage::Integrated);
     r->Integrate();
@@ -117,7 +127,7 @@ class GuiTest : public QObject {
     w.resize(1200, 800);
     w.show();
     ResultsPage* r = w.results_page();
-    QVERIFY(w.OpenFolder(demo_));
+    QVERIFY(OpenAndWait(&w, demo_));
     SurfaceView* s = r->surface_view();
     // The demo's height at 160 x 120 keeps every pixel.
     const ResultFolder f = ReadResultFolder(demo_.toStdString());
@@ -145,7 +155,7 @@ class GuiTest : public QObject {
     MainWindow w;
     w.show();
     ResultsPage* r = w.results_page();
-    QVERIFY(r->Open(demo_));
+    QVERIFY(OpenAndWait(r, demo_));
     QSignalSpy predicted(r, &ResultsPage::Predicted);
     r->PredictPhoto(7);
     QVERIFY(predicted.wait(30000));
@@ -167,7 +177,7 @@ class GuiTest : public QObject {
   void EveryPageOpensOnTheDemoFolder() {
     MainWindow w;
     w.show();
-    QVERIFY(w.OpenFolder(demo_));
+    QVERIFY(OpenAndWait(&w, demo_));
     ResultsPage* r = w.results_page();
     QCOMPARE(w.tabs()->currentWidget(), r);
     QVERIFY(r->has_result());
@@ -194,7 +204,7 @@ class GuiTest : public QObject {
   void InspectorShowsNormalsNpyAtAClickedPixel() {
     MainWindow w;
     w.show();
-    QVERIFY(w.OpenFolder(demo_));
+    QVERIFY(OpenAndWait(&w, demo_));
     ResultsPage* r = w.results_page();
     const NormalMap n = ReadNormalsNpy(fs::path(demo_.toStdString()) /
                                        "result" / "normals.npy");
@@ -220,7 +230,7 @@ class GuiTest : public QObject {
   void ZoomAndPanKeepThePixelUnderTheCursor() {
     MainWindow w;
     w.show();
-    QVERIFY(w.OpenFolder(demo_));
+    QVERIFY(OpenAndWait(&w, demo_));
     ImageView* v = w.results_page()->view();
     const QPointF at(100, 80);
     const QPoint before = v->PixelAt(at);
@@ -234,7 +244,7 @@ class GuiTest : public QObject {
   void RelightMatchesTheLibrary() {
     MainWindow w;
     w.show();
-    QVERIFY(w.OpenFolder(demo_));
+    QVERIFY(OpenAndWait(&w, demo_));
     ResultsPage* r = w.results_page();
     QSignalSpy relit(r, &ResultsPage::Relit);
     HemisphereWidget* h = r->hemisphere();
@@ -345,7 +355,7 @@ class GuiTest : public QObject {
   void BadFoldersFilesAndValuesGiveADialogAndChangeNothing() {
     MainWindow w;
     w.show();
-    QVERIFY(w.OpenFolder(demo_));
+    QVERIFY(OpenAndWait(&w, demo_));
     ResultsPage* r = w.results_page();
     const std::string shown = r->result().dir.string();
     // Not a result nor a capture.
@@ -359,11 +369,14 @@ class GuiTest : public QObject {
     fs::copy_file(fs::path(demo_.toStdString()) / "result" / "normals.npy",
                   bad / "normals.npy");
     { std::ofstream(bad / "mask.png") << "not a png"; }
-    QVERIFY(!r->Open(QString::fromStdString(bad.string())));
+    // (The normals read; the mask, read after them, fails.)
+    QVERIFY(r->Open(QString::fromStdString(bad.string())));
+    QTRY_VERIFY_WITH_TIMEOUT(HasError(&w), 10000);
     e = TakeErrors(&w);
     QCOMPARE(e.size(), 1);
     QVERIFY2(e[0].contains("mask.png"), qPrintable(e[0]));
     QCOMPARE(r->result().dir.string(), shown);
+    QVERIFY(r->LayerNames().contains("mask"));
     // A broken setup.json: named, the setup unchanged.
     const int width = w.setup_page()->setup().camera.width;
     { std::ofstream(bad / "setup.json") << "{ \"camera\": 3 }"; }
@@ -522,7 +535,7 @@ class GuiTest : public QObject {
     MainWindow w;
     w.resize(1280, 800);
     w.show();
-    QVERIFY(w.OpenFolder(demo_));
+    QVERIFY(OpenAndWait(&w, demo_));
     ResultsPage* r = w.results_page();
     const NormalMap n = ReadNormalsNpy(fs::path(demo_.toStdString()) /
                                        "result" / "normals.npy");

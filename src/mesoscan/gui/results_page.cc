@@ -23,6 +23,7 @@
 #include "mesoscan/surface/relight.h"
 #include "mesoscan/util/error.h"
 #include "mesoscan/util/file.h"
+#include "mesoscan/util/image.h"
 
 namespace mesoscan::gui {
 namespace {
@@ -131,20 +132,23 @@ ResultsPage::ResultsPage(QWidget* parent) : QWidget(parent) {
   side_widget->setLayout(side);
   side_widget->setMaximumWidth(340);
 
-  surface_ = new SurfaceView;
+  // The OpenGL view is made when its tab is first shown (a page that never
+  // shows it needs no OpenGL).
   auto* surface_page = new QWidget;
-  auto* surface_layout = new QVBoxLayout(surface_page);
+  surface_layout_ = new QVBoxLayout(surface_page);
+  auto* surface_layout = surface_layout_;
   auto* exaggeration = new QDoubleSpinBox;
   exaggeration->setRange(0.1, 100);
   exaggeration->setValue(1);
   exaggeration->setPrefix("relief x ");
-  surface_layout->addWidget(surface_, 1);
+  exaggeration_ = exaggeration;
   surface_layout->addWidget(exaggeration);
-  connect(exaggeration, &QDoubleSpinBox::valueChanged, surface_,
-          &SurfaceView::SetHeightScale);
   centre_ = new QTabWidget;
   centre_->addTab(views, "Image");
   centre_->addTab(surface_page, "3D surface (integrate first)");
+  connect(centre_, &QTabWidget::currentChanged, this, [this](int tab) {
+    if (tab == 1) surface_view();
+  });
   auto* body = new QHBoxLayout;
   body->addWidget(centre_, 1);
   body->addWidget(side_widget);
@@ -180,13 +184,52 @@ ResultsPage::ResultsPage(QWidget* parent) : QWidget(parent) {
 }
 
 bool ResultsPage::Open(const QString& dir) {
+  std::shared_ptr<const ResultFolder> normals;
   try {
-    result_ = std::make_shared<const ResultFolder>(
-        ReadResultFolder(dir.toStdString()));
+    normals = std::make_shared<const ResultFolder>(
+        ReadResultFolder(dir.toStdString(), ResultParts::kNormals));
   } catch (const std::exception& e) {
     ShowError(this, e.what());
     return false;
   }
+  // The normals show now; the other layers follow from a worker. Should
+  // they fail to read, the result shown before comes back.
+  auto previous = result_;
+  Show(normals, true);
+  const int generation = ++open_generation_;
+  RunInBackground<std::shared_ptr<const ResultFolder>>(
+      this,
+      [normals] {
+        auto full = std::make_shared<ResultFolder>();
+        full->dir = normals->dir;
+        full->capture_dir = normals->capture_dir;
+        full->setup = normals->setup;
+        full->normals = normals->normals.Clone();
+        ReadResultLayers(full.get());
+        return std::shared_ptr<const ResultFolder>(std::move(full));
+      },
+      [this, generation](std::shared_ptr<const ResultFolder> full) {
+        if (generation != open_generation_) return;
+        Show(full, false);
+        emit LayersLoaded();
+      },
+      [this, generation, previous](QString error) {
+        if (generation != open_generation_) return;
+        if (previous) {
+          Show(previous, true);
+        } else {
+          result_.reset();
+          layers_->clear();
+          view_->SetImage(QImage());
+        }
+        ShowError(this, error);
+      });
+  emit Opened(dir);
+  return true;
+}
+
+void ResultsPage::Show(std::shared_ptr<const ResultFolder> result, bool fresh) {
+  result_ = std::move(result);
   const QString current = layers_->currentText();
   layers_->blockSignals(true);
   layers_->clear();
@@ -207,6 +250,25 @@ bool ResultsPage::Open(const QString& dir) {
                    ? "  no capture found"
                    : "  capture: " + QString::fromStdString(
                                          result_->capture_dir.string())));
+  // At most about 512 vertices along the longer side: a 4500 x 3000 result
+  // orbits as smoothly as a small one.
+  const int step = std::max(
+      1, (std::max(result_->width(), result_->height_px()) + 511) / 512);
+  view_mesh_ = ViewMesh(*result_, step);
+  if (surface_) surface_->SetMesh(view_mesh_);
+  centre_->setTabText(1, result_->height.empty()
+                             ? "3D surface (integrate first)"
+                             : "3D surface");
+  if (!fresh) {
+    // The same normals with their layers: keep the view, the relit image
+    // and the inspected pixel (now with every value).
+    ShowCurrentLayer();
+    if (inspected_) {
+      inspected_ = InspectPixel(*result_, inspected_->x, inspected_->y);
+      inspector_->setText(InspectorText());
+    }
+    return;
+  }
   inspected_.reset();
   inspector_->setText("Click a pixel.");
   plot_->SetValues({}, {}, "");
@@ -216,17 +278,7 @@ bool ResultsPage::Open(const QString& dir) {
   predicted_image_ = photo_image_ = QImage();
   ShowCurrentLayer();
   view_->FitToWindow();
-  // At most about 512 vertices along the longer side: a 4500 x 3000 result
-  // orbits as smoothly as a small one.
-  const int step = std::max(
-      1, (std::max(result_->width(), result_->height_px()) + 511) / 512);
-  surface_->SetMesh(ViewMesh(*result_, step));
-  centre_->setTabText(1, result_->height.empty()
-                             ? "3D surface (integrate first)"
-                             : "3D surface");
   RequestRelight();
-  emit Opened(dir);
-  return true;
 }
 
 bool ResultsPage::OpenSecond(const QString& dir) {
@@ -353,9 +405,23 @@ QString ResultsPage::InspectorText() const {
 }
 
 void ResultsPage::RequestRelight() {
-  if (!result_) return;
-  if (relighting_) {
-    relight_pending_ = true;  // the newest light goes next
+  relight_pending_ = true;  // the newest light goes next
+  RunRelight();
+}
+
+// A light change is relit first at the view's resolution (every step-th
+// pixel when zoomed out: a preview that keeps up with the drag), then, once
+// the light rests, at full resolution.
+void ResultsPage::RunRelight() {
+  if (!result_ || relighting_) return;
+  int step = 1;
+  if (relight_pending_) {
+    step = std::max(1, static_cast<int>(std::ceil(1.0 / view_->zoom())));
+    relight_pending_ = false;
+    relight_full_ = step > 1;
+  } else if (relight_full_) {
+    relight_full_ = false;
+  } else {
     return;
   }
   relighting_ = true;
@@ -364,20 +430,24 @@ void ResultsPage::RequestRelight() {
   auto result = result_;
   RunInBackground<Plane<uint8_t>>(
       this,
-      [result, options] {
-        return Relight(NormalsInSampleFrame(*result), options);
+      [result, options, step] {
+        return Relight(NormalsInSample(Subsample(result->normals, step),
+                                       SampleFromCameraOf(*result)),
+                       options);
       },
-      [this, result](Plane<uint8_t> image) {
+      [this, result, step](Plane<uint8_t> image) {
         relighting_ = false;
         if (result == result_) {
-          relit_ = std::move(image);
-          if (layer() == kRelit) ShowCurrentLayer();
-          if (!relight_pending_) emit Relit();
+          if (step == 1) {
+            relit_ = std::move(image);
+            if (layer() == kRelit) ShowCurrentLayer();
+            if (!relight_pending_) emit Relit();
+          } else if (layer() == kRelit) {
+            view_->SetImage(ToQImage(image),
+                            QSize(result->width(), result->height_px()));
+          }
         }
-        if (relight_pending_) {
-          relight_pending_ = false;
-          RequestRelight();
-        }
+        RunRelight();
       },
       [this](QString error) {
         relighting_ = false;
@@ -401,6 +471,18 @@ bool ResultsPage::ExportLayer(const QString& path) {
 }
 
 void ResultsPage::ShowSurface(bool on) { centre_->setCurrentIndex(on ? 1 : 0); }
+
+SurfaceView* ResultsPage::surface_view() {
+  if (!surface_) {
+    surface_ = new SurfaceView;
+    surface_layout_->insertWidget(0, surface_, 1);
+    connect(exaggeration_, &QDoubleSpinBox::valueChanged, surface_,
+            &SurfaceView::SetHeightScale);
+    surface_->SetHeightScale(exaggeration_->value());
+    surface_->SetMesh(view_mesh_);
+  }
+  return surface_;
+}
 
 void ResultsPage::ExportSurface(const QString& path) {
   if (!result_) return;
@@ -451,10 +533,15 @@ void ResultsPage::Integrate() {
         return true;
       },
       [this, result](bool) {
-        if (Open(QString::fromStdString(result->dir.string()))) {
+        // The height is a layer: shown once the layers are read.
+        auto* once = new QObject(this);
+        connect(this, &ResultsPage::LayersLoaded, once, [this, once] {
+          once->deleteLater();
           ShowLayer("height");
           emit Integrated();
-        }
+        });
+        if (!Open(QString::fromStdString(result->dir.string())))
+          once->deleteLater();
       },
       [this](QString error) { ShowError(this, error); });
 }

@@ -4,8 +4,11 @@
 #pragma once
 
 #include <QComboBox>
+#include <QDoubleSpinBox>
 #include <QLabel>
 #include <QSpinBox>
+#include <QTabWidget>
+#include <QVBoxLayout>
 #include <QWidget>
 #include <memory>
 #include <optional>
@@ -20,7 +23,10 @@ class ResultsPage : public QWidget {
   Q_OBJECT
  public:
   explicit ResultsPage(QWidget* parent = nullptr);
-  // Reads the folder; on failure shows the error and keeps what was shown.
+  // Reads the folder's normals and shows them (false, a dialog and nothing
+  // changed on failure); its other layers follow from a worker
+  // (LayersLoaded), or, should one fail, a dialog and the result shown
+  // before.
   bool Open(const QString& dir);
   bool OpenSecond(const QString& dir);  // the right-hand view
   bool has_result() const { return result_ != nullptr; }
@@ -37,8 +43,8 @@ class ResultsPage : public QWidget {
   ImageView* view() { return view_; }
   ImageView* second_view() { return second_view_; }
   HemisphereWidget* hemisphere() { return hemisphere_; }
-  SurfaceView* surface_view() { return surface_; }
-  void ShowSurface(bool on);  // the 3D tab instead of the image
+  SurfaceView* surface_view();  // made on first use
+  void ShowSurface(bool on);    // the 3D tab instead of the image
   // The last relit image (sample-frame normals under the hemisphere's light).
   const Plane<uint8_t>& relit() const { return relit_; }
   // Writes the shown layer as a PNG (atomically); false (and a dialog) on
@@ -58,6 +64,7 @@ class ResultsPage : public QWidget {
 
  signals:
   void Opened(const QString& dir);
+  void LayersLoaded();
   void Relit();             // relit() is the current light's
   void PhotoValuesShown();  // the plot shows the inspected pixel's photos
   void Exported(const QString& path);
@@ -66,7 +73,9 @@ class ResultsPage : public QWidget {
 
  private:
   void ShowCurrentLayer();
+  void Show(std::shared_ptr<const ResultFolder> result, bool fresh);
   void RequestRelight();
+  void RunRelight();
   QImage LayerImage(const ResultFolder& r, const QString& name) const;
 
   std::shared_ptr<const ResultFolder> result_, second_;
@@ -82,10 +91,14 @@ class ResultsPage : public QWidget {
   Plane<uint16_t> predicted_;
   QImage predicted_image_, photo_image_;
   QSpinBox* pattern_;
-  SurfaceView* surface_;
-  class QTabWidget* centre_;
-  bool relighting_ = false, relight_pending_ = false;
+  SurfaceView* surface_ = nullptr;
+  QVBoxLayout* surface_layout_;
+  QDoubleSpinBox* exaggeration_;
+  Mesh view_mesh_;
+  QTabWidget* centre_;
+  bool relighting_ = false, relight_pending_ = false, relight_full_ = false;
   int photo_request_ = 0;
+  int open_generation_ = 0;
 };
 
 }  // namespace mesoscan::gui

@@ -29,19 +29,21 @@ ImageView::ImageView(QWidget* parent) : QWidget(parent) {
   setAttribute(Qt::WA_OpaquePaintEvent);
 }
 
-void ImageView::SetImage(const QImage& image) {
-  const bool size_changed = image.size() != image_.size();
+void ImageView::SetImage(const QImage& image, QSize logical) {
+  if (logical.isEmpty()) logical = image.size();
+  const bool size_changed = logical != logical_;
   image_ = image;
+  logical_ = logical;
   if (size_changed || !fitted_) FitToWindow();
   update();
 }
 
 void ImageView::FitToWindow() {
   if (image_.isNull() || width() == 0 || height() == 0) return;
-  zoom_ = std::min(double(width()) / image_.width(),
-                   double(height()) / image_.height());
-  offset_ = QPointF((width() - zoom_ * image_.width()) / 2,
-                    (height() - zoom_ * image_.height()) / 2);
+  zoom_ = std::min(double(width()) / logical_.width(),
+                   double(height()) / logical_.height());
+  offset_ = QPointF((width() - zoom_ * logical_.width()) / 2,
+                    (height() - zoom_ * logical_.height()) / 2);
   fitted_ = true;
   update();
   emit ViewChanged(zoom_, offset_);
@@ -90,11 +92,16 @@ void ImageView::paintEvent(QPaintEvent*) {
   painter.fillRect(rect(), QColor(40, 40, 40));
   if (image_.isNull()) return;
   // Only the visible part is scaled (a 13.5 MP image at any zoom).
-  const QRectF target(offset_, QSizeF(image_.width(), image_.height()) * zoom_);
+  const QRectF target(offset_, QSizeF(logical_) * zoom_);
   const QRectF visible = target.intersected(QRectF(rect()));
   if (visible.isEmpty()) return;
-  const QRectF source((visible.topLeft() - offset_) / zoom_,
-                      visible.size() / zoom_);
+  // Image pixels per logical pixel (below 1 for a preview).
+  const double sx = double(image_.width()) / logical_.width(),
+               sy = double(image_.height()) / logical_.height();
+  const QPointF corner = (visible.topLeft() - offset_) / zoom_;
+  const QRectF source(corner.x() * sx, corner.y() * sy,
+                      visible.width() / zoom_ * sx,
+                      visible.height() / zoom_ * sy);
   painter.setRenderHint(QPainter::SmoothPixmapTransform, zoom_ < 1);
   painter.drawImage(visible, image_, source);
   if (marker_.x() >= 0) {
@@ -124,8 +131,8 @@ void ImageView::mouseMoveEvent(QMouseEvent* e) {
 void ImageView::mouseReleaseEvent(QMouseEvent* e) {
   if (dragged_) return;
   const QPoint p = PixelAt(e->position());
-  if (p.x() >= 0 && p.y() >= 0 && p.x() < image_.width() &&
-      p.y() < image_.height())
+  if (p.x() >= 0 && p.y() >= 0 && p.x() < logical_.width() &&
+      p.y() < logical_.height())
     emit PixelClicked(p.x(), p.y());
 }
 

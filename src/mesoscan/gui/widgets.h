@@ -26,7 +26,9 @@ class ImageView : public QWidget {
   Q_OBJECT
  public:
   explicit ImageView(QWidget* parent = nullptr);
-  void SetImage(const QImage& image);  // keeps the zoom and pan
+  // Keeps the zoom and pan. `logical` is the size of what the image shows
+  // (a preview at a lower resolution covers the full image); empty: its own.
+  void SetImage(const QImage& image, QSize logical = QSize());
   const QImage& image() const { return image_; }
   // Whole image fitted to the widget.
   void FitToWindow();
@@ -55,6 +57,7 @@ class ImageView : public QWidget {
 
  private:
   QImage image_;
+  QSize logical_;    // pixels of what the image shows (zoom and clicks)
   double zoom_ = 1;  // widget pixels per image pixel
   QPointF offset_;   // widget position of the image's corner
   bool fitted_ = false;

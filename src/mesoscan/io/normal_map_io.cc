@@ -1,6 +1,7 @@
 #include "mesoscan/io/normal_map_io.h"
 
 #include <Eigen/Geometry>
+#include <cstring>
 #include <vector>
 
 #include "mesoscan/io/image_io.h"
@@ -26,9 +27,9 @@ NormalMap ReadNormalsNpy(const fs::path& path) {
           "expected an HxWx3 normal array");
   NormalMap normals(static_cast<int>(array.shape[1]),
                     static_cast<int>(array.shape[0]));
-  for (std::size_t i = 0; i < normals.size(); ++i)
-    normals.data()[i] = Eigen::Vector3f(
-        array.values[3 * i], array.values[3 * i + 1], array.values[3 * i + 2]);
+  static_assert(sizeof(Eigen::Vector3f) == 3 * sizeof(float));
+  std::memcpy(normals.data()->data(), array.values.data(),
+              array.values.size() * sizeof(float));
   return normals;
 }
 

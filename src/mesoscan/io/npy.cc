@@ -107,31 +107,27 @@ NpyArray ReadNpy(const fs::path& path) {
               " data bytes, found " + std::to_string(bytes.size() - data));
   array.values.resize(count);
   const char* p = bytes.data() + data;
-  for (std::size_t i = 0; i < count; ++i, p += item) {
-    if (dtype == "f4") {
-      float v;
-      std::memcpy(&v, p, 4);
-      array.values[i] = v;
-    } else if (dtype == "f8") {
-      double v;
-      std::memcpy(&v, p, 8);
+  // One conversion loop per dtype (little endian, as the header says).
+  auto convert = [&](auto type_tag) {
+    using T = decltype(type_tag);
+    for (std::size_t i = 0; i < count; ++i, p += sizeof(T)) {
+      T v;
+      std::memcpy(&v, p, sizeof(T));
       array.values[i] = static_cast<float>(v);
-    } else if (dtype == "i4") {
-      int32_t v;
-      std::memcpy(&v, p, 4);
-      array.values[i] = static_cast<float>(v);
-    } else if (dtype == "u2") {
-      uint16_t v;
-      std::memcpy(&v, p, 2);
-      array.values[i] = v;
-    } else if (dtype == "i2") {
-      int16_t v;
-      std::memcpy(&v, p, 2);
-      array.values[i] = v;
-    } else {
-      array.values[i] = static_cast<unsigned char>(*p);
     }
-  }
+  };
+  if (dtype == "f4")
+    std::memcpy(array.values.data(), p, count * 4);
+  else if (dtype == "f8")
+    convert(double{});
+  else if (dtype == "i4")
+    convert(int32_t{});
+  else if (dtype == "u2")
+    convert(uint16_t{});
+  else if (dtype == "i2")
+    convert(int16_t{});
+  else
+    convert(uint8_t{});
   return array;
 }
 

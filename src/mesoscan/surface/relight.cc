@@ -22,17 +22,24 @@ Plane<uint8_t> Relight(const NormalMap& normals, const RelightOptions& o) {
   const Eigen::Vector3f l = o.light.normalized().cast<float>();
   const Eigen::Vector3f h = (l + Eigen::Vector3f::UnitZ()).normalized();
   Plane<uint8_t> out(normals.width(), normals.height(), 0);
+  // Single precision throughout (powf, not pow): an 8-bit result.
+  const float ambient = static_cast<float>(o.ambient),
+              diffuse = static_cast<float>(o.diffuse),
+              specular = static_cast<float>(o.specular),
+              shininess = static_cast<float>(o.shininess);
   ParallelFor(0, normals.height(), [&](long y0, long y1) {
-    for (long y = y0; y < y1; ++y)
+    for (long y = y0; y < y1; ++y) {
+      const Eigen::Vector3f* row = normals.Row(static_cast<int>(y));
+      uint8_t* o_row = out.Row(static_cast<int>(y));
       for (int x = 0; x < normals.width(); ++x) {
-        const Eigen::Vector3f n = normals(x, static_cast<int>(y));
+        const Eigen::Vector3f& n = row[x];
         if (!HasNormal(n)) continue;
-        const double v =
-            o.ambient + o.diffuse * std::max(0.f, n.dot(l)) +
-            o.specular * std::pow(std::max(0.f, n.dot(h)), o.shininess);
-        out(x, static_cast<int>(y)) =
-            static_cast<uint8_t>(std::lround(255 * std::clamp(v, 0.0, 1.0)));
+        const float nh = n.dot(h);
+        const float v = ambient + diffuse * std::max(0.f, n.dot(l)) +
+                        (nh > 0 ? specular * std::pow(nh, shininess) : 0.f);
+        o_row[x] = static_cast<uint8_t>(255 * std::clamp(v, 0.f, 1.f) + 0.5f);
       }
+    }
   });
   return out;
 }

@@ -117,11 +117,16 @@ void WriteTextFile(const fs::path& path, const std::string& text) {
 }
 
 std::string ReadTextFile(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
   Require(static_cast<bool>(in), path.string(), "cannot open for reading");
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  return buffer.str();
+  // One allocation of the file's size (a 160 MB array is read whole).
+  const std::streamoff size = in.tellg();
+  Require(size >= 0, path.string(), "cannot be read");
+  std::string bytes(static_cast<std::size_t>(size), '\0');
+  in.seekg(0);
+  in.read(bytes.data(), size);
+  Require(in.gcount() == size, path.string(), "could not be read whole");
+  return bytes;
 }
 
 void EnsureDirectory(const fs::path& dir) {

@@ -168,4 +168,16 @@ std::vector<PlaneView<const T>> ViewsOf(const std::vector<Plane<T>>& planes) {
   return views;
 }
 
+// Every `step`-th pixel of each axis, from (0, 0): a quick preview of a large
+// plane (no filtering).
+template <typename T>
+Plane<T> Subsample(const Plane<T>& p, int step) {
+  const int w = (p.width() + step - 1) / step,
+            h = (p.height() + step - 1) / step;
+  Plane<T> out(w, h);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) out(x, y) = p(x * step, y * step);
+  return out;
+}
+
 }  // namespace mesoscan

@@ -46,3 +46,23 @@ TEST(PlaneTest, LargePlanesFillAndCloneEveryElement) {
 
 }  // namespace
 }  // namespace mesoscan
+
+namespace mesoscan {
+namespace {
+
+TEST(PlaneTest, SubsampleKeepsEveryStepthPixelFromTheCorner) {
+  Plane<int> p(7, 5);
+  for (int y = 0; y < 5; ++y)
+    for (int x = 0; x < 7; ++x) p(x, y) = 100 * y + x;
+  for (int step : {1, 2, 3, 7}) {
+    const Plane<int> s = Subsample(p, step);
+    EXPECT_EQ(s.width(), (7 + step - 1) / step);
+    EXPECT_EQ(s.height(), (5 + step - 1) / step);
+    for (int y = 0; y < s.height(); ++y)
+      for (int x = 0; x < s.width(); ++x)
+        EXPECT_EQ(s(x, y), 100 * y * step + x * step);
+  }
+}
+
+}  // namespace
+}  // namespace mesoscan
