@@ -505,6 +505,30 @@ class GuiTest : public QObject {
     QVERIFY(TakeErrors(&w)[0].contains("not a folder"));
   }
 
+  void MonitorsAreListedAndIdentified() {
+    MainWindow w;
+    w.show();
+    SetupPage* s = w.setup_page();
+    // The private X server's one 1600 x 1000 monitor, as SDL sees it.
+    QCOMPARE(s->monitor_list()->count(), 1);
+    QVERIFY2(s->monitor_list()->item(0)->text().contains("1600 x 1000"),
+             qPrintable(s->monitor_list()->item(0)->text()));
+    // Two 1920 x 1080 screens cannot show on it: the capture's own message.
+    s->Identify();
+    QTRY_VERIFY_WITH_TIMEOUT(HasError(&w), 10000);
+    const QString e = TakeErrors(&w)[0];
+    QVERIFY2(e.contains("1920"), qPrintable(e));
+    // A laptop panel of the monitor's size: its index shows, no error.
+    s->TapeField("screen width")->setValue(1600);
+    s->TapeField("screen height")->setValue(1000);
+    QVERIFY(s->MakeFromTapeMeasure("camera-above-screen"));
+    QCOMPARE(s->Monitors(), std::vector<int>{0});
+    QSignalSpy identified(s, &SetupPage::Identified);
+    s->Identify();
+    QVERIFY(identified.wait(10000));
+    QVERIFY(!HasError(&w));
+  }
+
   void SetupDrawingFollowsTheForm() {
     MainWindow w;
     w.show();

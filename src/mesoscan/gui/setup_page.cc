@@ -15,7 +15,13 @@
 #include "mesoscan/evaluation/setup_figure.h"
 #include "mesoscan/geometry/default_setups.h"
 #include "mesoscan/geometry/tilt_range.h"
+#include "mesoscan/acquisition/rig.h"
+#include "mesoscan/acquisition/sdl_display.h"
 #include "mesoscan/gui/errors.h"
+#include "mesoscan/gui/worker.h"
+
+#include <chrono>
+#include <thread>
 
 namespace mesoscan::gui {
 namespace {
@@ -196,21 +202,7 @@ SetupPage::SetupPage(QWidget* parent) : QWidget(parent) {
   });
   connect(make, &QPushButton::clicked, this,
           [this] { MakeFromTapeMeasure(rig_->currentText()); });
-  connect(identify, &QPushButton::clicked, this, [this] {
-    // A numbered window on each monitor for two seconds.
-    const auto screens = QGuiApplication::screens();
-    for (int i = 0; i < screens.size(); ++i) {
-      auto* label = new QLabel(QString::number(i));
-      label->setWindowFlags(Qt::FramelessWindowHint | Qt::WindowStaysOnTopHint);
-      label->setAttribute(Qt::WA_DeleteOnClose);
-      label->setStyleSheet("font-size: 96pt; background: black; color: white;");
-      label->setAlignment(Qt::AlignCenter);
-      label->setGeometry(QRect(
-          screens[i]->geometry().center() - QPoint(120, 90), QSize(240, 180)));
-      label->show();
-      QTimer::singleShot(2000, label, &QWidget::close);
-    }
-  });
+  connect(identify, &QPushButton::clicked, this, [this] { Identify(); });
   SetSetup(MakeTwoScreenSetup(TwoScreenOptions()));
 }
 
@@ -360,27 +352,49 @@ bool SetupPage::MakeFromTapeMeasure(const QString& rig) {
 
 void SetupPage::FillMonitors() {
   monitors_->clear();
-  const auto screens = QGuiApplication::screens();
-  for (int i = 0; i < screens.size(); ++i) {
-    const QScreen* s = screens[i];
-    monitors_->addItem(QString("%1: %2, %3 x %4 px, %5 x %6 mm")
-                           .arg(i)
-                           .arg(s->name())
-                           .arg(s->size().width())
-                           .arg(s->size().height())
-                           .arg(s->physicalSize().width(), 0, 'f', 0)
-                           .arg(s->physicalSize().height(), 0, 'f', 0));
+  // SDL's monitors: the indices the capture's full-screen windows use.
+  std::vector<MonitorInfo> found;
+  try {
+    found = ListMonitors();
+  } catch (const std::exception& e) {
+    monitors_->addItem(QString("no monitors: ") + e.what());
   }
+  for (const MonitorInfo& m : found)
+    monitors_->addItem(QString("%1: %2, %3 x %4 px at (%5, %6)")
+                           .arg(m.index)
+                           .arg(QString::fromStdString(m.name))
+                           .arg(m.width)
+                           .arg(m.height)
+                           .arg(m.x)
+                           .arg(m.y));
   while (monitor_form_->rowCount() > 0) monitor_form_->removeRow(0);
   monitor_of_screen_.clear();
   for (std::size_t i = 0; i < setup_.screens.size(); ++i) {
     auto* box = new QComboBox;
-    for (int m = 0; m < screens.size(); ++m)
-      box->addItem(QString("monitor %1").arg(m));
+    for (const MonitorInfo& m : found)
+      box->addItem(QString("monitor %1").arg(m.index));
     if (static_cast<int>(i) < box->count()) box->setCurrentIndex(int(i));
     monitor_form_->addRow(QString("screen %1 on").arg(i), box);
     monitor_of_screen_.push_back(box);
   }
+}
+
+void SetupPage::Identify() {
+  // `mesoscan display --chart ids` for two seconds: each setup screen's
+  // index, full screen, on the monitor assigned to it.
+  const Setup setup = setup_;
+  SdlDisplayOptions options;
+  options.monitors = Monitors();
+  RunInBackground<bool>(
+      this,
+      [setup, options] {
+        SdlDisplay display(setup, options);
+        display.Show(TestChart(setup, "ids"));
+        std::this_thread::sleep_for(std::chrono::seconds(2));
+        return true;
+      },
+      [this](bool) { emit Identified(); },
+      [this](QString error) { ShowError(this, error); });
 }
 
 std::vector<int> SetupPage::Monitors() const {

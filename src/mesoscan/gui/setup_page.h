@@ -35,12 +35,16 @@ class SetupPage : public QWidget {
   QDoubleSpinBox* TapeField(const QString& name) const;
   // SDL monitor index per setup screen, as assigned here.
   std::vector<int> Monitors() const;
+  // Each screen's index in big digits on its monitor for two seconds.
+  void Identify();
+  QListWidget* monitor_list() { return monitors_; }
   ImageView* drawing() { return drawing_; }
   QString drawing_message() const { return message_->text(); }
 
  signals:
   void SetupChanged();
   void Redrawn();
+  void Identified();
 
  private:
   struct Binding {
