@@ -71,6 +71,7 @@ CapturePage::CapturePage(std::function<Setup()> setup,
   model_file_ = new QLineEdit;
   model_file_->setPlaceholderText("(none: the material's recommended model)");
   auto* model_browse = new QPushButton("...");
+  auto* model_save = new QPushButton("Save as...");
   folder_ = new QLineEdit("mesoscan-scan");
   auto* folder_browse = new QPushButton("...");
   auto* form = new QFormLayout;
@@ -80,6 +81,7 @@ CapturePage::CapturePage(std::function<Setup()> setup,
   auto* model_row = new QHBoxLayout;
   model_row->addWidget(model_file_);
   model_row->addWidget(model_browse);
+  model_row->addWidget(model_save);
   form->addRow("model file", model_row);
   auto* folder_row = new QHBoxLayout;
   folder_row->addWidget(folder_);
@@ -127,6 +129,11 @@ CapturePage::CapturePage(std::function<Setup()> setup,
         QFileDialog::getOpenFileName(this, "Model", "", "Model XML (*.xml)");
     if (!p.isEmpty()) model_file_->setText(p);
   });
+  connect(model_save, &QPushButton::clicked, this, [this] {
+    const QString p = QFileDialog::getSaveFileName(
+        this, "Save model", "model.xml", "Model XML (*.xml)");
+    if (!p.isEmpty()) SaveModel(p);
+  });
   connect(folder_browse, &QPushButton::clicked, this, [this] {
     const QString d = QFileDialog::getExistingDirectory(this, "Scan folder");
     if (!d.isEmpty()) folder_->setText(d);
@@ -158,6 +165,19 @@ std::optional<Model> CapturePage::CurrentModel() {
     ShowError(this, e.what());
     return std::nullopt;
   }
+}
+
+bool CapturePage::SaveModel(const QString& path) {
+  const std::optional<Model> model = CurrentModel();
+  if (!model) return false;
+  try {
+    WriteModel(path.toStdString(), *model);
+  } catch (const std::exception& e) {
+    ShowError(this, e.what());
+    return false;
+  }
+  model_file_->setText(path);
+  return true;
 }
 
 void CapturePage::SetState(State state) {

@@ -48,6 +48,9 @@ class CapturePage : public QWidget {
   QComboBox* material() { return material_; }
   // The model the page would capture now (a dialog and nullopt if invalid).
   std::optional<Model> CurrentModel();
+  // Writes CurrentModel() as a model file (and its matrices) to `path`, then
+  // captures with that file; false and a dialog on failure.
+  bool SaveModel(const QString& path);
   void Start();    // also resumes a paused capture
   void Pause();    // stops before the next photo, keeping the photos
   void Cancel();   // the same, then back to idle

@@ -302,6 +302,13 @@ class GuiTest : public QObject {
     QCOMPARE(c->state(), CapturePage::State::kDone);
     const std::optional<Model> model = c->CurrentModel();
     QVERIFY(model.has_value());
+    // The model as a file: the same model read back, and the page's now.
+    const QString model_path = tmp_.filePath("saved-model.xml");
+    QVERIFY(c->SaveModel(model_path));
+    const Model saved = ReadModel(model_path.toStdString());
+    QCOMPARE(saved.num_patterns(), model->num_patterns());
+    QCOMPARE(int(saved.type), int(model->type));
+    QCOMPARE(c->CurrentModel()->name, saved.name);
     QCOMPARE(c->progress()->value(), model->num_patterns() + 2);
     QVERIFY(c->thumbnails() > 0);
     QSignalSpy written(c, &CapturePage::RecoveryWritten);

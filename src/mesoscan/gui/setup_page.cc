@@ -10,18 +10,17 @@
 #include <QScreen>
 #include <QScrollArea>
 #include <QVBoxLayout>
+#include <chrono>
 #include <cmath>
+#include <thread>
 
+#include "mesoscan/acquisition/rig.h"
+#include "mesoscan/acquisition/sdl_display.h"
 #include "mesoscan/evaluation/setup_figure.h"
 #include "mesoscan/geometry/default_setups.h"
 #include "mesoscan/geometry/tilt_range.h"
-#include "mesoscan/acquisition/rig.h"
-#include "mesoscan/acquisition/sdl_display.h"
 #include "mesoscan/gui/errors.h"
 #include "mesoscan/gui/worker.h"
-
-#include <chrono>
-#include <thread>
 
 namespace mesoscan::gui {
 namespace {

@@ -117,6 +117,9 @@ void WriteTextFile(const fs::path& path, const std::string& text) {
 }
 
 std::string ReadTextFile(const fs::path& path) {
+  std::error_code ec;
+  Require(!fs::is_directory(path, ec), path.string(),
+          "is a folder, not a file");
   std::ifstream in(path, std::ios::binary | std::ios::ate);
   Require(static_cast<bool>(in), path.string(), "cannot open for reading");
   // One allocation of the file's size (a 160 MB array is read whole).

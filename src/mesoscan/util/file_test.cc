@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <fstream>
 #include <stdexcept>
 
 #include "mesoscan/util/error.h"
@@ -64,6 +65,22 @@ TEST(FileTest, MissingFileNamesThePath) {
     EXPECT_NE(std::string(e.what()).find("/nonexistent/x.txt"),
               std::string::npos);
   }
+}
+
+TEST(FileTest, AFolderOrAnEmptyFileIsReadAsSuch) {
+  const fs::path dir = FreshTempDir("read_folder");
+  try {
+    ReadTextFile(dir);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("is a folder"), std::string::npos);
+  }
+  { std::ofstream(dir / "empty.txt"); }
+  EXPECT_EQ(ReadTextFile(dir / "empty.txt"), "");
+  // A large file is read whole.
+  const std::string big(3 << 20, 'x');
+  WriteTextFile(dir / "big.txt", big);
+  EXPECT_EQ(ReadTextFile(dir / "big.txt"), big);
 }
 
 TEST(FileTest, EnsureDirectoryRejectsFile) {
