@@ -314,31 +314,28 @@ bool SetupPage::Save(const QString& path) {
 
 bool SetupPage::MakeFromTapeMeasure(const QString& rig) {
   auto v = [this](const char* name) { return TapeField(name)->value(); };
+  // The fields both forms have, by the same names.
+  auto fill = [&](auto* o) {
+    o->camera_width = int(v("camera width"));
+    o->camera_height = int(v("camera height"));
+    o->field_of_view_mm = v("field of view");
+    o->distance_mm = v("distance");
+    o->screen_width_px = int(v("screen width"));
+    o->screen_height_px = int(v("screen height"));
+    o->pixel_pitch_mm = v("pixel pitch");
+    o->sample_tilt_deg = v("sample tilt");
+  };
   try {
     if (rig == "two-screen") {
       TwoScreenOptions o;
-      o.camera_width = int(v("camera width"));
-      o.camera_height = int(v("camera height"));
-      o.field_of_view_mm = v("field of view");
-      o.distance_mm = v("distance");
-      o.screen_width_px = int(v("screen width"));
-      o.screen_height_px = int(v("screen height"));
-      o.pixel_pitch_mm = v("pixel pitch");
+      fill(&o);
       o.gap_mm = v("gap");
-      o.sample_tilt_deg = v("sample tilt");
       o.Check();
       SetSetup(MakeTwoScreenSetup(o));
     } else {
       CameraAboveScreenOptions o;
-      o.camera_width = int(v("camera width"));
-      o.camera_height = int(v("camera height"));
-      o.field_of_view_mm = v("field of view");
-      o.distance_mm = v("distance");
-      o.screen_width_px = int(v("screen width"));
-      o.screen_height_px = int(v("screen height"));
-      o.pixel_pitch_mm = v("pixel pitch");
+      fill(&o);
       o.screen_gap_mm = v("gap");
-      o.sample_tilt_deg = v("sample tilt");
       o.Check();
       SetSetup(MakeCameraAboveScreenSetup(o));
     }
