@@ -168,6 +168,19 @@ class GuiTest : public QObject {
         RenderOptions());
     QVERIFY(std::equal(want.data(), want.data() + want.size(),
                        r->predicted().data()));
+    // Another model's pattern: rendered alone (no photo of it).
+    const QString other = tmp_.filePath("phase-model.xml");
+    WriteModel(other.toStdString(), CreatePhaseShiftModel({4096, 256, 32}, 4));
+    r->SetPredictionModel(other);
+    r->PredictPhoto(3);
+    QVERIFY(predicted.wait(30000));
+    QVERIFY(r->second_view()->isHidden());
+    const Plane<uint16_t> phase =
+        RenderFromNormals(*f.setup, f.normals, ReadModel(other.toStdString()),
+                          3, RenderOptions());
+    QVERIFY(std::equal(phase.data(), phase.data() + phase.size(),
+                       r->predicted().data()));
+    r->SetPredictionModel("");
     // A pattern the model lacks: a dialog.
     r->PredictPhoto(1000);
     QTRY_VERIFY_WITH_TIMEOUT(HasError(&w), 10000);
@@ -534,6 +547,63 @@ class GuiTest : public QObject {
     s->Identify();
     QVERIFY(identified.wait(10000));
     QVERIFY(!HasError(&w));
+  }
+
+  void ImportsAnOpenCvCalibrationIntoTheSetup() {
+    // OpenCV's calibration sample's file, as its FileStorage writes YAML.
+    const fs::path yml = Tmp() / "camera.yml";
+    {
+      std::ofstream out(yml);
+      out << "%YAML:1.0\n---\nimage_width: 160\nimage_height: 120\n"
+             "camera_matrix: !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: "
+             "d\n"
+             "   data: [ 400., 0., 79.5, 0., 401., 59.5, 0., 0., 1. ]\n"
+             "distortion_coefficients: !!opencv-matrix\n   rows: 5\n   cols: "
+             "1\n"
+             "   dt: d\n   data: [ -0.1, 0.02, 0., 0., 0. ]\n";
+    }
+    MainWindow w;
+    w.show();
+    CalibratePage* p = w.calibrate_page();
+    QSignalSpy ready(p, &CalibratePage::CameraReady);
+    QVERIFY(p->ImportOpenCv(QString::fromStdString(yml.string())));
+    QCOMPARE(p->calibration()->camera.K(1, 1), 401.0);
+    emit p->CameraReady(p->calibration()->camera);
+    QCOMPARE(w.setup_page()->setup().camera.width, 160);
+    QCOMPARE(w.setup_page()->Field("camera fx")->value(), 400.0);
+    QCOMPARE(w.setup_page()->setup().camera.distortion[0], -0.1);
+    // A file that is not one: a dialog naming it.
+    { std::ofstream(Tmp() / "bad.yml") << "%YAML:1.0\n---\nimage_width: 3\n"; }
+    QVERIFY(
+        !p->ImportOpenCv(QString::fromStdString((Tmp() / "bad.yml").string())));
+    const QStringList e = TakeErrors(&w);
+    QCOMPARE(e.size(), 1);
+    QVERIFY(e[0].contains("bad.yml"));
+  }
+
+  void TwoResultsSideBySide() {
+    MainWindow w;
+    w.resize(1200, 800);
+    w.show();
+    ResultsPage* r = w.results_page();
+    QVERIFY(OpenAndWait(r, demo_));
+    QVERIFY(r->OpenSecond(recovered_));
+    QVERIFY(!r->second_view()->isHidden());
+    QCOMPARE(r->second_view()->image().size(), QSize(160, 120));
+    // Zoom and pan move both; a click marks the same pixel in both.
+    r->view()->ZoomAt(2, QPointF(50, 50));
+    QCOMPARE(r->second_view()->zoom(), r->view()->zoom());
+    QCOMPARE(r->second_view()->offset(), r->view()->offset());
+    // A result of another size: a dialog, the second one kept.
+    const fs::path small = Tmp() / "small-result";
+    fs::create_directories(small);
+    const NormalMap tiny(8, 6, Eigen::Vector3f(0, 0, -1));
+    WriteNormalsNpy(small / "normals.npy", tiny);
+    QVERIFY(!r->OpenSecond(QString::fromStdString(small.string())));
+    const QStringList e = TakeErrors(&w);
+    QCOMPARE(e.size(), 1);
+    QVERIFY2(e[0].contains("8 x 6"), qPrintable(e[0]));
+    QCOMPARE(r->second_view()->image().size(), QSize(160, 120));
   }
 
   void SetupDrawingFollowsTheForm() {

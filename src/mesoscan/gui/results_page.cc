@@ -120,9 +120,13 @@ ResultsPage::ResultsPage(QWidget* parent) : QWidget(parent) {
   pattern_->setValue(-2);
   pattern_->setToolTip("pattern index; -1 black, -2 white");
   auto* predict = new QPushButton("Render");
+  auto* predict_model = new QPushButton("Model...");
+  predict_model->setToolTip(
+      "render another model's pattern (none: the capture's)");
   predict_layout->addWidget(new QLabel("pattern"));
   predict_layout->addWidget(pattern_);
   predict_layout->addWidget(predict);
+  predict_layout->addWidget(predict_model);
   auto* side = new QVBoxLayout;
   side->addWidget(inspector_, 1);
   side->addWidget(plot_);
@@ -237,7 +241,7 @@ void ResultsPage::Show(std::shared_ptr<const ResultFolder> result, bool fresh) {
     if (HasResultLayer(*result_, l))
       layers_->addItem(QString::fromStdString(ResultLayerName(l)));
   layers_->addItem(kRelit);
-  if (!result_->capture_dir.empty()) layers_->addItem(kPredicted);
+  if (result_->setup) layers_->addItem(kPredicted);
   const int keep = layers_->findText(current);
   layers_->setCurrentIndex(keep >= 0 ? keep : 0);
   layers_->blockSignals(false);
@@ -546,29 +550,43 @@ void ResultsPage::Integrate() {
       [this](QString error) { ShowError(this, error); });
 }
 
+void ResultsPage::SetPredictionModel(const QString& path) {
+  prediction_model_ = path;
+}
+
 void ResultsPage::PredictPhoto(int pattern) {
   if (!result_) return;
   auto result = result_;
+  const std::filesystem::path model_path = prediction_model_.toStdString();
   struct Prediction {
     Plane<uint16_t> predicted, photo;
   };
   RunInBackground<Prediction>(
       this,
-      [result, pattern] {
-        Require(!result->capture_dir.empty() && result->setup.has_value(),
-                result->dir.string(), "has no capture to predict photos of");
-        CapturePhoto c = ReadCapturePhoto(result->capture_dir, pattern);
+      [result, pattern, model_path] {
+        Require(result->setup.has_value(), result->dir.string(),
+                "has no setup to render with");
         Prediction p;
-        p.predicted = RenderFromNormals(*result->setup, result->normals,
-                                        c.model, pattern, RenderOptions());
-        p.photo = std::move(c.photo);
+        Model model;
+        if (model_path.empty()) {
+          // The capture's model, and its photo to set beside.
+          Require(!result->capture_dir.empty(), result->dir.string(),
+                  "has no capture to predict photos of; choose a model");
+          CapturePhoto c = ReadCapturePhoto(result->capture_dir, pattern);
+          model = std::move(c.model);
+          p.photo = std::move(c.photo);
+        } else {
+          model = ReadModel(model_path);
+        }
+        p.predicted = RenderFromNormals(*result->setup, result->normals, model,
+                                        pattern, RenderOptions());
         return p;
       },
       [this, result](Prediction p) {
         if (result != result_) return;
         predicted_ = std::move(p.predicted);
         predicted_image_ = Gray16ToQImage(predicted_);
-        photo_image_ = Gray16ToQImage(p.photo);
+        photo_image_ = p.photo.empty() ? QImage() : Gray16ToQImage(p.photo);
         ShowLayer(kPredicted);
         emit Predicted();
       },

@@ -60,6 +60,8 @@ class ResultsPage : public QWidget {
   // the capture's pattern `pattern` (-1 black, -2 white) as the "predicted
   // photo" layer, the capture's own photo beside it; Predicted() after.
   void PredictPhoto(int pattern);
+  // The model PredictPhoto renders ("": the capture's, with its photo).
+  void SetPredictionModel(const QString& model_xml);
   const Plane<uint16_t>& predicted() const { return predicted_; }
 
  signals:
@@ -99,6 +101,7 @@ class ResultsPage : public QWidget {
   bool relighting_ = false, relight_pending_ = false, relight_full_ = false;
   int photo_request_ = 0;
   int open_generation_ = 0;
+  QString prediction_model_;
 };
 
 }  // namespace mesoscan::gui
