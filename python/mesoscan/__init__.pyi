@@ -173,6 +173,7 @@ class RelightOptions:
     ambient: float  # default 0.08
     diffuse: float  # default 0.75
     light: npt.NDArray[np.float64]  # default [-1.0, 1.0, 1.5]
+    lobe: str  # default 'blinn-phong'
     shininess: float  # default 60.0
     specular: float  # default 0.35
     def __init__(self) -> None: ...

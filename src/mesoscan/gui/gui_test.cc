@@ -276,6 +276,7 @@ class GuiTest : public QObject {
     const ResultFolder f = ReadResultFolder(demo_.toStdString());
     RelightOptions o;
     o.light = h->light();
+    o.lobe = RelightOptions::Lobe::kPhong;
     const Plane<uint8_t> want = Relight(NormalsInSampleFrame(f), o);
     int worst = 0;
     for (std::size_t i = 0; i < want.size(); ++i)

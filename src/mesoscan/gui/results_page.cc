@@ -431,6 +431,7 @@ void ResultsPage::RunRelight() {
   relighting_ = true;
   RelightOptions options;
   options.light = hemisphere_->light();
+  options.lobe = RelightOptions::Lobe::kPhong;  // thesis eq. 5.8
   auto result = result_;
   RunInBackground<Plane<uint8_t>>(
       this,

@@ -226,6 +226,12 @@ void BindOptions(py::module_& m) {
   FIELD(relight, RelightOptions, diffuse);
   FIELD(relight, RelightOptions, specular);
   FIELD(relight, RelightOptions, shininess);
+  relight.def_property(
+      "lobe", [](const RelightOptions& o) { return RelightLobeName(o.lobe); },
+      [](RelightOptions& o, const std::string& s) {
+        o.lobe = ParseRelightLobe(s, "lobe");
+      },
+      "blinn-phong or phong (thesis eq. 5.8)");
 
   auto target = OptionsClass<TargetOptions>(m, "TargetOptions",
                                             "A planar calibration target.");

@@ -205,5 +205,32 @@ TEST(RelightTest, BrightestWhereTheNormalFacesTheLight) {
   EXPECT_THROW(Relight(n, o), InputError);
 }
 
+// Thesis eq. 5.8-5.10 by hand: the light 60 degrees off the flat normal's
+// axis; Phong's V.R = cos 60 deg, Blinn-Phong's N.H = cos 30 deg.
+TEST(RelightTest, PhongLobeIsThesisEquation58) {
+  RelightOptions o;
+  o.light = Eigen::Vector3d(std::sin(M_PI / 3), 0, std::cos(M_PI / 3));
+  o.ambient = 0.1;
+  o.diffuse = 0.2;
+  o.specular = 0.6;
+  o.shininess = 2;
+  const NormalMap n(1, 1, Eigen::Vector3f::UnitZ());
+  const double lambert = 0.1 + 0.2 * 0.5;
+  o.lobe = RelightOptions::Lobe::kPhong;
+  EXPECT_EQ(Relight(n, o)(0, 0), std::lround(255 * (lambert + 0.6 * 0.25)));
+  o.lobe = RelightOptions::Lobe::kBlinnPhong;
+  EXPECT_EQ(Relight(n, o)(0, 0), std::lround(255 * (lambert + 0.6 * 0.75)));
+  // A normal tilted halfway toward the light reflects it into the view.
+  const NormalMap half(
+      1, 1, Eigen::Vector3f(std::sin(M_PI / 6), 0, std::cos(M_PI / 6)));
+  o.lobe = RelightOptions::Lobe::kPhong;
+  EXPECT_EQ(Relight(half, o)(0, 0),
+            std::lround(255 * (0.1 + 0.2 * std::cos(M_PI / 6) + 0.6)));
+  for (auto lobe :
+       {RelightOptions::Lobe::kBlinnPhong, RelightOptions::Lobe::kPhong})
+    EXPECT_EQ(ParseRelightLobe(RelightLobeName(lobe), "lobe"), lobe);
+  EXPECT_THROW(ParseRelightLobe("lambert", "lobe"), InputError);
+}
+
 }  // namespace
 }  // namespace mesoscan

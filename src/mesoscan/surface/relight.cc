@@ -17,6 +17,18 @@ void RelightOptions::Check() const {
   Require(shininess >= 1, w, "shininess must be >= 1");
 }
 
+std::string RelightLobeName(RelightOptions::Lobe lobe) {
+  return lobe == RelightOptions::Lobe::kPhong ? "phong" : "blinn-phong";
+}
+
+RelightOptions::Lobe ParseRelightLobe(const std::string& name,
+                                      const std::string& where) {
+  for (auto lobe :
+       {RelightOptions::Lobe::kBlinnPhong, RelightOptions::Lobe::kPhong})
+    if (RelightLobeName(lobe) == name) return lobe;
+  throw InputError(where + ": lobe '" + name + "': use blinn-phong or phong");
+}
+
 Plane<uint8_t> Relight(const NormalMap& normals, const RelightOptions& o) {
   o.Check();
   const Eigen::Vector3f l = o.light.normalized().cast<float>();
@@ -27,6 +39,7 @@ Plane<uint8_t> Relight(const NormalMap& normals, const RelightOptions& o) {
               diffuse = static_cast<float>(o.diffuse),
               specular = static_cast<float>(o.specular),
               shininess = static_cast<float>(o.shininess);
+  const bool phong = o.lobe == RelightOptions::Lobe::kPhong;
   ParallelFor(0, normals.height(), [&](long y0, long y1) {
     for (long y = y0; y < y1; ++y) {
       const Eigen::Vector3f* row = normals.Row(static_cast<int>(y));
@@ -34,9 +47,11 @@ Plane<uint8_t> Relight(const NormalMap& normals, const RelightOptions& o) {
       for (int x = 0; x < normals.width(); ++x) {
         const Eigen::Vector3f& n = row[x];
         if (!HasNormal(n)) continue;
-        const float nh = n.dot(h);
-        const float v = ambient + diffuse * std::max(0.f, n.dot(l)) +
-                        (nh > 0 ? specular * std::pow(nh, shininess) : 0.f);
+        const float nl = n.dot(l);
+        // Blinn-Phong's N.H, or Phong's V.R = 2 (N.L) n_z - L_z (V = z).
+        const float c = phong ? 2 * nl * n.z() - l.z() : n.dot(h);
+        const float v = ambient + diffuse * std::max(0.f, nl) +
+                        (c > 0 ? specular * std::pow(c, shininess) : 0.f);
         o_row[x] = static_cast<uint8_t>(255 * std::clamp(v, 0.f, 1.f) + 0.5f);
       }
     }
