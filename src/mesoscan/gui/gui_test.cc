@@ -573,6 +573,7 @@ class GuiTest : public QObject {
     QCOMPARE(w.setup_page()->setup().camera.width, 160);
     QCOMPARE(w.setup_page()->Field("camera fx")->value(), 400.0);
     QCOMPARE(w.setup_page()->setup().camera.distortion[0], -0.1);
+    QCOMPARE(w.setup_page()->Field("camera k2")->value(), 0.02);
     // A file that is not one: a dialog naming it.
     { std::ofstream(Tmp() / "bad.yml") << "%YAML:1.0\n---\nimage_width: 3\n"; }
     QVERIFY(

@@ -67,6 +67,12 @@ SetupPage::SetupPage(QWidget* parent) : QWidget(parent) {
   AddField(form, "camera cy", " px", -1e5, 1e5, 2,
            c([](const Setup& s, int) { return s.camera.K(1, 2); }),
            c([](Setup* s, int, double v) { s->camera.K(1, 2) = v; }));
+  const char* distortion[5] = {"k1", "k2", "p1", "p2", "k3"};
+  for (int k = 0; k < 5; ++k)
+    AddField(
+        form, QString("camera ") + distortion[k], "", -10, 10, 6,
+        [k](const Setup& s, int) { return s.camera.distortion[k]; },
+        [k](Setup* s, int, double v) { s->camera.distortion[k] = v; });
   const char* axes[3] = {"x", "y", "z"};
   for (int a = 0; a < 3; ++a) {
     AddField(
