@@ -56,9 +56,8 @@ CalibratePage::CalibratePage(std::function<Setup()> setup, QWidget* parent)
                                                    QHeaderView::Stretch);
   table_->setSelectionBehavior(QAbstractItemView::SelectRows);
   summary_ = new QLabel(
-      "Add photos of the target, then Calibrate. The screen "
-      "by mirror or chrome ball: `mesoscan calibrate "
-      "screen` on the command line.");
+      "Add photos of the target, then Calibrate; click a photo to see the "
+      "target found in it; untick one and Calibrate again.");
   summary_->setWordWrap(true);
   view_ = new ImageView;
   auto* buttons = new QHBoxLayout;

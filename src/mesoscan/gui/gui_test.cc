@@ -645,6 +645,36 @@ class GuiTest : public QObject {
     QSignalSpy photos(r, &ResultsPage::PhotoValuesShown);
     r->Inspect(80, 60);
     QVERIFY(photos.wait(10000));
+    // Capture: a sim scan of the demo's rig, its thumbnails, the preview.
+    CapturePage* c = w.capture_page();
+    c->SetScanFolder(tmp_.filePath("screenshot-scan"));
+    c->sample()->setCurrentText("coin");
+    QSignalSpy finished(c, &CapturePage::CaptureFinished);
+    c->Start();
+    QVERIFY(finished.wait(60000));
+    QSignalSpy preview(c, &CapturePage::PreviewFrame);
+    c->SetPreview(true);
+    QVERIFY(preview.wait(30000));
+    c->SetPreview(false);
+    // Calibrate: the real circle-grid photos, one with its target found.
+    const fs::path data =
+        fs::path(MESOSCAN_SHARED_DATA) / "circle-grid-640x512";
+    if (fs::exists(data)) {
+      CalibratePage* p = w.calibrate_page();
+      QStringList shots;
+      for (int i = 1; i <= 8; ++i)
+        shots << QString::fromStdString(
+            (data /
+             QString("left%1.jpg").arg(i, 2, 10, QChar('0')).toStdString())
+                .string());
+      p->SetPhotos(shots);
+      QSignalSpy done(p, &CalibratePage::Calibrated);
+      p->Calibrate();
+      QVERIFY(done.wait(60000));
+      QSignalSpy shown(p, &CalibratePage::PhotoShown);
+      p->ShowPhoto(2);
+      QVERIFY(shown.wait(10000));
+    }
     const char* names[] = {"gui_setup.png", "gui_calibrate.png",
                            "gui_capture.png", "gui_results.png",
                            "gui_surface.png"};
