@@ -99,20 +99,27 @@ void ReadResultLayers(ResultFolder* result) {
       r.truth = ReadNormalsNpy(r.capture_dir / "truth" / "normals.npy");
       if (r.truth.width() != w || r.truth.height() != h) r.truth = NormalMap();
     });
-  for (auto [name, plane] : {std::pair{"mask.png", &r.mask},
-                             std::pair{"confidence.png", &r.confidence},
-                             std::pair{"screen_index.png", &r.screen_index}})
+  // (Named copies: clang 14 cannot capture a structured binding.)
+  for (const auto& file : {std::pair{"mask.png", &r.mask},
+                           std::pair{"confidence.png", &r.confidence},
+                           std::pair{"screen_index.png", &r.screen_index}}) {
+    const char* name = file.first;
+    Plane<uint8_t>* plane = file.second;
     if (fs::exists(dir / name))
       tasks.push_back(
           [&, name, plane] { *plane = ReadSizedGray(dir / name, w, h); });
-  for (auto [name, plane] :
-       {std::pair{"gloss.npy", &r.gloss}, std::pair{"height.npy", &r.height}})
+  }
+  for (const auto& file :
+       {std::pair{"gloss.npy", &r.gloss}, std::pair{"height.npy", &r.height}}) {
+    const char* name = file.first;
+    Plane<float>* plane = file.second;
     if (fs::exists(dir / name))
       tasks.push_back([&, name, plane] {
         const NpyArray a = ReadSized(dir / name, w, h, 1);
         *plane = Plane<float>(w, h);
         std::copy(a.values.begin(), a.values.end(), plane->data());
       });
+  }
   if (fs::exists(dir / "slopes.npy"))
     tasks.push_back([&] {
       const NpyArray a = ReadSized(dir / "slopes.npy", w, h, 2);
