@@ -64,8 +64,9 @@ void BM_ReadLargeResultFiles(benchmark::State& state) {
   }
 }
 
-// Open in the Results page and paint the normals into a window-sized
-// image; with_layers: also until the other layers are read (a worker).
+// Open in the Results page (its workers read the files) until the normals
+// are painted into a window-sized image; with_layers: until every layer is
+// read too.
 void BM_OpenAndShowLargeResult(benchmark::State& state) {
   const bool with_layers = state.range(0) != 0;
   gui::ResultsPage page;
@@ -75,11 +76,14 @@ void BM_OpenAndShowLargeResult(benchmark::State& state) {
   const QString dir = QString::fromStdString(ResultDir().string());
   for (auto _ : state) {
     QEventLoop loop;
+    QObject::connect(&page, &gui::ResultsPage::Opened, &loop, [&] {
+      page.view()->render(&window);
+      if (!with_layers) loop.quit();
+    });
     QObject::connect(&page, &gui::ResultsPage::LayersLoaded, &loop,
                      &QEventLoop::quit);
     page.Open(dir);
-    page.view()->render(&window);
-    if (with_layers) loop.exec();
+    loop.exec();
   }
   // Let the last relight finish before the page goes.
   QThreadPool::globalInstance()->waitForDone();
@@ -91,7 +95,11 @@ void BM_ZoomAndPanFrame(benchmark::State& state) {
   gui::ResultsPage page;
   page.resize(kWindowWidth, kWindowHeight);
   page.show();
+  QEventLoop loop;
+  QObject::connect(&page, &gui::ResultsPage::LayersLoaded, &loop,
+                   &QEventLoop::quit);
   page.Open(QString::fromStdString(ResultDir().string()));
+  loop.exec();
   gui::ImageView* v = page.view();
   const double zoom = state.range(0) / 100.0;  // widget px per image px
   v->SetView(zoom, QPointF(0, 0));
@@ -100,7 +108,7 @@ void BM_ZoomAndPanFrame(benchmark::State& state) {
   for (auto _ : state) {
     const QPointF at(v->width() / 2.0, v->height() / 2.0);
     v->ZoomAt(frame % 2 ? 1 / 1.05 : 1.05, at);
-    v->PanBy(QPointF(frame % 2 ? -7 : 7, 3));
+    v->PanBy(frame % 2 ? QPointF(-7, -3) : QPointF(7, 3));  // back and forth
     v->render(&window);
     ++frame;
   }

@@ -329,7 +329,7 @@ class GuiTest : public QObject {
     c->Recover();
     QVERIFY(written.wait(60000));
     QCOMPARE(w.tabs()->currentWidget(), w.results_page());
-    QVERIFY(w.results_page()->has_result());
+    QTRY_VERIFY_WITH_TIMEOUT(w.results_page()->has_result(), 30000);
     // The CLI on the same capture writes the same normals.npy, byte for byte.
     const fs::path s = scan.toStdString();
     QVERIFY(RunCli({"recover", "--captures",
@@ -390,7 +390,9 @@ class GuiTest : public QObject {
     fs::copy_file(fs::path(demo_.toStdString()) / "result" / "normals.npy",
                   bad / "normals.npy");
     { std::ofstream(bad / "mask.png") << "not a png"; }
-    // (The normals read; the mask, read after them, fails.)
+    // (Its normals read and show; the mask, read after them, fails.)
+    QVERIFY(!r->Open(QString::fromStdString((Tmp() / "no-such").string())));
+    QCOMPARE(TakeErrors(&w).size(), 1);
     QVERIFY(r->Open(QString::fromStdString(bad.string())));
     QTRY_VERIFY_WITH_TIMEOUT(HasError(&w), 10000);
     e = TakeErrors(&w);
@@ -589,7 +591,9 @@ class GuiTest : public QObject {
     w.show();
     ResultsPage* r = w.results_page();
     QVERIFY(OpenAndWait(r, demo_));
+    QSignalSpy second(r, &ResultsPage::SecondOpened);
     QVERIFY(r->OpenSecond(recovered_));
+    QVERIFY(second.wait(30000));
     QVERIFY(!r->second_view()->isHidden());
     QCOMPARE(r->second_view()->image().size(), QSize(160, 120));
     // Zoom and pan move both; a click marks the same pixel in both.
@@ -601,7 +605,8 @@ class GuiTest : public QObject {
     fs::create_directories(small);
     const NormalMap tiny(8, 6, Eigen::Vector3f(0, 0, -1));
     WriteNormalsNpy(small / "normals.npy", tiny);
-    QVERIFY(!r->OpenSecond(QString::fromStdString(small.string())));
+    QVERIFY(r->OpenSecond(QString::fromStdString(small.string())));
+    QTRY_VERIFY_WITH_TIMEOUT(HasError(&w), 10000);
     const QStringList e = TakeErrors(&w);
     QCOMPARE(e.size(), 1);
     QVERIFY2(e[0].contains("8 x 6"), qPrintable(e[0]));

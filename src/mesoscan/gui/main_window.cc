@@ -78,7 +78,11 @@ bool MainWindow::OpenFolder(const QString& dir) {
       fs::exists(d / "result" / "normals.npy")) {
     if (!results_->Open(dir)) return false;
     // The folder's setup is the one to edit next (a scan of the same rig).
-    if (results_->result().setup) setup_->SetSetup(*results_->result().setup);
+    auto* once = new QObject(this);
+    connect(results_, &ResultsPage::Opened, once, [this, once] {
+      once->deleteLater();
+      if (results_->result().setup) setup_->SetSetup(*results_->result().setup);
+    });
     tabs_->setCurrentWidget(results_);
     return true;
   }

@@ -188,47 +188,59 @@ ResultsPage::ResultsPage(QWidget* parent) : QWidget(parent) {
 }
 
 bool ResultsPage::Open(const QString& dir) {
-  std::shared_ptr<const ResultFolder> normals;
+  // What can be told at once is; the files are read by workers, so the
+  // window never waits on 500 MB of a 13.5 MP result: the normals, then the
+  // other layers (Opened, then LayersLoaded). Should a file fail to read,
+  // a dialog, and the result shown before stays.
+  const std::filesystem::path d = dir.toStdString();
   try {
-    normals = std::make_shared<const ResultFolder>(
-        ReadResultFolder(dir.toStdString(), ResultParts::kNormals));
+    Require(std::filesystem::is_directory(d), d.string(), "is not a folder");
+    Require(std::filesystem::exists(d / "normals.npy") ||
+                std::filesystem::exists(d / "result" / "normals.npy"),
+            d.string(),
+            "holds no normals.npy (not a result folder of mesoscan recover)");
   } catch (const std::exception& e) {
     ShowError(this, e.what());
     return false;
   }
-  // The normals show now; the other layers follow from a worker. Should
-  // they fail to read, the result shown before comes back.
-  auto previous = result_;
-  Show(normals, true);
   const int generation = ++open_generation_;
+  auto previous = result_;
+  auto failed = [this, generation, previous](QString error) {
+    if (generation != open_generation_) return;
+    if (previous && previous != result_) Show(previous, true);
+    ShowError(this, error);
+  };
+  title_->setText("reading " + dir + " ...");
   RunInBackground<std::shared_ptr<const ResultFolder>>(
       this,
-      [normals] {
-        auto full = std::make_shared<ResultFolder>();
-        full->dir = normals->dir;
-        full->capture_dir = normals->capture_dir;
-        full->setup = normals->setup;
-        full->normals = normals->normals.Clone();
-        ReadResultLayers(full.get());
-        return std::shared_ptr<const ResultFolder>(std::move(full));
+      [d] {
+        return std::make_shared<const ResultFolder>(
+            ReadResultFolder(d, ResultParts::kNormals));
       },
-      [this, generation](std::shared_ptr<const ResultFolder> full) {
+      [this, generation, dir,
+       failed](std::shared_ptr<const ResultFolder> normals) {
         if (generation != open_generation_) return;
-        Show(full, false);
-        emit LayersLoaded();
+        Show(normals, true);
+        emit Opened(dir);
+        RunInBackground<std::shared_ptr<const ResultFolder>>(
+            this,
+            [normals] {
+              auto full = std::make_shared<ResultFolder>();
+              full->dir = normals->dir;
+              full->capture_dir = normals->capture_dir;
+              full->setup = normals->setup;
+              full->normals = normals->normals.Clone();
+              ReadResultLayers(full.get());
+              return std::shared_ptr<const ResultFolder>(std::move(full));
+            },
+            [this, generation](std::shared_ptr<const ResultFolder> full) {
+              if (generation != open_generation_) return;
+              Show(full, false);
+              emit LayersLoaded();
+            },
+            failed);
       },
-      [this, generation, previous](QString error) {
-        if (generation != open_generation_) return;
-        if (previous) {
-          Show(previous, true);
-        } else {
-          result_.reset();
-          layers_->clear();
-          view_->SetImage(QImage());
-        }
-        ShowError(this, error);
-      });
-  emit Opened(dir);
+      failed);
   return true;
 }
 
@@ -286,24 +298,34 @@ void ResultsPage::Show(std::shared_ptr<const ResultFolder> result, bool fresh) {
 }
 
 bool ResultsPage::OpenSecond(const QString& dir) {
+  const std::filesystem::path d = dir.toStdString();
   try {
-    auto r = std::make_shared<const ResultFolder>(
-        ReadResultFolder(dir.toStdString()));
-    if (result_ && (r->width() != result_->width() ||
-                    r->height_px() != result_->height_px()))
-      throw std::runtime_error(
-          dir.toStdString() + ": its normals are " +
-          std::to_string(r->width()) + " x " + std::to_string(r->height_px()) +
-          ", the open result's " + std::to_string(result_->width()) + " x " +
-          std::to_string(result_->height_px()));
-    second_ = std::move(r);
+    Require(std::filesystem::is_directory(d), d.string(), "is not a folder");
   } catch (const std::exception& e) {
     ShowError(this, e.what());
     return false;
   }
-  second_view_->show();
-  ShowCurrentLayer();
-  second_view_->SetView(view_->zoom(), view_->offset());
+  RunInBackground<std::shared_ptr<const ResultFolder>>(
+      this,
+      [d] { return std::make_shared<const ResultFolder>(ReadResultFolder(d)); },
+      [this, dir](std::shared_ptr<const ResultFolder> r) {
+        if (result_ && (r->width() != result_->width() ||
+                        r->height_px() != result_->height_px())) {
+          ShowError(this, dir + QString(": its normals are %1 x %2, the open "
+                                        "result's %3 x %4")
+                                    .arg(r->width())
+                                    .arg(r->height_px())
+                                    .arg(result_->width())
+                                    .arg(result_->height_px()));
+          return;
+        }
+        second_ = std::move(r);
+        second_view_->show();
+        ShowCurrentLayer();
+        second_view_->SetView(view_->zoom(), view_->offset());
+        emit SecondOpened();
+      },
+      [this](QString error) { ShowError(this, error); });
   return true;
 }
 

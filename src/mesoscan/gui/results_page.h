@@ -23,12 +23,14 @@ class ResultsPage : public QWidget {
   Q_OBJECT
  public:
   explicit ResultsPage(QWidget* parent = nullptr);
-  // Reads the folder's normals and shows them (false, a dialog and nothing
-  // changed on failure); its other layers follow from a worker
-  // (LayersLoaded), or, should one fail, a dialog and the result shown
-  // before.
+  // Opens a result folder: false, a dialog and nothing changed for a folder
+  // that is none; else its files are read by workers: Opened when the
+  // normals show, LayersLoaded when every layer is there, or a dialog (and
+  // the result shown before) should a file fail to read.
   bool Open(const QString& dir);
-  bool OpenSecond(const QString& dir);  // the right-hand view
+  // The right-hand view, read by a worker (SecondOpened); a result of
+  // another size gets a dialog.
+  bool OpenSecond(const QString& dir);
   bool has_result() const { return result_ != nullptr; }
   const ResultFolder& result() const { return *result_; }
   // Layer names as the layer box lists them ("relit" last).
@@ -65,8 +67,9 @@ class ResultsPage : public QWidget {
   const Plane<uint16_t>& predicted() const { return predicted_; }
 
  signals:
-  void Opened(const QString& dir);
+  void Opened(const QString& dir);  // result() is the new folder's
   void LayersLoaded();
+  void SecondOpened();
   void Relit();             // relit() is the current light's
   void PhotoValuesShown();  // the plot shows the inspected pixel's photos
   void Exported(const QString& path);
