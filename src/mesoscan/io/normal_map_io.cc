@@ -28,8 +28,9 @@ NormalMap ReadNormalsNpy(const fs::path& path) {
   NormalMap normals(static_cast<int>(array.shape[1]),
                     static_cast<int>(array.shape[0]));
   static_assert(sizeof(Eigen::Vector3f) == 3 * sizeof(float));
-  std::memcpy(normals.data()->data(), array.values.data(),
-              array.values.size() * sizeof(float));
+  if (!array.values.empty())
+    std::memcpy(normals.data()->data(), array.values.data(),
+                array.values.size() * sizeof(float));
   return normals;
 }
 

@@ -116,18 +116,21 @@ NpyArray ReadNpy(const fs::path& path) {
       array.values[i] = static_cast<float>(v);
     }
   };
-  if (dtype == "f4")
-    std::memcpy(array.values.data(), p, count * 4);
-  else if (dtype == "f8")
-    convert(double{});
-  else if (dtype == "i4")
-    convert(int32_t{});
-  else if (dtype == "u2")
-    convert(uint16_t{});
-  else if (dtype == "i2")
-    convert(int16_t{});
-  else
-    convert(uint8_t{});
+  // (memcpy may not be given the null data of an empty vector.)
+  if (count > 0) {
+    if (dtype == "f4")
+      std::memcpy(array.values.data(), p, count * 4);
+    else if (dtype == "f8")
+      convert(double{});
+    else if (dtype == "i4")
+      convert(int32_t{});
+    else if (dtype == "u2")
+      convert(uint16_t{});
+    else if (dtype == "i2")
+      convert(int16_t{});
+    else
+      convert(uint8_t{});
+  }
   return array;
 }
 

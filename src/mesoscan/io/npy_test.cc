@@ -23,6 +23,16 @@ TEST(NpyTest, RoundTripSeededRandom) {
   EXPECT_EQ(back.values, values);
 }
 
+// An array with a zero dimension has its shape and no values (found by the
+// fuzzer: the copy of no values once went through a null pointer).
+TEST(NpyTest, AnEmptyArrayHasItsShapeAndNoValues) {
+  const auto dir = FreshTempDir("npy_empty");
+  WriteNpy(dir / "e.npy", {0, 3}, nullptr);
+  const NpyArray a = ReadNpy(dir / "e.npy");
+  EXPECT_EQ(a.shape, (std::vector<std::size_t>{0, 3}));
+  EXPECT_TRUE(a.values.empty());
+}
+
 TEST(NpyTest, TruncatedFileIsAnError) {
   const auto dir = FreshTempDir("npy_trunc");
   std::vector<float> values(100, 1.f);
