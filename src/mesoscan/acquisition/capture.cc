@@ -217,6 +217,13 @@ CaptureReport CaptureScan(const fs::path& dir, const Model& model,
   // The black frame, once taken (or read back on resume), judges the rest.
   Plane<uint16_t> black;
   const auto started = std::chrono::steady_clock::now();
+  // The pace so far, after `taken` frames taken now.
+  auto seconds_per_frame = [&](int taken) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() -
+                                         started)
+               .count() /
+           taken;
+  };
   for (std::size_t f = 0; f < frames.size(); ++f) {
     const Frame& frame = frames[f];
     const bool done = std::find(state.done.begin(), state.done.end(),
@@ -265,10 +272,7 @@ CaptureReport CaptureScan(const fs::path& dir, const Model& model,
       state.times[frame.file] = Now();
       WriteCaptureProgress(progress_path, model, state);
       if (options.on_frame) {
-        const double per = std::chrono::duration<double>(
-                               std::chrono::steady_clock::now() - started)
-                               .count() /
-                           (report.taken + 1);
+        const double per = seconds_per_frame(report.taken + 1);
         options.on_frame(
             CaptureStep{static_cast<int>(f), static_cast<int>(frames.size()),
                         frame.file, &image, per * (frames.size() - f - 1)});
@@ -282,10 +286,7 @@ CaptureReport CaptureScan(const fs::path& dir, const Model& model,
     }
     ++report.taken;
     if (progress) {
-      const double per = std::chrono::duration<double>(
-                             std::chrono::steady_clock::now() - started)
-                             .count() /
-                         report.taken;
+      const double per = seconds_per_frame(report.taken);
       const double left = per * (frames.size() - f - 1);
       const std::size_t done_width = (f + 1) * 20 / frames.size();
       const std::string bar =

@@ -32,6 +32,16 @@ NpyArray ReadSized(const fs::path& path, int w, int h, std::size_t channels) {
   return a;
 }
 
+// The same into `plane`, one T per pixel (float, or a vector of floats).
+template <typename T>
+void ReadSizedNpy(const fs::path& path, int w, int h, Plane<T>* plane) {
+  static_assert(sizeof(T) % sizeof(float) == 0);
+  const NpyArray a = ReadSized(path, w, h, sizeof(T) / sizeof(float));
+  *plane = Plane<T>(w, h);
+  std::copy(a.values.begin(), a.values.end(),
+            reinterpret_cast<float*>(plane->data()));
+}
+
 Plane<uint8_t> ReadSizedGray(const fs::path& path, int w, int h) {
   Plane<uint8_t> p = ReadGray8(path);
   Require(p.width() == w && p.height() == h, path.string(),
@@ -99,40 +109,23 @@ void ReadResultLayers(ResultFolder* result) {
       r.truth = ReadNormalsNpy(r.capture_dir / "truth" / "normals.npy");
       if (r.truth.width() != w || r.truth.height() != h) r.truth = NormalMap();
     });
-  // (Named copies: clang 14 cannot capture a structured binding.)
-  for (const auto& file : {std::pair{"mask.png", &r.mask},
-                           std::pair{"confidence.png", &r.confidence},
-                           std::pair{"screen_index.png", &r.screen_index}}) {
-    const char* name = file.first;
-    Plane<uint8_t>* plane = file.second;
+  auto add_png = [&](const char* name, Plane<uint8_t>* plane) {
     if (fs::exists(dir / name))
       tasks.push_back(
           [&, name, plane] { *plane = ReadSizedGray(dir / name, w, h); });
-  }
-  for (const auto& file :
-       {std::pair{"gloss.npy", &r.gloss}, std::pair{"height.npy", &r.height}}) {
-    const char* name = file.first;
-    Plane<float>* plane = file.second;
+  };
+  auto add_npy = [&](const char* name, auto* plane) {
     if (fs::exists(dir / name))
-      tasks.push_back([&, name, plane] {
-        const NpyArray a = ReadSized(dir / name, w, h, 1);
-        *plane = Plane<float>(w, h);
-        std::copy(a.values.begin(), a.values.end(), plane->data());
-      });
-  }
-  if (fs::exists(dir / "slopes.npy"))
-    tasks.push_back([&] {
-      const NpyArray a = ReadSized(dir / "slopes.npy", w, h, 2);
-      r.slopes = Plane<Eigen::Vector2f>(w, h);
-      std::copy(a.values.begin(), a.values.end(), r.slopes.data()->data());
-    });
-  if (fs::exists(dir / "screen_points.npy"))
-    tasks.push_back([&] {
-      const NpyArray a = ReadSized(dir / "screen_points.npy", w, h, 3);
-      r.screen_points = Plane<Eigen::Vector3f>(w, h);
-      std::copy(a.values.begin(), a.values.end(),
-                r.screen_points.data()->data());
-    });
+      tasks.push_back(
+          [&, name, plane] { ReadSizedNpy(dir / name, w, h, plane); });
+  };
+  add_png("mask.png", &r.mask);
+  add_png("confidence.png", &r.confidence);
+  add_png("screen_index.png", &r.screen_index);
+  add_npy("gloss.npy", &r.gloss);
+  add_npy("height.npy", &r.height);
+  add_npy("slopes.npy", &r.slopes);
+  add_npy("screen_points.npy", &r.screen_points);
   std::vector<std::exception_ptr> errors(tasks.size());
   ParallelFor(0, static_cast<long>(tasks.size()), [&](long b, long e) {
     for (long i = b; i < e; ++i) try {

@@ -14,6 +14,7 @@
 #include "mesoscan/gui/worker.h"
 #include "mesoscan/illumination/model_io.h"
 #include "mesoscan/illumination/patterns.h"
+#include "mesoscan/io/image_io.h"
 #include "mesoscan/recovery/capture_recovery.h"
 #include "mesoscan/simulation/samples.h"
 
@@ -23,13 +24,7 @@ namespace {
 
 // An 8-bit thumbnail of a 16-bit photo, at most 96 pixels wide.
 QImage Thumbnail(const Plane<uint16_t>& photo) {
-  const int step = std::max(1, photo.width() / 96);
-  QImage t(photo.width() / step, photo.height() / step,
-           QImage::Format_Grayscale8);
-  for (int y = 0; y < t.height(); ++y)
-    for (int x = 0; x < t.width(); ++x)
-      t.scanLine(y)[x] = static_cast<uchar>(photo(x * step, y * step) >> 8);
-  return t;
+  return ToQImage(ToGray8(Subsample(photo, std::max(1, photo.width() / 96))));
 }
 
 }  // namespace
@@ -150,6 +145,14 @@ CapturePage::~CapturePage() {
   if (preview_stop_) *preview_stop_ = true;
 }
 
+RigOptions CapturePage::Devices() const {
+  RigOptions rig;
+  rig.camera = camera_->currentText().toStdString();
+  rig.sample = sample_->currentText().toStdString();
+  rig.sdl.monitors = monitors_();
+  return rig;
+}
+
 void CapturePage::SetScanFolder(const QString& dir) { folder_->setText(dir); }
 
 std::optional<Model> CapturePage::CurrentModel() {
@@ -199,10 +202,7 @@ void CapturePage::Start() {
   const std::optional<Model> model = CurrentModel();
   if (!model) return;
   const Setup setup = setup_();
-  RigOptions rig;
-  rig.camera = camera_->currentText().toStdString();
-  rig.sample = sample_->currentText().toStdString();
-  rig.sdl.monitors = monitors_();
+  const RigOptions rig = Devices();
   const fs::path dir = fs::path(folder_->text().toStdString()) / "capture";
   if (state_ != State::kPaused) thumbs_->clear();
   stop_ = std::make_shared<std::atomic<bool>>(false);
@@ -323,10 +323,7 @@ void CapturePage::SetPreview(bool on) {
     return;
   }
   const Setup setup = setup_();
-  RigOptions rig;
-  rig.camera = camera_->currentText().toStdString();
-  rig.sample = sample_->currentText().toStdString();
-  rig.sdl.monitors = monitors_();
+  const RigOptions rig = Devices();
   auto stop = preview_stop_ = std::make_shared<std::atomic<bool>>(false);
   auto busy = preview_busy_ = std::make_shared<std::atomic<bool>>(false);
   QPointer<CapturePage> self(this);

@@ -16,6 +16,7 @@
 #include <functional>
 #include <memory>
 
+#include "mesoscan/acquisition/rig.h"
 #include "mesoscan/geometry/setup.h"
 #include "mesoscan/gui/widgets.h"
 #include "mesoscan/illumination/model.h"
@@ -72,6 +73,8 @@ class CapturePage : public QWidget {
 
  private:
   void SetState(State state);
+  // The camera, sim sample and monitors the page names.
+  RigOptions Devices() const;
   void OnFrame(int frame, int frames, const QString& file, const QImage& thumb,
                double seconds_left);
 

@@ -31,14 +31,6 @@ namespace {
 constexpr char kRelit[] = "relit";
 constexpr char kPredicted[] = "predicted photo";
 
-QImage Gray16ToQImage(const Plane<uint16_t>& p) {
-  QImage image(p.width(), p.height(), QImage::Format_Grayscale16);
-  for (int y = 0; y < p.height(); ++y)
-    std::copy_n(p.Row(y), p.width(),
-                reinterpret_cast<uint16_t*>(image.scanLine(y)));
-  return image.convertToFormat(QImage::Format_Grayscale8);
-}
-
 // The capture's model and its photo of `pattern` (-1 black, -2 white).
 struct CapturePhoto {
   Model model;
@@ -523,17 +515,22 @@ void ResultsPage::ExportSurface(const QString& path) {
                 "is not .exr, .ply or .obj");
         Require(result->setup.has_value(), out.string(),
                 "needs the capture's setup to integrate (none found)");
-        // The folder's height when it has one, else the normals integrated.
-        const SurfaceResult s =
-            ReconstructSurface(result->normals, *result->setup,
-                               IntegrateOptions(), RelightOptions());
+        // The folder's height when it has one, else the normals integrated
+        // (only then: integrating 13.5 MP takes seconds).
+        Plane<float> integrated;
+        if (result->height.empty())
+          integrated = ReconstructSurface(result->normals, *result->setup,
+                                          IntegrateOptions(), RelightOptions())
+                           .height;
         const Plane<float>& height =
-            result->height.empty() ? s.height : result->height;
+            result->height.empty() ? integrated : result->height;
         if (ext == ".exr") {
           WriteHeightExr(out, height);
         } else {
+          // The mesh WriteSurfaceResult makes of the same height.
           const Mesh mesh =
-              MeshFromHeight(height, s.mm_per_pixel, s.normals_in_sample);
+              MeshFromHeight(height, BasePlaneMmPerPixel(*result->setup),
+                             NormalsInSampleFrame(*result));
           if (ext == ".ply")
             WriteMeshPly(out, mesh);
           else
@@ -608,8 +605,8 @@ void ResultsPage::PredictPhoto(int pattern) {
       [this, result](Prediction p) {
         if (result != result_) return;
         predicted_ = std::move(p.predicted);
-        predicted_image_ = Gray16ToQImage(predicted_);
-        photo_image_ = p.photo.empty() ? QImage() : Gray16ToQImage(p.photo);
+        predicted_image_ = ToQImage(ToGray8(predicted_));
+        photo_image_ = p.photo.empty() ? QImage() : ToQImage(ToGray8(p.photo));
         ShowLayer(kPredicted);
         emit Predicted();
       },
