@@ -9,7 +9,7 @@ packages=(
   libsdl2-dev libx11-dev                # full-screen pattern display (acquisition)
   libgphoto2-dev                        # tethered DSLR / mirrorless cameras
   libhdf5-dev                           # HDF5 C++ API: OpenCSP SOFAST measurements (import sofast)
-  xvfb                                  # a private X server for the display and GUI tests
+  xvfb xauth                            # a private X server for the display and GUI tests (xvfb-run needs xauth)
   qt6-base-dev libqt6opengl6-dev        # mesoscan-gui (Qt 6 Widgets, OpenGL widgets, Concurrent, Test)
   clang-14 libclang-rt-14-dev llvm-14   # sanitizer build, libFuzzer, llvm-symbolizer
   pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib  # the Python module, its tests and examples
