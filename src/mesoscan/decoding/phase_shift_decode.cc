@@ -6,10 +6,12 @@
 #include <limits>
 #include <optional>
 
+#include "mesoscan/decoding/phase_axis.h"
 #include "mesoscan/decoding/photo_linearisation.h"
 #include "mesoscan/illumination/phase_shift.h"
 #include "mesoscan/util/check.h"
 #include "mesoscan/util/error.h"
+#include "mesoscan/util/fast_math.h"
 #include "mesoscan/util/parallel.h"
 
 namespace mesoscan {
@@ -24,192 +26,6 @@ constexpr double kStatisticsSamples = 20000;
 int LatticeStep(int width, int height) {
   return std::max(1, static_cast<int>(std::sqrt(double(width) * height /
                                                 kStatisticsSamples)));
-}
-
-struct AxisResult {
-  double position = kNaN;            // desktop pixels
-  double modulation = 0;             // finest used, relative
-  double blur = kNaN;                // lobe sigma, pixels (set with position)
-  uint32_t used = 0;                 // bit f: period f placed the pixel
-  bool low_coarse_contrast = false;  // refused by min_coarse_contrast
-};
-
-constexpr int kMaxPeriods = 16;  // per axis (the model's limit)
-
-// What decoding one axis shares between pixels: the periods (desktop
-// pixels, model order), their order from coarse to fine, the extent, and
-// the fades a Gaussian lobe gives each period relative to each coarser one.
-struct AxisPlan {
-  std::vector<double> periods;
-  std::vector<double> inv_periods;  // 1 / periods
-  std::vector<int> coarse_to_fine;
-  double extent = 0;
-  // fade[c * n + f] = GaussianFade(P_c, P_f).
-  std::vector<double> fade;
-  explicit AxisPlan(const PhaseAxisOnDesktop& axis)
-      : periods(axis.periods), extent(axis.extent) {
-    const int n = static_cast<int>(periods.size());
-    for (int f = 0; f < n; ++f) {
-      coarse_to_fine.push_back(f);
-      inv_periods.push_back(1 / periods[f]);
-    }
-    std::stable_sort(coarse_to_fine.begin(), coarse_to_fine.end(),
-                     [&](int a, int b) { return periods[a] > periods[b]; });
-    fade.resize(static_cast<std::size_t>(n) * n);
-    for (int c = 0; c < n; ++c)
-      for (int f = 0; f < n; ++f)
-        fade[c * n + f] = GaussianFade(periods[c], periods[f]);
-  }
-};
-
-// What one pixel's axis needs besides its fits: the amplitude level its
-// contrasts are relative to, the capture's amplitude floor and noise.
-struct PixelLevels {
-  double level = 0;            // full-swing amplitude level
-  double min_amplitude = 0;    // the capture's amplitude floor
-  double amplitude_noise = 0;  // the capture's amplitude noise
-};
-
-// One axis of one pixel: wrapped positions w[f] and relative amplitudes
-// r[f] of every period. `consistent` is per-thread scratch.
-AxisResult DecodeAxis(const AxisPlan& plan, const double* w, const double* r,
-                      const PixelLevels& levels,
-                      const PhaseDecodeOptions& options,
-                      std::vector<std::pair<double, double>>* consistent) {
-  AxisResult out;
-  const std::vector<double>& periods = plan.periods;
-  const double* inv_periods = plan.inv_periods.data();
-  const int nf = static_cast<int>(periods.size());
-  // Levels with contrast, coarse to fine. Contrast counts relative to the
-  // best period's: a dielectric's white level is mostly diffuse light.
-  const double best_r = *std::max_element(r, r + nf);
-  const double min_r = std::max(options.min_modulation * best_r,
-                                levels.min_amplitude / (0.5 * levels.level));
-  int order[kMaxPeriods];
-  int num = 0;
-  for (int f : plan.coarse_to_fine)
-    if (r[f] >= min_r) order[num++] = f;
-  if (num == 0) return out;
-  const int coarse = order[0];
-  const double pc = periods[coarse];
-  // A period of half the desktop or more modulates the diffuse light the
-  // whole screen casts, and that light shifts its phase; a highlight alone
-  // (any lobe much narrower than the period) keeps nearly full contrast.
-  if (pc >= 0.5 * plan.extent && r[coarse] < options.min_coarse_contrast) {
-    out.low_coarse_contrast = true;
-    return out;
-  }
-  const int candidates =
-      pc >= plan.extent ? 1 : static_cast<int>(std::ceil(plan.extent / pc)) + 1;
-  // Agreement the chosen place needs, in periods. Among the tens of
-  // candidates of a search the loose bound lets a wrong place agree by chance
-  // (a footprint that sees two places offers one): there it is the pixel's
-  // phase noise (noise_factor sigmas), at least search_disagreement. Rivals
-  // are still every candidate within the loose bound.
-  double tolerance[kMaxPeriods];
-  for (int u = 0; u < num; ++u) {
-    const int f = order[u];
-    if (candidates == 1) {
-      tolerance[u] = options.max_disagreement;
-    } else {
-      const double phase_sigma =
-          levels.amplitude_noise /
-          (2 * M_PI * std::max(1e-9, r[f] * 0.5 * levels.level));
-      tolerance[u] =
-          std::clamp(options.noise_factor * phase_sigma,
-                     options.search_disagreement, options.max_disagreement);
-    }
-  }
-  consistent->clear();
-  double best_cost = std::numeric_limits<double>::infinity(), best = kNaN;
-  int best_fine = coarse;
-  uint32_t best_mask = 0;
-  bool best_tight = false;
-  double unwrapped[kMaxPeriods];
-  for (int k = candidates == 1 ? 0 : -1; k < candidates; ++k) {
-    double x = w[coarse] + k * pc;
-    if (x < -0.5 || x > plan.extent + 0.5) continue;
-    // Successive unwrapping; the running estimate weighs each level by its
-    // precision (amplitude / period)^2. A faint level that disagrees is too
-    // fine for this pixel's footprint or lobe: it and finer ones are left
-    // out. A contrasty one that disagrees rules the candidate out.
-    double sum_w = 0, sum_wx = 0;
-    bool ok = true;
-    int used = 0, fine = coarse;
-    uint32_t mask = 0;
-    for (int u = 0; u < num; ++u) {
-      const int f = order[u];
-      const double p = periods[f];
-      const double xf = UnwrapNear(w[f], p, inv_periods[f], x);
-      if (sum_w > 0 && std::abs(xf - x) > options.max_disagreement * p) {
-        // Left out, but not to leave the coarsest period alone: a period
-        // with this much contrast is not washed out by a wide lobe, so its
-        // disagreement says the footprint saw two places.
-        if (r[f] < options.trusted_modulation * best_r && used >= 2) break;
-        ok = false;
-        break;
-      }
-      unwrapped[used++] = xf;
-      mask |= uint32_t{1} << f;
-      const double wf = UnwrapWeightOfReciprocal(r[f], inv_periods[f]);
-      sum_w += wf;
-      sum_wx += wf * xf;
-      x = sum_wx / sum_w;
-      fine = f;
-    }
-    if (!ok) continue;
-    // In search mode a lone coarse level says nothing about which candidate.
-    if (candidates > 1 && used < std::min(3, nf)) continue;
-    double worst = 0, cost = 0;
-    bool tight = true;
-    for (int u = 0; u < used; ++u) {
-      const int f = order[u];
-      const double d = (unwrapped[u] - x) * inv_periods[f];
-      cost += r[f] * r[f] * d * d;
-      worst = std::max(worst, std::abs(d));
-      tight = tight && std::abs(d) <= tolerance[u];
-    }
-    consistent->push_back({x, worst});
-    if (cost < best_cost) {
-      best_cost = cost;
-      best = x;
-      best_fine = fine;
-      best_mask = mask;
-      best_tight = tight;
-    }
-  }
-  if (consistent->empty() || !best_tight || best < 0 || best >= plan.extent)
-    return out;
-  // Unique: no other place agrees nearly as well (twice the best's worst
-  // disagreement, at least a third of the allowed one).
-  double best_worst = 1;
-  for (const auto& c : *consistent)
-    if (std::abs(c.first - best) < 1)
-      best_worst = std::min(best_worst, c.second);
-  const double rival = std::max(2 * best_worst, options.max_disagreement / 3);
-  for (const auto& c : *consistent)
-    if (std::abs(c.first - best) >= 1 && c.second < rival) return out;
-  out.position = best;
-  out.modulation = r[best_fine];
-  out.used = best_mask;
-  // One lobe must explain every level's contrast (a Gaussian fades as r =
-  // r_c exp(-sigma^2 fade)); a footprint that straddles two distant screen
-  // positions (a crease, an edge) gives contrasts none does, and the
-  // midpoint it decodes to is no normal.
-  const double* fade = &plan.fade[static_cast<std::size_t>(coarse) * nf];
-  if (num >= 2) {
-    const int finest = order[num - 1];
-    const double sigma2 =
-        std::log(std::max(1.0, r[coarse] / r[finest])) / fade[finest];
-    for (int u = 1; u + 1 < num; ++u) {
-      const int f = order[u];
-      if (std::abs(r[f] - r[coarse] * std::exp(-sigma2 * fade[f])) >
-          options.lobe_tolerance * best_r)
-        return AxisResult{};
-    }
-  }
-  out.blur = LobeSigma(pc, r[coarse], periods[best_fine], r[best_fine]);
-  return out;
 }
 
 // The photos as the decoder reads them: samples in fractions of full scale
@@ -258,26 +74,6 @@ PeriodSums SumPeriod(const Model& model, const Photos& photos,
     p.sq += v * v;
   }
   return p;
-}
-
-// atan2 in float to within 5e-7 radian (a degree-13 odd minimax polynomial
-// on [0, 1] with octant folding), branch-free so that rows vectorise.
-inline float FastAtan2(float y, float x) {
-  const float ax = std::abs(x), ay = std::abs(y);
-  const float hi = std::max(ax, ay), lo = std::min(ax, ay);
-  const float a = lo / std::max(hi, 1e-30f);  // 0 / tiny: 0
-  const float q = a * a;
-  float t = 6.811776485e-03f;
-  t = t * q - 3.360417548e-02f;
-  t = t * q + 7.962363082e-02f;
-  t = t * q - 1.323334076e-01f;
-  t = t * q + 1.980781565e-01f;
-  t = t * q - 3.331736816e-01f;
-  t = t * q + 9.999961117e-01f;
-  t *= a;
-  t = ay > ax ? static_cast<float>(M_PI / 2) - t : t;
-  t = x < 0 ? static_cast<float>(M_PI) - t : t;
-  return y < 0 ? -t : t;
 }
 
 // The row loops of the fits, cloned for AVX2 where the CPU has it.
@@ -390,6 +186,8 @@ class RowFits {
   }
 
   int num_periods() const { return static_cast<int>(periods_.size()); }
+  const float* wrapped_row(int i) const { return &wrapped_[i * width_]; }
+  const float* amplitude_row(int i) const { return &amplitude_[i * width_]; }
   float wrapped(int i, int x) const { return wrapped_[i * width_ + x]; }
   float amplitude(int i, int x) const { return amplitude_[i * width_ + x]; }
   float mean_coarse(int x) const { return mean_coarse_[x]; }
@@ -661,12 +459,23 @@ PhaseMap DecodePhaseShift(
   // 1: decoded within the edge margin, to be tested against its neighbours.
   Plane<uint8_t> near_edge(width, height, 0);
   std::vector<long> lit_rows(height, 0), low_rows(height, 0);
+  const bool by_row[2] = {plans[0].RowDecodable(), plans[1].RowDecodable()};
   ParallelFor(0, height, [&](long y0, long y1) {
     RowFits fits(model, photos, axes, coarsest, cos_d, sin_d);
     const int nf = fits.num_periods();
     std::vector<double> w(nf), r(nf);
     std::vector<std::pair<double, double>> consistent;
     PixelLevels levels = capture_levels;
+    // Per row: each pixel's level, what makes its amplitudes contrasts, and
+    // each row-decoded axis's results.
+    std::vector<float> level_row(width), to_relative(width);
+    std::vector<float> row_out[2][3];
+    std::vector<uint8_t> row_ok[2];
+    std::vector<const float*> wrapped_rows(nf), amplitude_rows(nf);
+    for (int a = 0; a < 2; ++a) {
+      for (auto& v : row_out[a]) v.resize(width);
+      row_ok[a].assign(width, 0);
+    }
     for (long yl = y0; yl < y1; ++yl) {
       const int y = static_cast<int>(yl);
       const uint8_t* mask_row = mask.empty() ? nullptr : mask.Row(y);
@@ -676,23 +485,52 @@ PhaseMap DecodePhaseShift(
       // Per axis and period: N-step least squares phase and amplitude.
       fits.Fit(y);
       for (int x = 0; x < width; ++x) {
-        if (mask_row && !mask_row[x]) continue;
         const double level = white.empty() ? fits.mean_coarse(x) / mean_share
                                            : photos.Level(x, y);
+        level_row[x] = static_cast<float>(level);
+        to_relative[x] =
+            level >= options.min_white
+                ? static_cast<float>(1 / (0.5 * level * full_contrast))
+                : 0.f;
+      }
+      for (int i = 0; i < nf; ++i) {
+        wrapped_rows[i] = fits.wrapped_row(i);
+        amplitude_rows[i] = fits.amplitude_row(i);
+      }
+      for (int a = 0; a < 2; ++a)
+        if (by_row[a])
+          DecodeAxisRow(plans[a], wrapped_rows.data() + a * nfs[0],
+                        amplitude_rows.data() + a * nfs[0], to_relative.data(),
+                        static_cast<float>(capture_levels.min_amplitude),
+                        effective, width, row_out[a][0].data(),
+                        row_out[a][1].data(), row_out[a][2].data(),
+                        row_ok[a].data());
+      for (int x = 0; x < width; ++x) {
+        if (mask_row && !mask_row[x]) continue;
+        const double level = level_row[x];
         map.white(x, y) = static_cast<float>(std::max(0.0, level));
         if (level < options.min_white) continue;
         ++lit_rows[y];
-        const double to_relative = 1 / (0.5 * level * full_contrast);
-        for (int i = 0; i < nf; ++i) {
-          w[i] = fits.wrapped(i, x);
-          r[i] = fits.amplitude(i, x) * to_relative;
-        }
         levels.level = level * full_contrast;
-        const AxisResult ax = DecodeAxis(plans[0], w.data(), r.data(), levels,
-                                         effective, &consistent);
-        const AxisResult ay =
-            DecodeAxis(plans[1], w.data() + nfs[0], r.data() + nfs[0], levels,
-                       effective, &consistent);
+        AxisResult axis[2];
+        for (int a = 0; a < 2; ++a) {
+          if (row_ok[a][x]) {
+            axis[a].position = row_out[a][0][x];
+            axis[a].modulation = row_out[a][1][x];
+            axis[a].blur = row_out[a][2][x];
+            axis[a].used = (uint32_t{1} << nfs[a]) - 1;
+            continue;
+          }
+          const int first = a * nfs[0];
+          for (int i = first; i < first + nfs[a]; ++i) {
+            w[i] = fits.wrapped(i, x);
+            r[i] = fits.amplitude(i, x) * to_relative[x];
+          }
+          axis[a] = DecodeAxis(plans[a], w.data() + first, r.data() + first,
+                               levels, effective, &consistent);
+        }
+        const AxisResult& ax = axis[0];
+        const AxisResult& ay = axis[1];
         low_rows[y] += ax.low_coarse_contrast || ay.low_coarse_contrast;
         if (!std::isfinite(ax.position) || !std::isfinite(ay.position))
           continue;

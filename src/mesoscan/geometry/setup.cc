@@ -273,25 +273,6 @@ Eigen::Matrix3d Setup::SampleFromCamera() const {
   return m;
 }
 
-int ScreenAtDesktopX(const Setup& setup, double x, double* sx) {
-  for (int s = 0; s < static_cast<int>(setup.screens.size()); ++s) {
-    const double local = x - setup.DesktopOffset(s);
-    if (local >= 0 && local < setup.screens[s].width_px) {
-      *sx = local;
-      return s;
-    }
-  }
-  return -1;
-}
-
-int DesktopPointInCamera(const Setup& setup, double x, double y,
-                         Eigen::Vector3d* point) {
-  double sx = 0;
-  const int s = ScreenAtDesktopX(setup, x, &sx);
-  if (s >= 0) *point = setup.screens[s].PointInCamera(sx, y);
-  return s;
-}
-
 Setup ReadSetup(const fs::path& path) {
   const std::string where = path.string();
   const json j = ReadJsonFile(path);

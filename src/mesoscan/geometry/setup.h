@@ -148,12 +148,29 @@ struct Setup {
 };
 
 // Desktop x (pixels) -> screen index and that screen's column coordinate; -1
-// off the desktop.
-int ScreenAtDesktopX(const Setup& setup, double x, double* sx);
+// off the desktop. Inline: the decoders call it for every pixel.
+inline int ScreenAtDesktopX(const Setup& setup, double x, double* sx) {
+  int offset = 0;
+  for (int s = 0; s < static_cast<int>(setup.screens.size()); ++s) {
+    const double local = x - offset;
+    const int width = setup.screens[s].width_px;
+    if (local >= 0 && local < width) {
+      *sx = local;
+      return s;
+    }
+    offset += width;
+  }
+  return -1;
+}
 // Desktop position (x, y) -> screen index (-1: off the desktop) and that
 // screen point in the camera frame.
-int DesktopPointInCamera(const Setup& setup, double x, double y,
-                         Eigen::Vector3d* point);
+inline int DesktopPointInCamera(const Setup& setup, double x, double y,
+                                Eigen::Vector3d* point) {
+  double sx = 0;
+  const int s = ScreenAtDesktopX(setup, x, &sx);
+  if (s >= 0) *point = setup.screens[s].PointInCamera(sx, y);
+  return s;
+}
 
 // A screen's pose and size in precision T, for tracing many rays with
 // HitScreenFrame (a shaped screen must go through Screen::Trace instead).

@@ -47,14 +47,13 @@ void SubtractBlack(Plane<uint16_t>* image, PlaneView<const uint16_t> black) {
           std::max(0, int((*image)(x, y)) - int(black(x, y))));
 }
 
-// Phong exponent of a lobe of `sigma_px` on the screen seen from `p`.
-float GlossFromBlur(const Setup& setup, const Eigen::Vector3f& p, double dx,
-                    double dy, double sigma_px) {
-  Eigen::Vector3d q;
-  const int s = DesktopPointInCamera(setup, dx, dy, &q);
+// Phong exponent of a lobe of `sigma_px` on screen `s` seen from `p`, where
+// the pixel sees screen point `q`.
+float GlossFromBlur(const Setup& setup, const Eigen::Vector3f& p,
+                    const Eigen::Vector3f& q, int s, double sigma_px) {
   if (s < 0 || !(sigma_px > 0)) return std::numeric_limits<float>::quiet_NaN();
-  return static_cast<float>(ClampPhongExponent(
-      PhongExponentOfWidth(setup.screens[s], q, p.cast<double>(), sigma_px)));
+  return static_cast<float>(ClampPhongExponent(PhongExponentOfWidth(
+      setup.screens[s], q.cast<double>(), p.cast<double>(), sigma_px)));
 }
 
 // Shifts each 4-connected region of heights so that its lowest 2 % lie on
@@ -132,22 +131,26 @@ void RecoverPhaseShift(const std::vector<PlaneView<const uint16_t>>& images,
   if (options.correct_lobes)
     exponent = CorrectLobeCentres(r.model, r.setup, points, options.lobe,
                                   &r.positions, &r.lcd_falloff);
-  r.normals = NormalsFromScreenPositions(r.setup, points, r.positions);
+  // Each decoded position's screen point, once; the normals, gloss and the
+  // written points all use it.
+  r.screen_points = ScreenPointsFromPositions(r.setup, r.positions);
+  r.normals = NormalsFromScreenPoints(r.setup, points, r.screen_points);
   if (SearchesCandidates(r.model, r.setup)) {
     RejectIsolatedNormals(options.neighbours, &r.normals);
     for (std::size_t i = 0; i < r.normals.size(); ++i)
       if (!HasNormal(r.normals.data()[i]))
         r.positions.x.data()[i] = r.positions.y.data()[i] =
             std::numeric_limits<float>::quiet_NaN();
+    KeepScreenPointsWithNormals(r.normals, &r.screen_points);
   }
   for (int k = 0; k < options.refine_height; ++k) {
     r.height = IntegrateGradients(GradientsFromNormals(r.normals, r.setup),
                                   IntegrateOptions());
     RestOnBasePlane(&r.height);
     r.normals =
-        NormalsFromScreenPositions(r.setup, points, r.positions, &r.height);
+        NormalsFromScreenPoints(r.setup, points, r.screen_points, &r.height);
   }
-  r.screen_points = ScreenPointsFromPositions(r.setup, r.positions, r.normals);
+  KeepScreenPointsWithNormals(r.normals, &r.screen_points);
   if (options.diffuse_fallback)
     DiffuseFallback(r.model, r.setup, fallback, black, options.diffuse,
                     &r.normals, &r.diffuse);
@@ -162,11 +165,12 @@ void RecoverPhaseShift(const std::vector<PlaneView<const uint16_t>>& images,
         if (!HasNormal(r.normals(x, y))) continue;
         if (!r.diffuse.empty() && r.diffuse(x, y)) continue;
         r.confidence(x, y) = std::clamp(r.positions.modulation(x, y), 0.f, 1.f);
-        r.gloss(x, y) =
-            !exponent.empty() && std::isfinite(exponent(x, y))
-                ? exponent(x, y)
-                : GlossFromBlur(r.setup, points(x, y), r.positions.x(x, y),
-                                r.positions.y(x, y), r.positions.blur(x, y));
+        r.gloss(x, y) = !exponent.empty() && std::isfinite(exponent(x, y))
+                            ? exponent(x, y)
+                            : GlossFromBlur(r.setup, points(x, y),
+                                            r.screen_points.point(x, y),
+                                            r.screen_points.screen(x, y) - 1,
+                                            r.positions.blur(x, y));
       }
   });
 }

@@ -56,38 +56,31 @@ Eigen::Vector3f NormalFrom(const Eigen::Vector3f& light_position,
   return (to_light + to_camera).normalized();           // eq. 5.6
 }
 
-}  // namespace
-
-NormalMap NormalsFromScreenPositions(const Setup& setup,
-                                     const SurfacePoints& points,
-                                     const PhaseMap& map,
-                                     const Plane<float>* height) {
-  // A point t r with (t r - P0) . n = h: the plane point scaled by
-  // (h + P0 . n) / (P0 . n).
-  const float c =
-      static_cast<float>(setup.sample.point.dot(setup.sample.normal));
-  MESO_CHECK(map.x.width() == points.width() &&
-             map.x.height() == points.height());
-  NormalMap normals(points.width(), points.height(), NoNormal());
-  ParallelFor(0, points.height(), [&](long y0, long y1) {
-    for (long yl = y0; yl < y1; ++yl) {
-      const int y = static_cast<int>(yl);
-      for (int x = 0; x < points.width(); ++x) {
-        const float dx = map.x(x, y);
-        if (!std::isfinite(dx)) continue;
-        Eigen::Vector3d light;
-        Eigen::Vector3f p = points(x, y);
-        if (DesktopPointInCamera(setup, dx, map.y(x, y), &light) < 0 ||
-            !p.allFinite())
-          continue;
-        if (height && std::isfinite((*height)(x, y)))
-          p *= ((*height)(x, y) + c) / c;
-        normals(x, y) = NormalFrom(light.cast<float>(), p);
-      }
-    }
-  });
-  return normals;
+// Eq. 5.4-5.6 for a row of n pixels in structure-of-arrays form: the
+// normal at surface point p that reflects light from l into the camera.
+void NormalsOfRow(const float* __restrict lx, const float* __restrict ly,
+                  const float* __restrict lz, const float* __restrict px,
+                  const float* __restrict py, const float* __restrict pz, int n,
+                  float* __restrict nx, float* __restrict ny,
+                  float* __restrict nz) {
+  for (int x = 0; x < n; ++x) {
+    const float dx = lx[x] - px[x], dy = ly[x] - py[x], dz = lz[x] - pz[x];
+    const float inv_l = 1.f / std::sqrt(dx * dx + dy * dy + dz * dz);
+    const float inv_v =
+        1.f / std::sqrt(px[x] * px[x] + py[x] * py[x] + pz[x] * pz[x]);
+    const float hx = dx * inv_l - px[x] * inv_v,
+                hy = dy * inv_l - py[x] * inv_v,
+                hz = dz * inv_l - pz[x] * inv_v;
+    // Divided, not multiplied by a reciprocal: unit to a float rounding,
+    // which arccos of small angles is sensitive to.
+    const float h = std::sqrt(hx * hx + hy * hy + hz * hz);
+    nx[x] = hx / h;
+    ny[x] = hy / h;
+    nz[x] = hz / h;
+  }
 }
+
+}  // namespace
 
 NormalMap NormalsFromLights(const LightGrid& grid, const SurfacePoints& points,
                             const LightMap& map) {
@@ -132,20 +125,8 @@ NormalMap NormalsFromLights(const LightGrid& grid, const SurfacePoints& points,
         lz[x] = lights_z[i];
       }
       points.Row(y, px.data(), py.data(), pz.data());
-      // Eq. 5.4-5.6 in structure-of-arrays form.
-      for (int x = 0; x < w; ++x) {
-        const float dx = lx[x] - px[x], dy = ly[x] - py[x], dz = lz[x] - pz[x];
-        const float inv_l = 1.f / std::sqrt(dx * dx + dy * dy + dz * dz);
-        const float inv_v =
-            1.f / std::sqrt(px[x] * px[x] + py[x] * py[x] + pz[x] * pz[x]);
-        const float hx = dx * inv_l - px[x] * inv_v,
-                    hy = dy * inv_l - py[x] * inv_v,
-                    hz = dz * inv_l - pz[x] * inv_v;
-        const float inv_h = 1.f / std::sqrt(hx * hx + hy * hy + hz * hz);
-        nx[x] = hx * inv_h;
-        ny[x] = hy * inv_h;
-        nz[x] = hz * inv_h;
-      }
+      NormalsOfRow(lx.data(), ly.data(), lz.data(), px.data(), py.data(),
+                   pz.data(), w, nx.data(), ny.data(), nz.data());
       Eigen::Vector3f* out = normals.Row(y);
       for (int x = 0; x < w; ++x)
         out[x] = l[x] >= 0 ? Eigen::Vector3f(nx[x], ny[x], nz[x]) : NoNormal();
@@ -205,14 +186,13 @@ ScreenPointMap::ScreenPointMap(int width, int height)
     : point(width, height, NoNormal()), screen(width, height, 0) {}
 
 ScreenPointMap ScreenPointsFromPositions(const Setup& setup,
-                                         const PhaseMap& map,
-                                         const NormalMap& normals) {
+                                         const PhaseMap& map) {
   ScreenPointMap out(map.x.width(), map.x.height());
   ParallelFor(0, map.x.height(), [&](long y0, long y1) {
     for (long yl = y0; yl < y1; ++yl) {
       const int y = static_cast<int>(yl);
       for (int x = 0; x < map.x.width(); ++x) {
-        if (!HasNormal(normals(x, y)) || !std::isfinite(map.x(x, y))) continue;
+        if (!std::isfinite(map.x(x, y))) continue;
         Eigen::Vector3d q;
         const int s = DesktopPointInCamera(setup, map.x(x, y), map.y(x, y), &q);
         if (s < 0) continue;
@@ -222,6 +202,64 @@ ScreenPointMap ScreenPointsFromPositions(const Setup& setup,
     }
   });
   return out;
+}
+
+NormalMap NormalsFromScreenPoints(const Setup& setup,
+                                  const SurfacePoints& points,
+                                  const ScreenPointMap& screen_points,
+                                  const Plane<float>* height) {
+  const int w = points.width(), h = points.height();
+  MESO_CHECK(screen_points.point.width() == w &&
+             screen_points.point.height() == h);
+  MESO_CHECK(!height || (height->width() == w && height->height() == h));
+  // A point t r with (t r - P0) . n = z: the plane point scaled by
+  // (z + P0 . n) / (P0 . n).
+  const float c =
+      static_cast<float>(setup.sample.point.dot(setup.sample.normal));
+  NormalMap normals(w, h);
+  ParallelFor(0, h, [&](long y0, long y1) {
+    std::vector<float> px(w), py(w), pz(w), lx(w), ly(w), lz(w), nx(w), ny(w),
+        nz(w);
+    for (long yl = y0; yl < y1; ++yl) {
+      const int y = static_cast<int>(yl);
+      const Eigen::Vector3f* q = screen_points.point.Row(y);
+      for (int x = 0; x < w; ++x) {
+        lx[x] = q[x].x();
+        ly[x] = q[x].y();
+        lz[x] = q[x].z();
+      }
+      points.Row(y, px.data(), py.data(), pz.data());
+      if (height) {
+        const float* z = height->Row(y);
+        for (int x = 0; x < w; ++x) {
+          const float k = std::isfinite(z[x]) ? (z[x] + c) / c : 1.f;
+          px[x] *= k;
+          py[x] *= k;
+          pz[x] *= k;
+        }
+      }
+      NormalsOfRow(lx.data(), ly.data(), lz.data(), px.data(), py.data(),
+                   pz.data(), w, nx.data(), ny.data(), nz.data());
+      Eigen::Vector3f* out = normals.Row(y);
+      const uint8_t* screen = screen_points.screen.Row(y);
+      for (int x = 0; x < w; ++x)
+        out[x] = screen[x] && std::isfinite(px[x])
+                     ? Eigen::Vector3f(nx[x], ny[x], nz[x])
+                     : NoNormal();
+    }
+  });
+  return normals;
+}
+
+void KeepScreenPointsWithNormals(const NormalMap& normals,
+                                 ScreenPointMap* map) {
+  MESO_CHECK(normals.width() == map->point.width() &&
+             normals.height() == map->point.height());
+  for (std::size_t i = 0; i < normals.size(); ++i)
+    if (!HasNormal(normals.data()[i])) {
+      map->point.data()[i] = NoNormal();
+      map->screen.data()[i] = 0;
+    }
 }
 
 ScreenPointMap ScreenPointsFromLights(const LightGrid& grid,

@@ -46,14 +46,6 @@ class SurfacePoints {
 // `light` holds light indices, -1 for none.
 NormalMap NormalsFromLights(const LightGrid& grid, const SurfacePoints& points,
                             PlaneView<const int32_t> light);
-// Normals from decoded desktop positions (PHASESHIFT): L points to that
-// screen point. NaN where the map has none. With `height` (mm above the base
-// plane, toward the camera; NaN: on the plane) each pixel's surface point
-// moves along its ray to that height.
-NormalMap NormalsFromScreenPositions(const Setup& setup,
-                                     const SurfacePoints& points,
-                                     const PhaseMap& map,
-                                     const Plane<float>* height = nullptr);
 // A normal with too few normals around it, or none near it, is more likely a
 // chance agreement of a candidate search (micro periods: a footprint that
 // saw two places) than a surface: phase models without a screen-wide period
@@ -78,10 +70,19 @@ struct ScreenPointMap {
   ScreenPointMap() = default;
   ScreenPointMap(int width, int height);
 };
-// From decoded desktop positions (PHASESHIFT), where `normals` has one.
+// From decoded desktop positions (PHASESHIFT): every position's point.
 ScreenPointMap ScreenPointsFromPositions(const Setup& setup,
-                                         const PhaseMap& map,
-                                         const NormalMap& normals);
+                                         const PhaseMap& map);
+// Normals from the screen points pixels see (PHASESHIFT): L points to that
+// point. NaN where `screen_points` has none. With `height` (mm above the
+// base plane, toward the camera; NaN: on the plane) each pixel's surface
+// point moves along its ray to that height.
+NormalMap NormalsFromScreenPoints(const Setup& setup,
+                                  const SurfacePoints& points,
+                                  const ScreenPointMap& screen_points,
+                                  const Plane<float>* height = nullptr);
+// Clears (NaN, screen 0) the points of the pixels `normals` has none for.
+void KeepScreenPointsWithNormals(const NormalMap& normals, ScreenPointMap* map);
 // From decoded lights (the light-grid methods): the light's block centre,
 // or the map's continuous position where it has one, where `normals` has a
 // normal.

@@ -132,3 +132,69 @@ TEST(RejectIsolatedNormalsTest, ChanceAgreementsAreRemovedAndSurfacesKept) {
 
 }  // namespace
 }  // namespace mesoscan
+
+namespace mesoscan {
+namespace {
+
+// Random desktop positions: their screen points are the setup's, the
+// normals reflect the view onto them (at the plane, and at a height along
+// each ray), and only pixels with a normal keep their points.
+TEST(ScreenPointNormalsTest, PositionsGivePointsAndNormalsReflectingOntoThem) {
+  TwoScreenOptions o;
+  o.camera_width = 32;
+  o.camera_height = 24;
+  const mesoscan::Setup setup = MakeTwoScreenSetup(o);
+  const SurfacePoints points(setup);
+  PhaseMap map(32, 24);
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> ux(-10, setup.DesktopWidth() + 10),
+      uy(0, setup.DesktopHeight() - 1);
+  for (std::size_t i = 0; i < map.x.size(); ++i) {
+    map.x.data()[i] = i % 5 == 0 ? NAN : static_cast<float>(ux(rng));
+    map.y.data()[i] = static_cast<float>(uy(rng));
+  }
+  ScreenPointMap screen_points = ScreenPointsFromPositions(setup, map);
+  Plane<float> height(32, 24, 2.5f);
+  height(3, 3) = NAN;  // on the plane
+  const float c =
+      static_cast<float>(setup.sample.point.dot(setup.sample.normal));
+  for (const Plane<float>* h : {static_cast<const Plane<float>*>(nullptr),
+                                static_cast<const Plane<float>*>(&height)}) {
+    const NormalMap normals =
+        NormalsFromScreenPoints(setup, points, screen_points, h);
+    for (int y = 0; y < 24; ++y)
+      for (int x = 0; x < 32; ++x) {
+        Eigen::Vector3d q;
+        const int s =
+            std::isfinite(map.x(x, y))
+                ? DesktopPointInCamera(setup, map.x(x, y), map.y(x, y), &q)
+                : -1;
+        ASSERT_EQ(screen_points.screen(x, y), s + 1);
+        if (s < 0) {
+          EXPECT_FALSE(HasNormal(normals(x, y)));
+          continue;
+        }
+        EXPECT_LT((screen_points.point(x, y).cast<double>() - q).norm(), 1e-3);
+        Eigen::Vector3d p = points(x, y).cast<double>();
+        if (h && std::isfinite((*h)(x, y))) p *= ((*h)(x, y) + c) / c;
+        const Eigen::Vector3d n = normals(x, y).cast<double>(),
+                              v = -p.normalized();
+        const Eigen::Vector3d r = 2 * n.dot(v) * n - v;  // eq. 3.1
+        EXPECT_LT((r - (q - p).normalized()).norm(), 1e-5);
+      }
+  }
+  NormalMap normals = NormalsFromScreenPoints(setup, points, screen_points);
+  normals(7, 7) = NoNormal();
+  KeepScreenPointsWithNormals(normals, &screen_points);
+  EXPECT_EQ(screen_points.screen(7, 7), 0);
+  EXPECT_FALSE(screen_points.point(7, 7).allFinite());
+  long kept = 0;
+  for (std::size_t i = 0; i < normals.size(); ++i) {
+    EXPECT_EQ(HasNormal(normals.data()[i]), screen_points.screen.data()[i] > 0);
+    kept += screen_points.screen.data()[i] > 0;
+  }
+  EXPECT_GT(kept, 500);  // most of the 768 pixels see a screen
+}
+
+}  // namespace
+}  // namespace mesoscan
