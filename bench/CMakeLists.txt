@@ -31,3 +31,6 @@ if(TARGET mesoscan_gui_pages)
   target_include_directories(bench_gui PRIVATE ${PROJECT_SOURCE_DIR})
   target_link_libraries(bench_gui PRIVATE mesoscan_gui_pages benchmark::benchmark)
 endif()
+
+add_executable(bench_phase_axis bench_phase_axis.cc)
+target_link_libraries(bench_phase_axis PRIVATE mesoscan_decoding benchmark::benchmark)

@@ -316,12 +316,15 @@ void RejectByWhiteLevel(const Plane<uint8_t>& near_edge,
   const int b = std::max(8, std::min(width, height) / 16);
   const int bw = (width + b - 1) / b, bh = (height + b - 1) / b;
   std::vector<float> block(static_cast<std::size_t>(bw) * bh, 0.f);
-  for (int y = 0; y < height; ++y)
-    for (int x = 0; x < width; ++x)
-      if (reference_pixel(x, y)) {
-        float& m = block[(y / b) * bw + x / b];
-        m = std::max(m, map->white(x, y));
-      }
+  ParallelFor(0, bh, [&](long v0, long v1) {  // rows of blocks
+    for (int y = static_cast<int>(v0) * b;
+         y < std::min<long>(height, v1 * b); ++y)
+      for (int x = 0; x < width; ++x)
+        if (reference_pixel(x, y)) {
+          float& m = block[(y / b) * bw + x / b];
+          m = std::max(m, map->white(x, y));
+        }
+  });
   const int r = options.edge_window;
   std::vector<uint8_t> keep(near_edge.size(), 0);
   ParallelFor(0, height, [&](long y0, long y1) {

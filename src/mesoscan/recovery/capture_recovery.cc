@@ -93,9 +93,12 @@ Plane<uint8_t> MaskOf(const Setup& setup, const RecoverOptions& options,
   Plane<uint8_t> mask;  // empty: every pixel
   if (!white.empty() && options.mask != MaskMode::kAll) {
     Plane<float> level(w, h);
-    for (int y = 0; y < h; ++y)
-      for (int x = 0; x < w; ++x)
-        level(x, y) = float(white(x, y)) - (black.empty() ? 0.f : black(x, y));
+    ParallelFor(0, h, [&](long y0, long y1) {
+      for (int y = static_cast<int>(y0); y < y1; ++y)
+        for (int x = 0; x < w; ++x)
+          level(x, y) =
+              float(white(x, y)) - (black.empty() ? 0.f : black(x, y));
+    });
     mask = PixelMask(level.View(), black.empty() ? 0.0 : FrameNoise(black),
                      options.mask);
   }
