@@ -186,9 +186,10 @@ struct RowPlan {
 };
 
 // DecodeAxis's single-candidate path for N periods with every branch a
-// mask, so that the loop over pixels vectorises (cloned for AVX2).
+// mask, so that the loop over pixels vectorises; inlined into one
+// AVX2-cloned function per N below (clang takes no clones of templates).
 template <int N>
-__attribute__((target_clones("avx2", "default"))) void RowKernel(
+[[gnu::always_inline]] inline void RowKernel(
     const RowPlan& q, const float* const* __restrict wrapped,
     const float* const* __restrict amplitude,
     const float* __restrict to_relative, float min_amplitude, int n,
@@ -255,6 +256,25 @@ __attribute__((target_clones("avx2", "default"))) void RowKernel(
   }
 }
 
+#define MESOSCAN_ROW_KERNEL(N)                                         \
+  __attribute__((target_clones("avx2", "default"))) void RowKernel##N( \
+      const RowPlan& q, const float* const* wrapped,                   \
+      const float* const* amplitude, const float* to_relative,         \
+      float min_amplitude, int n, float* position, float* modulation,  \
+      float* blur, uint8_t* ok) {                                      \
+    RowKernel<N>(q, wrapped, amplitude, to_relative, min_amplitude, n, \
+                 position, modulation, blur, ok);                      \
+  }
+MESOSCAN_ROW_KERNEL(1)
+MESOSCAN_ROW_KERNEL(2)
+MESOSCAN_ROW_KERNEL(3)
+MESOSCAN_ROW_KERNEL(4)
+MESOSCAN_ROW_KERNEL(5)
+MESOSCAN_ROW_KERNEL(6)
+MESOSCAN_ROW_KERNEL(7)
+MESOSCAN_ROW_KERNEL(8)
+#undef MESOSCAN_ROW_KERNEL
+
 }  // namespace
 
 void DecodeAxisRow(const AxisPlan& plan, const float* const* wrapped,
@@ -284,7 +304,7 @@ void DecodeAxisRow(const AxisPlan& plan, const float* const* wrapped,
   switch (nf) {
 #define MESOSCAN_ROW_CASE(N)                                              \
   case N:                                                                 \
-    return RowKernel<N>(q, w, a, to_relative, min_amplitude, n, position, \
+    return RowKernel##N(q, w, a, to_relative, min_amplitude, n, position, \
                         modulation, blur, ok);
     MESOSCAN_ROW_CASE(1)
     MESOSCAN_ROW_CASE(2)

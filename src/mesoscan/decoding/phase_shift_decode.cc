@@ -325,6 +325,15 @@ void RejectByWhiteLevel(const Plane<uint8_t>& near_edge,
           m = std::max(m, map->white(x, y));
         }
   });
+  // Per block, the brightest of the 3 x 3 blocks around it.
+  std::vector<float> around(block.size(), 0.f);
+  for (int v = 0; v < bh; ++v)
+    for (int u = 0; u < bw; ++u) {
+      float& m = around[v * bw + u];
+      for (int j = std::max(0, v - 1); j <= std::min(bh - 1, v + 1); ++j)
+        for (int i = std::max(0, u - 1); i <= std::min(bw - 1, u + 1); ++i)
+          m = std::max(m, block[j * bw + i]);
+    }
   const int r = options.edge_window;
   std::vector<uint8_t> keep(near_edge.size(), 0);
   ParallelFor(0, height, [&](long y0, long y1) {
@@ -333,12 +342,7 @@ void RejectByWhiteLevel(const Plane<uint8_t>& near_edge,
       for (int x = 0; x < width; ++x) {
         if (!std::isfinite(map->x(x, y))) continue;
         const float white = map->white(x, y);
-        float wide = 0;
-        for (int v = std::max(0, y / b - 1); v <= std::min(bh - 1, y / b + 1);
-             ++v)
-          for (int u = std::max(0, x / b - 1); u <= std::min(bw - 1, x / b + 1);
-               ++u)
-            wide = std::max(wide, block[v * bw + u]);
+        const float wide = around[(y / b) * bw + x / b];
         bool ok = white >= options.min_white_share * wide;
         if (ok && near_edge(x, y)) {
           float local = 0;

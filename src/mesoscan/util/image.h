@@ -35,13 +35,20 @@ struct PlaneView {
   bool empty() const { return data == nullptr || width == 0 || height == 0; }
 };
 
-// Large buffers, page aligned. Transparent huge pages are not requested:
-// under Linux's default defrag policy (madvise) such a request compacts
-// memory synchronously, and with a capture's photos in the page cache that
-// cost more than the page faults it saves (bench_recover: phase 5.9 s with
-// them, 5.2 s without; Gray 1.83 s and 1.57 s).
+// Large buffers: page-aligned anonymous mappings. A freed one keeps its
+// pages (up to 2 GiB or a quarter of the memory in all) for the next large
+// allocation, which takes them whole, in part, or gathered from several
+// (mremap moves pages without touching them): on virtual machines a fresh
+// page's first touch costs more than the work done on it
+// (docs/benchmarks.md). Contents of a reused buffer are left as they were.
+// Transparent huge pages are not requested: the kernel then spends the time
+// clearing them. Sanitizer builds use aligned_alloc, so that a use after
+// free is seen.
 void* AllocateLarge(std::size_t bytes);
 void FreeLarge(void* p, std::size_t bytes);
+// Bytes kept for reuse now, and their release to the system.
+std::size_t RetainedLargeBytes();
+void ReleaseRetainedLarge();
 constexpr std::size_t kLargeAllocation = std::size_t{4} << 20;
 
 // Allocator that leaves elements default-initialised (no zero fill): large

@@ -2,9 +2,13 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <atomic>
 #include <random>
+#include <thread>
 
 #include "mesoscan/util/parallel.h"
+#include "mesoscan/util/sanitizer.h"
 
 namespace mesoscan {
 namespace {
@@ -62,6 +66,75 @@ TEST(PlaneTest, SubsampleKeepsEveryStepthPixelFromTheCorner) {
       for (int x = 0; x < s.width(); ++x)
         EXPECT_EQ(s(x, y), 100 * y * step + x * step);
   }
+}
+
+}  // namespace
+}  // namespace mesoscan
+
+namespace mesoscan {
+namespace {
+
+// Large buffers come back with their pages: whole, split, or gathered from
+// several freed ones, every byte writable and the retained total accounted.
+TEST(LargeAllocationTest, FreedPagesAreReusedWholeSplitOrGathered) {
+  ReleaseRetainedLarge();
+  constexpr std::size_t kMiB = std::size_t{1} << 20;
+  std::vector<char*> blocks;
+  for (int i = 0; i < 3; ++i) {
+    char* p = static_cast<char*>(AllocateLarge(6 * kMiB));
+    std::fill(p, p + 6 * kMiB, static_cast<char>('a' + i));
+    blocks.push_back(p);
+  }
+  for (char* p : blocks) FreeLarge(p, 6 * kMiB);
+#ifdef MESOSCAN_LSAN
+  EXPECT_EQ(RetainedLargeBytes(), 0u);  // sanitizers: plain aligned_alloc
+#else
+  ASSERT_EQ(RetainedLargeBytes(), 18 * kMiB);
+  // Whole: the smallest piece that holds it, with its contents.
+  char* whole = static_cast<char*>(AllocateLarge(5 * kMiB));
+  EXPECT_EQ(RetainedLargeBytes(), 13 * kMiB);  // 1 MiB of it kept
+  EXPECT_TRUE(whole[0] >= 'a' && whole[0] <= 'c');
+  FreeLarge(whole, 5 * kMiB);
+  EXPECT_EQ(RetainedLargeBytes(), 18 * kMiB);
+  // Gathered: 16 MiB from the three pieces and the remainder.
+  char* big = static_cast<char*>(AllocateLarge(16 * kMiB));
+  EXPECT_EQ(RetainedLargeBytes(), 2 * kMiB);
+  std::fill(big, big + 16 * kMiB, 'z');
+  EXPECT_EQ(std::count(big, big + 16 * kMiB, 'z'), long(16 * kMiB));
+  FreeLarge(big, 16 * kMiB);
+  EXPECT_EQ(RetainedLargeBytes(), 18 * kMiB);
+  // More than is retained: fresh pages (zero).
+  char* fresh = static_cast<char*>(AllocateLarge(64 * kMiB));
+  EXPECT_EQ(RetainedLargeBytes(), 18 * kMiB);
+  EXPECT_EQ(std::count(fresh, fresh + 64 * kMiB, 0), long(64 * kMiB));
+  FreeLarge(fresh, 64 * kMiB);
+  ReleaseRetainedLarge();
+  EXPECT_EQ(RetainedLargeBytes(), 0u);
+#endif
+}
+
+// Threads allocating and freeing seeded random sizes never see each other's
+// bytes change under them.
+TEST(LargeAllocationTest, ConcurrentUseKeepsEveryBufferItsOwn) {
+  std::vector<std::thread> threads;
+  std::atomic<int> corrupted{0};
+  for (int t = 0; t < 4; ++t)
+    threads.emplace_back([t, &corrupted] {
+      std::mt19937 rng(t);
+      std::uniform_int_distribution<std::size_t> mib(4, 24);
+      for (int i = 0; i < 20; ++i) {
+        const std::size_t bytes = mib(rng) << 20;
+        char* p = static_cast<char*>(AllocateLarge(bytes));
+        const char mark = static_cast<char>(t * 31 + i);
+        std::fill(p, p + bytes, mark);
+        std::this_thread::yield();
+        if (std::count(p, p + bytes, mark) != long(bytes)) ++corrupted;
+        FreeLarge(p, bytes);
+      }
+    });
+  for (auto& thread : threads) thread.join();
+  EXPECT_EQ(corrupted.load(), 0);
+  ReleaseRetainedLarge();
 }
 
 }  // namespace
