@@ -252,10 +252,11 @@ def test_recovery_releases_the_gil(larger_capture):
     finally:
         mesoscan.set_threads(0)
     assert busy > 0.01
-    # Released, this loop gets about half its idle rate (0.55 measured on 2
-    # cores); held, it runs only in the call's Python parts (a C call,
-    # sorted() of 4 million floats, holding the GIL for 84 ms left it 0.05).
-    assert count > 0.2 * idle_rate * busy, (count, idle_rate, busy)
+    # Released, this loop gets 0.16-0.55 of its idle rate (0.55 measured on
+    # 2 idle cores, 0.16 with the GUI test running beside it); held, it runs
+    # only in the call's Python parts (a C call, sorted() of 4 million
+    # floats, holding the GIL for 84 ms left it 0.05).
+    assert count > 0.1 * idle_rate * busy, (count, idle_rate, busy)
 
 
 @pytest.mark.parametrize("script", ["coin_normals.py", "recover_arrays.py"])
