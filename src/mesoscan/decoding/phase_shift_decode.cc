@@ -113,6 +113,80 @@ MESOSCAN_ROW_KERNEL void PhaseAndAmplitude(const float* __restrict c,
   }
 }
 
+// Each screen's span of the desktop's x and its size (pixels).
+struct ScreenSpans {
+  std::vector<float> offset, width, height;
+  float edge_margin;
+  ScreenSpans(const Setup& setup, double margin)
+      : edge_margin(static_cast<float>(margin)) {
+    int at = 0;
+    for (const Screen& screen : setup.screens) {
+      offset.push_back(static_cast<float>(at));
+      width.push_back(static_cast<float>(screen.width_px));
+      height.push_back(static_cast<float>(screen.height_px));
+      at += screen.width_px;
+    }
+  }
+};
+
+// One row of the map's planes and the edge flags.
+struct RowOutputs {
+  float *x, *y, *modulation, *blur, *blur_min, *white;
+  uint32_t* used;
+  uint8_t* near_edge;
+};
+
+// The screen x and size (0: off every screen) of each desktop x in `xs`.
+MESOSCAN_ROW_KERNEL void LocateOnScreens(const ScreenSpans& spans,
+                                         const float* __restrict xs, int n,
+                                         float* __restrict sx,
+                                         float* __restrict sw,
+                                         float* __restrict sh) {
+  for (int x = 0; x < n; ++x) sx[x] = sw[x] = sh[x] = 0.f;
+  for (std::size_t s = 0; s < spans.offset.size(); ++s) {
+    const float lo = spans.offset[s], w = spans.width[s], h = spans.height[s];
+    for (int x = 0; x < n; ++x) {
+      const float local = xs[x] - lo;
+      const bool on = local >= 0.f && local < w;  // false for NaN
+      sx[x] = on ? local : sx[x];
+      sw[x] = on ? w : sw[x];
+      sh[x] = on ? h : sh[x];
+    }
+  }
+}
+
+// A row's map entries from both axes' results: a position inside a screen
+// by half a pixel, flagged near_edge where a lobe wider than kMinLobePx
+// reaches within edge_margin sigma of an edge; NaN (modulation and used 0)
+// elsewhere. `lit`: decoded pixels; white for those in the mask.
+MESOSCAN_ROW_KERNEL void WriteDecodedRow(
+    const float* __restrict px, const float* __restrict py,
+    const float* __restrict mx, const float* __restrict my,
+    const float* __restrict bx, const float* __restrict by,
+    const uint32_t* __restrict ux, const uint32_t* __restrict uy,
+    const float* __restrict sx, const float* __restrict sw,
+    const float* __restrict sh, const uint8_t* __restrict lit,
+    const float* __restrict level, const uint8_t* __restrict mask,
+    float edge_margin, int n, RowOutputs out) {
+  for (int x = 0; x < n; ++x) {
+    const float sigma = bx[x] > by[x] ? bx[x] : by[x];
+    const float u = sx[x], v = py[x], w = sw[x], h = sh[x];
+    const bool keep = lit[x] && u >= 0.5f && u <= w - 0.5f && v >= 0.5f &&
+                      v <= h - 0.5f;  // w = 0: off the screens
+    const float m = 0.5f + edge_margin * sigma;
+    const bool inner = u >= m && u <= w - m && v >= m && v <= h - m;
+    out.near_edge[x] = keep && sigma > float(kMinLobePx) && !inner;
+    out.x[x] = keep ? px[x] : kNaN;
+    out.y[x] = keep ? v : kNaN;
+    out.modulation[x] = keep ? (mx[x] < my[x] ? mx[x] : my[x]) : 0.f;
+    out.blur[x] = keep ? sigma : kNaN;
+    out.blur_min[x] = keep ? (bx[x] < by[x] ? bx[x] : by[x]) : kNaN;
+    out.used[x] = keep ? ux[x] | uy[x] << 16 : 0u;
+    const float white = level[x] > 0.f ? level[x] : 0.f;
+    out.white[x] = !mask || mask[x] ? white : 0.f;
+  }
+}
+
 #undef MESOSCAN_ROW_KERNEL
 
 // One row's N-step fits, per thread: for every period (x axis then y),
@@ -207,6 +281,27 @@ class RowFits {
       mean_coarse_;
   std::vector<float> wrapped_, amplitude_;
 };
+
+// Row y of `map`'s planes and of `near_edge`.
+RowOutputs RowRefs(PhaseMap* map, Plane<uint8_t>* near_edge, int y) {
+  return {map->x.Row(y),    map->y.Row(y),        map->modulation.Row(y),
+          map->blur.Row(y), map->blur_min.Row(y), map->white.Row(y),
+          map->used.Row(y), near_edge->Row(y)};
+}
+
+// Row y as a pixel without a position and outside the mask has it.
+void ClearRow(int y, PhaseMap* map, Plane<uint8_t>* near_edge) {
+  const RowOutputs out = RowRefs(map, near_edge, y);
+  const int n = map->x.width();
+  std::fill(out.x, out.x + n, kNaN);
+  std::fill(out.y, out.y + n, kNaN);
+  std::fill(out.modulation, out.modulation + n, 0.f);
+  std::fill(out.blur, out.blur + n, kNaN);
+  std::fill(out.blur_min, out.blur_min + n, kNaN);
+  std::fill(out.white, out.white + n, 0.f);
+  std::fill(out.used, out.used + n, 0u);
+  std::fill(out.near_edge, out.near_edge + n, uint8_t{0});
+}
 
 // Standard deviation of a period's amplitude (fraction of full scale) from
 // noise alone: the median over a lattice of lit pixels of what the N-step
@@ -317,13 +412,18 @@ void RejectByWhiteLevel(const Plane<uint8_t>& near_edge,
   const int bw = (width + b - 1) / b, bh = (height + b - 1) / b;
   std::vector<float> block(static_cast<std::size_t>(bw) * bh, 0.f);
   ParallelFor(0, bh, [&](long v0, long v1) {  // rows of blocks
-    for (int y = static_cast<int>(v0) * b;
-         y < std::min<long>(height, v1 * b); ++y)
-      for (int x = 0; x < width; ++x)
-        if (reference_pixel(x, y)) {
-          float& m = block[(y / b) * bw + x / b];
-          m = std::max(m, map->white(x, y));
-        }
+    for (int y = static_cast<int>(v0) * b; y < std::min<long>(height, v1 * b);
+         ++y) {
+      const float* xs = map->x.Row(y);
+      const float* whites = map->white.Row(y);
+      const uint8_t* edge = near_edge.Row(y);
+      for (int u = 0; u < bw; ++u) {
+        float m = block[(y / b) * bw + u];
+        for (int x = u * b; x < std::min(width, (u + 1) * b); ++x)
+          if (!edge[x] && std::isfinite(xs[x])) m = std::max(m, whites[x]);
+        block[(y / b) * bw + u] = m;
+      }
+    }
   });
   // Per block, the brightest of the 3 x 3 blocks around it.
   std::vector<float> around(block.size(), 0.f);
@@ -335,36 +435,46 @@ void RejectByWhiteLevel(const Plane<uint8_t>& near_edge,
           m = std::max(m, block[j * bw + i]);
     }
   const int r = options.edge_window;
-  std::vector<uint8_t> keep(near_edge.size(), 0);
+  const float min_share = static_cast<float>(options.min_white_share);
+  // Decided for all pixels first (the neighbourhood test reads positions),
+  // then cleared.
+  Plane<uint8_t> keep(width, height);
   ParallelFor(0, height, [&](long y0, long y1) {
     for (long yl = y0; yl < y1; ++yl) {
       const int y = static_cast<int>(yl);
+      const float* xs = map->x.Row(y);
+      const float* whites = map->white.Row(y);
+      const uint8_t* edge = near_edge.Row(y);
+      uint8_t* out = keep.Row(y);
+      for (int u = 0; u < bw; ++u) {
+        const float wide = min_share * around[(y / b) * bw + u];
+        for (int x = u * b; x < std::min(width, (u + 1) * b); ++x)
+          out[x] = !std::isfinite(xs[x]) || whites[x] >= wide;
+      }
       for (int x = 0; x < width; ++x) {
-        if (!std::isfinite(map->x(x, y))) continue;
-        const float white = map->white(x, y);
-        const float wide = around[(y / b) * bw + x / b];
-        bool ok = white >= options.min_white_share * wide;
-        if (ok && near_edge(x, y)) {
-          float local = 0;
-          for (int v = std::max(0, y - r); v <= std::min(height - 1, y + r);
-               ++v)
-            for (int u = std::max(0, x - r); u <= std::min(width - 1, x + r);
-                 ++u)
-              if (reference_pixel(u, v))
-                local = std::max(local, map->white(u, v));
-          ok = local > 0 && white >= options.edge_white_ratio * local;
-        }
-        keep[static_cast<std::size_t>(y) * width + x] = ok;
+        if (!out[x] || !edge[x] || !std::isfinite(xs[x])) continue;
+        float local = 0;
+        for (int v = std::max(0, y - r); v <= std::min(height - 1, y + r); ++v)
+          for (int u = std::max(0, x - r); u <= std::min(width - 1, x + r); ++u)
+            if (reference_pixel(u, v))
+              local = std::max(local, map->white(u, v));
+        out[x] = local > 0 && whites[x] >= options.edge_white_ratio * local;
       }
     }
   });
-  for (std::size_t i = 0; i < keep.size(); ++i)
-    if (!keep[i]) {
-      map->x.data()[i] = map->y.data()[i] = kNaN;
-      map->modulation.data()[i] = 0;
-      map->blur.data()[i] = map->blur_min.data()[i] = kNaN;
-      map->used.data()[i] = 0;
+  ParallelFor(0, height, [&](long y0, long y1) {
+    for (long yl = y0; yl < y1; ++yl) {
+      const int y = static_cast<int>(yl);
+      const uint8_t* k = keep.Row(y);
+      for (int x = 0; x < width; ++x)
+        if (!k[x]) {
+          map->x(x, y) = map->y(x, y) = kNaN;
+          map->modulation(x, y) = 0;
+          map->blur(x, y) = map->blur_min(x, y) = kNaN;
+          map->used(x, y) = 0;
+        }
     }
+  });
 }
 
 }  // namespace
@@ -392,6 +502,15 @@ void PhaseDecodeOptions::Check() const {
           "edge window must be 1 to 64 pixels");
   Require(lobe_tolerance > 0, w, "lobe tolerance must be positive");
 }
+
+PhaseMap::PhaseMap(int width, int height, Uninitialised)
+    : x(width, height),
+      y(width, height),
+      modulation(width, height),
+      blur(width, height),
+      blur_min(width, height),
+      white(width, height),
+      used(width, height) {}
 
 PhaseMap::PhaseMap(int width, int height)
     : x(width, height, kNaN),
@@ -454,7 +573,7 @@ PhaseMap DecodePhaseShift(
   PixelLevels capture_levels;  // each thread copies it and sets its level
   capture_levels.amplitude_noise =
       AmplitudeNoise(model, photos, cos_d, sin_d, options.min_white);
-  PhaseMap map(width, height);
+  PhaseMap map(width, height, PhaseMap::kUninitialised);
   map.coarse_contrast_reference = CoarseContrastReference(
       model, photos, cos_d, sin_d, axes, mask, options.min_white);
   // The diffuse-light test counts against the capture's best contrast.
@@ -464,9 +583,10 @@ PhaseMap DecodePhaseShift(
   capture_levels.min_amplitude =
       options.noise_factor * capture_levels.amplitude_noise;
   // 1: decoded within the edge margin, to be tested against its neighbours.
-  Plane<uint8_t> near_edge(width, height, 0);
+  Plane<uint8_t> near_edge(width, height);
   std::vector<long> lit_rows(height, 0), low_rows(height, 0);
   const bool by_row[2] = {plans[0].RowDecodable(), plans[1].RowDecodable()};
+  const ScreenSpans spans(setup, options.edge_margin);
   ParallelFor(0, height, [&](long y0, long y1) {
     RowFits fits(model, photos, axes, coarsest, cos_d, sin_d);
     const int nf = fits.num_periods();
@@ -474,27 +594,33 @@ PhaseMap DecodePhaseShift(
     std::vector<std::pair<double, double>> consistent;
     PixelLevels levels = capture_levels;
     // Per row: each pixel's level, what makes its amplitudes contrasts, and
-    // each row-decoded axis's results.
-    std::vector<float> level_row(width), to_relative(width);
+    // each axis's results (from the row kernel or DecodeAxis).
+    std::vector<float> level_row(width), to_relative(width), sx(width),
+        sw(width), sh(width);
     std::vector<float> row_out[2][3];
-    std::vector<uint8_t> row_ok[2];
+    std::vector<uint8_t> row_ok[2], lit(width);
+    std::vector<uint32_t> row_used[2];
     std::vector<const float*> wrapped_rows(nf), amplitude_rows(nf);
     for (int a = 0; a < 2; ++a) {
       for (auto& v : row_out[a]) v.resize(width);
       row_ok[a].assign(width, 0);
+      row_used[a].resize(width);
     }
     for (long yl = y0; yl < y1; ++yl) {
       const int y = static_cast<int>(yl);
       const uint8_t* mask_row = mask.empty() ? nullptr : mask.Row(y);
       if (mask_row && std::none_of(mask_row, mask_row + width,
-                                   [](uint8_t m) { return m != 0; }))
+                                   [](uint8_t m) { return m != 0; })) {
+        ClearRow(y, &map, &near_edge);
         continue;
+      }
       // Per axis and period: N-step least squares phase and amplitude.
       fits.Fit(y);
       for (int x = 0; x < width; ++x) {
         const double level = white.empty() ? fits.mean_coarse(x) / mean_share
                                            : photos.Level(x, y);
         level_row[x] = static_cast<float>(level);
+        lit[x] = (!mask_row || mask_row[x]) && level >= options.min_white;
         to_relative[x] =
             level >= options.min_white
                 ? static_cast<float>(1 / (0.5 * level * full_contrast))
@@ -504,7 +630,7 @@ PhaseMap DecodePhaseShift(
         wrapped_rows[i] = fits.wrapped_row(i);
         amplitude_rows[i] = fits.amplitude_row(i);
       }
-      for (int a = 0; a < 2; ++a)
+      for (int a = 0; a < 2; ++a) {
         if (by_row[a])
           DecodeAxisRow(plans[a], wrapped_rows.data() + a * nfs[0],
                         amplitude_rows.data() + a * nfs[0], to_relative.data(),
@@ -512,58 +638,45 @@ PhaseMap DecodePhaseShift(
                         effective, width, row_out[a][0].data(),
                         row_out[a][1].data(), row_out[a][2].data(),
                         row_ok[a].data());
+        const uint32_t all = (uint32_t{1} << nfs[a]) - 1;
+        for (int x = 0; x < width; ++x) row_used[a][x] = all;
+      }
+      // The pixels the row kernel left: the scalar decoder.
+      long lit_count = 0, low_count = 0;
       for (int x = 0; x < width; ++x) {
-        if (mask_row && !mask_row[x]) continue;
-        const double level = level_row[x];
-        map.white(x, y) = static_cast<float>(std::max(0.0, level));
-        if (level < options.min_white) continue;
-        ++lit_rows[y];
-        levels.level = level * full_contrast;
-        AxisResult axis[2];
+        if (!lit[x]) continue;
+        ++lit_count;
+        if (row_ok[0][x] && row_ok[1][x]) continue;
+        levels.level = level_row[x] * full_contrast;
+        bool low = false;
         for (int a = 0; a < 2; ++a) {
-          if (row_ok[a][x]) {
-            axis[a].position = row_out[a][0][x];
-            axis[a].modulation = row_out[a][1][x];
-            axis[a].blur = row_out[a][2][x];
-            axis[a].used = (uint32_t{1} << nfs[a]) - 1;
-            continue;
-          }
+          if (row_ok[a][x]) continue;
           const int first = a * nfs[0];
           for (int i = first; i < first + nfs[a]; ++i) {
             w[i] = fits.wrapped(i, x);
             r[i] = fits.amplitude(i, x) * to_relative[x];
           }
-          axis[a] = DecodeAxis(plans[a], w.data() + first, r.data() + first,
-                               levels, effective, &consistent);
+          const AxisResult ar =
+              DecodeAxis(plans[a], w.data() + first, r.data() + first, levels,
+                         effective, &consistent);
+          row_out[a][0][x] = static_cast<float>(ar.position);
+          row_out[a][1][x] = static_cast<float>(ar.modulation);
+          row_out[a][2][x] = static_cast<float>(ar.blur);
+          row_used[a][x] = ar.used;
+          low = low || ar.low_coarse_contrast;
         }
-        const AxisResult& ax = axis[0];
-        const AxisResult& ay = axis[1];
-        low_rows[y] += ax.low_coarse_contrast || ay.low_coarse_contrast;
-        if (!std::isfinite(ax.position) || !std::isfinite(ay.position))
-          continue;
-        // Edge test on the screen the x position falls on.
-        double sx = 0;
-        const int screen = ScreenAtDesktopX(setup, ax.position, &sx);
-        if (screen < 0) continue;
-        const Screen& sc = setup.screens[screen];
-        // Every decoded axis has a width (LobeSigma is finite).
-        const double sigma = std::max(ax.blur, ay.blur);
-        auto inside = [&](double margin) {
-          return sx >= margin && sx <= sc.width_px - margin &&
-                 ay.position >= margin && ay.position <= sc.height_px - margin;
-        };
-        if (!inside(0.5)) continue;
-        // A lobe of a few pixels (or noise in its estimate) cannot bias much.
-        if (sigma > kMinLobePx && !inside(0.5 + options.edge_margin * sigma))
-          near_edge(x, y) = 1;
-        map.x(x, y) = static_cast<float>(ax.position);
-        map.y(x, y) = static_cast<float>(ay.position);
-        map.modulation(x, y) =
-            static_cast<float>(std::min(ax.modulation, ay.modulation));
-        map.blur(x, y) = static_cast<float>(sigma);
-        map.blur_min(x, y) = static_cast<float>(std::min(ax.blur, ay.blur));
-        map.used(x, y) = ax.used | ay.used << 16;
+        low_count += low;
       }
+      lit_rows[y] = lit_count;
+      low_rows[y] = low_count;
+      LocateOnScreens(spans, row_out[0][0].data(), width, sx.data(), sw.data(),
+                      sh.data());
+      WriteDecodedRow(
+          row_out[0][0].data(), row_out[1][0].data(), row_out[0][1].data(),
+          row_out[1][1].data(), row_out[0][2].data(), row_out[1][2].data(),
+          row_used[0].data(), row_used[1].data(), sx.data(), sw.data(),
+          sh.data(), lit.data(), level_row.data(), mask_row, spans.edge_margin,
+          width, RowRefs(&map, &near_edge, y));
     }
   });
   for (int y = 0; y < height; ++y) {

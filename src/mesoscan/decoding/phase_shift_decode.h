@@ -85,7 +85,10 @@ struct PhaseMap {
   // min_coarse_contrast counts against (1 without a white frame).
   double coarse_contrast_reference = 1;
   PhaseMap() = default;
-  PhaseMap(int width, int height);
+  PhaseMap(int width, int height);  // no positions anywhere
+  enum Uninitialised { kUninitialised };
+  PhaseMap(int width, int height, Uninitialised);  // the caller writes all
+
 };
 
 // `patterns` in the model's order (16-bit scale). `black` and `white` may be

@@ -21,15 +21,17 @@ class PhotoLinearisation {
   // The same for a row of n pixels.
   static void RowConstants(const uint16_t* black, const uint16_t* white, int n,
                            float* offset, float* scale);
-  // out[x] = shown value / 255 of photo row `row` (n pixels), linear between
-  // the table's steps.
+  // out[x] = shown value / 255 of photo row `row` (n pixels), from the
+  // nearest of the table's steps.
   void LineariseRow(const uint16_t* row, const float* offset,
                     const float* scale, int n, float* out) const;
   // The same for one sample.
   float Linearise(uint16_t value, float offset, float scale) const;
 
  private:
-  static constexpr int kSteps = 4096;  // table steps over black .. white
+  // Table steps over black .. white: finer than half a camera count for any
+  // 16-bit range, so the nearest step costs no resolution (and one load).
+  static constexpr int kSteps = 65536;
   std::vector<float> table_;           // kSteps + 1 shown value shares
 };
 

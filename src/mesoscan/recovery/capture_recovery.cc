@@ -47,13 +47,49 @@ void SubtractBlack(Plane<uint16_t>* image, PlaneView<const uint16_t> black) {
           std::max(0, int((*image)(x, y)) - int(black(x, y))));
 }
 
-// Phong exponent of a lobe of `sigma_px` on screen `s` seen from `p`, where
-// the pixel sees screen point `q`.
-float GlossFromBlur(const Setup& setup, const Eigen::Vector3f& p,
-                    const Eigen::Vector3f& q, int s, double sigma_px) {
-  if (s < 0 || !(sigma_px > 0)) return std::numeric_limits<float>::quiet_NaN();
-  return static_cast<float>(ClampPhongExponent(PhongExponentOfWidth(
-      setup.screens[s], q.cast<double>(), p.cast<double>(), sigma_px)));
+// The confidence (the modulation, in [0, 1]) and gloss (Phong exponent: the
+// lobe fit's where it has one, else from the lobe's width on the screen;
+// PhongExponentOfWidth in float) of each pixel with a specular normal.
+void ConfidenceAndGloss(const SurfacePoints& points,
+                        const Plane<float>& exponent, Recovery* out) {
+  Recovery& r = *out;
+  const int w = r.setup.camera.width, h = r.setup.camera.height;
+  std::vector<float> pitch;  // mm per pixel, per screen + 1 (0: none)
+  pitch.push_back(std::numeric_limits<float>::quiet_NaN());
+  for (const Screen& screen : r.setup.screens)
+    pitch.push_back(static_cast<float>(screen.pixel_pitch_mm.mean()));
+  const float nmin = static_cast<float>(kMinPhongExponent),
+              nmax = static_cast<float>(kMaxPhongExponent);
+  r.confidence = Plane<float>(w, h);
+  r.gloss = Plane<float>(w, h);
+  ParallelFor(0, h, [&](long y0, long y1) {
+    std::vector<float> px(w), py(w), pz(w);
+    for (long yl = y0; yl < y1; ++yl) {
+      const int y = static_cast<int>(yl);
+      points.Row(y, px.data(), py.data(), pz.data());
+      const Eigen::Vector3f* normal = r.normals.Row(y);
+      const Eigen::Vector3f* q = r.screen_points.point.Row(y);
+      const uint8_t* screen = r.screen_points.screen.Row(y);
+      const uint8_t* diffuse = r.diffuse.empty() ? nullptr : r.diffuse.Row(y);
+      const float* fitted = exponent.empty() ? nullptr : exponent.Row(y);
+      const float* blur = r.positions.blur.Row(y);
+      const float* modulation = r.positions.modulation.Row(y);
+      float* confidence = r.confidence.Row(y);
+      float* gloss = r.gloss.Row(y);
+      for (int x = 0; x < w; ++x) {
+        const bool specular = HasNormal(normal[x]) && !(diffuse && diffuse[x]);
+        confidence[x] = specular ? std::clamp(modulation[x], 0.f, 1.f) : 0.f;
+        const float dx = q[x].x() - px[x], dy = q[x].y() - py[x],
+                    dz = q[x].z() - pz[x];
+        const float sigma_mm = blur[x] * pitch[screen[x]];
+        const float n = (dx * dx + dy * dy + dz * dz) / (sigma_mm * sigma_mm);
+        float g = blur[x] > 0 ? std::clamp(n, nmin, nmax)
+                              : std::numeric_limits<float>::quiet_NaN();
+        if (fitted && std::isfinite(fitted[x])) g = fitted[x];
+        gloss[x] = specular ? g : std::numeric_limits<float>::quiet_NaN();
+      }
+    }
+  });
 }
 
 // Shifts each 4-connected region of heights so that its lowest 2 % lie on
@@ -159,23 +195,7 @@ void RecoverPhaseShift(const std::vector<PlaneView<const uint16_t>>& images,
                     &r.normals, &r.diffuse);
   if (options.filter)
     r.normals = BilateralFilterNormals(r.normals, options.bilateral);
-  const int w = r.setup.camera.width, h = r.setup.camera.height;
-  r.confidence = Plane<float>(w, h, 0.f);
-  r.gloss = Plane<float>(w, h, std::numeric_limits<float>::quiet_NaN());
-  ParallelFor(0, h, [&](long y0, long y1) {
-    for (int y = static_cast<int>(y0); y < y1; ++y)
-      for (int x = 0; x < w; ++x) {
-        if (!HasNormal(r.normals(x, y))) continue;
-        if (!r.diffuse.empty() && r.diffuse(x, y)) continue;
-        r.confidence(x, y) = std::clamp(r.positions.modulation(x, y), 0.f, 1.f);
-        r.gloss(x, y) = !exponent.empty() && std::isfinite(exponent(x, y))
-                            ? exponent(x, y)
-                            : GlossFromBlur(r.setup, points(x, y),
-                                            r.screen_points.point(x, y),
-                                            r.screen_points.screen(x, y) - 1,
-                                            r.positions.blur(x, y));
-      }
-  });
+  ConfidenceAndGloss(points, exponent, &r);
 }
 
 // Spill rejection against the white frame's level (white - black) for the

@@ -187,17 +187,56 @@ ScreenPointMap::ScreenPointMap(int width, int height)
 
 ScreenPointMap ScreenPointsFromPositions(const Setup& setup,
                                          const PhaseMap& map) {
-  ScreenPointMap out(map.x.width(), map.x.height());
-  ParallelFor(0, map.x.height(), [&](long y0, long y1) {
+  const int w = map.x.width(), h = map.x.height();
+  // A flat screen's point is affine in the position: its origin and the
+  // steps of one pixel along x and y, in the camera frame (float: 1e-4 mm
+  // at desk distances).
+  struct Span {
+    float lo, width;
+    Eigen::Vector3f origin, ex, ey;
+    bool shaped;
+  };
+  std::vector<Span> spans;
+  int at = 0;
+  for (const Screen& screen : setup.screens) {
+    const Eigen::Matrix3d rotation = screen.camera_from_screen.linear();
+    spans.push_back(
+        {float(at), float(screen.width_px),
+         screen.camera_from_screen.translation().cast<float>(),
+         (rotation.col(0) * screen.pixel_pitch_mm.x()).cast<float>(),
+         (rotation.col(1) * screen.pixel_pitch_mm.y()).cast<float>(),
+         screen.HasShape()});
+    at += screen.width_px;
+  }
+  MESO_CHECK(spans.size() < 255);
+  ScreenPointMap out;
+  out.point = Plane<Eigen::Vector3f>(w, h);
+  out.screen = Plane<uint8_t>(w, h);
+  ParallelFor(0, h, [&](long y0, long y1) {
     for (long yl = y0; yl < y1; ++yl) {
       const int y = static_cast<int>(yl);
-      for (int x = 0; x < map.x.width(); ++x) {
-        if (!std::isfinite(map.x(x, y))) continue;
-        Eigen::Vector3d q;
-        const int s = DesktopPointInCamera(setup, map.x(x, y), map.y(x, y), &q);
-        if (s < 0) continue;
-        out.point(x, y) = q.cast<float>();
-        out.screen(x, y) = static_cast<uint8_t>(s + 1);
+      const float* xs = map.x.Row(y);
+      const float* ys = map.y.Row(y);
+      Eigen::Vector3f* point = out.point.Row(y);
+      uint8_t* screen = out.screen.Row(y);
+      for (int x = 0; x < w; ++x) {
+        Eigen::Vector3f q = NoNormal();
+        uint8_t on = 0;
+        if (std::isfinite(ys[x]))
+          for (std::size_t s = 0; s < spans.size(); ++s) {
+            const Span& span = spans[s];
+            const float local = xs[x] - span.lo;
+            if (!(local >= 0 && local < span.width)) continue;
+            q = span.shaped ? Eigen::Vector3f(setup.screens[s]
+                                                  .PointInCamera(local, ys[x])
+                                                  .cast<float>())
+                            : Eigen::Vector3f(span.origin + local * span.ex +
+                                              ys[x] * span.ey);
+            on = static_cast<uint8_t>(s + 1);
+            break;
+          }
+        point[x] = q;
+        screen[x] = on;
       }
     }
   });
@@ -255,11 +294,19 @@ void KeepScreenPointsWithNormals(const NormalMap& normals,
                                  ScreenPointMap* map) {
   MESO_CHECK(normals.width() == map->point.width() &&
              normals.height() == map->point.height());
-  for (std::size_t i = 0; i < normals.size(); ++i)
-    if (!HasNormal(normals.data()[i])) {
-      map->point.data()[i] = NoNormal();
-      map->screen.data()[i] = 0;
+  ParallelFor(0, normals.height(), [&](long y0, long y1) {
+    for (long yl = y0; yl < y1; ++yl) {
+      const int y = static_cast<int>(yl);
+      const Eigen::Vector3f* n = normals.Row(y);
+      Eigen::Vector3f* point = map->point.Row(y);
+      uint8_t* screen = map->screen.Row(y);
+      for (int x = 0; x < normals.width(); ++x)
+        if (!HasNormal(n[x])) {
+          point[x] = NoNormal();
+          screen[x] = 0;
+        }
     }
+  });
 }
 
 ScreenPointMap ScreenPointsFromLights(const LightGrid& grid,
