@@ -172,8 +172,8 @@ void RecoverPhaseShift(const std::vector<PlaneView<const uint16_t>>& images,
                                   &r.positions, &r.lcd_falloff);
   // Each decoded position's screen point, once; the normals, gloss and the
   // written points all use it.
-  r.screen_points = ScreenPointsFromPositions(r.setup, r.positions);
-  r.normals = NormalsFromScreenPoints(r.setup, points, r.screen_points);
+  r.screen_points =
+      ScreenPointsFromPositions(r.setup, r.positions, &points, &r.normals);
   if (SearchesCandidates(r.model, r.setup)) {
     RejectIsolatedNormals(options.neighbours, &r.normals);
     for (std::size_t i = 0; i < r.normals.size(); ++i)

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <vector>
 
 #include "mesoscan/util/check.h"
@@ -185,9 +186,58 @@ long RejectIsolatedNormals(const NeighbourOptions& options,
 ScreenPointMap::ScreenPointMap(int width, int height)
     : point(width, height, NoNormal()), screen(width, height, 0) {}
 
+namespace {
+
+// A row's structure-of-arrays scratch for NormalsOfScreenPointRow.
+struct NormalRowBuffers {
+  std::vector<float> px, py, pz, lx, ly, lz, nx, ny, nz;
+  explicit NormalRowBuffers(int w)
+      : px(w), py(w), pz(w), lx(w), ly(w), lz(w), nx(w), ny(w), nz(w) {}
+};
+
+// Row y's normals from its screen points `q` (on screen `screen`, 0: none)
+// into `out`; `z` (null: on the plane) the heights, `c` the base plane's
+// P0 . n. A point t r with (t r - P0) . n = z is the plane point scaled by
+// (z + c) / c.
+void NormalsOfScreenPointRow(const SurfacePoints& points, int y,
+                             const Eigen::Vector3f* q, const uint8_t* screen,
+                             const float* z, float c, NormalRowBuffers* b,
+                             Eigen::Vector3f* out) {
+  const int w = points.width();
+  for (int x = 0; x < w; ++x) {
+    b->lx[x] = q[x].x();
+    b->ly[x] = q[x].y();
+    b->lz[x] = q[x].z();
+  }
+  points.Row(y, b->px.data(), b->py.data(), b->pz.data());
+  if (z)
+    for (int x = 0; x < w; ++x) {
+      const float k = std::isfinite(z[x]) ? (z[x] + c) / c : 1.f;
+      b->px[x] *= k;
+      b->py[x] *= k;
+      b->pz[x] *= k;
+    }
+  NormalsOfRow(b->lx.data(), b->ly.data(), b->lz.data(), b->px.data(),
+               b->py.data(), b->pz.data(), w, b->nx.data(), b->ny.data(),
+               b->nz.data());
+  for (int x = 0; x < w; ++x)
+    out[x] = screen[x] && std::isfinite(b->px[x])
+                 ? Eigen::Vector3f(b->nx[x], b->ny[x], b->nz[x])
+                 : NoNormal();
+}
+
+}  // namespace
+
 ScreenPointMap ScreenPointsFromPositions(const Setup& setup,
-                                         const PhaseMap& map) {
+                                         const PhaseMap& map,
+                                         const SurfacePoints* points,
+                                         NormalMap* normals) {
   const int w = map.x.width(), h = map.x.height();
+  MESO_CHECK(!normals ||
+             (points && points->width() == w && points->height() == h));
+  if (normals) *normals = NormalMap(w, h);
+  const float c =
+      static_cast<float>(setup.sample.point.dot(setup.sample.normal));
   // A flat screen's point is affine in the position: its origin and the
   // steps of one pixel along x and y, in the camera frame (float: 1e-4 mm
   // at desk distances).
@@ -213,6 +263,8 @@ ScreenPointMap ScreenPointsFromPositions(const Setup& setup,
   out.point = Plane<Eigen::Vector3f>(w, h);
   out.screen = Plane<uint8_t>(w, h);
   ParallelFor(0, h, [&](long y0, long y1) {
+    std::optional<NormalRowBuffers> buffers;
+    if (normals) buffers.emplace(w);
     for (long yl = y0; yl < y1; ++yl) {
       const int y = static_cast<int>(yl);
       const float* xs = map.x.Row(y);
@@ -238,6 +290,9 @@ ScreenPointMap ScreenPointsFromPositions(const Setup& setup,
         point[x] = q;
         screen[x] = on;
       }
+      if (normals)
+        NormalsOfScreenPointRow(*points, y, point, screen, nullptr, c,
+                                &*buffers, normals->Row(y));
     }
   });
   return out;
@@ -251,40 +306,16 @@ NormalMap NormalsFromScreenPoints(const Setup& setup,
   MESO_CHECK(screen_points.point.width() == w &&
              screen_points.point.height() == h);
   MESO_CHECK(!height || (height->width() == w && height->height() == h));
-  // A point t r with (t r - P0) . n = z: the plane point scaled by
-  // (z + P0 . n) / (P0 . n).
   const float c =
       static_cast<float>(setup.sample.point.dot(setup.sample.normal));
   NormalMap normals(w, h);
   ParallelFor(0, h, [&](long y0, long y1) {
-    std::vector<float> px(w), py(w), pz(w), lx(w), ly(w), lz(w), nx(w), ny(w),
-        nz(w);
+    NormalRowBuffers buffers(w);
     for (long yl = y0; yl < y1; ++yl) {
       const int y = static_cast<int>(yl);
-      const Eigen::Vector3f* q = screen_points.point.Row(y);
-      for (int x = 0; x < w; ++x) {
-        lx[x] = q[x].x();
-        ly[x] = q[x].y();
-        lz[x] = q[x].z();
-      }
-      points.Row(y, px.data(), py.data(), pz.data());
-      if (height) {
-        const float* z = height->Row(y);
-        for (int x = 0; x < w; ++x) {
-          const float k = std::isfinite(z[x]) ? (z[x] + c) / c : 1.f;
-          px[x] *= k;
-          py[x] *= k;
-          pz[x] *= k;
-        }
-      }
-      NormalsOfRow(lx.data(), ly.data(), lz.data(), px.data(), py.data(),
-                   pz.data(), w, nx.data(), ny.data(), nz.data());
-      Eigen::Vector3f* out = normals.Row(y);
-      const uint8_t* screen = screen_points.screen.Row(y);
-      for (int x = 0; x < w; ++x)
-        out[x] = screen[x] && std::isfinite(px[x])
-                     ? Eigen::Vector3f(nx[x], ny[x], nz[x])
-                     : NoNormal();
+      NormalsOfScreenPointRow(
+          points, y, screen_points.point.Row(y), screen_points.screen.Row(y),
+          height ? height->Row(y) : nullptr, c, &buffers, normals.Row(y));
     }
   });
   return normals;

@@ -70,9 +70,13 @@ struct ScreenPointMap {
   ScreenPointMap() = default;
   ScreenPointMap(int width, int height);
 };
-// From decoded desktop positions (PHASESHIFT): every position's point.
+// From decoded desktop positions (PHASESHIFT): every position's point. With
+// `normals`, also each pixel's normal on the base plane in the same pass
+// (what NormalsFromScreenPoints gives without heights).
 ScreenPointMap ScreenPointsFromPositions(const Setup& setup,
-                                         const PhaseMap& map);
+                                         const PhaseMap& map,
+                                         const SurfacePoints* points = nullptr,
+                                         NormalMap* normals = nullptr);
 // Normals from the screen points pixels see (PHASESHIFT): L points to that
 // point. NaN where `screen_points` has none. With `height` (mm above the
 // base plane, toward the camera; NaN: on the plane) each pixel's surface

@@ -184,6 +184,16 @@ TEST(ScreenPointNormalsTest, PositionsGivePointsAndNormalsReflectingOntoThem) {
       }
   }
   NormalMap normals = NormalsFromScreenPoints(setup, points, screen_points);
+  // The one-pass form gives the same points and normals.
+  NormalMap one_pass;
+  const ScreenPointMap same =
+      ScreenPointsFromPositions(setup, map, &points, &one_pass);
+  for (std::size_t i = 0; i < normals.size(); ++i) {
+    ASSERT_EQ(same.screen.data()[i], screen_points.screen.data()[i]);
+    ASSERT_EQ(HasNormal(one_pass.data()[i]), HasNormal(normals.data()[i]));
+    if (HasNormal(normals.data()[i]))
+      EXPECT_EQ(one_pass.data()[i], normals.data()[i]);
+  }
   normals(7, 7) = NoNormal();
   KeepScreenPointsWithNormals(normals, &screen_points);
   EXPECT_EQ(screen_points.screen(7, 7), 0);
