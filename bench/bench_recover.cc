@@ -2,18 +2,22 @@
 // merely decoding those files with the same threads (the floor): 13 files of
 // a Gray model, and 34 of a SOFAST-like phase capture (4 + 4 periods in
 // cycles x 4 steps, values 50..255 not pre-compensated, linearised by the
-// setup's display response).
+// setup's display response), and the same phase capture of a dielectric
+// (with and without its diffuse removal).
 #include <benchmark/benchmark.h>
 
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <random>
 
 #include "bench/bench_common.h"
 #include "mesoscan/geometry/default_setups.h"
 #include "mesoscan/illumination/model_io.h"
+#include "mesoscan/illumination/patterns.h"
 #include "mesoscan/illumination/phase_shift.h"
+#include "mesoscan/illumination/screen_light.h"
 #include "mesoscan/io/capture_manifest.h"
 #include "mesoscan/io/image_io.h"
 #include "mesoscan/recovery/capture_recovery.h"
@@ -54,65 +58,95 @@ const fs::path& CaptureDir() {
   return dir;
 }
 
-// A perfect mirror seen by every pixel at a random screen position, gain
-// and black level, through a display of gamma 2.2 that the setup's response
-// table describes.
-const fs::path& PhaseCaptureDir() {
-  static const fs::path dir = [] {
-    const fs::path d =
-        fs::temp_directory_path() / "mesoscan_bench_recover_phase";
-    Setup setup = ThesisCameraSetup();
-    for (int v = 0; v <= 255; v += 15) {
-      setup.response.values.push_back(v);
-      setup.response.light.push_back(0.002 + std::pow(v / 255.0, 2.2));
-    }
-    Model model = CreatePhaseShiftModel({4096}, 4, 1.0, "sofast_like");
-    model.phase.periods = {0.9, 3.9, 15.9, 63.9};
-    model.phase.cycles = true;
-    model.phase.value_min = 50;
-    model.Check();
-    CaptureManifest m = PatternManifest(d, model);
-    m.black = d / "black.png";
-    m.white = d / "white.png";
-    if (fs::exists(d / "manifest.json")) return d;  // made by an earlier run
-    fs::create_directories(d);
-    WriteSetup(m.setup, setup);
-    WriteModel(m.model, model);
-    const PhaseAxisOnDesktop axes[2] = {PhaseAxisOf(model, setup, 0),
-                                        PhaseAxisOf(model, setup, 1)};
-    const int n = model.num_patterns();
-    std::vector<Plane<uint16_t>> images;
-    for (int j = 0; j < n + 2; ++j) images.emplace_back(kWidth, kHeight);
-    ParallelFor(0, kHeight, [&](long y0, long y1) {
-      std::mt19937 rng(static_cast<unsigned>(y0));
-      std::uniform_real_distribution<double> ux(0, axes[0].extent),
-          uy(0, axes[1].extent), gain(20000, 60000), black(500, 3000);
-      for (long yl = y0; yl < y1; ++yl) {
-        const int y = static_cast<int>(yl);
-        for (int x = 0; x < kWidth; ++x) {
-          const double u[2] = {ux(rng), uy(rng)}, g = gain(rng), b = black(rng);
-          for (int j = 0; j < n; ++j) {
-            const int a = PhasePatternOf(model, j).axis;
-            const double w = PhaseWeight(axes[a], model, j, u[a]);
-            const double v =
-                model.phase.value_min +
-                (model.phase.value_max - model.phase.value_min) * w;
-            images[j](x, y) = static_cast<uint16_t>(
-                std::lround(b + g * setup.response.ShareOfValue(v)));
-          }
-          images[n](x, y) = static_cast<uint16_t>(std::lround(b));
-          images[n + 1](x, y) = static_cast<uint16_t>(std::lround(b + g));
+// Every pixel sees a random screen position through a display of gamma 2.2
+// that the setup's response table describes, with a random gain and black
+// level. A mirror's pixels show that position's light; a dielectric's
+// (`dielectric`) a quarter of it plus three quarters of white in diffuse
+// light: the lit screens' reflection by a Lambertian base plane, as the
+// diffuse removal predicts it (illumination/screen_light.h), which the
+// removal then takes out again.
+fs::path MakePhaseCapture(const std::string& name, bool dielectric) {
+  const fs::path d = fs::temp_directory_path() / name;
+  Setup setup = ThesisCameraSetup();
+  for (int v = 0; v <= 255; v += 15) {
+    setup.response.values.push_back(v);
+    setup.response.light.push_back(0.002 + std::pow(v / 255.0, 2.2));
+  }
+  Model model = CreatePhaseShiftModel({4096}, 4, 1.0, "sofast_like");
+  model.phase.periods = {0.9, 3.9, 15.9, 63.9};
+  model.phase.cycles = true;
+  model.phase.value_min = 50;
+  model.Check();
+  CaptureManifest m = PatternManifest(d, model);
+  m.black = d / "black.png";
+  m.white = d / "white.png";
+  if (fs::exists(d / "manifest.json")) return d;  // made by an earlier run
+  fs::create_directories(d);
+  WriteSetup(m.setup, setup);
+  WriteModel(m.model, model);
+  const PhaseAxisOnDesktop axes[2] = {PhaseAxisOf(model, setup, 0),
+                                      PhaseAxisOf(model, setup, 1)};
+  const int n = model.num_patterns();
+  std::optional<DiffuseBasis> basis;
+  if (dielectric) {
+    std::vector<std::array<int, 5>> extents;
+    const Emitters cells = ScreenCells(setup, 32, &extents);
+    std::array<float, 256> emitted;
+    for (int v = 0; v < 256; ++v)
+      emitted[v] = static_cast<float>(setup.response.ShareOfValue(v));
+    basis.emplace(setup, cells,
+                  PatternCellEmission(model, setup, extents, emitted), n + 1,
+                  kWidth / 64, 0.0);
+  }
+  const Eigen::Vector3f normal = setup.sample.normal.cast<float>();
+  const double specular = dielectric ? 0.25 : 1.0;
+  std::vector<Plane<uint16_t>> images;
+  for (int j = 0; j < n + 2; ++j) images.emplace_back(kWidth, kHeight);
+  ParallelFor(0, kHeight, [&](long y0, long y1) {
+    std::mt19937 rng(static_cast<unsigned>(y0));
+    std::uniform_real_distribution<double> ux(0, axes[0].extent),
+        uy(0, axes[1].extent), gain(20000, 60000), black(500, 3000);
+    for (long yl = y0; yl < y1; ++yl) {
+      const int y = static_cast<int>(yl);
+      for (int x = 0; x < kWidth; ++x) {
+        const double u[2] = {ux(rng), uy(rng)}, g = gain(rng), b = black(rng);
+        const float white_diffuse =
+            basis ? std::max(1e-6f, normal.dot(basis->At(x, y, n))) : 1.f;
+        for (int j = 0; j < n; ++j) {
+          const int a = PhasePatternOf(model, j).axis;
+          const double w = PhaseWeight(axes[a], model, j, u[a]);
+          const double v = model.phase.value_min +
+                           (model.phase.value_max - model.phase.value_min) * w;
+          double light = specular * setup.response.ShareOfValue(v);
+          if (basis)
+            light += (1 - specular) *
+                     std::max(0.f, normal.dot(basis->At(x, y, j))) /
+                     white_diffuse;
+          images[j](x, y) = static_cast<uint16_t>(std::lround(b + g * light));
         }
+        images[n](x, y) = static_cast<uint16_t>(std::lround(b));
+        images[n + 1](x, y) = static_cast<uint16_t>(std::lround(b + g));
       }
-    });
-    ParallelFor(0, n + 2, [&](long b, long e) {
-      for (long j = b; j < e; ++j)
-        WriteGray16(j < n ? m.images[j] : (j == n ? m.black : m.white),
-                    images[j]);
-    });
-    WriteCaptureManifest(d, m);
-    return d;
-  }();
+    }
+  });
+  ParallelFor(0, n + 2, [&](long b, long e) {
+    for (long j = b; j < e; ++j)
+      WriteGray16(j < n ? m.images[j] : (j == n ? m.black : m.white),
+                  images[j]);
+  });
+  WriteCaptureManifest(d, m);
+  return d;
+}
+
+const fs::path& PhaseCaptureDir() {
+  static const fs::path dir =
+      MakePhaseCapture("mesoscan_bench_recover_phase", false);
+  return dir;
+}
+
+const fs::path& DielectricPhaseCaptureDir() {
+  static const fs::path dir =
+      MakePhaseCapture("mesoscan_bench_recover_dielectric", true);
   return dir;
 }
 
@@ -133,8 +167,8 @@ void BM_DecodePhasePngFiles(benchmark::State& state) {
   for (auto _ : state) DecodeFiles(m);
 }
 
-void RecoverPhase(benchmark::State& state, const RecoverOptions& options) {
-  const fs::path dir = PhaseCaptureDir();
+void RecoverPhase(benchmark::State& state, const RecoverOptions& options,
+                  const fs::path& dir = PhaseCaptureDir()) {
   long with_normal = 0;
   for (auto _ : state) {
     Recovery r = RecoverCapture(dir, options);
@@ -156,6 +190,24 @@ void BM_RecoverPhaseCaptureWithoutDiffuseRemoval(benchmark::State& state) {
   RecoverOptions options;
   options.diffuse_removal.enabled = false;
   RecoverPhase(state, options);
+}
+
+// A dielectric's capture of the same size: its files, and its recovery with
+// and without the removal of its diffuse light.
+void BM_DecodeDielectricPngFiles(benchmark::State& state) {
+  const CaptureManifest m = ReadCaptureManifest(DielectricPhaseCaptureDir());
+  for (auto _ : state) DecodeFiles(m);
+}
+
+void BM_RecoverDielectricPhaseCapture(benchmark::State& state) {
+  RecoverPhase(state, RecoverOptions(), DielectricPhaseCaptureDir());
+}
+
+void BM_RecoverDielectricPhaseCaptureWithoutDiffuseRemoval(
+    benchmark::State& state) {
+  RecoverOptions options;
+  options.diffuse_removal.enabled = false;
+  RecoverPhase(state, options, DielectricPhaseCaptureDir());
 }
 
 void BM_DecodePngFiles(benchmark::State& state) {
@@ -190,6 +242,21 @@ BENCHMARK(BM_RecoverPhaseCapture)
 BENCHMARK(BM_RecoverPhaseCaptureWithoutDiffuseRemoval)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
+    ->MinTime(5);
+BENCHMARK(BM_DecodeDielectricPngFiles)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MinTime(5);
+// One recovery first (fresh pages) that the mean leaves out.
+BENCHMARK(BM_RecoverDielectricPhaseCapture)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MinWarmUpTime(1)
+    ->MinTime(5);
+BENCHMARK(BM_RecoverDielectricPhaseCaptureWithoutDiffuseRemoval)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MinWarmUpTime(1)
     ->MinTime(5);
 
 }  // namespace

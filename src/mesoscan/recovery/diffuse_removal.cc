@@ -85,11 +85,17 @@ class Shares {
   std::vector<float> grid_;
 };
 
+// A camera value: v rounded (halves up) and clamped to 0 .. 65535.
+inline uint16_t ToCameraValue(double v) {
+  return static_cast<uint16_t>(std::clamp(v, 0.0, 65535.0) + 0.5);
+}
+
 // Contrast of a group's values v: a pair's |a - c|; a period's N-step
 // amplitude as a full swing, 4 |sum v_k e^(i d_k)| / N (`cos_d`, `sin_d`:
 // e^(i d_k) of the N steps).
-double Contrast(const std::vector<int>& group, const std::vector<double>& cos_d,
-                const std::vector<double>& sin_d, const float* v) {
+inline double Contrast(const std::vector<int>& group,
+                       const std::vector<double>& cos_d,
+                       const std::vector<double>& sin_d, const float* v) {
   if (group.size() == 2) return std::abs(v[group[0]] - v[group[1]]);
   const int n = static_cast<int>(group.size());
   double c = 0, s = 0;
@@ -97,7 +103,7 @@ double Contrast(const std::vector<int>& group, const std::vector<double>& cos_d,
     c += v[group[k]] * cos_d[k];
     s += v[group[k]] * sin_d[k];
   }
-  return 4 * std::hypot(c, s) / n;
+  return 4 * std::sqrt(c * c + s * s) / n;
 }
 
 // The diffuse level D (camera units) that a coarse group's values v imply:
@@ -135,20 +141,35 @@ double CoarseDiffuse(const std::vector<int>& group,
     gc += g[group[k]] / ref * cos_d[k];
     gs += g[group[k]] / ref * sin_d[k];
   }
-  // h(D) = 4 |z - D g| / n - full_contrast (level - D) is convex and
-  // grows from h(0) to h(level): bisect for its root.
-  auto h = [&](double d) {
-    return 4 * std::hypot(zc - d * gc, zs - d * gs) / n -
-           full_contrast * (level - d);
-  };
-  if (h(0) >= 0) return 0;
-  if (h(level) < 0) return -1;
-  double lo = 0, hi = level;
-  for (int i = 0; i < 30; ++i) {
-    const double mid = 0.5 * (lo + hi);
-    (h(mid) < 0 ? lo : hi) = mid;
+  // h(D) = 4 |z - D g| / n - full_contrast (level - D) is convex, h(level)
+  // >= 0: with h(0) < 0 it has one root in (0, level], where |z - D g|^2 =
+  // a^2 (level - D)^2 (a = full_contrast n / 4), a quadratic
+  // A D^2 - 2 B D + C = 0.
+  const double a2 = (full_contrast * n / 4) * (full_contrast * n / 4);
+  const double zz = zc * zc + zs * zs, gg = gc * gc + gs * gs,
+               zg = zc * gc + zs * gs;
+  if (zz >= a2 * level * level) return 0;  // h(0) >= 0
+  const double qa = gg - a2, qb = zg - a2 * level, qc = zz - a2 * level * level;
+  double roots[2];
+  int count = 0;
+  if (std::abs(qa) <= 1e-12 * (gg + a2)) {
+    if (qb != 0) roots[count++] = qc / (2 * qb);
+  } else {
+    const double disc = std::max(0.0, qb * qb - qa * qc);
+    // The stable pair: q / A and C / q.
+    const double q = qb + std::copysign(std::sqrt(disc), qb);
+    roots[count++] = q / qa;
+    if (q != 0) roots[count++] = qc / q;
   }
-  return 0.5 * (lo + hi);
+  // The root on the interval (the other one, where |z - D g| = -a (level -
+  // D), lies beyond level); to rounding, the interval's ends count.
+  const double tolerance = 1e-9 * level;
+  double root = -1;
+  for (int i = 0; i < count; ++i)
+    if (roots[i] >= -tolerance && roots[i] <= level + tolerance &&
+        (root < 0 || roots[i] < root))
+      root = std::clamp(roots[i], 0.0, level);
+  return root;
 }
 
 }  // namespace
@@ -382,17 +403,13 @@ DiffuseRemovalReport RemoveDiffuse(const Model& model, const Setup& setup,
             continue;
           }
           for (int j = 0; j < m; ++j)
-            photos[j](x, y) = static_cast<uint16_t>(std::clamp(
-                std::lround(v[j] - std::max(0.0, gv.dot(basis_at[j]))), 0L,
-                65535L));
+            photos[j](x, y) =
+                ToCameraValue(v[j] - std::max(0.0, gv.dot(basis_at[j])));
           continue;
         }
         for (int j = 0; j < m; ++j)
-          photos[j](x, y) = static_cast<uint16_t>(
-              std::clamp(std::lround(v[j] - scale * g[j]), 0L, 65535L));
-        if (on < 0)
-          (*white)(x, y) = static_cast<uint16_t>(
-              std::clamp(std::lround((*white)(x, y) - diffuse), 0L, 65535L));
+          photos[j](x, y) = ToCameraValue(v[j] - scale * g[j]);
+        if (on < 0) (*white)(x, y) = ToCameraValue((*white)(x, y) - diffuse);
       }
     }
   });
