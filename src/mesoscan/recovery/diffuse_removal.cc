@@ -263,9 +263,9 @@ DiffuseRemovalReport RemoveDiffuse(const Model& model, const Setup& setup,
   // A pixel's level (white minus black), its diffuse level from the quiet
   // groups (the white level minus their largest contrast; the whole level
   // without quiet groups) and from the screen-wide ones (-1: none tells); false
-  // for a pixel without a level or a prediction. `g` and `v` are scratch:
-  // the shares and the values on return.
-  auto estimate = [&](int x, int y, float* g, float* v, double* level,
+  // for a pixel without a level or a prediction. `v`: the pixel's m values;
+  // `g` gets its shares.
+  auto estimate = [&](int x, int y, float* g, const float* v, double* level,
                       double* quiet_diffuse, double* coarse_diffuse) {
     const double hi = on >= 0 ? photos[on](x, y) : (*white)(x, y);
     const double lo =
@@ -275,7 +275,6 @@ DiffuseRemovalReport RemoveDiffuse(const Model& model, const Setup& setup,
     shares->At(x, y, g);
     const float ref = on >= 0 ? g[on] : g[m];
     if (!(ref > 0)) return false;
-    for (int j = 0; j < m; ++j) v[j] = photos[j](x, y);
     double specular = -1, coarse = -1;
     for (const Group& group : groups) {
       if (Contrast(group.patterns, cos_d, sin_d, g) <= options.quiet * ref) {
@@ -304,6 +303,7 @@ DiffuseRemovalReport RemoveDiffuse(const Model& model, const Setup& setup,
     for (int y = lattice / 2; y < h; y += lattice)
       for (int x = lattice / 2; x < w; x += lattice) {
         if (!mask.empty() && !mask(x, y)) continue;
+        for (int j = 0; j < m; ++j) v[j] = photos[j](x, y);
         double level, quiet_diffuse, coarse_diffuse;
         if (!estimate(x, y, g.data(), v.data(), &level, &quiet_diffuse,
                       &coarse_diffuse))
@@ -335,23 +335,36 @@ DiffuseRemovalReport RemoveDiffuse(const Model& model, const Setup& setup,
   const Eigen::Vector3d normal_d = normal.cast<double>();
   // A refused pixel gets no level: its all-on pattern (or white) as dark as
   // its all-off one (or black).
-  auto refuse = [&](int x, int y) {
+  // `out`: the pixel's m values as they will be written.
+  auto refuse = [&](int x, int y, uint16_t* out) {
     if (on >= 0)
-      photos[on](x, y) = photos[off](x, y);
+      out[on] = out[off];
     else
       (*white)(x, y) = black.empty() ? 0 : black(x, y);
   };
   std::vector<long> lit(h, 0), refused(h, 0);
   ParallelFor(0, h, [&](long y0, long y1) {
-    std::vector<float> g(m + 1), v(m);
+    std::vector<float> g(m + 1);
     std::vector<Eigen::Vector3d> basis_at(m + 1);
+    // A row of every photo, pixel-major (x * m + j), as read and as it will
+    // be written: each photo's row is then read and written in one sweep.
+    std::vector<float> values(static_cast<std::size_t>(w) * m);
+    std::vector<uint16_t> written(values.size());
     for (long yl = y0; yl < y1; ++yl) {
       const int y = static_cast<int>(yl);
+      for (int j = 0; j < m; ++j) {
+        const uint16_t* row = photos[j].Row(y);
+        for (int x = 0; x < w; ++x) {
+          values[static_cast<std::size_t>(x) * m + j] = row[x];
+          written[static_cast<std::size_t>(x) * m + j] = row[x];
+        }
+      }
       for (int x = 0; x < w; ++x) {
         if (!mask.empty() && !mask(x, y)) continue;
+        const float* v = &values[static_cast<std::size_t>(x) * m];
+        uint16_t* out = &written[static_cast<std::size_t>(x) * m];
         double level, diffuse, coarse_diffuse;
-        if (!estimate(x, y, g.data(), v.data(), &level, &diffuse,
-                      &coarse_diffuse))
+        if (!estimate(x, y, g.data(), v, &level, &diffuse, &coarse_diffuse))
           continue;
         ++lit[y];
         // Refused unless both estimates leave a highlight above the
@@ -360,7 +373,7 @@ DiffuseRemovalReport RemoveDiffuse(const Model& model, const Setup& setup,
         const double most = std::max(diffuse, coarse_diffuse);
         if (level - most < options.accuracy * most) {
           ++refused[y];
-          refuse(x, y);
+          refuse(x, y, out);
           continue;
         }
         if (!(diffuse > 0)) continue;
@@ -399,17 +412,20 @@ DiffuseRemovalReport RemoveDiffuse(const Model& model, const Setup& setup,
           const double fitted = gv.dot(d_on);
           if (!(fitted > 0 && fitted < level)) {
             ++refused[y];
-            refuse(x, y);
+            refuse(x, y, out);
             continue;
           }
           for (int j = 0; j < m; ++j)
-            photos[j](x, y) =
-                ToCameraValue(v[j] - std::max(0.0, gv.dot(basis_at[j])));
+            out[j] = ToCameraValue(v[j] - std::max(0.0, gv.dot(basis_at[j])));
           continue;
         }
-        for (int j = 0; j < m; ++j)
-          photos[j](x, y) = ToCameraValue(v[j] - scale * g[j]);
+        for (int j = 0; j < m; ++j) out[j] = ToCameraValue(v[j] - scale * g[j]);
         if (on < 0) (*white)(x, y) = ToCameraValue((*white)(x, y) - diffuse);
+      }
+      for (int j = 0; j < m; ++j) {
+        uint16_t* row = photos[j].Row(y);
+        for (int x = 0; x < w; ++x)
+          row[x] = written[static_cast<std::size_t>(x) * m + j];
       }
     }
   });
