@@ -113,6 +113,46 @@ TEST(PhaseShiftDecodeTest, HierarchicalPeriodsGiveSubPixelPositions) {
   EXPECT_LT(worst, 0.2);
 }
 
+// Pixels outside the mask (whole rows, and single pixels within rows) get
+// no position, no white level and are not counted as lit; the others decode
+// exactly as without a mask.
+TEST(PhaseShiftDecodeTest, TheMaskLeavesItsPixelsUndecoded) {
+  const mesoscan::Setup setup = SmallDesktop();
+  const Model m = CreatePhaseShiftModel({2048, 256, 32}, 4);
+  const int w = 40, h = 30;
+  const Scene s = MakeScene(m, setup, w, h, 0.0, 0.002, 11);
+  Plane<uint8_t> mask(w, h, 255);
+  std::mt19937 rng(3);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      if (y < 4 || y == 17 || rng() % 5 == 0) mask(x, y) = 0;
+  const PhaseMap all = DecodeScene(m, setup, s);
+  const PhaseMap masked =
+      DecodePhaseShift(m, setup, ViewsOf(s.images), s.black.View(),
+                       s.white.View(), PhaseDecodeOptions(), mask.View());
+  long inside = 0, decoded = 0;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      if (!mask(x, y)) {
+        EXPECT_FALSE(std::isfinite(masked.x(x, y))) << x << "," << y;
+        EXPECT_FALSE(std::isfinite(masked.blur(x, y)));
+        EXPECT_EQ(masked.modulation(x, y), 0.f);
+        EXPECT_EQ(masked.white(x, y), 0.f);
+        EXPECT_EQ(masked.used(x, y), 0u);
+        continue;
+      }
+      ++inside;
+      EXPECT_EQ(masked.white(x, y), all.white(x, y));
+      if (!std::isfinite(all.x(x, y))) continue;
+      ++decoded;
+      EXPECT_EQ(masked.x(x, y), all.x(x, y));
+      EXPECT_EQ(masked.y(x, y), all.y(x, y));
+      EXPECT_EQ(masked.used(x, y), all.used(x, y));
+    }
+  EXPECT_EQ(masked.lit, inside);  // every pixel here is lit
+  EXPECT_GT(decoded, inside * 9 / 10);
+}
+
 TEST(PhaseShiftDecodeTest, MicroPeriodsAloneAreSearched) {
   // No period covers the 2048 px desktop: the candidate search over the
   // coarsest (61 px) finds the one position every period agrees with.

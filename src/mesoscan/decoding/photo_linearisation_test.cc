@@ -21,8 +21,9 @@ DisplayResponse GammaResponse() {
 TEST(PhotoLinearisationTest, MapsPhotosBackToTheShownValue) {
   // Random pixels (gain, black level) photographing random shown values:
   // each sample maps back to value / 255 within the response table's linear
-  // pieces (15 values apart, 0.3 % of full scale) and the camera's counts
-  // (a gain of 20000 resolves the values above 40 to better than 0.1 %).
+  // pieces (15 values apart, 0.3 % of full scale), the camera's counts (a
+  // gain of 20000 resolves the values above 40 to better than 0.1 %) and
+  // the table's steps (1 / 65536 of the range).
   const DisplayResponse response = GammaResponse();
   const PhotoLinearisation linearisation(response);
   std::mt19937 rng(7);
@@ -45,8 +46,8 @@ TEST(PhotoLinearisationTest, MapsPhotosBackToTheShownValue) {
                              out.data());
   for (int x = 0; x < n; ++x) {
     EXPECT_NEAR(out[x], truth[x] / 255, 3e-3) << x;
-    EXPECT_NEAR(out[x], linearisation.Linearise(row[x], offsets[x], scales[x]),
-                1e-6);
+    // The row (vector) and the single-sample forms agree exactly.
+    EXPECT_EQ(out[x], linearisation.Linearise(row[x], offsets[x], scales[x]));
   }
 }
 
