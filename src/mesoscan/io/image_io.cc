@@ -1,6 +1,8 @@
 #include "mesoscan/io/image_io.h"
 
+#include <cstdio>
 #include <cstring>
+#include <memory>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -88,21 +90,85 @@ Plane<uint16_t> Intensity(const cv::Mat& image) {
                              image.channels(), image.depth() == CV_8U ? 1 : 2);
 }
 
-}  // namespace
-
-Plane<uint16_t> ReadIntensity(const fs::path& path) {
-  return Intensity(ReadUnchanged(path));
+// The size of a 16-bit grey PNG from its header (the IHDR chunk, first after
+// the signature); false for any other file.
+bool Grey16PngSize(const uint8_t* bytes, std::size_t n, int* width,
+                   int* height) {
+  static const uint8_t kSignature[8] = {137, 80, 78, 71, 13, 10, 26, 10};
+  if (n < 33 || std::memcmp(bytes, kSignature, 8) != 0 ||
+      std::memcmp(bytes + 12, "IHDR", 4) != 0)
+    return false;
+  auto be32 = [&](int at) {
+    return uint32_t{bytes[at]} << 24 | uint32_t{bytes[at + 1]} << 16 |
+           uint32_t{bytes[at + 2]} << 8 | uint32_t{bytes[at + 3]};
+  };
+  const uint32_t w = be32(16), h = be32(20);
+  // Implausible sizes are left to the decoder to refuse.
+  if (w == 0 || h == 0 || w > (1u << 16) || h > (1u << 16)) return false;
+  if (bytes[24] != 16 || bytes[25] != 0) return false;  // depth, colour type
+  *width = static_cast<int>(w);
+  *height = static_cast<int>(h);
+  return true;
 }
 
-Plane<uint16_t> DecodeIntensity(const std::vector<uint8_t>& encoded,
-                                const std::string& where) {
+// Intensity of the encoded image in `bytes`. A 16-bit grey PNG (a camera
+// frame as mesoscan writes it) decodes straight into the plane: no decoded
+// copy to allocate, touch and copy again.
+Plane<uint16_t> DecodeIntensityBytes(const uint8_t* bytes, std::size_t n,
+                                     const std::string& where) {
+  Require(n > 0 && n < (std::size_t{1} << 31), where,
+          "cannot decode image (unreadable or truncated)");
+  const cv::Mat buffer(1, static_cast<int>(n), CV_8U,
+                       const_cast<uint8_t*>(bytes));
+  int w = 0, h = 0;
+  if (Grey16PngSize(bytes, n, &w, &h)) {
+    Plane<uint16_t> out(w, h);
+    cv::Mat into(h, w, CV_16UC1, out.data());
+    cv::Mat decoded;
+    try {
+      decoded = cv::imdecode(buffer, cv::IMREAD_UNCHANGED, &into);
+    } catch (const cv::Exception&) {
+    }
+    if (!decoded.empty() &&
+        decoded.data == reinterpret_cast<const uchar*>(out.data()))
+      return out;
+    CheckDecoded(decoded, where);  // decoded as another size or type
+    return Intensity(decoded);
+  }
   cv::Mat image;
   try {
-    image = cv::imdecode(encoded, cv::IMREAD_UNCHANGED);
+    image = cv::imdecode(buffer, cv::IMREAD_UNCHANGED);
   } catch (const cv::Exception&) {
   }
   CheckDecoded(image, where);
   return Intensity(image);
+}
+
+}  // namespace
+
+Plane<uint16_t> ReadIntensity(const fs::path& path) {
+  const std::string where = path.string();
+  Require(fs::exists(path), where, "no such file");
+  std::unique_ptr<uint8_t[]> bytes;  // not zeroed: fread fills it
+  std::size_t n = 0;
+  std::FILE* f = std::fopen(where.c_str(), "rb");
+  Require(f != nullptr, where, "cannot open for reading");
+  bool ok = std::fseek(f, 0, SEEK_END) == 0;
+  const long size = ok ? std::ftell(f) : -1;
+  ok = ok && size >= 0 && std::fseek(f, 0, SEEK_SET) == 0;
+  if (ok) {
+    n = static_cast<std::size_t>(size);
+    bytes.reset(new uint8_t[n]);
+    ok = std::fread(bytes.get(), 1, n, f) == n;
+  }
+  std::fclose(f);
+  Require(ok, where, "cannot read the file");
+  return DecodeIntensityBytes(bytes.get(), n, where);
+}
+
+Plane<uint16_t> DecodeIntensity(const std::vector<uint8_t>& encoded,
+                                const std::string& where) {
+  return DecodeIntensityBytes(encoded.data(), encoded.size(), where);
 }
 
 Plane<uint8_t> ReadMask(const fs::path& path) {

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <opencv2/imgcodecs.hpp>
+#include <random>
 
 #include "mesoscan/util/error.h"
 #include "mesoscan/util/file.h"
@@ -23,6 +24,37 @@ TEST(ImageIoTest, Gray16RoundTrip) {
   ASSERT_EQ(back.height(), 4);
   for (int y = 0; y < 4; ++y)
     for (int x = 0; x < 9; ++x) EXPECT_EQ(back(x, y), image(x, y));
+}
+
+// A frame large enough that its file's bytes are a large buffer, decoded
+// straight into its plane: every seeded random value back, from the file and
+// from the same bytes in memory; 8-bit grey goes the general way (x 257).
+TEST(ImageIoTest, LargeGray16AndGray8RoundTrip) {
+  const auto dir = FreshTempDir("img16large");
+  Plane<uint16_t> image(1600, 1500);
+  std::mt19937 rng(5);
+  for (std::size_t i = 0; i < image.size(); ++i)
+    image.data()[i] = static_cast<uint16_t>(rng());
+  WriteGray16(dir / "big.png", image);
+  const Plane<uint16_t> back = ReadIntensity(dir / "big.png");
+  const std::string text = ReadTextFile(dir / "big.png");
+  ASSERT_GT(text.size(), std::size_t{4} << 20);
+  const Plane<uint16_t> decoded = DecodeIntensity(
+      std::vector<uint8_t>(text.begin(), text.end()), "big.png");
+  ASSERT_EQ(back.width(), 1600);
+  ASSERT_EQ(back.height(), 1500);
+  ASSERT_EQ(decoded.width(), 1600);
+  for (std::size_t i = 0; i < image.size(); ++i) {
+    ASSERT_EQ(back.data()[i], image.data()[i]) << i;
+    ASSERT_EQ(decoded.data()[i], image.data()[i]) << i;
+  }
+  Plane<uint8_t> grey(5, 2);
+  for (std::size_t i = 0; i < grey.size(); ++i)
+    grey.data()[i] = static_cast<uint8_t>(i * 25);
+  WriteGray8(dir / "g8.png", grey);
+  const Plane<uint16_t> wide = ReadIntensity(dir / "g8.png");
+  for (std::size_t i = 0; i < grey.size(); ++i)
+    EXPECT_EQ(wide.data()[i], grey.data()[i] * 257);
 }
 
 TEST(ImageIoTest, RgbIntensityIsChannelMean) {
@@ -63,6 +95,14 @@ TEST(ImageIoTest, UnreadableAndTruncatedFilesAreErrors) {
   const std::string bytes = ReadTextFile(dir / "ok.png");
   WriteTextFile(dir / "cut.png", bytes.substr(0, bytes.size() / 2));
   EXPECT_THROW(ReadIntensity(dir / "cut.png"), InputError);
+  WriteTextFile(dir / "empty.png", "");
+  EXPECT_THROW(ReadIntensity(dir / "empty.png"), InputError);
+  EXPECT_THROW(DecodeIntensity({}, "nothing"), InputError);
+  try {
+    ReadIntensity(dir / "cut.png");
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("cut.png"), std::string::npos);
+  }
 }
 
 }  // namespace
