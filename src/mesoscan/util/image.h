@@ -38,9 +38,9 @@ struct PlaneView {
 // Large buffers: page-aligned anonymous mappings. A freed one keeps its
 // pages (up to 2 GiB or a quarter of the memory in all) for the next large
 // allocation, which takes them whole, in part, or gathered from several
-// (mremap moves pages without touching them): on virtual machines a fresh
-// page's first touch costs more than the work done on it
-// (docs/benchmarks.md). Contents of a reused buffer are left as they were.
+// with mremap: on virtual machines a fresh page's first touch costs more
+// than the work done on it (docs/benchmarks.md); pages moved by mremap are
+// faulted in again there, at about 40 % of a fresh page's cost. Contents of a reused buffer are left as they were.
 // Transparent huge pages are not requested: the kernel then spends the time
 // clearing them. Sanitizer builds use aligned_alloc, so that a use after
 // free is seen.
