@@ -40,7 +40,7 @@ struct PlaneView {
 // allocation, which takes them whole, in part, or gathered from several
 // with mremap: on virtual machines a fresh page's first touch costs more
 // than the work done on it (docs/benchmarks.md); pages moved by mremap are
-// faulted in again there, at about 40 % of a fresh page's cost. Contents of a reused buffer are left as they were.
+// faulted in again there, at about half a fresh page's cost. Contents of a reused buffer are left as they were.
 // Transparent huge pages are not requested: the kernel then spends the time
 // clearing them. Sanitizer builds use aligned_alloc, so that a use after
 // free is seen.
