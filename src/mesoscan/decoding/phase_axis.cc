@@ -223,13 +223,7 @@ template <int N>
     float sum_w = r[0] * r[0] * (q.inv_period[0] * q.inv_period[0]);
     float sum_wx = sum_w * est;
     for (int i = 1; i < N; ++i) {
-      // Clamped (NaN to the low bound) before the conversion to int, which
-      // is undefined outside int's range: such a pixel is not good anyway.
-      const float away =
-          std::min(1e6f, std::max(-1e6f, (est - w[i]) * q.inv_period[i]));
-      xf[i] = w[i] + static_cast<float>(static_cast<int32_t>(
-                         away + (away >= 0 ? 0.5f : -0.5f))) *
-                         q.period[i];
+      xf[i] = UnwrapBy(w[i], q.period[i], (est - w[i]) * q.inv_period[i]);
       good &= std::abs(xf[i] - est) <= q.max_disagreement * q.period[i];
       const float wt = r[i] * r[i] * (q.inv_period[i] * q.inv_period[i]);
       sum_w += wt;

@@ -6,8 +6,11 @@
 // lobe saw, and how much each period's contrast faded (the lobe's width).
 #pragma once
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "mesoscan/geometry/setup.h"
@@ -88,7 +91,6 @@ struct PhaseMap {
   PhaseMap(int width, int height);  // no positions anywhere
   enum Uninitialised { kUninitialised };
   PhaseMap(int width, int height, Uninitialised);  // the caller writes all
-
 };
 
 // `patterns` in the model's order (16-bit scale). `black` and `white` may be
@@ -114,10 +116,15 @@ std::string CoarseContrastWarning(const PhaseMap& map,
 // estimate, its precision (contrast / period)^2.
 // `periods_away` = (x - wrapped) / period, rounded to the nearest whole
 // number half away from zero (std::round is a library call on baseline
-// x86-64).
-inline double UnwrapBy(double wrapped, double period, double periods_away) {
-  return wrapped + static_cast<double>(static_cast<long long>(
-                       periods_away + (periods_away >= 0 ? 0.5 : -0.5))) *
+// x86-64), in double or in float (the row kernel's lanes: a 32-bit integer).
+// It is clamped to 1e6 periods either way (NaN to -1e6) first, so that the
+// conversion is defined; a place that far off fails every later test.
+template <typename T>
+inline T UnwrapBy(T wrapped, T period, T periods_away) {
+  using Whole = std::conditional_t<sizeof(T) == 4, int32_t, int64_t>;
+  const T away = std::min(T(1e6), std::max(T(-1e6), periods_away));
+  return wrapped + static_cast<T>(static_cast<Whole>(
+                       away + (away >= 0 ? T(0.5) : T(-0.5)))) *
                        period;
 }
 inline double UnwrapNear(double wrapped, double period, double x) {
