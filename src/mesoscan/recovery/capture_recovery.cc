@@ -48,8 +48,8 @@ void SubtractBlack(Plane<uint16_t>* image, PlaneView<const uint16_t> black) {
 }
 
 // The confidence (the modulation, in [0, 1]) and gloss (Phong exponent: the
-// lobe fit's where it has one, else from the lobe's width on the screen;
-// PhongExponentOfWidth in float) of each pixel with a specular normal.
+// lobe fit's where it has one, else from the lobe's width on the screen, in
+// float) of each pixel with a specular normal.
 void ConfidenceAndGloss(const SurfacePoints& points,
                         const Plane<float>& exponent, Recovery* out) {
   Recovery& r = *out;
@@ -81,8 +81,8 @@ void ConfidenceAndGloss(const SurfacePoints& points,
         confidence[x] = specular ? std::clamp(modulation[x], 0.f, 1.f) : 0.f;
         const float dx = q[x].x() - px[x], dy = q[x].y() - py[x],
                     dz = q[x].z() - pz[x];
-        const float sigma_mm = blur[x] * pitch[screen[x]];
-        const float n = (dx * dx + dy * dy + dz * dz) / (sigma_mm * sigma_mm);
+        const float n = PhongExponentOfWidth(
+            std::sqrt(dx * dx + dy * dy + dz * dz), blur[x], pitch[screen[x]]);
         float g = blur[x] > 0 ? std::clamp(n, nmin, nmax)
                               : std::numeric_limits<float>::quiet_NaN();
         if (fitted && std::isfinite(fitted[x])) g = fitted[x];

@@ -257,9 +257,8 @@ void LobeCorrectionOptions::Check() const {
 
 double PhongExponentOfWidth(const Screen& screen, const Eigen::Vector3d& q,
                             const Eigen::Vector3d& p, double sigma_px) {
-  const double sigma_rad =
-      sigma_px * screen.pixel_pitch_mm.mean() / (q - p).norm();
-  return 1 / (sigma_rad * sigma_rad);
+  return PhongExponentOfWidth((q - p).norm(), sigma_px,
+                              screen.pixel_pitch_mm.mean());
 }
 
 double EstimateLcdFalloff(const Setup& setup, const SurfacePoints& points,

@@ -61,9 +61,15 @@ inline double ClampPhongExponent(double n) {
   return std::clamp(n, kMinPhongExponent, kMaxPhongExponent);
 }
 
-// Phong exponent of a lobe of `sigma_px` pixels on `screen`, seen square-on
-// from surface point p through screen point q: cos^n a ~ exp(-n a^2 / 2), so
-// n = (|q - p| / sigma in mm)^2.
+// Phong exponent of a lobe of `sigma_px` pixels of `pitch_mm` seen square-on
+// from `distance_mm` away: cos^n a ~ exp(-n a^2 / 2), so n = (distance /
+// sigma in mm)^2; in double, or in float for a whole image.
+template <typename T>
+inline T PhongExponentOfWidth(T distance_mm, T sigma_px, T pitch_mm) {
+  const T sigma_rad = sigma_px * pitch_mm / distance_mm;
+  return 1 / (sigma_rad * sigma_rad);
+}
+// The same on `screen`, from surface point p through screen point q.
 double PhongExponentOfWidth(const Screen& screen, const Eigen::Vector3d& q,
                             const Eigen::Vector3d& p, double sigma_px);
 
