@@ -103,8 +103,9 @@ bool Grey16PngSize(const uint8_t* bytes, std::size_t n, int* width,
            uint32_t{bytes[at + 2]} << 8 | uint32_t{bytes[at + 3]};
   };
   const uint32_t w = be32(16), h = be32(20);
-  // Implausible sizes are left to the decoder to refuse.
-  if (w == 0 || h == 0 || w > (1u << 16) || h > (1u << 16)) return false;
+  // Sizes OpenCV would refuse (more than 2^30 pixels, its default limit)
+  // are left to it: no plane is allocated for them first.
+  if (w == 0 || h == 0 || uint64_t{w} * h > (uint64_t{1} << 30)) return false;
   if (bytes[24] != 16 || bytes[25] != 0) return false;  // depth, colour type
   *width = static_cast<int>(w);
   *height = static_cast<int>(h);
