@@ -43,7 +43,7 @@ void LineariseRowScalar(const float* __restrict table, int steps,
 #if defined(__x86_64__)
 // The same, 8 samples at a time with an AVX2 gather of the table; the lanes
 // compute exactly what LineariseSample does.
-__attribute__((target("avx2,fma"))) void LineariseRowAvx2(
+__attribute__((target("avx2"))) void LineariseRowAvx2(
     const float* __restrict table, int steps, const uint16_t* __restrict row,
     const float* __restrict offset, const float* __restrict scale, int n,
     float* __restrict out) {
@@ -70,8 +70,7 @@ void LineariseRowKernel(const float* table, int steps, const uint16_t* row,
                         const float* offset, const float* scale, int n,
                         float* out) {
 #if defined(__x86_64__)
-  static const bool avx2 =
-      __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+  static const bool avx2 = __builtin_cpu_supports("avx2");
   if (avx2) return LineariseRowAvx2(table, steps, row, offset, scale, n, out);
 #endif
   LineariseRowScalar(table, steps, row, offset, scale, n, out);
