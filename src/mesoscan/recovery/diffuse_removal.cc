@@ -93,9 +93,8 @@ inline uint16_t ToCameraValue(double v) {
 // Contrast of a group's values v: a pair's |a - c|; a period's N-step
 // amplitude as a full swing, 4 |sum v_k e^(i d_k)| / N (`cos_d`, `sin_d`:
 // e^(i d_k) of the N steps).
-inline double Contrast(const std::vector<int>& group,
-                       const std::vector<double>& cos_d,
-                       const std::vector<double>& sin_d, const float* v) {
+double Contrast(const std::vector<int>& group, const std::vector<double>& cos_d,
+                const std::vector<double>& sin_d, const float* v) {
   if (group.size() == 2) return std::abs(v[group[0]] - v[group[1]]);
   const int n = static_cast<int>(group.size());
   double c = 0, s = 0;
