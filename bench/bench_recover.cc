@@ -2,8 +2,9 @@
 // merely decoding those files with the same threads (the floor): 13 files of
 // a Gray model, and 34 of a SOFAST-like phase capture (4 + 4 periods in
 // cycles x 4 steps, values 50..255 not pre-compensated, linearised by the
-// setup's display response), and the same phase capture of a dielectric
-// (with and without its diffuse removal).
+// setup's display response) at random screen positions, the same seen in a
+// curved mirror (smooth positions and camera noise, as real photos), and the
+// random one of a dielectric (with and without its diffuse removal).
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -64,8 +65,10 @@ const fs::path& CaptureDir() {
 // (`dielectric`) a quarter of it plus three quarters of white in diffuse
 // light: the lit screens' reflection by a Lambertian base plane, as the
 // diffuse removal predicts it (illumination/screen_light.h), which the
-// removal then takes out again.
-fs::path MakePhaseCapture(const std::string& name, bool dielectric) {
+// removal then takes out again. With `smooth`, a curved mirror instead:
+// positions and gain vary smoothly over the image, plus camera noise.
+fs::path MakePhaseCapture(const std::string& name, bool dielectric,
+                          bool smooth = false) {
   const fs::path d = fs::temp_directory_path() / name;
   Setup setup = ThesisCameraSetup();
   for (int v = 0; v <= 255; v += 15) {
@@ -106,10 +109,19 @@ fs::path MakePhaseCapture(const std::string& name, bool dielectric) {
     std::mt19937 rng(static_cast<unsigned>(y0));
     std::uniform_real_distribution<double> ux(0, axes[0].extent),
         uy(0, axes[1].extent), gain(20000, 60000), black(500, 3000);
+    std::normal_distribution<double> noise(0, 40);
     for (long yl = y0; yl < y1; ++yl) {
       const int y = static_cast<int>(yl);
       for (int x = 0; x < kWidth; ++x) {
-        const double u[2] = {ux(rng), uy(rng)}, g = gain(rng), b = black(rng);
+        double u[2] = {ux(rng), uy(rng)}, g = gain(rng), b = black(rng);
+        if (smooth) {
+          const double sx = double(x) / kWidth, sy = double(y) / kHeight;
+          u[0] = axes[0].extent * (0.05 + 0.9 * sx + 0.01 * std::sin(9 * sy));
+          u[1] = axes[1].extent * (0.05 + 0.9 * sy + 0.01 * std::sin(7 * sx));
+          g = 40000 -
+              10000 * ((sx - 0.5) * (sx - 0.5) + (sy - 0.5) * (sy - 0.5));
+          b = 1500;
+        }
         const float white_diffuse =
             basis ? std::max(1e-6f, normal.dot(basis->At(x, y, n))) : 1.f;
         for (int j = 0; j < n; ++j) {
@@ -122,10 +134,13 @@ fs::path MakePhaseCapture(const std::string& name, bool dielectric) {
             light += (1 - specular) *
                      std::max(0.f, normal.dot(basis->At(x, y, j))) /
                      white_diffuse;
-          images[j](x, y) = static_cast<uint16_t>(std::lround(b + g * light));
+          images[j](x, y) = static_cast<uint16_t>(
+              std::lround(b + g * light + (smooth ? noise(rng) : 0)));
         }
-        images[n](x, y) = static_cast<uint16_t>(std::lround(b));
-        images[n + 1](x, y) = static_cast<uint16_t>(std::lround(b + g));
+        images[n](x, y) =
+            static_cast<uint16_t>(std::lround(b + (smooth ? noise(rng) : 0)));
+        images[n + 1](x, y) = static_cast<uint16_t>(
+            std::lround(b + g + (smooth ? noise(rng) : 0)));
       }
     }
   });
@@ -144,6 +159,11 @@ const fs::path& PhaseCaptureDir() {
   return dir;
 }
 
+const fs::path& SmoothPhaseCaptureDir() {
+  static const fs::path dir =
+      MakePhaseCapture("mesoscan_bench_recover_smooth", false, true);
+  return dir;
+}
 const fs::path& DielectricPhaseCaptureDir() {
   static const fs::path dir =
       MakePhaseCapture("mesoscan_bench_recover_dielectric", true);
@@ -182,6 +202,17 @@ void RecoverPhase(benchmark::State& state, const RecoverOptions& options,
 
 void BM_RecoverPhaseCapture(benchmark::State& state) {
   RecoverPhase(state, RecoverOptions());
+}
+
+// A curved mirror's capture of the same size and model: positions and
+// gains vary smoothly over the image as on a real sample, with camera noise.
+void BM_DecodeSmoothPhasePngFiles(benchmark::State& state) {
+  const CaptureManifest m = ReadCaptureManifest(SmoothPhaseCaptureDir());
+  for (auto _ : state) DecodeFiles(m);
+}
+
+void BM_RecoverSmoothPhaseCapture(benchmark::State& state) {
+  RecoverPhase(state, RecoverOptions(), SmoothPhaseCaptureDir());
 }
 
 // The same without the diffuse removal: what its test for a dielectric
@@ -236,6 +267,14 @@ BENCHMARK(BM_DecodePhasePngFiles)
     ->UseRealTime()
     ->MinTime(5);
 BENCHMARK(BM_RecoverPhaseCapture)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MinTime(5);
+BENCHMARK(BM_DecodeSmoothPhasePngFiles)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MinTime(5);
+BENCHMARK(BM_RecoverSmoothPhaseCapture)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->MinTime(5);
