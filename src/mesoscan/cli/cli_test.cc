@@ -62,6 +62,20 @@ TEST(CliTest, ModelPatternsSimulateRecoverEvaluate) {
                       "--truth", d + "/capture/truth/normals.npy",
                       "--sees-screen", d + "/capture/truth/sees_screen.png"}),
             0);
+  // The errors by confidence; a confidence of another size or none at all
+  // is an error.
+  EXPECT_EQ(Mesoscan({"evaluate", "--normals", d + "/result/normals.npy",
+                      "--truth", d + "/capture/truth/normals.npy",
+                      "--confidence", d + "/result/confidence.png"}),
+            0);
+  EXPECT_NE(Mesoscan({"evaluate", "--normals", d + "/result/normals.npy",
+                      "--truth", d + "/capture/truth/normals.npy",
+                      "--confidence", d + "/patterns/pattern_006_right.png"}),
+            0);
+  EXPECT_NE(Mesoscan({"evaluate", "--normals", d + "/result/normals.npy",
+                      "--truth", d + "/capture/truth/normals.npy",
+                      "--confidence", d + "/result/no_such.png"}),
+            0);
   ASSERT_EQ(
       Mesoscan({"filter", "--normals", d + "/result/normals.npy", "--out",
                 d + "/filtered", "--setup", d + "/setup.json", "--fill-holes"}),

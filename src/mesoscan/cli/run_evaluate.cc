@@ -18,7 +18,7 @@ int RunEvaluate(int argc, char** argv) {
       "pixels, average and highest vector distance, eq. 6.1) and angular "
       "errors.",
       "mesoscan evaluate");
-  std::string normals, truth, sees, capture;
+  std::string normals, truth, sees, capture, confidence;
   std::vector<std::string> sofast;
   double wrong_deg = 5;
   RecoverOptions recover;
@@ -36,6 +36,10 @@ int RunEvaluate(int argc, char** argv) {
   app.add_option("--sees-screen", sees, "truth/sees_screen.png, for coverage");
   app.add_option("--wrong-deg", wrong_deg, "errors above this count as wrong")
       ->capture_default_str();
+  app.add_option("--confidence", confidence,
+                 "the result's confidence.png: also print, per confidence "
+                 "threshold, the pixels at or above it, their share within 1 "
+                 "deg and their mean error");
   return RunParsed("evaluate", &app, argc, argv, [&] {
     if (!sofast.empty()) {
       Require(!capture.empty(), "--sofast-expected", "needs --capture DIR");
@@ -54,8 +58,24 @@ int RunEvaluate(int argc, char** argv) {
     const Plane<uint8_t> mask =
         sees.empty() ? Plane<uint8_t>() : ReadMask(sees);
     const Metrics m = Evaluate(recovered, truth_map, mask, wrong_deg);
+    // Read before anything is printed: a bad file prints nothing.
+    const Plane<uint8_t> confidence_map =
+        confidence.empty() ? Plane<uint8_t>() : ReadGray8(confidence);
+    std::vector<ConfidenceBin> bins;
+    if (!confidence.empty()) {
+      Require(confidence_map.width() == truth_map.width() &&
+                  confidence_map.height() == truth_map.height(),
+              confidence,
+              "is " + std::to_string(confidence_map.width()) + "x" +
+                  std::to_string(confidence_map.height()) +
+                  ", the normals are " + std::to_string(truth_map.width()) +
+                  "x" + std::to_string(truth_map.height()));
+      bins = ErrorsByConfidence(recovered, truth_map, confidence_map,
+                                {0, 32, 64, 96, 128, 160, 192, 224, 255});
+    }
     std::printf("%s%s", MetricsHeader().c_str(),
                 MetricsRow(normals, m).c_str());
+    if (!bins.empty()) std::printf("\n%s", ConfidenceTable(bins).c_str());
     return 0;
   });
 }

@@ -10,9 +10,17 @@
 #include "mesoscan/util/error.h"
 
 namespace mesoscan {
+namespace {
 
-Metrics Evaluate(const NormalMap& recovered, const NormalMap& truth,
-                 const Plane<uint8_t>& sees_screen, double wrong_deg) {
+// The angle (degrees) between two normals: atan2 of |cross| and dot, which
+// is accurate for tiny angles, unlike acos.
+double AngleDeg(const Eigen::Vector3f& r, const Eigen::Vector3f& t) {
+  const Eigen::Vector3d a = r.cast<double>().normalized(),
+                        b = t.cast<double>().normalized();
+  return std::atan2(a.cross(b).norm(), a.dot(b)) * 180.0 / M_PI;
+}
+
+void RequireSameSize(const NormalMap& recovered, const NormalMap& truth) {
   Require(recovered.width() == truth.width() &&
               recovered.height() == truth.height(),
           "evaluate",
@@ -20,6 +28,13 @@ Metrics Evaluate(const NormalMap& recovered, const NormalMap& truth,
               std::to_string(recovered.height()) + ", ground truth is " +
               std::to_string(truth.width()) + "x" +
               std::to_string(truth.height()));
+}
+
+}  // namespace
+
+Metrics Evaluate(const NormalMap& recovered, const NormalMap& truth,
+                 const Plane<uint8_t>& sees_screen, double wrong_deg) {
+  RequireSameSize(recovered, truth);
   const bool have_mask = !sees_screen.empty();
   if (have_mask)
     Require(sees_screen.width() == truth.width() &&
@@ -45,10 +60,7 @@ Metrics Evaluate(const NormalMap& recovered, const NormalMap& truth,
     const double d = (r - t).cast<double>().norm();
     distance_sum += d;
     m.max_distance = std::max(m.max_distance, d);
-    // atan2 of |cross| and dot is accurate for tiny angles, unlike acos.
-    const Eigen::Vector3d a = r.cast<double>().normalized(),
-                          b = t.cast<double>().normalized();
-    const double deg = std::atan2(a.cross(b).norm(), a.dot(b)) * 180.0 / M_PI;
+    const double deg = AngleDeg(r, t);
     degrees.push_back(deg);
     m.wrong += deg > wrong_deg;
     if (have_mask && sees_screen.data()[i]) {
@@ -120,6 +132,55 @@ std::string MetricsRow(const std::string& label, const Metrics& m) {
                 m.mean_deg, m.median_deg, m.max_deg, m.within_1deg_percent,
                 m.within_5deg_percent, m.coverage_percent, m.wrong);
   return row;
+}
+
+std::vector<ConfidenceBin> ErrorsByConfidence(
+    const NormalMap& recovered, const NormalMap& truth,
+    const Plane<uint8_t>& confidence, const std::vector<int>& thresholds) {
+  RequireSameSize(recovered, truth);
+  Require(confidence.width() == truth.width() &&
+              confidence.height() == truth.height(),
+          "evaluate",
+          "the confidence is " + std::to_string(confidence.width()) + "x" +
+              std::to_string(confidence.height()) + ", the normals " +
+              std::to_string(truth.width()) + "x" +
+              std::to_string(truth.height()));
+  std::vector<ConfidenceBin> bins(thresholds.size());
+  std::vector<long> within(thresholds.size(), 0);
+  std::vector<double> sums(thresholds.size(), 0);
+  for (std::size_t b = 0; b < thresholds.size(); ++b)
+    bins[b].threshold = thresholds[b];
+  for (std::size_t i = 0; i < recovered.size(); ++i) {
+    const Eigen::Vector3f& r = recovered.data()[i];
+    const Eigen::Vector3f& t = truth.data()[i];
+    if (!HasNormal(r) || !HasNormal(t)) continue;
+    const double deg = AngleDeg(r, t);
+    for (std::size_t b = 0; b < bins.size(); ++b)
+      if (confidence.data()[i] >= bins[b].threshold) {
+        ++bins[b].pixels;
+        within[b] += deg <= 1.0;
+        sums[b] += deg;
+      }
+  }
+  for (std::size_t b = 0; b < bins.size(); ++b) {
+    const double n = static_cast<double>(bins[b].pixels);
+    bins[b].within_1deg_percent = n > 0 ? 100.0 * within[b] / n : NAN;
+    bins[b].mean_deg = n > 0 ? sums[b] / n : NAN;
+  }
+  return bins;
+}
+
+std::string ConfidenceTable(const std::vector<ConfidenceBin>& bins) {
+  std::string out =
+      "| confidence at least | pixels | within 1 deg | mean error |\n"
+      "|---|---|---|---|\n";
+  char row[128];
+  for (const ConfidenceBin& b : bins) {
+    std::snprintf(row, sizeof(row), "| %d | %ld | %.1f %% | %.3f deg |\n",
+                  b.threshold, b.pixels, b.within_1deg_percent, b.mean_deg);
+    out += row;
+  }
+  return out;
 }
 
 }  // namespace mesoscan

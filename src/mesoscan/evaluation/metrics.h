@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "mesoscan/geometry/light_grid.h"
 #include "mesoscan/geometry/setup.h"
@@ -36,6 +37,23 @@ struct Metrics {
 // `sees_screen` may be empty (then coverage is not computed).
 Metrics Evaluate(const NormalMap& recovered, const NormalMap& truth,
                  const Plane<uint8_t>& sees_screen, double wrong_deg = 5.0);
+
+// How well a per-pixel confidence (0-255, as in confidence.png) ranks the
+// errors: for each threshold, the scored pixels (a recovered and a true
+// normal) whose confidence is at least it, the share of them within 1
+// degree and their mean error. A calibrated confidence would state that
+// share; one that ranks errors makes it grow with the threshold.
+struct ConfidenceBin {
+  int threshold = 0;
+  long pixels = 0;
+  double within_1deg_percent = 0;  // NaN for no pixels
+  double mean_deg = 0;             // NaN for no pixels
+};
+std::vector<ConfidenceBin> ErrorsByConfidence(
+    const NormalMap& recovered, const NormalMap& truth,
+    const Plane<uint8_t>& confidence, const std::vector<int>& thresholds);
+// A Markdown table of the bins.
+std::string ConfidenceTable(const std::vector<ConfidenceBin>& bins);
 
 // The light grid's own limit: each pixel's true mirror reflection snapped to
 // the centre of the light block it lands in, turned into a normal as recovery

@@ -35,6 +35,41 @@ TEST(MetricsTest, SizeMismatchIsAnError) {
   EXPECT_THROW(Evaluate(a, b, {}), InputError);
 }
 
+// Pixel i is (i + 0.5) / 20 degrees off with confidence 255 - 2 i: the
+// bins at or above each threshold hold the first pixels, 20 of them within
+// 1 degree; pixels without a recovered or true normal count nowhere.
+TEST(MetricsTest, ErrorsByConfidenceCountsThePixelsAtOrAboveEachThreshold) {
+  const int n = 100;
+  NormalMap truth(n + 2, 1, Eigen::Vector3f(0, 0, -1));
+  NormalMap rec(n + 2, 1);
+  Plane<uint8_t> confidence(n + 2, 1, 255);
+  for (int i = 0; i < n; ++i) {
+    const double a = (i + 0.5) / 20 * M_PI / 180;
+    rec(i, 0) = Eigen::Vector3f(std::sin(a), 0, -std::cos(a));
+    confidence(i, 0) = static_cast<uint8_t>(255 - 2 * i);
+  }
+  rec(n, 0) = NoNormal();
+  rec(n + 1, 0) = Eigen::Vector3f(0, 0, -1);
+  truth(n + 1, 0) = NoNormal();
+  const std::vector<ConfidenceBin> bins =
+      ErrorsByConfidence(rec, truth, confidence, {0, 128, 200, 255, 256});
+  ASSERT_EQ(bins.size(), 5u);
+  const long pixels[4] = {100, 64, 28, 1};  // i <= (255 - t) / 2
+  for (int b = 0; b < 4; ++b) {
+    EXPECT_EQ(bins[b].pixels, pixels[b]);
+    EXPECT_NEAR(bins[b].within_1deg_percent,
+                100.0 * std::min(20L, pixels[b]) / pixels[b], 1e-9);
+    // Mean of (i + 0.5) / 20 over i < pixels.
+    EXPECT_NEAR(bins[b].mean_deg, pixels[b] / 40.0, 1e-6);
+  }
+  EXPECT_EQ(bins[4].pixels, 0);
+  EXPECT_TRUE(std::isnan(bins[4].within_1deg_percent));
+  EXPECT_NE(ConfidenceTable(bins).find("| 128 | 64 | 31.2 % | 1.600 deg |"),
+            std::string::npos);
+  EXPECT_THROW(ErrorsByConfidence(rec, truth, Plane<uint8_t>(3, 1), {0}),
+               InputError);
+}
+
 TEST(MetricsTest, FloorShrinksWithTheLightGrid) {
   TwoScreenOptions o;
   o.camera_width = 40;
