@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <cstring>
+#include <fstream>
 #include <memory>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -25,9 +26,52 @@ void CheckDecoded(const cv::Mat& image, const std::string& where) {
       where, "unsupported channel count " + std::to_string(image.channels()));
 }
 
+// False for a PNG whose header claims more pixels than its bytes can hold:
+// deflate expands at most about 1032-fold, so a larger claim is a truncated
+// or forged file, refused before any decoder allocates for it.
+// `bytes`: at least the file's first 33 (signature and header), `n` its
+// size.
+bool PngFitsItsBytes(const uint8_t* bytes, std::size_t n) {
+  static const uint8_t kSignature[8] = {137, 80, 78, 71, 13, 10, 26, 10};
+  if (n < 33 || std::memcmp(bytes, kSignature, 8) != 0 ||
+      std::memcmp(bytes + 12, "IHDR", 4) != 0)
+    return true;  // not a PNG, or no header to judge by
+  auto be32 = [&](int at) {
+    return uint64_t{bytes[at]} << 24 | uint64_t{bytes[at + 1]} << 16 |
+           uint64_t{bytes[at + 2]} << 8 | uint64_t{bytes[at + 3]};
+  };
+  const uint64_t w = be32(16), h = be32(20), depth = bytes[24];
+  const int type = bytes[25];
+  const uint64_t channels = type == 2   ? 3
+                            : type == 4 ? 2
+                            : type == 6 ? 4
+                                        : 1;  // 0, 3: one
+  // Each row: a filter byte and its samples.
+  const uint64_t row_bytes = 1 + (w * channels * depth + 7) / 8;
+  return h * row_bytes <= 1100 * uint64_t{n} + 4096;
+}
+
+// Throws InputError naming `where` when PngFitsItsBytes says no.
+void RequirePngFitsItsBytes(const uint8_t* bytes, std::size_t header_bytes,
+                            std::size_t file_bytes, const std::string& where) {
+  Require(header_bytes < 33 || PngFitsItsBytes(bytes, file_bytes), where,
+          "is truncated or corrupt: its header claims more pixels than its " +
+              std::to_string(file_bytes) + " bytes can hold");
+}
+
 cv::Mat ReadUnchanged(const fs::path& path) {
   const std::string where = path.string();
   Require(fs::exists(path), where, "no such file");
+  {
+    uint8_t header[33];
+    std::ifstream in(path, std::ios::binary);
+    in.read(reinterpret_cast<char*>(header), sizeof(header));
+    std::error_code error;
+    const auto size = fs::file_size(path, error);
+    if (!error)
+      RequirePngFitsItsBytes(header, static_cast<std::size_t>(in.gcount()),
+                             size, where);
+  }
   cv::Mat image;
   try {
     image = cv::imread(path.string(), cv::IMREAD_UNCHANGED);
@@ -119,6 +163,7 @@ Plane<uint16_t> DecodeIntensityBytes(const uint8_t* bytes, std::size_t n,
                                      const std::string& where) {
   Require(n > 0 && n < (std::size_t{1} << 31), where,
           "cannot decode image (unreadable or truncated)");
+  RequirePngFitsItsBytes(bytes, n, n, where);
   const cv::Mat buffer(1, static_cast<int>(n), CV_8U,
                        const_cast<uint8_t*>(bytes));
   int w = 0, h = 0;

@@ -105,5 +105,46 @@ TEST(ImageIoTest, UnreadableAndTruncatedFilesAreErrors) {
   }
 }
 
+// A 78-byte PNG whose header claims 201427201 x 4 16-bit grey pixels (1.6
+// GB) and that holds no image data: refused from its header by every reader,
+// before anything is allocated for it.
+TEST(ImageIoTest, AHeaderClaimingMorePixelsThanTheFileHoldsIsAnError) {
+  const auto dir = FreshTempDir("imgforged");
+  // The signature, an IHDR chunk (width 0x0c018901, height 4, depth 16,
+  // grey), no IDAT (the fuzzer's find, as in fuzz/corpus/fuzz_image).
+  const uint8_t forged[] = {
+      0x89, 0x50, 0x4e, 0x47, 0x0d, 0x0a, 0x1a, 0x0a, 0x00, 0x00, 0x00, 0x0d,
+      0x49, 0x48, 0x44, 0x52, 0x0c, 0x01, 0x89, 0x01, 0x00, 0x00, 0x00, 0x04,
+      0x10, 0x00, 0x00, 0xb0, 0x80, 0x7f, 0x00, 0x00, 0x00, 0x00, 0x49, 0x45,
+      0x4e, 0x34, 0x34, 0x34, 0x34, 0x34, 0x34, 0x34, 0x34, 0x34, 0x34, 0x34,
+      0x34, 0x34, 0x34, 0x34, 0x34, 0x34, 0x34, 0x34, 0x34, 0x34, 0x34, 0x34,
+      0x34, 0x34, 0x34, 0x34, 0x34, 0x34, 0x34, 0x34, 0x34, 0x34, 0x34, 0x34,
+      0x34, 0x44, 0xae, 0x42, 0x60, 0x82};
+  const std::string bytes(reinterpret_cast<const char*>(forged),
+                          sizeof(forged));
+  const std::filesystem::path path = dir / "forged.png";
+  WriteTextFile(path, bytes);
+  try {
+    ReadIntensity(path);
+    ADD_FAILURE() << "read a forged header";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("forged.png"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("truncated or corrupt"),
+              std::string::npos);
+  }
+  EXPECT_THROW(ReadMask(path), InputError);
+  int w = 0, h = 0;
+  EXPECT_THROW(ReadImageSize(path, &w, &h), InputError);
+  std::vector<uint16_t> rgb;
+  EXPECT_THROW(ReadRgb16(path, &w, &h, &rgb), InputError);
+  EXPECT_THROW(DecodeIntensity(std::vector<uint8_t>(bytes.begin(), bytes.end()),
+                               "forged"),
+               InputError);
+  // A real frame of the same kind is read (its data fits its header).
+  Plane<uint16_t> image(300, 4, 7);
+  WriteGray16(dir / "ok.png", image);
+  EXPECT_EQ(ReadIntensity(dir / "ok.png")(299, 3), 7);
+}
+
 }  // namespace
 }  // namespace mesoscan
