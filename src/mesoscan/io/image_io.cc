@@ -26,37 +26,56 @@ void CheckDecoded(const cv::Mat& image, const std::string& where) {
       where, "unsupported channel count " + std::to_string(image.channels()));
 }
 
-// False for a PNG whose header claims more pixels than its bytes can hold:
-// deflate expands at most about 1032-fold, so a larger claim is a truncated
-// or forged file, refused before any decoder allocates for it.
-// `bytes`: at least the file's first 33 (signature and header), `n` its
-// size.
-bool PngFitsItsBytes(const uint8_t* bytes, std::size_t n) {
+// A PNG's size, bit depth and colour type from its header (the IHDR chunk,
+// first after the signature), from at least the file's first `n` bytes;
+// false for any other file, or with fewer than 33 bytes.
+struct PngHeader {
+  uint32_t width = 0, height = 0;
+  int depth = 0, colour_type = 0;
+};
+bool ReadPngHeader(const uint8_t* bytes, std::size_t n, PngHeader* header) {
   static const uint8_t kSignature[8] = {137, 80, 78, 71, 13, 10, 26, 10};
   if (n < 33 || std::memcmp(bytes, kSignature, 8) != 0 ||
       std::memcmp(bytes + 12, "IHDR", 4) != 0)
-    return true;  // not a PNG, or no header to judge by
+    return false;
   auto be32 = [&](int at) {
-    return uint64_t{bytes[at]} << 24 | uint64_t{bytes[at + 1]} << 16 |
-           uint64_t{bytes[at + 2]} << 8 | uint64_t{bytes[at + 3]};
+    return uint32_t{bytes[at]} << 24 | uint32_t{bytes[at + 1]} << 16 |
+           uint32_t{bytes[at + 2]} << 8 | uint32_t{bytes[at + 3]};
   };
-  const uint64_t w = be32(16), h = be32(20), depth = bytes[24];
-  const int type = bytes[25];
+  header->width = be32(16);
+  header->height = be32(20);
+  header->depth = bytes[24];
+  header->colour_type = bytes[25];
+  return true;
+}
+
+// False for a PNG header that claims more pixels than a file of
+// `file_bytes` can hold: deflate expands at most about 1032-fold, so a
+// larger claim is a truncated or forged file, refused before any decoder
+// allocates for it.
+bool PngFitsItsBytes(const PngHeader& header, std::size_t file_bytes) {
+  const int type = header.colour_type;
   const uint64_t channels = type == 2   ? 3
                             : type == 4 ? 2
                             : type == 6 ? 4
                                         : 1;  // 0, 3: one
-  // Each row: a filter byte and its samples.
-  const uint64_t row_bytes = 1 + (w * channels * depth + 7) / 8;
-  return h * row_bytes <= 1100 * uint64_t{n} + 4096;
+  // Each row: a filter byte and its samples (at most 2^38 bytes); rows
+  // compared by division, which cannot overflow.
+  const uint64_t row_bytes =
+      1 + (uint64_t{header.width} * channels * header.depth + 7) / 8;
+  return header.height <= (1100 * uint64_t{file_bytes} + 4096) / row_bytes;
 }
 
-// Throws InputError naming `where` when PngFitsItsBytes says no.
-void RequirePngFitsItsBytes(const uint8_t* bytes, std::size_t header_bytes,
+// Throws InputError naming `where` when `bytes` (the first `n` of the file,
+// `file_bytes` in all) start a PNG header that PngFitsItsBytes refuses.
+void RequirePngFitsItsBytes(const uint8_t* bytes, std::size_t n,
                             std::size_t file_bytes, const std::string& where) {
-  Require(header_bytes < 33 || PngFitsItsBytes(bytes, file_bytes), where,
-          "is truncated or corrupt: its header claims more pixels than its " +
-              std::to_string(file_bytes) + " bytes can hold");
+  PngHeader header;
+  Require(
+      !ReadPngHeader(bytes, n, &header) || PngFitsItsBytes(header, file_bytes),
+      where,
+      "is truncated or corrupt: its header claims more pixels than its " +
+          std::to_string(file_bytes) + " bytes can hold");
 }
 
 cv::Mat ReadUnchanged(const fs::path& path) {
@@ -134,23 +153,16 @@ Plane<uint16_t> Intensity(const cv::Mat& image) {
                              image.channels(), image.depth() == CV_8U ? 1 : 2);
 }
 
-// The size of a 16-bit grey PNG from its header (the IHDR chunk, first after
-// the signature); false for any other file.
+// The size of a 16-bit grey PNG from its header; false for any other file.
 bool Grey16PngSize(const uint8_t* bytes, std::size_t n, int* width,
                    int* height) {
-  static const uint8_t kSignature[8] = {137, 80, 78, 71, 13, 10, 26, 10};
-  if (n < 33 || std::memcmp(bytes, kSignature, 8) != 0 ||
-      std::memcmp(bytes + 12, "IHDR", 4) != 0)
-    return false;
-  auto be32 = [&](int at) {
-    return uint32_t{bytes[at]} << 24 | uint32_t{bytes[at + 1]} << 16 |
-           uint32_t{bytes[at + 2]} << 8 | uint32_t{bytes[at + 3]};
-  };
-  const uint32_t w = be32(16), h = be32(20);
+  PngHeader header;
+  if (!ReadPngHeader(bytes, n, &header)) return false;
+  const uint32_t w = header.width, h = header.height;
   // Sizes OpenCV would refuse (more than 2^30 pixels, its default limit)
   // are left to it: no plane is allocated for them first.
   if (w == 0 || h == 0 || uint64_t{w} * h > (uint64_t{1} << 30)) return false;
-  if (bytes[24] != 16 || bytes[25] != 0) return false;  // depth, colour type
+  if (header.depth != 16 || header.colour_type != 0) return false;
   *width = static_cast<int>(w);
   *height = static_cast<int>(h);
   return true;
