@@ -68,14 +68,15 @@ const fs::path& CaptureDir() {
 // removal then takes out again. With `smooth`, a curved mirror instead:
 // positions and gain vary smoothly over the image, plus camera noise.
 fs::path MakePhaseCapture(const std::string& name, bool dielectric,
-                          bool smooth = false) {
+                          bool smooth = false, bool precompensated = false) {
   const fs::path d = fs::temp_directory_path() / name;
   Setup setup = ThesisCameraSetup();
-  for (int v = 0; v <= 255; v += 15) {
+  for (int v = 0; v <= 255 && !precompensated; v += 15) {
     setup.response.values.push_back(v);
     setup.response.light.push_back(0.002 + std::pow(v / 255.0, 2.2));
   }
-  Model model = CreatePhaseShiftModel({4096}, 4, 1.0, "sofast_like");
+  Model model = CreatePhaseShiftModel({4096}, 4, precompensated ? 2.2 : 1.0,
+                                      "sofast_like");
   model.phase.periods = {0.9, 3.9, 15.9, 63.9};
   model.phase.cycles = true;
   model.phase.value_min = 50;
@@ -94,8 +95,8 @@ fs::path MakePhaseCapture(const std::string& name, bool dielectric,
   if (dielectric) {
     std::vector<std::array<int, 5>> extents;
     const Emitters cells = ScreenCells(setup, 32, &extents);
-    std::array<float, 256> emitted;
-    for (int v = 0; v < 256; ++v)
+    std::array<float, 256> emitted = ShownLight(model);
+    for (int v = 0; v < 256 && !precompensated; ++v)
       emitted[v] = static_cast<float>(setup.response.ShareOfValue(v));
     basis.emplace(setup, cells,
                   PatternCellEmission(model, setup, extents, emitted), n + 1,
@@ -129,7 +130,9 @@ fs::path MakePhaseCapture(const std::string& name, bool dielectric,
           const double w = PhaseWeight(axes[a], model, j, u[a]);
           const double v = model.phase.value_min +
                            (model.phase.value_max - model.phase.value_min) * w;
-          double light = specular * setup.response.ShareOfValue(v);
+          double light =
+              specular * (precompensated ? model.phase.Light(w)
+                                         : setup.response.ShareOfValue(v));
           if (basis)
             light += (1 - specular) *
                      std::max(0.f, normal.dot(basis->At(x, y, j))) /
@@ -162,6 +165,14 @@ const fs::path& PhaseCaptureDir() {
 const fs::path& SmoothPhaseCaptureDir() {
   static const fs::path dir =
       MakePhaseCapture("mesoscan_bench_recover_smooth", false, true);
+  return dir;
+}
+// A dielectric's capture of pre-compensated patterns (gamma 2.2, no
+// response to linearise by), with smooth positions: the diffuse removal
+// fits each pixel's albedo x normal to its periods.
+const fs::path& SmoothDielectricPhaseCaptureDir() {
+  static const fs::path dir = MakePhaseCapture(
+      "mesoscan_bench_recover_dielectric_smooth", true, true, true);
   return dir;
 }
 const fs::path& DielectricPhaseCaptureDir() {
@@ -241,6 +252,25 @@ void BM_RecoverDielectricPhaseCaptureWithoutDiffuseRemoval(
   RecoverPhase(state, options, DielectricPhaseCaptureDir());
 }
 
+void BM_RecoverSmoothDielectricPhaseCapture(benchmark::State& state) {
+  RecoverPhase(state, RecoverOptions(), SmoothDielectricPhaseCaptureDir());
+}
+
+// The same with the base plane's prediction instead of each pixel's fit.
+void BM_RecoverSmoothDielectricPhaseCaptureWithoutNormalFit(
+    benchmark::State& state) {
+  RecoverOptions options;
+  options.diffuse_removal.fit_normal = false;
+  RecoverPhase(state, options, SmoothDielectricPhaseCaptureDir());
+}
+
+void BM_RecoverSmoothDielectricPhaseCaptureWithoutDiffuseRemoval(
+    benchmark::State& state) {
+  RecoverOptions options;
+  options.diffuse_removal.enabled = false;
+  RecoverPhase(state, options, SmoothDielectricPhaseCaptureDir());
+}
+
 void BM_DecodePngFiles(benchmark::State& state) {
   const CaptureManifest m = ReadCaptureManifest(CaptureDir());
   for (auto _ : state) DecodeFiles(m);
@@ -293,6 +323,21 @@ BENCHMARK(BM_RecoverDielectricPhaseCapture)
     ->MinWarmUpTime(1)
     ->MinTime(5);
 BENCHMARK(BM_RecoverDielectricPhaseCaptureWithoutDiffuseRemoval)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MinWarmUpTime(1)
+    ->MinTime(5);
+BENCHMARK(BM_RecoverSmoothDielectricPhaseCapture)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MinWarmUpTime(1)
+    ->MinTime(5);
+BENCHMARK(BM_RecoverSmoothDielectricPhaseCaptureWithoutNormalFit)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MinWarmUpTime(1)
+    ->MinTime(5);
+BENCHMARK(BM_RecoverSmoothDielectricPhaseCaptureWithoutDiffuseRemoval)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->MinWarmUpTime(1)

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <optional>
 
+#include "mesoscan/decoding/phase_axis.h"
 #include "mesoscan/illumination/patterns.h"
 #include "mesoscan/illumination/phase_shift.h"
 #include "mesoscan/illumination/screen_light.h"
@@ -25,6 +26,7 @@ struct Group {
   // contrast; finer patterns fade under a wide lobe, which would pass for
   // diffuse light in the coarse estimate.
   bool screen_wide = false;
+  int axis = 0, period = 0;  // a period's axis and index in it
 };
 
 // Edges of a light-grid pattern along the lights' columns (first row) and
@@ -171,6 +173,251 @@ double CoarseDiffuse(const std::vector<int>& group,
   return root;
 }
 
+// Phase models: the periods that light the screens' halves differently see
+// the diffuse light of a point with this pixel's albedo x normal g, not the
+// base plane's. g is fitted to them at the screen position that the photos
+// minus g's prediction decode to, alternately: a screen-wide period's phasor
+// is the highlight's (full contrast at that position's phase, the white
+// level minus g's diffuse level) plus g's diffuse phasor; a finer period
+// fixes only the phase (a lobe may fade it). One per thread.
+class PhaseDiffuseFit {
+ public:
+  PhaseDiffuseFit(const Model& model, const Setup& setup,
+                  const std::vector<PhaseAxisOnDesktop>& axes,
+                  const std::vector<Group>& groups,
+                  const std::vector<double>& cos_d,
+                  const std::vector<double>& sin_d, double full_contrast)
+      : setup_(setup),
+        groups_(groups),
+        axes_(axes),
+        cos_d_(cos_d),
+        sin_d_(sin_d),
+        steps_(model.phase.steps),
+        full_contrast_(full_contrast) {
+    for (const PhaseAxisOnDesktop& axis : axes) plans_.emplace_back(axis);
+    // The fit's own decoding: no diffuse-light test (what it removes), no
+    // floor from a noise estimate the decoder has not made yet.
+    decode_.min_coarse_contrast = 0;
+    decode_.noise_factor = 0;
+    const int n = static_cast<int>(groups.size());
+    zc_.resize(n);
+    zs_.resize(n);
+    gc_.resize(n);
+    gs_.resize(n);
+  }
+
+  // `v`: the pixel's photos, `basis`: its m + 1 diffuse vectors (white
+  // last), `active[i]`: group i shows diffuse contrast; `gv` in: the base
+  // plane's g, out: the fit. False when no position decodes.
+  bool Fit(const float* v, const std::vector<Eigen::Vector3d>& basis,
+           const std::vector<uint8_t>& active, double level,
+           Eigen::Vector3d* gv) {
+    const int n = static_cast<int>(groups_.size());
+    const Eigen::Vector3d& d_white = basis.back();
+    d_white_ = d_white;
+    first_position_[0] = first_position_[1] =
+        std::numeric_limits<double>::quiet_NaN();
+    for (int i = 0; i < n; ++i) {
+      const std::vector<int>& pats = groups_[i].patterns;
+      zc_[i] = zs_[i] = 0;
+      gc_[i].setZero();
+      gs_[i].setZero();
+      for (int k = 0; k < steps_; ++k) {
+        zc_[i] += v[pats[k]] * cos_d_[k];
+        zs_[i] += v[pats[k]] * sin_d_[k];
+        gc_[i] += basis[pats[k]] * cos_d_[k];
+        gs_[i] += basis[pats[k]] * sin_d_[k];
+      }
+    }
+    // A highlight's phasor magnitude per unit of specular level.
+    const double unit = steps_ / 4.0 * full_contrast_;
+    bool decoded = false;
+    for (int it = 0; it < 3; ++it) {
+      const double specular = level - gv->dot(d_white);
+      if (!(specular > 0)) break;
+      double position[2];
+      bool ok = true;
+      for (int a = 0; a < 2 && ok; ++a) {
+        w_.clear();
+        r_.clear();
+        for (int i = 0; i < n; ++i) {
+          if (groups_[i].axis != a) continue;
+          const double c = zc_[i] - gv->dot(gc_[i]),
+                       s = zs_[i] - gv->dot(gs_[i]);
+          w_.push_back(axes_[a].Wrapped(groups_[i].period, std::atan2(s, c)));
+          r_.push_back(std::hypot(c, s) / (unit * specular));
+        }
+        PixelLevels levels;
+        levels.level = specular * full_contrast_;
+        const AxisResult result = DecodeAxis(plans_[a], w_.data(), r_.data(),
+                                             levels, decode_, &consistent_);
+        position[a] = result.position;
+        if (it == 0) first_position_[a] = result.position;
+        ok = std::isfinite(position[a]);
+      }
+      if (!ok) break;
+      decoded = true;
+      Eigen::Matrix3d ata = Eigen::Matrix3d::Zero();
+      Eigen::Vector3d atb = Eigen::Vector3d::Zero();
+      auto add = [&](const Eigen::Vector3d& row, double rhs) {
+        ata += row * row.transpose();
+        atb += row * rhs;
+      };
+      for (int i = 0; i < n; ++i) {
+        if (!active[i]) continue;
+        const Group& group = groups_[i];
+        const PhaseAxisOnDesktop& axis = axes_[group.axis];
+        const double phase =
+            (position[group.axis] - axis.FoldedOrigin(group.period)) /
+            axis.PixelsPerRadian(group.period);
+        const double cu = std::cos(phase), su = std::sin(phase);
+        if (group.screen_wide) {
+          // z - unit level u = g . (G - unit D_white u), u = e^(i phase).
+          add(gc_[i] - unit * cu * d_white, zc_[i] - unit * level * cu);
+          add(gs_[i] - unit * su * d_white, zs_[i] - unit * level * su);
+        } else {
+          // Im(conj(u) z) = g . Im(conj(u) G).
+          add(cu * gs_[i] - su * gc_[i], cu * zs_[i] - su * zc_[i]);
+        }
+      }
+      const double prior = 0.3 * d_white.squaredNorm() * unit * unit;
+      ata += prior * Eigen::Matrix3d::Identity();
+      atb += prior * *gv;
+      const Eigen::Vector3d next = ata.ldlt().solve(atb);
+      if (!next.allFinite()) break;
+      *gv = next;
+    }
+    return decoded;
+  }
+
+  // When no position decodes from the base plane's prediction (a tilted
+  // facet): the position is searched where each axis's finest period puts
+  // it, and g taken as albedo x the mirror normal of that position (at the
+  // pixel's base-plane point), the albedo and position that explain the
+  // phasors best (alternately along x and y). Call after Fit (its phasors).
+  bool Search(const Eigen::Vector3d& x_in_camera, double level,
+              Eigen::Vector3d* gv) {
+    const int n = static_cast<int>(groups_.size());
+    const Eigen::Vector3d view = -x_in_camera.normalized();
+    const double unit = steps_ / 4.0 * full_contrast_;
+    const Eigen::Vector3d& d_white = d_white_;
+    // Each axis's finest period: its wrapped position and period.
+    double start[2], step[2];
+    int counts[2];
+    for (int a = 0; a < 2; ++a) {
+      int finest = -1;
+      for (int i = 0; i < n; ++i)
+        if (groups_[i].axis == a &&
+            (finest < 0 || axes_[a].periods[groups_[i].period] <
+                               axes_[a].periods[groups_[finest].period]))
+          finest = i;
+      const double c = zc_[finest] - gv->dot(gc_[finest]),
+                   s = zs_[finest] - gv->dot(gs_[finest]);
+      step[a] = axes_[a].periods[groups_[finest].period];
+      start[a] = axes_[a].Wrapped(groups_[finest].period, std::atan2(s, c));
+      counts[a] = static_cast<int>(std::ceil(axes_[a].extent / step[a]));
+    }
+    // The residual of the best albedo at position p, or infinity off the
+    // desktop.
+    double best_albedo = 0;
+    auto residual = [&](const double* p, double* albedo) {
+      Eigen::Vector3d screen;
+      if (DesktopPointInCamera(setup_, p[0], p[1], &screen) < 0)
+        return std::numeric_limits<double>::infinity();
+      const Eigen::Vector3d normal =
+          ((screen - x_in_camera).normalized() + view).normalized();
+      const double nw = normal.dot(d_white);
+      double aa = 0, ab = 0, bb = 0;
+      for (int i = 0; i < n; ++i) {
+        const Group& group = groups_[i];
+        const PhaseAxisOnDesktop& axis = axes_[group.axis];
+        const double phase = (p[group.axis] - axis.FoldedOrigin(group.period)) /
+                             axis.PixelsPerRadian(group.period);
+        const double cu = std::cos(phase), su = std::sin(phase);
+        const double nc = normal.dot(gc_[i]), ns = normal.dot(gs_[i]);
+        if (group.screen_wide) {
+          const double a1 = nc - unit * cu * nw,
+                       b1 = zc_[i] - unit * level * cu;
+          const double a2 = ns - unit * su * nw,
+                       b2 = zs_[i] - unit * level * su;
+          aa += a1 * a1 + a2 * a2;
+          ab += a1 * b1 + a2 * b2;
+          bb += b1 * b1 + b2 * b2;
+        } else {
+          const double a1 = cu * ns - su * nc, b1 = cu * zs_[i] - su * zc_[i];
+          aa += a1 * a1;
+          ab += a1 * b1;
+          bb += b1 * b1;
+        }
+      }
+      double alpha = aa > 0 ? ab / aa : 0;
+      alpha = std::clamp(alpha, 0.0, nw > 0 ? level / nw : 0.0);
+      *albedo = alpha;
+      return bb - 2 * alpha * ab + alpha * alpha * aa;
+    };
+    // Start y where the base plane's prediction decodes it, else mid-desktop.
+    double p[2] = {start[0], start[1] + step[1] * (counts[1] / 2)};
+    if (std::isfinite(first_position_[1])) p[1] = first_position_[1];
+    double best = std::numeric_limits<double>::infinity();
+    for (int round = 0; round < 2; ++round)
+      for (int a = 0; a < 2; ++a) {
+        double keep = p[a];
+        for (int k = 0; k < counts[a]; ++k) {
+          p[a] = start[a] + k * step[a];
+          double albedo;
+          const double r = residual(p, &albedo);
+          if (r < best) {
+            best = r;
+            keep = p[a];
+            best_albedo = albedo;
+          }
+        }
+        p[a] = keep;
+      }
+    if (!std::isfinite(best) || !(best_albedo > 0)) return false;
+    Eigen::Vector3d screen;
+    DesktopPointInCamera(setup_, p[0], p[1], &screen);
+    *gv =
+        best_albedo * ((screen - x_in_camera).normalized() + view).normalized();
+    return true;
+  }
+
+ private:
+  const Setup& setup_;
+  const std::vector<Group>& groups_;
+  const std::vector<PhaseAxisOnDesktop>& axes_;
+  const std::vector<double>& cos_d_;
+  const std::vector<double>& sin_d_;
+  const int steps_;
+  const double full_contrast_;
+  std::vector<AxisPlan> plans_;
+  PhaseDecodeOptions decode_;
+  std::vector<double> zc_, zs_, w_, r_;
+  std::vector<Eigen::Vector3d> gc_, gs_;
+  Eigen::Vector3d d_white_;
+  double first_position_[2];  // the base plane's decode (NaN: none)
+  std::vector<std::pair<double, double>> consistent_;
+};
+
+// True when the phase patterns' shown values emit light linear in their
+// weight (to 2 % of the swing: 8-bit steps), as pre-compensated patterns
+// do: the phase fit takes each period's highlight for a sinusoid of the
+// screen position. Patterns the decoder linearises by the display's
+// response do not.
+bool EmitsLinearLight(const Model& model,
+                      const std::array<float, 256>& emitted) {
+  const double lo = emitted[DisplayValue(model.phase, 0)],
+               hi = emitted[DisplayValue(model.phase, 1)];
+  if (!(hi > lo)) return false;
+  for (int i = 1; i < 8; ++i) {
+    const double w = i / 8.0;
+    if (std::abs(emitted[DisplayValue(model.phase, w)] - (lo + w * (hi - lo))) >
+        0.02 * (hi - lo))
+      return false;
+  }
+  return true;
+}
+
 }  // namespace
 
 void DiffuseRemovalOptions::Check() const {
@@ -213,12 +460,14 @@ DiffuseRemovalReport RemoveDiffuse(const Model& model, const Setup& setup,
   }
   // Groups: complement pairs but the level's, or every period's steps.
   std::vector<Group> groups;
+  std::vector<PhaseAxisOnDesktop> axes;
   if (model.IsPhaseShift()) {
-    const PhaseAxisOnDesktop axes[2] = {PhaseAxisOf(model, setup, 0),
-                                        PhaseAxisOf(model, setup, 1)};
+    axes = {PhaseAxisOf(model, setup, 0), PhaseAxisOf(model, setup, 1)};
     for (int a = 0; a < 2; ++a)
       for (int f = 0; f < model.phase.NumPeriods(a); ++f) {
         Group g;
+        g.axis = a;
+        g.period = f;
         for (int s = 0; s < model.phase.steps; ++s)
           g.patterns.push_back(PhasePatternIndex(model, a, f, s));
         g.screen_wide = axes[a].periods[f] >= 0.5 * axes[a].extent;
@@ -341,10 +590,16 @@ DiffuseRemovalReport RemoveDiffuse(const Model& model, const Setup& setup,
     else
       (*white)(x, y) = black.empty() ? 0 : black(x, y);
   };
+  const bool linear_light = on < 0 && EmitsLinearLight(model, emitted);
   std::vector<long> lit(h, 0), refused(h, 0);
   ParallelFor(0, h, [&](long y0, long y1) {
     std::vector<float> g(m + 1);
     std::vector<Eigen::Vector3d> basis_at(m + 1);
+    std::optional<PhaseDiffuseFit> phase_fit;
+    if (on < 0 && options.fit_normal && linear_light)
+      phase_fit.emplace(model, setup, axes, groups, cos_d, sin_d,
+                        full_contrast);
+    std::vector<uint8_t> active(groups.size());
     // A row of every photo, pixel-major (x * m + j), as read and as it will
     // be written: each photo's row is then read and written in one sweep.
     std::vector<float> values(static_cast<std::size_t>(w) * m);
@@ -366,6 +621,37 @@ DiffuseRemovalReport RemoveDiffuse(const Model& model, const Setup& setup,
         if (!estimate(x, y, g.data(), v, &level, &diffuse, &coarse_diffuse))
           continue;
         ++lit[y];
+        if (phase_fit && diffuse > 0) {
+          for (int j = 0; j <= m; ++j)
+            basis_at[j] = full.At(x, y, j).cast<double>();
+          const double on_plane = normal_d.dot(basis_at[m]);
+          for (std::size_t i = 0; i < groups.size(); ++i)
+            active[i] = Contrast(groups[i].patterns, cos_d, sin_d, g.data()) >
+                        options.quiet * g[m];
+          Eigen::Vector3d gv =
+              diffuse / on_plane * normal_d;  // the base plane's
+          bool fitted =
+              on_plane > 0 && phase_fit->Fit(v, basis_at, active, level, &gv);
+          if (!fitted && on_plane > 0) {
+            const Eigen::Vector3d ray = setup.camera.PixelRay(x, y);
+            const std::optional<double> t = setup.RayToSample(ray);
+            fitted = t && phase_fit->Search(*t * ray, level, &gv);
+          }
+          // Refused unless the fit leaves a highlight above the prediction's
+          // uncertainty.
+          const double fitted_diffuse = gv.dot(basis_at[m]);
+          const double most = std::max(diffuse, fitted_diffuse);
+          if (!fitted || !(fitted_diffuse > 0 && fitted_diffuse < level) ||
+              level - most < options.accuracy * most) {
+            ++refused[y];
+            refuse(x, y, out);
+            continue;
+          }
+          for (int j = 0; j < m; ++j)
+            out[j] = ToCameraValue(v[j] - std::max(0.0, gv.dot(basis_at[j])));
+          (*white)(x, y) = ToCameraValue((*white)(x, y) - fitted_diffuse);
+          continue;
+        }
         // Refused unless both estimates leave a highlight above the
         // prediction's uncertainty (a matte pixel's quiet patterns can show
         // contrast where its normal is tilted off the base plane's).
@@ -380,7 +666,8 @@ DiffuseRemovalReport RemoveDiffuse(const Model& model, const Setup& setup,
         if (!coarse_bits.empty()) {
           for (int j = 0; j < m; ++j)
             basis_at[j] = full.At(x, y, j).cast<double>();
-          Eigen::Vector3d gv = scale * normal_d;
+          // The base plane's g, of diffuse level `diffuse` under all-on.
+          Eigen::Vector3d gv = diffuse / normal_d.dot(basis_at[on]) * normal_d;
           const Eigen::Vector3d& d_on = basis_at[on];
           for (int it = 0; it < 3; ++it) {
             Eigen::Matrix3d ata = Eigen::Matrix3d::Zero();

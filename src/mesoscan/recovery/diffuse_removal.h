@@ -40,9 +40,13 @@ struct DiffuseRemovalOptions {
   // patterns' faded contrast is not diffuse light.
   double dielectric_share = 0.3;
   double lcd_falloff = 0;  // the display's emission falloff cos^k
-  bool fit_normal = true;  // complement codes: fit each pixel's albedo x
-                           // normal to its coarse bits
-  void Check() const;      // throws InputError
+  // Fit each pixel's albedo x normal to what it shows: complement codes to
+  // their coarse bits, phase models to their periods' phasors at the screen
+  // position they decode to (searched where the base plane's prediction
+  // decodes none: a tilted facet; pre-compensated phase patterns only,
+  // whose highlight is a sinusoid). Off: the base plane's prediction.
+  bool fit_normal = true;
+  void Check() const;  // throws InputError
 };
 
 struct DiffuseRemovalReport {

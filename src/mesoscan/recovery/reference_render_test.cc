@@ -297,17 +297,24 @@ TEST(ReferenceRenderTest, TheRenderersGgxLobeMatchesCyclesOnMetal) {
 }
 
 // The brick wall in plastic under the dielectric phase model (512 samples
-// per pixel): the phase prediction takes the base plane's normal, which
-// the bevels' tilt defeats, so most bevel pixels are refused; those that
-// decode are right. Measured: 3338 normals, 0.60 % > 5 deg off, mean 0.49
-// deg; without the removal 3569, 57 % > 5 deg off.
+// per pixel): the bevels tilt up to 40 degrees off the base plane, whose
+// diffuse prediction shifts their coarse periods' phases. Each pixel's
+// albedo x normal is fitted to its periods' phasors (and its position
+// searched where the base plane's prediction decodes none). Measured: 7513
+// normals, 0.29 % > 5 deg off, mean 0.52 deg; with the base plane's
+// prediction 3338 and 0.60 %; without the removal 3569 and 57 %.
 TEST(ReferenceRenderTest, PlasticWallUnderTheDielectricPhaseModel) {
   const fs::path capture = kReference / "plastic_wall_dielectric_phase_160x120";
   const NormalMap truth = ReadNormalsNpy(capture / "truth" / "normals.npy");
-  long with = 0, without = 0;
+  long with = 0, unfitted = 0, without = 0;
   EXPECT_LE(Over5Share(RecoverCapture(capture, RecoverOptions()), truth, &with),
+            0.005);
+  EXPECT_GT(with, 7000);
+  RecoverOptions no_fit;
+  no_fit.diffuse_removal.fit_normal = false;
+  EXPECT_LE(Over5Share(RecoverCapture(capture, no_fit), truth, &unfitted),
             0.01);
-  EXPECT_GT(with, 3000);
+  EXPECT_GT(with, 2 * unfitted);
   RecoverOptions off;
   off.diffuse_removal.enabled = false;
   EXPECT_GE(Over5Share(RecoverCapture(capture, off), truth, &without), 0.4);
