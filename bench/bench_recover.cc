@@ -256,6 +256,15 @@ void BM_RecoverSmoothDielectricPhaseCapture(benchmark::State& state) {
   RecoverPhase(state, RecoverOptions(), SmoothDielectricPhaseCaptureDir());
 }
 
+// The worst case: every pixel fitted (as if none were where the base
+// plane's prediction holds).
+void BM_RecoverSmoothDielectricPhaseCaptureFittingEveryPixel(
+    benchmark::State& state) {
+  RecoverOptions options;
+  options.diffuse_removal.consistent = -1;
+  RecoverPhase(state, options, SmoothDielectricPhaseCaptureDir());
+}
+
 // The same with the base plane's prediction instead of each pixel's fit.
 void BM_RecoverSmoothDielectricPhaseCaptureWithoutNormalFit(
     benchmark::State& state) {
@@ -328,6 +337,11 @@ BENCHMARK(BM_RecoverDielectricPhaseCaptureWithoutDiffuseRemoval)
     ->MinWarmUpTime(1)
     ->MinTime(5);
 BENCHMARK(BM_RecoverSmoothDielectricPhaseCapture)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MinWarmUpTime(1)
+    ->MinTime(5);
+BENCHMARK(BM_RecoverSmoothDielectricPhaseCaptureFittingEveryPixel)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->MinWarmUpTime(1)

@@ -44,9 +44,9 @@ int RunRecover(int argc, char** argv) {
       std::printf(
           "diffuse removal (a dielectric: median diffuse share of the white "
           "level %.2f): %ld of %ld lit pixels refused (highlight below the "
-          "prediction's uncertainty)\n",
+          "prediction's uncertainty), %ld fitted with their own normal\n",
           r.diffuse_removal.diffuse_share, r.diffuse_removal.refused,
-          r.diffuse_removal.lit);
+          r.diffuse_removal.lit, r.diffuse_removal.fitted);
     if (const std::string w = DielectricWarning(r); !w.empty())
       std::fprintf(stderr, "recover: warning: %s\n", w.c_str());
     if (r.linearised)

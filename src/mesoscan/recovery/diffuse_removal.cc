@@ -11,6 +11,7 @@
 #include "mesoscan/illumination/screen_light.h"
 #include "mesoscan/util/check.h"
 #include "mesoscan/util/error.h"
+#include "mesoscan/util/fast_math.h"
 #include "mesoscan/util/parallel.h"
 
 namespace mesoscan {
@@ -176,7 +177,7 @@ double CoarseDiffuse(const std::vector<int>& group,
 // Phase models: the periods that light the screens' halves differently see
 // the diffuse light of a point with this pixel's albedo x normal g, not the
 // base plane's. g is fitted to them at the screen position that the photos
-// minus g's prediction decode to, alternately: a screen-wide period's phasor
+// minus g's prediction unwrap to, alternately: a screen-wide period's phasor
 // is the highlight's (full contrast at that position's phase, the white
 // level minus g's diffuse level) plus g's diffuse phasor; a finer period
 // fixes only the phase (a lobe may fade it). One per thread.
@@ -186,37 +187,48 @@ class PhaseDiffuseFit {
                   const std::vector<PhaseAxisOnDesktop>& axes,
                   const std::vector<Group>& groups,
                   const std::vector<double>& cos_d,
-                  const std::vector<double>& sin_d, double full_contrast)
+                  const std::vector<double>& sin_d, double full_contrast,
+                  double quiet)
       : setup_(setup),
         groups_(groups),
         axes_(axes),
         cos_d_(cos_d),
         sin_d_(sin_d),
         steps_(model.phase.steps),
-        full_contrast_(full_contrast) {
-    for (const PhaseAxisOnDesktop& axis : axes) plans_.emplace_back(axis);
-    // The fit's own decoding: no diffuse-light test (what it removes), no
-    // floor from a noise estimate the decoder has not made yet.
-    decode_.min_coarse_contrast = 0;
-    decode_.noise_factor = 0;
+        unit_(model.phase.steps / 4.0 * full_contrast),
+        quiet_(quiet) {
     const int n = static_cast<int>(groups.size());
+    for (const Group& g : groups) {
+      const PhaseAxisOnDesktop& axis = axes[g.axis];
+      period_.push_back(axis.periods[g.period]);
+      origin_.push_back(axis.FoldedOrigin(g.period));
+      per_radian_.push_back(axis.PixelsPerRadian(g.period));
+    }
+    for (int a = 0; a < 2; ++a) {
+      plans_.emplace_back(axes[a]);
+      for (int i = 0; i < n; ++i)
+        if (groups[i].axis == a) order_[a].push_back(i);
+      std::sort(order_[a].begin(), order_[a].end(),
+                [&](int l, int r) { return period_[l] > period_[r]; });
+    }
     zc_.resize(n);
     zs_.resize(n);
     gc_.resize(n);
     gs_.resize(n);
+    w_.resize(n);
+    r_.resize(n);
+    active_.resize(n);
   }
 
   // `v`: the pixel's photos, `basis`: its m + 1 diffuse vectors (white
-  // last), `active[i]`: group i shows diffuse contrast; `gv` in: the base
-  // plane's g, out: the fit. False when no position decodes.
+  // last), `normal`: the base plane's; `gv` in: the base plane's g, out:
+  // the fit. False when the position does not unwrap (its periods
+  // disagree).
   bool Fit(const float* v, const std::vector<Eigen::Vector3d>& basis,
-           const std::vector<uint8_t>& active, double level,
-           Eigen::Vector3d* gv) {
+           const Eigen::Vector3d& normal, double level, Eigen::Vector3d* gv) {
     const int n = static_cast<int>(groups_.size());
-    const Eigen::Vector3d& d_white = basis.back();
-    d_white_ = d_white;
-    first_position_[0] = first_position_[1] =
-        std::numeric_limits<double>::quiet_NaN();
+    d_white_ = basis.back();
+    const double on_plane = normal.dot(d_white_);
     for (int i = 0; i < n; ++i) {
       const std::vector<int>& pats = groups_[i].patterns;
       zc_[i] = zs_[i] = 0;
@@ -228,35 +240,31 @@ class PhaseDiffuseFit {
         gc_[i] += basis[pats[k]] * cos_d_[k];
         gs_[i] += basis[pats[k]] * sin_d_[k];
       }
+      // Diffuse contrast on the base plane, as a share of its white level.
+      const double nc = normal.dot(gc_[i]), ns = normal.dot(gs_[i]),
+                   floor = quiet_ * steps_ / 4.0 * on_plane;
+      active_[i] = nc * nc + ns * ns > floor * floor;
     }
-    // A highlight's phasor magnitude per unit of specular level.
-    const double unit = steps_ / 4.0 * full_contrast_;
-    bool decoded = false;
+    first_position_[0] = first_position_[1] =
+        std::numeric_limits<double>::quiet_NaN();
+    bool unwrapped = false;
+    const Eigen::Vector3d base = *gv;
+    double last[2] = {0, 0};
     for (int it = 0; it < 3; ++it) {
-      const double specular = level - gv->dot(d_white);
+      const double specular = level - gv->dot(d_white_);
       if (!(specular > 0)) break;
-      double position[2];
-      bool ok = true;
-      for (int a = 0; a < 2 && ok; ++a) {
-        w_.clear();
-        r_.clear();
-        for (int i = 0; i < n; ++i) {
-          if (groups_[i].axis != a) continue;
-          const double c = zc_[i] - gv->dot(gc_[i]),
-                       s = zs_[i] - gv->dot(gs_[i]);
-          w_.push_back(axes_[a].Wrapped(groups_[i].period, std::atan2(s, c)));
-          r_.push_back(std::hypot(c, s) / (unit * specular));
-        }
-        PixelLevels levels;
-        levels.level = specular * full_contrast_;
-        const AxisResult result = DecodeAxis(plans_[a], w_.data(), r_.data(),
-                                             levels, decode_, &consistent_);
-        position[a] = result.position;
-        if (it == 0) first_position_[a] = result.position;
-        ok = std::isfinite(position[a]);
+      for (int i = 0; i < n; ++i) {
+        const double c = zc_[i] - gv->dot(gc_[i]), s = zs_[i] - gv->dot(gs_[i]);
+        w_[i] = Fold(i, origin_[i] + per_radian_[i] * FastAtan2(s, c));
+        r_[i] = c * c + s * s;
       }
-      if (!ok) break;
-      decoded = true;
+      double position[2];
+      if (!Unwrap(0, &position[0]) || !Unwrap(1, &position[1])) break;
+      if (it == 0) {
+        first_position_[0] = position[0];
+        first_position_[1] = position[1];
+      }
+      unwrapped = true;
       Eigen::Matrix3d ata = Eigen::Matrix3d::Zero();
       Eigen::Vector3d atb = Eigen::Vector3d::Zero();
       auto add = [&](const Eigen::Vector3d& row, double rhs) {
@@ -264,82 +272,74 @@ class PhaseDiffuseFit {
         atb += row * rhs;
       };
       for (int i = 0; i < n; ++i) {
-        if (!active[i]) continue;
-        const Group& group = groups_[i];
-        const PhaseAxisOnDesktop& axis = axes_[group.axis];
+        if (!active_[i]) continue;
         const double phase =
-            (position[group.axis] - axis.FoldedOrigin(group.period)) /
-            axis.PixelsPerRadian(group.period);
+            (position[groups_[i].axis] - origin_[i]) / per_radian_[i];
         const double cu = std::cos(phase), su = std::sin(phase);
-        if (group.screen_wide) {
+        if (groups_[i].screen_wide) {
           // z - unit level u = g . (G - unit D_white u), u = e^(i phase).
-          add(gc_[i] - unit * cu * d_white, zc_[i] - unit * level * cu);
-          add(gs_[i] - unit * su * d_white, zs_[i] - unit * level * su);
+          add(gc_[i] - unit_ * cu * d_white_, zc_[i] - unit_ * level * cu);
+          add(gs_[i] - unit_ * su * d_white_, zs_[i] - unit_ * level * su);
         } else {
           // Im(conj(u) z) = g . Im(conj(u) G).
           add(cu * gs_[i] - su * gc_[i], cu * zs_[i] - su * zc_[i]);
         }
       }
-      const double prior = 0.3 * d_white.squaredNorm() * unit * unit;
+      // A weak pull toward the base plane's g, for pixels whose rows leave
+      // it undetermined.
+      const double prior = 0.03 * d_white_.squaredNorm() * unit_ * unit_;
       ata += prior * Eigen::Matrix3d::Identity();
-      atb += prior * *gv;
-      const Eigen::Vector3d next = ata.ldlt().solve(atb);
+      atb += prior * base;
+      const Eigen::Vector3d next = ata.inverse() * atb;
       if (!next.allFinite()) break;
       *gv = next;
+      // The same position again would give the same fit.
+      if (it > 0 && position[0] == last[0] && position[1] == last[1]) break;
+      last[0] = position[0];
+      last[1] = position[1];
     }
-    return decoded;
+    return unwrapped;
   }
 
-  // When no position decodes from the base plane's prediction (a tilted
-  // facet): the position is searched where each axis's finest period puts
-  // it, and g taken as albedo x the mirror normal of that position (at the
-  // pixel's base-plane point), the albedo and position that explain the
+  // When the position does not unwrap from the base plane's prediction (a
+  // tilted facet): it is searched where each axis's finest period puts it,
+  // and g taken as albedo x the mirror normal of that position (at the
+  // pixel's base-plane point): the albedo and position that explain the
   // phasors best (alternately along x and y). Call after Fit (its phasors).
   bool Search(const Eigen::Vector3d& x_in_camera, double level,
               Eigen::Vector3d* gv) {
     const int n = static_cast<int>(groups_.size());
     const Eigen::Vector3d view = -x_in_camera.normalized();
-    const double unit = steps_ / 4.0 * full_contrast_;
-    const Eigen::Vector3d& d_white = d_white_;
-    // Each axis's finest period: its wrapped position and period.
     double start[2], step[2];
     int counts[2];
     for (int a = 0; a < 2; ++a) {
-      int finest = -1;
-      for (int i = 0; i < n; ++i)
-        if (groups_[i].axis == a &&
-            (finest < 0 || axes_[a].periods[groups_[i].period] <
-                               axes_[a].periods[groups_[finest].period]))
-          finest = i;
+      const int finest = order_[a].back();
       const double c = zc_[finest] - gv->dot(gc_[finest]),
                    s = zs_[finest] - gv->dot(gs_[finest]);
-      step[a] = axes_[a].periods[groups_[finest].period];
-      start[a] = axes_[a].Wrapped(groups_[finest].period, std::atan2(s, c));
+      step[a] = period_[finest];
+      start[a] = Fold(finest,
+                      origin_[finest] + per_radian_[finest] * std::atan2(s, c));
       counts[a] = static_cast<int>(std::ceil(axes_[a].extent / step[a]));
     }
-    // The residual of the best albedo at position p, or infinity off the
-    // desktop.
-    double best_albedo = 0;
+    // The residual of the best albedo at position p (`albedo`), or infinity
+    // off the desktop.
     auto residual = [&](const double* p, double* albedo) {
       Eigen::Vector3d screen;
       if (DesktopPointInCamera(setup_, p[0], p[1], &screen) < 0)
         return std::numeric_limits<double>::infinity();
       const Eigen::Vector3d normal =
           ((screen - x_in_camera).normalized() + view).normalized();
-      const double nw = normal.dot(d_white);
+      const double nw = normal.dot(d_white_);
       double aa = 0, ab = 0, bb = 0;
       for (int i = 0; i < n; ++i) {
-        const Group& group = groups_[i];
-        const PhaseAxisOnDesktop& axis = axes_[group.axis];
-        const double phase = (p[group.axis] - axis.FoldedOrigin(group.period)) /
-                             axis.PixelsPerRadian(group.period);
+        const double phase = (p[groups_[i].axis] - origin_[i]) / per_radian_[i];
         const double cu = std::cos(phase), su = std::sin(phase);
         const double nc = normal.dot(gc_[i]), ns = normal.dot(gs_[i]);
-        if (group.screen_wide) {
-          const double a1 = nc - unit * cu * nw,
-                       b1 = zc_[i] - unit * level * cu;
-          const double a2 = ns - unit * su * nw,
-                       b2 = zs_[i] - unit * level * su;
+        if (groups_[i].screen_wide) {
+          const double a1 = nc - unit_ * cu * nw,
+                       b1 = zc_[i] - unit_ * level * cu;
+          const double a2 = ns - unit_ * su * nw,
+                       b2 = zs_[i] - unit_ * level * su;
           aa += a1 * a1 + a2 * a2;
           ab += a1 * b1 + a2 * b2;
           bb += b1 * b1 + b2 * b2;
@@ -350,15 +350,15 @@ class PhaseDiffuseFit {
           bb += b1 * b1;
         }
       }
-      double alpha = aa > 0 ? ab / aa : 0;
-      alpha = std::clamp(alpha, 0.0, nw > 0 ? level / nw : 0.0);
+      const double alpha =
+          std::clamp(aa > 0 ? ab / aa : 0, 0.0, nw > 0 ? level / nw : 0.0);
       *albedo = alpha;
       return bb - 2 * alpha * ab + alpha * alpha * aa;
     };
-    // Start y where the base plane's prediction decodes it, else mid-desktop.
+    // y starts where the base plane's prediction put it, else mid-desktop.
     double p[2] = {start[0], start[1] + step[1] * (counts[1] / 2)};
     if (std::isfinite(first_position_[1])) p[1] = first_position_[1];
-    double best = std::numeric_limits<double>::infinity();
+    double best = std::numeric_limits<double>::infinity(), best_albedo = 0;
     for (int round = 0; round < 2; ++round)
       for (int a = 0; a < 2; ++a) {
         double keep = p[a];
@@ -383,20 +383,74 @@ class PhaseDiffuseFit {
   }
 
  private:
+  // u folded into group i's period, [0, P).
+  double Fold(int i, double u) const {
+    const double w = u - std::floor(u / period_[i]) * period_[i];
+    return w < period_[i] ? w : 0.0;
+  }
+  // The decoder's search over candidates, for an axis whose coarsest period
+  // does not span the desktop (no diffuse-light test: what this removes).
+  bool Decode(int a, double* position) {
+    double w[kMaxPhasePeriods], r[kMaxPhasePeriods], best = 0;
+    int f = 0;
+    for (std::size_t i = 0; i < groups_.size(); ++i)
+      if (groups_[i].axis == a) best = std::max(best, r_[i]);
+    for (std::size_t i = 0; i < groups_.size(); ++i)
+      if (groups_[i].axis == a) {
+        w[f] = w_[i];
+        r[f++] = best > 0 ? std::sqrt(r_[i] / best) : 0;
+      }
+    PixelLevels levels;
+    levels.level = 1;
+    PhaseDecodeOptions options;
+    options.min_coarse_contrast = 0;
+    options.noise_factor = 0;
+    *position =
+        DecodeAxis(plans_[a], w, r, levels, options, &consistent_).position;
+    return std::isfinite(*position);
+  }
+  // Axis a's position from its periods' wrapped positions w_ and squared
+  // amplitudes r_, coarse to fine, each period placing the next; periods
+  // fainter than a fifth of the best (a lobe faded them) are left out.
+  // False when the coarsest does not span the desktop or a period disagrees
+  // by more than 0.15 of itself.
+  bool Unwrap(int a, double* position) {
+    double best = 0;
+    for (int i : order_[a]) best = std::max(best, r_[i]);
+    double p = std::numeric_limits<double>::quiet_NaN();
+    for (int i : order_[a]) {
+      if (r_[i] < 0.04 * best) continue;  // amplitude below 0.2 of the best
+      if (!std::isfinite(p)) {
+        if (period_[i] < axes_[a].extent) return Decode(a, position);
+        p = w_[i];
+        continue;
+      }
+      const double turns = (p - w_[i]) / period_[i];
+      const double k = std::round(turns);
+      if (std::abs(turns - k) > 0.15) return false;
+      p = w_[i] + k * period_[i];
+    }
+    *position = p;
+    return std::isfinite(p);
+  }
+
   const Setup& setup_;
   const std::vector<Group>& groups_;
   const std::vector<PhaseAxisOnDesktop>& axes_;
   const std::vector<double>& cos_d_;
   const std::vector<double>& sin_d_;
   const int steps_;
-  const double full_contrast_;
+  const double unit_;   // a highlight's phasor per unit of specular level
+  const double quiet_;  // DiffuseRemovalOptions::quiet
+  std::vector<double> period_, origin_, per_radian_;  // per group
+  std::vector<int> order_[2];  // each axis's groups, coarse to fine
   std::vector<AxisPlan> plans_;
-  PhaseDecodeOptions decode_;
+  std::vector<std::pair<double, double>> consistent_;
   std::vector<double> zc_, zs_, w_, r_;
+  std::vector<uint8_t> active_;
   std::vector<Eigen::Vector3d> gc_, gs_;
   Eigen::Vector3d d_white_;
-  double first_position_[2];  // the base plane's decode (NaN: none)
-  std::vector<std::pair<double, double>> consistent_;
+  double first_position_[2];  // the base plane's unwrap (NaN: none)
 };
 
 // True when the phase patterns' shown values emit light linear in their
@@ -418,6 +472,28 @@ bool EmitsLinearLight(const Model& model,
   return true;
 }
 
+// The largest N-step contrast of the quiet periods (whose predicted
+// contrast is at most `quiet` of the white share g[m]) once `scale` times
+// the predicted shares `g` are taken out of the values `v`.
+double QuietSpecular(const std::vector<Group>& groups,
+                     const std::vector<double>& cos_d,
+                     const std::vector<double>& sin_d, const float* v,
+                     const float* g, int m, double scale, double quiet) {
+  double best = 0;
+  for (const Group& group : groups) {
+    if (Contrast(group.patterns, cos_d, sin_d, g) > quiet * g[m]) continue;
+    const int n = static_cast<int>(group.patterns.size());
+    double c = 0, s = 0;
+    for (int k = 0; k < n; ++k) {
+      const int j = group.patterns[k];
+      c += (v[j] - scale * g[j]) * cos_d[k];
+      s += (v[j] - scale * g[j]) * sin_d[k];
+    }
+    best = std::max(best, 4 * std::sqrt(c * c + s * s) / n);
+  }
+  return best;
+}
+
 }  // namespace
 
 void DiffuseRemovalOptions::Check() const {
@@ -429,6 +505,7 @@ void DiffuseRemovalOptions::Check() const {
   Require(dielectric_share >= 0 && dielectric_share <= 1, w,
           "dielectric share must be in [0, 1]");
   Require(lcd_falloff >= 0, w, "LCD falloff must be >= 0");
+  Require(consistent < 1, w, "consistent must be below 1");
 }
 
 bool RemovesDiffuse(const Model& model) {
@@ -591,15 +668,14 @@ DiffuseRemovalReport RemoveDiffuse(const Model& model, const Setup& setup,
       (*white)(x, y) = black.empty() ? 0 : black(x, y);
   };
   const bool linear_light = on < 0 && EmitsLinearLight(model, emitted);
-  std::vector<long> lit(h, 0), refused(h, 0);
+  std::vector<long> lit(h, 0), refused(h, 0), own(h, 0);
   ParallelFor(0, h, [&](long y0, long y1) {
     std::vector<float> g(m + 1);
     std::vector<Eigen::Vector3d> basis_at(m + 1);
     std::optional<PhaseDiffuseFit> phase_fit;
     if (on < 0 && options.fit_normal && linear_light)
-      phase_fit.emplace(model, setup, axes, groups, cos_d, sin_d,
-                        full_contrast);
-    std::vector<uint8_t> active(groups.size());
+      phase_fit.emplace(model, setup, axes, groups, cos_d, sin_d, full_contrast,
+                        options.quiet);
     // A row of every photo, pixel-major (x * m + j), as read and as it will
     // be written: each photo's row is then read and written in one sweep.
     std::vector<float> values(static_cast<std::size_t>(w) * m);
@@ -621,17 +697,23 @@ DiffuseRemovalReport RemoveDiffuse(const Model& model, const Setup& setup,
         if (!estimate(x, y, g.data(), v, &level, &diffuse, &coarse_diffuse))
           continue;
         ++lit[y];
-        if (phase_fit && diffuse > 0) {
+        // The fit where the base plane's prediction does not explain the
+        // pixel: the screen-wide periods' diffuse level, taken out of the
+        // quiet periods too, leaves them a highlight of another level.
+        if (phase_fit && diffuse > 0 &&
+            !(coarse_diffuse >= 0 &&
+              std::abs(QuietSpecular(groups, cos_d, sin_d, v, g.data(), m,
+                                     coarse_diffuse / g[m], options.quiet) /
+                           full_contrast -
+                       (level - coarse_diffuse)) <=
+                  options.consistent * level)) {
           for (int j = 0; j <= m; ++j)
             basis_at[j] = full.At(x, y, j).cast<double>();
           const double on_plane = normal_d.dot(basis_at[m]);
-          for (std::size_t i = 0; i < groups.size(); ++i)
-            active[i] = Contrast(groups[i].patterns, cos_d, sin_d, g.data()) >
-                        options.quiet * g[m];
           Eigen::Vector3d gv =
               diffuse / on_plane * normal_d;  // the base plane's
           bool fitted =
-              on_plane > 0 && phase_fit->Fit(v, basis_at, active, level, &gv);
+              on_plane > 0 && phase_fit->Fit(v, basis_at, normal_d, level, &gv);
           if (!fitted && on_plane > 0) {
             const Eigen::Vector3d ray = setup.camera.PixelRay(x, y);
             const std::optional<double> t = setup.RayToSample(ray);
@@ -647,6 +729,7 @@ DiffuseRemovalReport RemoveDiffuse(const Model& model, const Setup& setup,
             refuse(x, y, out);
             continue;
           }
+          ++own[y];
           for (int j = 0; j < m; ++j)
             out[j] = ToCameraValue(v[j] - std::max(0.0, gv.dot(basis_at[j])));
           (*white)(x, y) = ToCameraValue((*white)(x, y) - fitted_diffuse);
@@ -701,6 +784,7 @@ DiffuseRemovalReport RemoveDiffuse(const Model& model, const Setup& setup,
             refuse(x, y, out);
             continue;
           }
+          ++own[y];
           for (int j = 0; j < m; ++j)
             out[j] = ToCameraValue(v[j] - std::max(0.0, gv.dot(basis_at[j])));
           continue;
@@ -718,6 +802,7 @@ DiffuseRemovalReport RemoveDiffuse(const Model& model, const Setup& setup,
   for (int y = 0; y < h; ++y) {
     report.lit += lit[y];
     report.refused += refused[y];
+    report.fitted += own[y];
   }
   return report;
 }

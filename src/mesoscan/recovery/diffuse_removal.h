@@ -46,6 +46,11 @@ struct DiffuseRemovalOptions {
   // decodes none: a tilted facet; pre-compensated phase patterns only,
   // whose highlight is a sinusoid). Off: the base plane's prediction.
   bool fit_normal = true;
+  // Phase models: the base plane's prediction stands where the screen-wide
+  // periods' diffuse level and the quiet ones' agree to this share of the
+  // white level (most pixels of a gently curved sample: the fit is costly);
+  // elsewhere each pixel's own is fitted. Negative: fit every pixel.
+  double consistent = 0.02;
   void Check() const;  // throws InputError
 };
 
@@ -57,6 +62,7 @@ struct DiffuseRemovalReport {
   double diffuse_share = 0;
   long refused = 0;  // pixels whose specular level is below `accuracy`
                      // times their diffuse level: left without a level
+  long fitted = 0;   // pixels whose own albedo x normal was fitted
 };
 
 // True for the models the removal handles: coded models with complements

@@ -26,6 +26,7 @@ TEST(DiffuseRemovalTest, BadOptionsAreRefusedByName) {
   EXPECT_TRUE(
       refused([](DiffuseRemovalOptions* o) { o->dielectric_share = 1.5; }));
   EXPECT_TRUE(refused([](DiffuseRemovalOptions* o) { o->lcd_falloff = -1; }));
+  EXPECT_TRUE(refused([](DiffuseRemovalOptions* o) { o->consistent = 1; }));
 }
 
 TEST(DiffuseRemovalTest, HandlesComplementCodesAndPhaseModelsOnly) {
