@@ -115,4 +115,19 @@ Eigen::Vector3f DiffuseBasis::At(int x, int y, int j) const {
          fy * ((1 - fx) * at(gx, gy + 1) + fx * at(gx + 1, gy + 1));
 }
 
+void DiffuseBasis::AllAt(int x, int y, float* out) const {
+  const int gx = x / step_, gy = y / step_;
+  const float fx = float(x - gx * step_) / step_,
+              fy = float(y - gy * step_) / step_;
+  auto node = [&](int ax, int ay) {
+    return grid_[(static_cast<std::size_t>(ay) * gw_ + ax) * m_].data();
+  };
+  const float *a = node(gx, gy), *b = node(gx + 1, gy), *c = node(gx, gy + 1),
+              *d = node(gx + 1, gy + 1);
+  const float wa = (1 - fy) * (1 - fx), wb = (1 - fy) * fx, wc = fy * (1 - fx),
+              wd = fy * fx;
+  for (int i = 0; i < 3 * m_; ++i)
+    out[i] = wa * a[i] + wb * b[i] + wc * c[i] + wd * d[i];
+}
+
 }  // namespace mesoscan

@@ -44,6 +44,8 @@ class DiffuseBasis {
                double lcd_falloff);
   int images() const { return m_; }
   Eigen::Vector3f At(int x, int y, int image) const;
+  // Every image's vector at pixel (x, y): out[3 j + c] (3 x images floats).
+  void AllAt(int x, int y, float* out) const;
   // The grid: node (gx, gy) lies at pixel (gx, gy) * step (clamped to the
   // image); At interpolates between nodes.
   int step() const { return step_; }

@@ -220,14 +220,17 @@ class PhaseDiffuseFit {
     active_.resize(n);
   }
 
-  // `v`: the pixel's photos, `basis`: its m + 1 diffuse vectors (white
-  // last), `normal`: the base plane's; `gv` in: the base plane's g, out:
-  // the fit. False when the position does not unwrap (its periods
-  // disagree).
-  bool Fit(const float* v, const std::vector<Eigen::Vector3d>& basis,
+  // `v`: the pixel's m photos, `basis`: its m + 1 diffuse vectors (white
+  // last; DiffuseBasis::AllAt), `normal`: the base plane's; `gv` in: the base
+  // plane's g, out: the fit. False when the position does not unwrap (its
+  // periods disagree).
+  bool Fit(const float* v, const float* basis, int m,
            const Eigen::Vector3d& normal, double level, Eigen::Vector3d* gv) {
     const int n = static_cast<int>(groups_.size());
-    d_white_ = basis.back();
+    auto vector = [&](int j) {
+      return Eigen::Vector3d(basis[3 * j], basis[3 * j + 1], basis[3 * j + 2]);
+    };
+    d_white_ = vector(m);
     const double on_plane = normal.dot(d_white_);
     for (int i = 0; i < n; ++i) {
       const std::vector<int>& pats = groups_[i].patterns;
@@ -237,8 +240,9 @@ class PhaseDiffuseFit {
       for (int k = 0; k < steps_; ++k) {
         zc_[i] += v[pats[k]] * cos_d_[k];
         zs_[i] += v[pats[k]] * sin_d_[k];
-        gc_[i] += basis[pats[k]] * cos_d_[k];
-        gs_[i] += basis[pats[k]] * sin_d_[k];
+        const Eigen::Vector3d d = vector(pats[k]);
+        gc_[i] += d * cos_d_[k];
+        gs_[i] += d * sin_d_[k];
       }
       // Diffuse contrast on the base plane, as a share of its white level.
       const double nc = normal.dot(gc_[i]), ns = normal.dot(gs_[i]),
@@ -472,26 +476,22 @@ bool EmitsLinearLight(const Model& model,
   return true;
 }
 
-// The largest N-step contrast of the quiet periods (whose predicted
-// contrast is at most `quiet` of the white share g[m]) once `scale` times
-// the predicted shares `g` are taken out of the values `v`.
-double QuietSpecular(const std::vector<Group>& groups,
-                     const std::vector<double>& cos_d,
-                     const std::vector<double>& sin_d, const float* v,
-                     const float* g, int m, double scale, double quiet) {
+// A quiet period's N-step sums of a pixel's values (vc, vs) and of its
+// predicted shares (gc, gs).
+struct QuietPhasor {
+  double vc, vs, gc, gs;
+};
+
+// The largest contrast of the quiet periods `q` once `scale` times the
+// predicted shares are taken out of the values (`steps` per period).
+double QuietSpecular(const std::vector<QuietPhasor>& q, double scale,
+                     int steps) {
   double best = 0;
-  for (const Group& group : groups) {
-    if (Contrast(group.patterns, cos_d, sin_d, g) > quiet * g[m]) continue;
-    const int n = static_cast<int>(group.patterns.size());
-    double c = 0, s = 0;
-    for (int k = 0; k < n; ++k) {
-      const int j = group.patterns[k];
-      c += (v[j] - scale * g[j]) * cos_d[k];
-      s += (v[j] - scale * g[j]) * sin_d[k];
-    }
-    best = std::max(best, 4 * std::sqrt(c * c + s * s) / n);
+  for (const QuietPhasor& p : q) {
+    const double c = p.vc - scale * p.gc, s = p.vs - scale * p.gs;
+    best = std::max(best, c * c + s * s);
   }
-  return best;
+  return 4 * std::sqrt(best) / steps;
 }
 
 }  // namespace
@@ -591,7 +591,8 @@ DiffuseRemovalReport RemoveDiffuse(const Model& model, const Setup& setup,
   // for a pixel without a level or a prediction. `v`: the pixel's m values;
   // `g` gets its shares.
   auto estimate = [&](int x, int y, float* g, const float* v, double* level,
-                      double* quiet_diffuse, double* coarse_diffuse) {
+                      double* quiet_diffuse, double* coarse_diffuse,
+                      std::vector<QuietPhasor>* quiet_phasors = nullptr) {
     const double hi = on >= 0 ? photos[on](x, y) : (*white)(x, y);
     const double lo =
         on >= 0 ? photos[off](x, y) : (black.empty() ? 0.0 : black(x, y));
@@ -601,10 +602,22 @@ DiffuseRemovalReport RemoveDiffuse(const Model& model, const Setup& setup,
     const float ref = on >= 0 ? g[on] : g[m];
     if (!(ref > 0)) return false;
     double specular = -1, coarse = -1;
+    if (quiet_phasors) quiet_phasors->clear();
     for (const Group& group : groups) {
       if (Contrast(group.patterns, cos_d, sin_d, g) <= options.quiet * ref) {
         specular =
             std::max(specular, Contrast(group.patterns, cos_d, sin_d, v));
+        if (quiet_phasors && group.patterns.size() > 2) {
+          QuietPhasor q{0, 0, 0, 0};
+          for (std::size_t k = 0; k < group.patterns.size(); ++k) {
+            const int j = group.patterns[k];
+            q.vc += v[j] * cos_d[k];
+            q.vs += v[j] * sin_d[k];
+            q.gc += g[j] * cos_d[k];
+            q.gs += g[j] * sin_d[k];
+          }
+          quiet_phasors->push_back(q);
+        }
       } else if (group.screen_wide) {
         const double d = CoarseDiffuse(group.patterns, cos_d, sin_d, v, g, ref,
                                        *level, full_contrast);
@@ -672,6 +685,8 @@ DiffuseRemovalReport RemoveDiffuse(const Model& model, const Setup& setup,
   ParallelFor(0, h, [&](long y0, long y1) {
     std::vector<float> g(m + 1);
     std::vector<Eigen::Vector3d> basis_at(m + 1);
+    std::vector<float> basis_row(3 * (m + 1));
+    std::vector<QuietPhasor> quiet_phasors;
     std::optional<PhaseDiffuseFit> phase_fit;
     if (on < 0 && options.fit_normal && linear_light)
       phase_fit.emplace(model, setup, axes, groups, cos_d, sin_d, full_contrast,
@@ -694,7 +709,8 @@ DiffuseRemovalReport RemoveDiffuse(const Model& model, const Setup& setup,
         const float* v = &values[static_cast<std::size_t>(x) * m];
         uint16_t* out = &written[static_cast<std::size_t>(x) * m];
         double level, diffuse, coarse_diffuse;
-        if (!estimate(x, y, g.data(), v, &level, &diffuse, &coarse_diffuse))
+        if (!estimate(x, y, g.data(), v, &level, &diffuse, &coarse_diffuse,
+                      phase_fit ? &quiet_phasors : nullptr))
           continue;
         ++lit[y];
         // The fit where the base plane's prediction does not explain the
@@ -702,18 +718,20 @@ DiffuseRemovalReport RemoveDiffuse(const Model& model, const Setup& setup,
         // quiet periods too, leaves them a highlight of another level.
         if (phase_fit && diffuse > 0 &&
             !(coarse_diffuse >= 0 &&
-              std::abs(QuietSpecular(groups, cos_d, sin_d, v, g.data(), m,
-                                     coarse_diffuse / g[m], options.quiet) /
+              std::abs(QuietSpecular(quiet_phasors, coarse_diffuse / g[m],
+                                     model.phase.steps) /
                            full_contrast -
                        (level - coarse_diffuse)) <=
                   options.consistent * level)) {
-          for (int j = 0; j <= m; ++j)
-            basis_at[j] = full.At(x, y, j).cast<double>();
-          const double on_plane = normal_d.dot(basis_at[m]);
+          full.AllAt(x, y, basis_row.data());
+          const float* d_j = basis_row.data();
+          const double on_plane = normal_d.dot(
+              Eigen::Vector3f(d_j[3 * m], d_j[3 * m + 1], d_j[3 * m + 2])
+                  .cast<double>());
           Eigen::Vector3d gv =
               diffuse / on_plane * normal_d;  // the base plane's
           bool fitted =
-              on_plane > 0 && phase_fit->Fit(v, basis_at, normal_d, level, &gv);
+              on_plane > 0 && phase_fit->Fit(v, d_j, m, normal_d, level, &gv);
           if (!fitted && on_plane > 0) {
             const Eigen::Vector3d ray = setup.camera.PixelRay(x, y);
             const std::optional<double> t = setup.RayToSample(ray);
@@ -721,7 +739,9 @@ DiffuseRemovalReport RemoveDiffuse(const Model& model, const Setup& setup,
           }
           // Refused unless the fit leaves a highlight above the prediction's
           // uncertainty.
-          const double fitted_diffuse = gv.dot(basis_at[m]);
+          const double fitted_diffuse = gv[0] * d_j[3 * m] +
+                                        gv[1] * d_j[3 * m + 1] +
+                                        gv[2] * d_j[3 * m + 2];
           const double most = std::max(diffuse, fitted_diffuse);
           if (!fitted || !(fitted_diffuse > 0 && fitted_diffuse < level) ||
               level - most < options.accuracy * most) {
@@ -730,8 +750,11 @@ DiffuseRemovalReport RemoveDiffuse(const Model& model, const Setup& setup,
             continue;
           }
           ++own[y];
+          const float g0 = gv[0], g1 = gv[1], g2 = gv[2];
           for (int j = 0; j < m; ++j)
-            out[j] = ToCameraValue(v[j] - std::max(0.0, gv.dot(basis_at[j])));
+            out[j] = ToCameraValue(
+                v[j] - std::max(0.f, g0 * d_j[3 * j] + g1 * d_j[3 * j + 1] +
+                                         g2 * d_j[3 * j + 2]));
           (*white)(x, y) = ToCameraValue((*white)(x, y) - fitted_diffuse);
           continue;
         }
