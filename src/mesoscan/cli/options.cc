@@ -120,8 +120,7 @@ void AddRecoverOptions(CLI::App* app, RecoverOptions* o, RecoverFlags* f) {
                 "decode the photos as recorded, without subtracting the lit "
                 "screens' predicted diffuse reflection (Gray or coded "
                 "complements, phase)");
-  app->add_flag("--no-diffuse-normal-fit{false}",
-                o->diffuse_removal.fit_normal,
+  app->add_flag("--no-diffuse-normal-fit{false}", o->diffuse_removal.fit_normal,
                 "predict the diffuse light from the base plane's normal "
                 "instead of fitting each pixel's own");
   app->add_option("--min-coarse-contrast", o->phase.min_coarse_contrast,

@@ -217,6 +217,10 @@ class PhaseDiffuseFit {
     gs_.resize(n);
     w_.resize(n);
     r_.resize(n);
+    cu_.resize(n);
+    su_.resize(n);
+    turn_c_.resize(n);
+    turn_s_.resize(n);
     active_.resize(n);
   }
 
@@ -314,19 +318,18 @@ class PhaseDiffuseFit {
               Eigen::Vector3d* gv) {
     const int n = static_cast<int>(groups_.size());
     const Eigen::Vector3d view = -x_in_camera.normalized();
+    // Each axis's candidates: every place its finest period allows (the
+    // coarser ones' phases are what the wrong prediction shifted).
     double start[2], step[2];
     int counts[2];
     for (int a = 0; a < 2; ++a) {
       const int finest = order_[a].back();
-      const double c = zc_[finest] - gv->dot(gc_[finest]),
-                   s = zs_[finest] - gv->dot(gs_[finest]);
       step[a] = period_[finest];
-      start[a] = Fold(finest,
-                      origin_[finest] + per_radian_[finest] * std::atan2(s, c));
+      start[a] = w_[finest];
       counts[a] = static_cast<int>(std::ceil(axes_[a].extent / step[a]));
     }
     // The residual of the best albedo at position p (`albedo`), or infinity
-    // off the desktop.
+    // off the desktop; cu_, su_: each group's e^(i phase) there.
     auto residual = [&](const double* p, double* albedo) {
       Eigen::Vector3d screen;
       if (DesktopPointInCamera(setup_, p[0], p[1], &screen) < 0)
@@ -336,8 +339,7 @@ class PhaseDiffuseFit {
       const double nw = normal.dot(d_white_);
       double aa = 0, ab = 0, bb = 0;
       for (int i = 0; i < n; ++i) {
-        const double phase = (p[groups_[i].axis] - origin_[i]) / per_radian_[i];
-        const double cu = std::cos(phase), su = std::sin(phase);
+        const double cu = cu_[i], su = su_[i];
         const double nc = normal.dot(gc_[i]), ns = normal.dot(gs_[i]);
         if (groups_[i].screen_wide) {
           const double a1 = nc - unit_ * cu * nw,
@@ -365,6 +367,17 @@ class PhaseDiffuseFit {
     double best = std::numeric_limits<double>::infinity(), best_albedo = 0;
     for (int round = 0; round < 2; ++round)
       for (int a = 0; a < 2; ++a) {
+        // The phases at the first candidate; each step along axis a turns
+        // that axis's groups by a fixed angle.
+        for (int i = 0; i < n; ++i) {
+          const int axis = groups_[i].axis;
+          const double phase =
+              ((axis == a ? start[a] : p[axis]) - origin_[i]) / per_radian_[i];
+          cu_[i] = std::cos(phase);
+          su_[i] = std::sin(phase);
+          turn_c_[i] = axis == a ? std::cos(step[a] / per_radian_[i]) : 1;
+          turn_s_[i] = axis == a ? std::sin(step[a] / per_radian_[i]) : 0;
+        }
         double keep = p[a];
         for (int k = 0; k < counts[a]; ++k) {
           p[a] = start[a] + k * step[a];
@@ -374,6 +387,11 @@ class PhaseDiffuseFit {
             best = r;
             keep = p[a];
             best_albedo = albedo;
+          }
+          for (int i = 0; i < n; ++i) {
+            const double c = cu_[i] * turn_c_[i] - su_[i] * turn_s_[i];
+            su_[i] = su_[i] * turn_c_[i] + cu_[i] * turn_s_[i];
+            cu_[i] = c;
           }
         }
         p[a] = keep;
@@ -416,8 +434,8 @@ class PhaseDiffuseFit {
   // Axis a's position from its periods' wrapped positions w_ and squared
   // amplitudes r_, coarse to fine, each period placing the next; periods
   // fainter than a fifth of the best (a lobe faded them) are left out.
-  // False when the coarsest does not span the desktop or a period disagrees
-  // by more than 0.15 of itself.
+  // False when a period disagrees by more than 0.15 of itself; an axis
+  // whose coarsest period does not span the desktop goes to Decode.
   bool Unwrap(int a, double* position) {
     double best = 0;
     for (int i : order_[a]) best = std::max(best, r_[i]);
@@ -451,6 +469,7 @@ class PhaseDiffuseFit {
   std::vector<AxisPlan> plans_;
   std::vector<std::pair<double, double>> consistent_;
   std::vector<double> zc_, zs_, w_, r_;
+  std::vector<double> cu_, su_, turn_c_, turn_s_;  // the search's phases
   std::vector<uint8_t> active_;
   std::vector<Eigen::Vector3d> gc_, gs_;
   Eigen::Vector3d d_white_;
@@ -716,7 +735,10 @@ DiffuseRemovalReport RemoveDiffuse(const Model& model, const Setup& setup,
         // The fit where the base plane's prediction does not explain the
         // pixel: the screen-wide periods' diffuse level, taken out of the
         // quiet periods too, leaves them a highlight of another level.
+        // (A pixel whose quiet periods' highlight does not clear their
+        // diffuse level is refused whatever the fit gives.)
         if (phase_fit && diffuse > 0 &&
+            level - diffuse >= options.accuracy * diffuse &&
             !(coarse_diffuse >= 0 &&
               std::abs(QuietSpecular(quiet_phasors, coarse_diffuse / g[m],
                                      model.phase.steps) /

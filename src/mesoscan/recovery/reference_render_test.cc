@@ -170,7 +170,7 @@ TEST(ReferenceRenderTest, FlatRoughMetalUnderPhaseShifting) {
 // (recorded: 30.4 % of the normals more than 5 degrees off). With the lit
 // screen's predicted diffuse light removed (and each pixel's albedo x
 // normal fitted to its coarse bits) the pixels decode within their light
-// blocks, as on the mirror. Measured: 98.7 % with a normal, mean 0.607,
+// blocks, as on the mirror. Measured: 99.0 % with a normal, mean 0.599,
 // none > 5 deg; without the removal 93.9 %, mean 4.08, 30.4 % > 5.
 TEST(ReferenceRenderTest, FlatPlasticUnderGrayCodeDecodesOnceDiffuseIsRemoved) {
   const WithAndWithout w =
@@ -189,12 +189,13 @@ TEST(ReferenceRenderTest, FlatPlasticUnderGrayCodeDecodesOnceDiffuseIsRemoved) {
 // the pixels that decode are right; the rest are refused where the
 // 256-px period cannot place the removed coarse period's position (the
 // path tracer's diffuse noise, 128 samples) or the white test fails.
-// Measured: 47.5 %, mean 0.393 deg, none > 5.
+// Measured: 69.5 %, mean 0.388 deg, none > 5 (with the base plane's
+// prediction alone 47.5 %).
 TEST(ReferenceRenderTest, FlatPlasticUnderPhaseShiftingOnceDiffuseIsRemoved) {
   const WithAndWithout w =
       RecoverWithAndWithoutRemoval(kReference / "plastic_flat_phase_160x120");
   EXPECT_TRUE(w.removed.diffuse_removal.applied);
-  EXPECT_GE(w.with.coverage, 0.4);
+  EXPECT_GE(w.with.coverage, 0.6);
   EXPECT_LE(w.with.mean_deg, 0.5);
   EXPECT_EQ(w.with.over_5, 0);
   // The user is told that this model suits plastic poorly, and what does.
@@ -208,7 +209,7 @@ TEST(ReferenceRenderTest, FlatPlasticUnderPhaseShiftingOnceDiffuseIsRemoved) {
 // period places the next even after the diffuse light is removed), on the
 // same flat plastic rendered with 1024 samples per pixel (the 128-sample
 // renders' diffuse noise moves the 256-px period by 5 px, past the 64-px
-// period's tolerance). Measured: 19199 of 19200 pixels, mean 0.061 deg,
+// period's tolerance). Measured: 19199 of 19200 pixels, mean 0.066 deg,
 // none > 5; without the removal none.
 TEST(ReferenceRenderTest, FlatPlasticUnderTheDielectricPhaseModel) {
   const WithAndWithout w = RecoverWithAndWithoutRemoval(
@@ -223,8 +224,8 @@ TEST(ReferenceRenderTest, FlatPlasticUnderTheDielectricPhaseModel) {
 
 // The brick wall in plastic under Gray code + complements: the bricks'
 // bevels tilt up to 40 degrees off the base plane, whose prediction the
-// fit to each pixel's coarse bits corrects. Measured: 13560 normals, 3.3 %
-// of them > 5 deg off (without the fit 14977 and 5.6 %; without the removal
+// fit to each pixel's coarse bits corrects. Measured: 13596 normals, 2.9 %
+// of them > 5 deg off (without the fit 14938 and 5.6 %; without the removal
 // 11729 and 23.7 %). The mirror wall of the same render set gives 17024
 // and 10.9 %: at 160 x 120 a pixel's footprint spans much of a brick's
 // curvature, and the mixed bits of such footprints are what remain.
@@ -300,20 +301,23 @@ TEST(ReferenceRenderTest, TheRenderersGgxLobeMatchesCyclesOnMetal) {
 // per pixel): the bevels tilt up to 40 degrees off the base plane, whose
 // diffuse prediction shifts their coarse periods' phases. Each pixel's
 // albedo x normal is fitted to its periods' phasors (and its position
-// searched where the base plane's prediction decodes none). Measured: 7513
-// normals, 0.29 % > 5 deg off, mean 0.52 deg; with the base plane's
-// prediction 3338 and 0.60 %; without the removal 3569 and 57 %.
+// searched where the base plane's prediction unwraps to none). Measured:
+// 7519 normals (8319 pixels fitted), 0.29 % > 5 deg off, mean 0.52 deg; with
+// the base plane's prediction 3338 and 0.60 %; without the removal 3569 and 57
+// %.
 TEST(ReferenceRenderTest, PlasticWallUnderTheDielectricPhaseModel) {
   const fs::path capture = kReference / "plastic_wall_dielectric_phase_160x120";
   const NormalMap truth = ReadNormalsNpy(capture / "truth" / "normals.npy");
   long with = 0, unfitted = 0, without = 0;
-  EXPECT_LE(Over5Share(RecoverCapture(capture, RecoverOptions()), truth, &with),
-            0.005);
+  const Recovery fitted = RecoverCapture(capture, RecoverOptions());
+  EXPECT_LE(Over5Share(fitted, truth, &with), 0.005);
   EXPECT_GT(with, 7000);
+  EXPECT_GT(fitted.diffuse_removal.fitted, 5000);
   RecoverOptions no_fit;
   no_fit.diffuse_removal.fit_normal = false;
-  EXPECT_LE(Over5Share(RecoverCapture(capture, no_fit), truth, &unfitted),
-            0.01);
+  const Recovery plane = RecoverCapture(capture, no_fit);
+  EXPECT_EQ(plane.diffuse_removal.fitted, 0);
+  EXPECT_LE(Over5Share(plane, truth, &unfitted), 0.01);
   EXPECT_GT(with, 2 * unfitted);
   RecoverOptions off;
   off.diffuse_removal.enabled = false;
