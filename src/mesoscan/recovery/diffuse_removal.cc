@@ -295,7 +295,7 @@ class PhaseDiffuseFit {
       }
       // A weak pull toward the base plane's g, for pixels whose rows leave
       // it undetermined.
-      const double prior = 0.03 * d_white_.squaredNorm() * unit_ * unit_;
+      const double prior = 0.001 * d_white_.squaredNorm() * unit_ * unit_;
       ata += prior * Eigen::Matrix3d::Identity();
       atb += prior * base;
       const Eigen::Vector3d next = ata.inverse() * atb;

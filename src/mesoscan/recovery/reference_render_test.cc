@@ -189,7 +189,7 @@ TEST(ReferenceRenderTest, FlatPlasticUnderGrayCodeDecodesOnceDiffuseIsRemoved) {
 // the pixels that decode are right; the rest are refused where the
 // 256-px period cannot place the removed coarse period's position (the
 // path tracer's diffuse noise, 128 samples) or the white test fails.
-// Measured: 69.5 %, mean 0.388 deg, none > 5 (with the base plane's
+// Measured: 69.2 %, mean 0.388 deg, none > 5 (with the base plane's
 // prediction alone 47.5 %).
 TEST(ReferenceRenderTest, FlatPlasticUnderPhaseShiftingOnceDiffuseIsRemoved) {
   const WithAndWithout w =
@@ -302,7 +302,7 @@ TEST(ReferenceRenderTest, TheRenderersGgxLobeMatchesCyclesOnMetal) {
 // diffuse prediction shifts their coarse periods' phases. Each pixel's
 // albedo x normal is fitted to its periods' phasors (and its position
 // searched where the base plane's prediction unwraps to none). Measured:
-// 7519 normals (8319 pixels fitted), 0.29 % > 5 deg off, mean 0.52 deg; with
+// 7494 normals (8302 pixels fitted), 0.29 % > 5 deg off, mean 0.52 deg; with
 // the base plane's prediction 3338 and 0.60 %; without the removal 3569 and 57
 // %.
 TEST(ReferenceRenderTest, PlasticWallUnderTheDielectricPhaseModel) {
