@@ -331,7 +331,7 @@ class PhaseDiffuseFit {
     // The residual of the best albedo at position p (`albedo`), or infinity
     // off the desktop; cu_, su_: each group's e^(i phase) there.
     auto residual = [&](const double* p, double* albedo) {
-      Eigen::Vector3d screen;
+      Eigen::Vector3d screen = Eigen::Vector3d::Zero();
       if (DesktopPointInCamera(setup_, p[0], p[1], &screen) < 0)
         return std::numeric_limits<double>::infinity();
       const Eigen::Vector3d normal =
@@ -381,7 +381,7 @@ class PhaseDiffuseFit {
         double keep = p[a];
         for (int k = 0; k < counts[a]; ++k) {
           p[a] = start[a] + k * step[a];
-          double albedo;
+          double albedo = 0;
           const double r = residual(p, &albedo);
           if (r < best) {
             best = r;
@@ -397,8 +397,8 @@ class PhaseDiffuseFit {
         p[a] = keep;
       }
     if (!std::isfinite(best) || !(best_albedo > 0)) return false;
-    Eigen::Vector3d screen;
-    DesktopPointInCamera(setup_, p[0], p[1], &screen);
+    Eigen::Vector3d screen = Eigen::Vector3d::Zero();
+    if (DesktopPointInCamera(setup_, p[0], p[1], &screen) < 0) return false;
     *gv =
         best_albedo * ((screen - x_in_camera).normalized() + view).normalized();
     return true;
