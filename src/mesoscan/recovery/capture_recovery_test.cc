@@ -382,7 +382,7 @@ TEST(PhaseRecoveryTest, DiffuseLightOnPlasticIsRemovedBeforeDecoding) {
   // This simulator's highlight (Phong k_s 0.04 over albedo 0.25 lit by the
   // whole screen) is below the prediction's uncertainty (20 % of the
   // diffuse level) nearly everywhere: those pixels are refused, none is
-  // decoded wrong. (Measured: 6907 of 6912 refused. On Cycles's plastic,
+  // decoded wrong. (Measured: 6908 of 6912 refused. On Cycles's plastic,
   // whose highlight is a third of its diffuse level, the removal decodes
   // it: reference_render_test.cc.)
   EXPECT_EQ(WrongNormals(dir, r, 2), 0);
