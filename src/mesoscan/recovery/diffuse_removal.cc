@@ -263,7 +263,8 @@ class PhaseDiffuseFit {
       if (!(specular > 0)) break;
       for (int i = 0; i < n; ++i) {
         const double c = zc_[i] - gv->dot(gc_[i]), s = zs_[i] - gv->dot(gs_[i]);
-        w_[i] = Fold(i, origin_[i] + per_radian_[i] * FastAtan2(s, c));
+        w_[i] =
+            axes_[groups_[i].axis].Wrapped(groups_[i].period, FastAtan2(s, c));
         r_[i] = c * c + s * s;
       }
       double position[2];
@@ -405,11 +406,6 @@ class PhaseDiffuseFit {
   }
 
  private:
-  // u folded into group i's period, [0, P).
-  double Fold(int i, double u) const {
-    const double w = u - std::floor(u / period_[i]) * period_[i];
-    return w < period_[i] ? w : 0.0;
-  }
   // The decoder's search over candidates, for an axis whose coarsest period
   // does not span the desktop (no diffuse-light test: what this removes).
   bool Decode(int a, double* position) {
@@ -624,11 +620,11 @@ DiffuseRemovalReport RemoveDiffuse(const Model& model, const Setup& setup,
     if (quiet_phasors) quiet_phasors->clear();
     for (const Group& group : groups) {
       if (Contrast(group.patterns, cos_d, sin_d, g) <= options.quiet * ref) {
-        specular =
-            std::max(specular, Contrast(group.patterns, cos_d, sin_d, v));
         if (quiet_phasors && group.patterns.size() > 2) {
+          // The period's sums, kept; its contrast from them (as Contrast).
+          const int n = static_cast<int>(group.patterns.size());
           QuietPhasor q{0, 0, 0, 0};
-          for (std::size_t k = 0; k < group.patterns.size(); ++k) {
+          for (int k = 0; k < n; ++k) {
             const int j = group.patterns[k];
             q.vc += v[j] * cos_d[k];
             q.vs += v[j] * sin_d[k];
@@ -636,6 +632,11 @@ DiffuseRemovalReport RemoveDiffuse(const Model& model, const Setup& setup,
             q.gs += g[j] * sin_d[k];
           }
           quiet_phasors->push_back(q);
+          specular =
+              std::max(specular, 4 * std::sqrt(q.vc * q.vc + q.vs * q.vs) / n);
+        } else {
+          specular =
+              std::max(specular, Contrast(group.patterns, cos_d, sin_d, v));
         }
       } else if (group.screen_wide) {
         const double d = CoarseDiffuse(group.patterns, cos_d, sin_d, v, g, ref,
