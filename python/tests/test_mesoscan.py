@@ -175,6 +175,11 @@ def test_recover_from_folder_gives_views_and_accurate_normals(capture):
     # With the simulator's default footprint and noise this capture gives
     # 0.15 deg (measured); 0.3 fails a recovery that lost its accuracy.
     assert np.degrees(np.arccos(cos)).mean() < 0.3
+    # Each normal's error estimate: where there is a normal and only there.
+    p, e = r.within_1deg, r.error_deg
+    assert p.shape == (H, W) and e.shape == (H, W)
+    assert ((p >= 0) & (p <= 1)).all() and (p[~have] == 0).all()
+    assert np.isfinite(e[have]).all() and np.isnan(e[~have]).all()
 
 
 def test_recover_images_matches_the_folder_bit_for_bit(capture):

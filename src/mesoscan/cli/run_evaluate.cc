@@ -37,9 +37,10 @@ int RunEvaluate(int argc, char** argv) {
   app.add_option("--wrong-deg", wrong_deg, "errors above this count as wrong")
       ->capture_default_str();
   app.add_option("--confidence", confidence,
-                 "the result's confidence.png: also print, per confidence "
-                 "threshold, the pixels at or above it, their share within 1 "
-                 "deg and their mean error");
+                 "the result's within_1deg.png (or confidence.png): also "
+                 "print, per threshold, the pixels at or above it, their "
+                 "mean stated share, their share within 1 deg and their mean "
+                 "error");
   return RunParsed("evaluate", &app, argc, argv, [&] {
     if (!sofast.empty()) {
       Require(!capture.empty(), "--sofast-expected", "needs --capture DIR");
@@ -71,7 +72,7 @@ int RunEvaluate(int argc, char** argv) {
                   ", the normals are " + std::to_string(truth_map.width()) +
                   "x" + std::to_string(truth_map.height()));
       bins = ErrorsByConfidence(recovered, truth_map, confidence_map,
-                                {0, 32, 64, 96, 128, 160, 192, 224, 255});
+                                {0, 64, 128, 192, 230, 243, 250, 255});
     }
     std::printf("%s%s", MetricsHeader().c_str(),
                 MetricsRow(normals, m).c_str());

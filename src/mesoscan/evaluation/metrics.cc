@@ -147,7 +147,7 @@ std::vector<ConfidenceBin> ErrorsByConfidence(
               std::to_string(truth.height()));
   std::vector<ConfidenceBin> bins(thresholds.size());
   std::vector<long> within(thresholds.size(), 0);
-  std::vector<double> sums(thresholds.size(), 0);
+  std::vector<double> sums(thresholds.size(), 0), stated(thresholds.size(), 0);
   for (std::size_t b = 0; b < thresholds.size(); ++b)
     bins[b].threshold = thresholds[b];
   for (std::size_t i = 0; i < recovered.size(); ++i) {
@@ -160,11 +160,13 @@ std::vector<ConfidenceBin> ErrorsByConfidence(
         ++bins[b].pixels;
         within[b] += deg <= 1.0;
         sums[b] += deg;
+        stated[b] += confidence.data()[i] / 255.0;
       }
   }
   for (std::size_t b = 0; b < bins.size(); ++b) {
     const double n = static_cast<double>(bins[b].pixels);
     bins[b].within_1deg_percent = n > 0 ? 100.0 * within[b] / n : NAN;
+    bins[b].stated_percent = n > 0 ? 100.0 * stated[b] / n : NAN;
     bins[b].mean_deg = n > 0 ? sums[b] / n : NAN;
   }
   return bins;
@@ -172,12 +174,15 @@ std::vector<ConfidenceBin> ErrorsByConfidence(
 
 std::string ConfidenceTable(const std::vector<ConfidenceBin>& bins) {
   std::string out =
-      "| confidence at least | pixels | within 1 deg | mean error |\n"
-      "|---|---|---|---|\n";
-  char row[128];
+      "| confidence at least | pixels | mean confidence | within 1 deg | "
+      "mean error |\n"
+      "|---|---|---|---|---|\n";
+  char row[160];
   for (const ConfidenceBin& b : bins) {
-    std::snprintf(row, sizeof(row), "| %d | %ld | %.1f %% | %.3f deg |\n",
-                  b.threshold, b.pixels, b.within_1deg_percent, b.mean_deg);
+    std::snprintf(row, sizeof(row),
+                  "| %d | %ld | %.1f %% | %.1f %% | %.3f deg |\n", b.threshold,
+                  b.pixels, b.stated_percent, b.within_1deg_percent,
+                  b.mean_deg);
     out += row;
   }
   return out;

@@ -46,6 +46,9 @@ Metrics Evaluate(const NormalMap& recovered, const NormalMap& truth,
 struct ConfidenceBin {
   int threshold = 0;
   long pixels = 0;
+  double stated_percent = 0;       // mean confidence / 255, as a percentage
+                                   // (within_1deg.png states the share
+                                   // within 1 degree); NaN for no pixels
   double within_1deg_percent = 0;  // NaN for no pixels
   double mean_deg = 0;             // NaN for no pixels
 };

@@ -61,11 +61,15 @@ TEST(MetricsTest, ErrorsByConfidenceCountsThePixelsAtOrAboveEachThreshold) {
                 100.0 * std::min(20L, pixels[b]) / pixels[b], 1e-9);
     // Mean of (i + 0.5) / 20 over i < pixels.
     EXPECT_NEAR(bins[b].mean_deg, pixels[b] / 40.0, 1e-6);
+    // Mean of (255 - 2 i) / 255 over i < pixels.
+    EXPECT_NEAR(bins[b].stated_percent, 100.0 * (255 - (pixels[b] - 1)) / 255,
+                1e-9);
   }
   EXPECT_EQ(bins[4].pixels, 0);
   EXPECT_TRUE(std::isnan(bins[4].within_1deg_percent));
-  EXPECT_NE(ConfidenceTable(bins).find("| 128 | 64 | 31.2 % | 1.600 deg |"),
-            std::string::npos);
+  EXPECT_NE(
+      ConfidenceTable(bins).find("| 128 | 64 | 75.3 % | 31.2 % | 1.600 deg |"),
+      std::string::npos);
   EXPECT_THROW(ErrorsByConfidence(rec, truth, Plane<uint8_t>(3, 1), {0}),
                InputError);
 }

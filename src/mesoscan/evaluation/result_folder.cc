@@ -121,6 +121,8 @@ void ReadResultLayers(ResultFolder* result) {
   };
   add_png("mask.png", &r.mask);
   add_png("confidence.png", &r.confidence);
+  add_png("within_1deg.png", &r.within_1deg);
+  add_npy("error_deg.npy", &r.expected_error);
   add_png("screen_index.png", &r.screen_index);
   add_npy("gloss.npy", &r.gloss);
   add_npy("height.npy", &r.height);
@@ -289,6 +291,8 @@ PixelReport InspectPixel(const ResultFolder& r, int x, int y) {
   }
   if (!r.slopes.empty()) p.slope = r.slopes(x, y);
   if (!r.confidence.empty()) p.confidence = r.confidence(x, y) / 255.0;
+  if (!r.within_1deg.empty()) p.within_1deg = r.within_1deg(x, y) / 255.0;
+  if (!r.expected_error.empty()) p.expected_error_deg = r.expected_error(x, y);
   if (!r.gloss.empty()) p.gloss = r.gloss(x, y);
   if (!r.height.empty()) p.height = r.height(x, y);
   if (!r.screen_points.empty() && r.screen_points(x, y).allFinite()) {

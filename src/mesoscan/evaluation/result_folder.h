@@ -24,6 +24,8 @@ struct ResultFolder {
   NormalMap truth;                    // camera frame; empty without truth
   Plane<uint8_t> mask;                // 255: highlight, 128: diffuse fallback
   Plane<uint8_t> confidence;          // 0..255
+  Plane<uint8_t> within_1deg;         // 255 x P(error < 1 deg)
+  Plane<float> expected_error;        // error_deg.npy: expected RMS, degrees
   Plane<uint8_t> screen_index;        // screen + 1; 0: none
   Plane<float> gloss;                 // Phong exponent; empty unless phase
   Plane<float> height;                // mm; empty when not integrated
@@ -38,7 +40,8 @@ struct ResultFolder {
 // beside the result. Throws InputError naming the file for a folder
 // without normals.npy or a file whose size differs from the normals'.
 // kNormals reads the normals, setup and capture only (what a viewer shows
-// first); ReadResultLayers reads the rest (truth, mask, confidence, screen
+// first); ReadResultLayers reads the rest (truth, mask, confidence, error
+// estimate, screen
 // index, gloss, height, slopes, screen points), its files over the threads.
 enum class ResultParts { kAll, kNormals };
 ResultFolder ReadResultFolder(const std::filesystem::path& dir,
@@ -73,11 +76,13 @@ struct PixelReport {
   Eigen::Vector3f normal_in_camera = Eigen::Vector3f::Constant(NAN);
   Eigen::Vector3f normal_in_sample = Eigen::Vector3f::Constant(NAN);
   Eigen::Vector2f slope = Eigen::Vector2f::Constant(NAN);  // dz/dx, dz/dy
-  double tilt_deg = NAN;    // angle to the base plane's normal
-  double confidence = NAN;  // 0..1
-  double gloss = NAN;       // Phong exponent
-  double height = NAN;      // mm
-  int screen = -1;          // 0-based
+  double tilt_deg = NAN;     // angle to the base plane's normal
+  double confidence = NAN;   // 0..1
+  double within_1deg = NAN;  // stated probability of an error below 1 deg
+  double expected_error_deg = NAN;  // expected RMS error, degrees
+  double gloss = NAN;               // Phong exponent
+  double height = NAN;              // mm
+  int screen = -1;                  // 0-based
   Eigen::Vector3f screen_point = Eigen::Vector3f::Constant(NAN);  // camera, mm
   double error_deg = NAN;  // against the truth
 };

@@ -103,6 +103,8 @@ TEST(ResultFolderTest, InspectPixelReportsTheFilesValues) {
       EXPECT_NEAR(p.slope.y(), -s.y() / s.z(), 1e-4);
       EXPECT_NEAR(p.confidence, std::clamp(r.confidence(x, y), 0.f, 1.f),
                   0.5 / 255);
+      EXPECT_NEAR(p.within_1deg, r.errors.within(x, y), 0.5 / 255);
+      EXPECT_EQ(p.expected_error_deg, r.errors.rms_deg(x, y));
       EXPECT_EQ(p.screen_point, r.screen_points.point(x, y));
       EXPECT_EQ(p.screen, r.screen_points.screen(x, y) - 1);
       EXPECT_LT(p.error_deg, 5);

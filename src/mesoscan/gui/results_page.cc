@@ -411,6 +411,8 @@ QString ResultsPage::InspectorText() const {
            .arg(Number(p.slope.x(), 4), Number(p.slope.y(), 4));
   t += "angle to base plane: " + Number(p.tilt_deg, 2) + " deg<br>";
   t += "confidence: " + Number(p.confidence, 3) + "<br>";
+  t += "expected error: " + Number(p.expected_error_deg, 2) +
+       " deg, within 1 deg: " + Number(p.within_1deg, 2) + "<br>";
   t += "gloss (Phong n): " + Number(p.gloss, 0) + "<br>";
   t += "height: " + Number(p.height, 4) + " mm<br>";
   t += "screen point: " +

@@ -86,6 +86,20 @@ void BindRecovery(py::module_& m) {
           },
           "H x W float32 in 0..1 (None for the light-grid methods)")
       .def_property_readonly(
+          "error_deg",
+          [](const py::object& r) {
+            return View<float>(Of(r).errors.rms_deg, 1, r);
+          },
+          "H x W float32, each normal's expected RMS error (degrees; NaN: "
+          "none)")
+      .def_property_readonly(
+          "within_1deg",
+          [](const py::object& r) {
+            return View<float>(Of(r).errors.within, 1, r);
+          },
+          "H x W float32, each normal's probability of being within 1 "
+          "degree (0: none)")
+      .def_property_readonly(
           "gloss",
           [](const py::object& r) { return View<float>(Of(r).gloss, 1, r); },
           "H x W float32 Phong exponent (phase shifting; NaN: unknown)")

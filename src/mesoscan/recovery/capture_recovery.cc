@@ -196,6 +196,7 @@ void RecoverPhaseShift(const std::vector<PlaneView<const uint16_t>>& images,
   if (options.filter)
     r.normals = BilateralFilterNormals(r.normals, options.bilateral);
   ConfidenceAndGloss(points, exponent, &r);
+  r.errors = EstimateNormalErrors(r.normals, Plane<float>(), options.error);
 }
 
 // Spill rejection against the white frame's level (white - black) for the
@@ -263,6 +264,9 @@ void RecoverLightGrid(std::vector<Plane<uint16_t>>* images,
   }
   if (options.filter)
     r.normals = BilateralFilterNormals(r.normals, options.bilateral);
+  r.errors = EstimateNormalErrors(
+      r.normals, QuantisationFloor(grid, r.setup, points, r.screen_points),
+      options.error);
 }
 
 // The method `requested` resolves to for `model` (auto: by the model), and
@@ -405,6 +409,7 @@ void RecoverOptions::Check() const {
   diffuse_removal.Check();
   spill.Check();
   bilateral.Check();
+  error.Check();
 }
 
 Recovery RecoverCapture(const fs::path& dir, const RecoverOptions& options) {
@@ -482,6 +487,9 @@ Recovery RecoverCapture(const fs::path& dir, const RecoverOptions& options) {
     r.screen_points = ScreenPointsFromLights(grid, r.lights, r.normals);
     if (options.filter)
       r.normals = BilateralFilterNormals(r.normals, options.bilateral);
+    r.errors = EstimateNormalErrors(
+        r.normals, QuantisationFloor(grid, r.setup, points, r.screen_points),
+        options.error);
     return r;
   }
   RecoverPatterns(&images, &black, &white, options, where, &r);
@@ -632,6 +640,16 @@ void WriteRecoveryFiles(const fs::path& out_dir, const Recovery& r) {
             : static_cast<uint8_t>(std::lround(
                   255 * std::clamp(r.confidence.data()[i], 0.f, 1.f)));
   WriteGray8(out_dir / "confidence.png", c);
+  if (!r.errors.rms_deg.empty()) {
+    WriteNpy(out_dir / "error_deg.npy",
+             {std::size_t(r.normals.height()), std::size_t(r.normals.width())},
+             r.errors.rms_deg.data());
+    Plane<uint8_t> p(r.normals.width(), r.normals.height());
+    for (std::size_t i = 0; i < p.size(); ++i)
+      p.data()[i] = static_cast<uint8_t>(
+          std::lround(255 * std::clamp(r.errors.within.data()[i], 0.f, 1.f)));
+    WriteGray8(out_dir / "within_1deg.png", p);
+  }
   if (!r.gloss.empty())
     WriteNpy(out_dir / "gloss.npy",
              {std::size_t(r.gloss.height()), std::size_t(r.gloss.width())},

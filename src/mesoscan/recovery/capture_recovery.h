@@ -15,6 +15,7 @@
 #include "mesoscan/recovery/bilateral_filter.h"
 #include "mesoscan/recovery/diffuse_fallback.h"
 #include "mesoscan/recovery/diffuse_removal.h"
+#include "mesoscan/recovery/error_estimate.h"
 #include "mesoscan/recovery/lobe_correction.h"
 #include "mesoscan/recovery/normals.h"
 #include "mesoscan/recovery/pixel_mask.h"
@@ -58,6 +59,9 @@ struct RecoverOptions {
   DiffuseRemovalOptions diffuse_removal;
   bool filter = false;  // bilateral-filter the normal map
   BilateralOptions bilateral;
+  // Each normal's expected error and its probability of lying within
+  // error.within_deg of the truth (error_deg.npy, within_1deg.png).
+  ErrorEstimateOptions error;
   // Which pixels may get a normal (needs a white frame; without one, all):
   // lit ones by default. A capture's own mask (manifest.json "mask") and
   // `mask_image` (nonzero: may) narrow it further.
@@ -99,6 +103,10 @@ struct Recovery {
   bool linearised = false;
   // What the diffuse removal found and did.
   DiffuseRemovalReport diffuse_removal;
+  // Per pixel: expected RMS angular error (degrees, NaN: no normal) and the
+  // probability that the error is below RecoverOptions::error.within_deg
+  // (EstimateNormalErrors).
+  ErrorEstimate errors;
 };
 
 // Throws InputError naming the file for a wrong image count, images of
@@ -159,6 +167,8 @@ SampleCoverage CoverageOfSample(const Recovery& recovery,
 
 // Writes normals.npy, normals.png (sample frame, eq. 5.7), mask.png (255:
 // from a highlight, 128: from the diffuse fallback), confidence.png,
+// error_deg.npy (H x W, the expected RMS error in degrees; NaN: none),
+// within_1deg.png (255 x the probability of an error below the stated angle),
 // slopes.npy (H x W x 2, dz/dx and dz/dy in the sample frame),
 // screen_points.npy (H x W x 3, camera frame, mm; NaN: none),
 // screen_index.png (screen index + 1; 0: none), for kPhase gloss.npy, the

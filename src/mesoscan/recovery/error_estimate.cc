@@ -1,0 +1,363 @@
+#include "mesoscan/recovery/error_estimate.h"
+
+#include <Eigen/LU>
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "mesoscan/util/check.h"
+#include "mesoscan/util/error.h"
+#include "mesoscan/util/parallel.h"
+
+namespace mesoscan {
+namespace {
+
+constexpr double kDeg = 180.0 / M_PI;
+constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+
+// P(|e| < b) for e ~ N((a, 0), I): the integral over x = b sin t of the
+// normal density in x times the mass within +-sqrt(b^2 - x^2) in y, which
+// is smooth in t.
+double RiceWithinUnit(double a, double b) {
+  if (b <= 0) return 0;
+  constexpr int kSteps = 64;  // midpoint rule on a smooth periodic-like
+                              // integrand: ~1e-6
+  double sum = 0;
+  for (int i = 0; i < kSteps; ++i) {
+    const double t = -M_PI / 2 + M_PI * (i + 0.5) / kSteps;
+    const double x = b * std::sin(t), half = b * std::cos(t);
+    sum += std::exp(-0.5 * (x - a) * (x - a)) *
+           std::erf(half / std::sqrt(2.0)) * half;
+  }
+  return std::clamp(sum * (M_PI / kSteps) / std::sqrt(2 * M_PI), 0.0, 1.0);
+}
+
+// RiceWithinUnit on a grid of a, b in [0, kTableEnd], bilinear between.
+class RiceTable {
+ public:
+  static constexpr double kTableEnd = 10, kStep = 0.1;
+  static constexpr int kSize = 101;
+  RiceTable() {
+    for (int i = 0; i < kSize; ++i)
+      for (int j = 0; j < kSize; ++j)
+        table_[i * kSize + j] = RiceWithinUnit(i * kStep, j * kStep);
+  }
+  double operator()(double a, double b) const {
+    if (!(b > 0)) return 0;
+    if (a >= kTableEnd || b >= kTableEnd) {
+      // Far from the origin the magnitude is close to normal about a.
+      const auto phi = [](double z) {
+        return 0.5 * std::erfc(-z / std::sqrt(2.0));
+      };
+      return std::clamp(phi(b - a) - phi(-b - a), 0.0, 1.0);
+    }
+    const double fi = a / kStep, fj = b / kStep;
+    const int i = std::min(static_cast<int>(fi), kSize - 2),
+              j = std::min(static_cast<int>(fj), kSize - 2);
+    const double u = fi - i, v = fj - j;
+    const double* row0 = &table_[i * kSize + j];
+    const double* row1 = row0 + kSize;
+    return (1 - u) * ((1 - v) * row0[0] + v * row0[1]) +
+           u * ((1 - v) * row1[0] + v * row1[1]);
+  }
+
+ private:
+  std::array<double, kSize * kSize> table_;
+};
+
+const RiceTable& Table() {
+  static const RiceTable table;
+  return table;
+}
+
+// The per-axis variance sigma^2 from draws q of sigma^2 times a chi-square
+// of 2 degrees (an exponential of mean 2 sigma^2): their mean with each
+// draw clipped at 4 times the median (a wrong normal's deviation must not
+// set its neighbours' spread), which keeps 1 - exp(-4 ln 2) of the mean.
+// Reorders `q`.
+constexpr float kClip = 4;
+const double kKept = 1 - std::exp(-kClip * std::log(2.0));
+double RobustVariance(std::vector<float>* q) {
+  const std::size_t half = q->size() / 2;
+  std::nth_element(q->begin(), q->begin() + half, q->end());
+  const double clip = kClip * (*q)[half];
+  double sum = 0;
+  for (float v : *q) sum += std::min(double(v), clip);
+  return sum / q->size() / kKept / 2;
+}
+
+// The 8 neighbours' offsets.
+constexpr int kAround[8][2] = {{-1, -1}, {0, -1}, {1, -1}, {-1, 0},
+                               {1, 0},   {-1, 1}, {0, 1},  {1, 1}};
+
+// The centre's value predicted from the neighbours a mask (bit j: offset j)
+// has: least squares on the richest of a quadratic, a plane and a constant
+// in the offsets that they determine with a prediction variance c (in units
+// of one neighbour's, the sum of the squared weights) of at most 3. c = 0:
+// no neighbour.
+struct Predictor {
+  float weight[8] = {};
+  float c = 0;
+};
+std::array<Predictor, 256> MakePredictors() {
+  std::array<Predictor, 256> out;
+  for (int mask = 1; mask < 256; ++mask) {
+    for (int terms : {6, 3, 1}) {
+      std::vector<int> have;
+      for (int j = 0; j < 8; ++j)
+        if (mask & (1 << j)) have.push_back(j);
+      if (static_cast<int>(have.size()) < terms) continue;
+      Eigen::MatrixXd a(have.size(), terms);
+      for (std::size_t i = 0; i < have.size(); ++i) {
+        const double u = kAround[have[i]][0], v = kAround[have[i]][1];
+        const double row[6] = {1, u, v, u * u, v * v, u * v};
+        for (int t = 0; t < terms; ++t) a(i, t) = row[t];
+      }
+      const Eigen::MatrixXd normal = a.transpose() * a;
+      Eigen::FullPivLU<Eigen::MatrixXd> lu(normal);
+      if (lu.rank() < terms) continue;
+      // Weights of the fit's value at the centre: a (a^T a)^-1 e0.
+      const Eigen::VectorXd e0 = Eigen::VectorXd::Unit(terms, 0);
+      const Eigen::VectorXd wts = a * lu.solve(e0);
+      if (wts.squaredNorm() > 3) continue;
+      for (std::size_t i = 0; i < have.size(); ++i)
+        out[mask].weight[have[i]] = static_cast<float>(wts[i]);
+      out[mask].c = static_cast<float>(wts.squaredNorm());
+      break;
+    }
+  }
+  return out;
+}
+const std::array<Predictor, 256>& Predictors() {
+  static const std::array<Predictor, 256> predictors = MakePredictors();
+  return predictors;
+}
+
+// Angle (degrees) between unit n and the direction of m (any length).
+float AngleDeg(const Eigen::Vector3f& n, const Eigen::Vector3f& m) {
+  const float len = m.norm();
+  if (!(len > 0)) return kNaN;
+  const float s = n.cross(m).norm(), c = n.dot(m);
+  return static_cast<float>(std::atan2(s, c) * kDeg);
+}
+
+}  // namespace
+
+void ErrorEstimateOptions::Check() const {
+  Require(within_deg > 0 && within_deg < 90, "error estimate",
+          "within_deg must be in (0, 90)");
+  Require(window >= 1 && window <= 8, "error estimate",
+          "window must be 1 to 8");
+  Require(draws >= 2 && draws <= 1000, "error estimate",
+          "draws must be 2 to 1000");
+  Require(min_pooled >= 1 && min_pooled < (2 * window + 1) * (2 * window + 1),
+          "error estimate", "min_pooled must be 1 to the window's pixels");
+}
+
+double RiceWithin(double nu, double s, double r) {
+  if (!(r > 0)) return 0;
+  if (!(s > 0)) return nu < r ? 1 : 0;
+  return Table()(std::abs(nu) / s, r / s);
+}
+
+ErrorEstimate EstimateNormalErrors(const NormalMap& normals,
+                                   const Plane<float>& floor_deg,
+                                   const ErrorEstimateOptions& options) {
+  options.Check();
+  const int w = normals.width(), h = normals.height();
+  MESO_CHECK(floor_deg.empty() ||
+             (floor_deg.width() == w && floor_deg.height() == h));
+  // Each pixel's deviation d from its neighbours' prediction, and the
+  // predictor's variance c in units of one normal's.
+  Plane<float> deviation(w, h, kNaN), c_of(w, h, kNaN);
+  const auto at = [&](int x, int y) -> const Eigen::Vector3f* {
+    if (x < 0 || y < 0 || x >= w || y >= h) return nullptr;
+    const Eigen::Vector3f& n = normals(x, y);
+    return HasNormal(n) ? &n : nullptr;
+  };
+  const std::array<Predictor, 256>& predictors = Predictors();
+  ParallelFor(0, h, [&](long y0, long y1) {
+    for (int y = static_cast<int>(y0); y < y1; ++y)
+      for (int x = 0; x < w; ++x) {
+        const Eigen::Vector3f* n = at(x, y);
+        if (!n) continue;
+        const Eigen::Vector3f* around[8];
+        int mask = 0;
+        for (int j = 0; j < 8; ++j) {
+          around[j] = at(x + kAround[j][0], y + kAround[j][1]);
+          if (around[j]) mask |= 1 << j;
+        }
+        const Predictor& p = predictors[mask];
+        if (!(p.c > 0)) continue;
+        Eigen::Vector3f m = Eigen::Vector3f::Zero();
+        for (int j = 0; j < 8; ++j)
+          if (around[j]) m += p.weight[j] * *around[j];
+        const float c = p.c;
+        deviation(x, y) = AngleDeg(*n, m);
+        c_of(x, y) = c;
+      }
+  });
+  // q = d^2 / (1 + c): sigma^2 times a chi-square of 2 degrees.
+  Plane<float> q(w, h, kNaN);
+  std::vector<float> all;
+  for (std::size_t i = 0; i < q.size(); ++i) {
+    const float d = deviation.data()[i];
+    if (std::isfinite(d)) {
+      q.data()[i] = d * d / (1 + c_of.data()[i]);
+      all.push_back(q.data()[i]);
+    }
+  }
+  const double pooled = all.empty() ? 0 : RobustVariance(&all);
+  const float global_clip = static_cast<float>(pooled * 2 * kKept * kClip);
+  // Each deviation clipped at kClip times its 8 x 8 block's median (the
+  // global one for a block with few), so that a wrong normal does not set
+  // its neighbours' spread; then the window sums of the clipped values and
+  // their count, less the pixel's own.
+  constexpr int kBlock = 8;
+  Plane<float> clipped(w, h, 0.f), have(w, h, 0.f);
+  const int blocks_x = (w + kBlock - 1) / kBlock;
+  ParallelFor(0, (h + kBlock - 1) / kBlock, [&](long b0, long b1) {
+    std::vector<float> values;
+    for (long by = b0; by < b1; ++by)
+      for (int bx = 0; bx < blocks_x; ++bx) {
+        const int x0 = bx * kBlock, y0 = static_cast<int>(by) * kBlock;
+        const int x1 = std::min(w, x0 + kBlock), y1 = std::min(h, y0 + kBlock);
+        values.clear();
+        for (int y = y0; y < y1; ++y)
+          for (int x = x0; x < x1; ++x)
+            if (std::isfinite(q(x, y))) values.push_back(q(x, y));
+        float clip = global_clip;
+        if (values.size() >= 8) {
+          std::nth_element(values.begin(), values.begin() + values.size() / 2,
+                           values.end());
+          clip = kClip * values[values.size() / 2];
+        }
+        for (int y = y0; y < y1; ++y)
+          for (int x = x0; x < x1; ++x)
+            if (std::isfinite(q(x, y)))
+              clipped(x, y) = std::min(q(x, y), clip), have(x, y) = 1;
+      }
+  });
+  const int r = options.window;
+  Plane<float> row_sum(w, h), row_count(w, h);
+  ParallelFor(0, h, [&](long y0, long y1) {
+    for (int y = static_cast<int>(y0); y < y1; ++y) {
+      float sum = 0, count = 0;
+      for (int x = 0; x < std::min(w, r); ++x)
+        sum += clipped(x, y), count += have(x, y);
+      for (int x = 0; x < w; ++x) {
+        if (x + r < w) sum += clipped(x + r, y), count += have(x + r, y);
+        if (x - r - 1 >= 0)
+          sum -= clipped(x - r - 1, y), count -= have(x - r - 1, y);
+        row_sum(x, y) = sum, row_count(x, y) = count;
+      }
+    }
+  });
+  ErrorEstimate out;
+  out.pooled_sigma_deg = std::sqrt(pooled);
+  out.rms_deg = Plane<float>(w, h, kNaN);
+  out.within = Plane<float>(w, h, 0.f);
+  // Quantiles (k + 1/2) / 4 of a chi-square of `draws` degrees (Wilson and
+  // Hilferty's cube of a normal).
+  const double draws = options.draws;
+  std::array<double, 4> chi_square;
+  {
+    const double z[4] = {-1.1503, -0.3186, 0.3186, 1.1503};
+    const double a = 2 / (9 * draws);
+    for (int k = 0; k < 4; ++k)
+      chi_square[k] =
+          draws * std::pow(std::max(0.05, 1 - a + z[k] * std::sqrt(a)), 3);
+  }
+  ParallelFor(0, h, [&](long y0, long y1) {
+    for (int y = static_cast<int>(y0); y < y1; ++y)
+      for (int x = 0; x < w; ++x) {
+        if (!HasNormal(normals(x, y))) continue;
+        double sum = -clipped(x, y), count = -have(x, y);
+        for (int v = std::max(0, y - r); v <= std::min(h - 1, y + r); ++v)
+          sum += row_sum(x, v), count += row_count(x, v);
+        const double sigma2 = count >= options.min_pooled - 0.5
+                                  ? std::max(0.0, sum) / count / kKept / 2
+                                  : pooled;
+        // Given its own deviation, the pixel's error is about d / (1 + c)
+        // with the rest of the spread; without one, all of it. A deviation
+        // beyond what the prediction's own error (sigma sqrt c) reaches in
+        // two of its spreads is the pixel's own.
+        // The spread is known only from a few draws: the stated values are
+        // averaged over its likely values (sigma2 times draws / chi-square
+        // of `draws` degrees, at kQuantiles of that law).
+        const float d = deviation(x, y);
+        const double c = std::isfinite(d) ? c_of(x, y) : 0;
+        const double f2 = floor_deg.empty() || !std::isfinite(floor_deg(x, y))
+                              ? 0
+                              : double(floor_deg(x, y)) * floor_deg(x, y);
+        // The offset nu and spread s of the pixel's error for a per-axis
+        // spread `var` around it.
+        const auto error_law = [&](double var, double* nu, double* s2) {
+          *nu = 0, *s2 = var;
+          if (std::isfinite(d)) {
+            *nu = std::max(d / (1 + c), d - 2 * std::sqrt(c * var));
+            *s2 = var * c / (1 + c);
+          }
+          // A floor the neighbours cannot see replaces a smaller spread:
+          // the light grid's quantisation is what its deviations mostly
+          // show.
+          if (f2 >= *s2 + *nu * *nu / 2) *nu = 0, *s2 = f2;
+        };
+        double within = 0, nu, s2;
+        for (double chi : chi_square) {
+          error_law(sigma2 * draws / chi, &nu, &s2);
+          within += RiceWithin(nu, std::sqrt(s2), options.within_deg);
+        }
+        out.within(x, y) = static_cast<float>(within / chi_square.size());
+        // The expected error from the spread as estimated (unbiased over
+        // pixels; the probability above is what a threshold selects on).
+        error_law(sigma2, &nu, &s2);
+        out.rms_deg(x, y) = static_cast<float>(std::sqrt(nu * nu + 2 * s2));
+      }
+  });
+  return out;
+}
+
+Plane<float> QuantisationFloor(const LightGrid& grid, const Setup& setup,
+                               const SurfacePoints& points,
+                               const ScreenPointMap& screen_points) {
+  const int w = setup.camera.width, h = setup.camera.height;
+  Plane<float> floor(w, h, kNaN);
+  if (screen_points.point.empty()) return floor;
+  // Each screen's block edges in the camera frame (mm).
+  std::vector<Eigen::Vector3f> ex, ey;
+  for (const Screen& s : setup.screens) {
+    const Eigen::Matrix3d rot = s.camera_from_screen.linear();
+    ex.push_back((rot.col(0) * (s.pixel_pitch_mm.x() * s.width_px /
+                                grid.columns_per_screen()))
+                     .cast<float>());
+    ey.push_back(
+        (rot.col(1) * (s.pixel_pitch_mm.y() * s.height_px / grid.vertical()))
+            .cast<float>());
+  }
+  ParallelFor(0, h, [&](long y0, long y1) {
+    for (int y = static_cast<int>(y0); y < y1; ++y)
+      for (int x = 0; x < w; ++x) {
+        const int screen = screen_points.screen(x, y);
+        if (screen == 0) continue;
+        const Eigen::Vector3f p = points(x, y);
+        const Eigen::Vector3f ray = screen_points.point(x, y) - p;
+        const float dist = ray.norm();
+        if (!(dist > 0)) continue;
+        const Eigen::Vector3f u = ray / dist;
+        const Eigen::Vector3f& a = ex[screen - 1];
+        const Eigen::Vector3f& b = ey[screen - 1];
+        // The block's extent across the ray, as angles; a uniform error over
+        // each has a spread of extent / sqrt(12), the normal half of it.
+        const float ax = (a - a.dot(u) * u).norm() / dist,
+                    ay = (b - b.dot(u) * u).norm() / dist;
+        const double var = (ax * ax + ay * ay) / 2.0 / 12.0 / 4.0;
+        floor(x, y) = static_cast<float>(std::sqrt(var) * kDeg);
+      }
+  });
+  return floor;
+}
+
+}  // namespace mesoscan
