@@ -4,7 +4,8 @@
 // cycles x 4 steps, values 50..255 not pre-compensated, linearised by the
 // setup's display response) at random screen positions, the same seen in a
 // curved mirror (smooth positions and camera noise, as real photos), and the
-// random one of a dielectric (with and without its diffuse removal).
+// random one of a dielectric (with and without its diffuse removal); and
+// the error estimate of a 4500x3000 normal map against one read of it.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -22,6 +23,8 @@
 #include "mesoscan/io/capture_manifest.h"
 #include "mesoscan/io/image_io.h"
 #include "mesoscan/recovery/capture_recovery.h"
+#include "mesoscan/recovery/error_estimate.h"
+#include "mesoscan/util/parallel.h"
 
 namespace mesoscan::bench {
 namespace {
@@ -280,6 +283,51 @@ void BM_RecoverSmoothDielectricPhaseCaptureWithoutDiffuseRemoval(
   RecoverPhase(state, options, SmoothDielectricPhaseCaptureDir());
 }
 
+// A 4500 x 3000 normal map: a smooth field with 0.3 deg of noise, every
+// tenth pixel without a normal (seeded).
+const NormalMap& NoisyNormalMap() {
+  static const NormalMap map = [] {
+    const int w = 4500, h = 3000;
+    NormalMap n(w, h);
+    std::mt19937 rng(5);
+    std::normal_distribution<float> noise(0, 0.3f * float(M_PI) / 180);
+    std::uniform_int_distribution<int> hole(0, 9);
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) {
+        const float tx = 0.1f * std::sin(x * 0.003f) + noise(rng),
+                    ty = 0.1f * std::cos(y * 0.002f) + noise(rng);
+        n(x, y) = hole(rng) == 0 ? NoNormal()
+                                 : Eigen::Vector3f(tx, ty, -1).normalized();
+      }
+    return n;
+  }();
+  return map;
+}
+
+// The floor: one read of every normal.
+void BM_ReadNormalMap(benchmark::State& state) {
+  const NormalMap& n = NoisyNormalMap();
+  for (auto _ : state) {
+    ParallelFor(0, n.height(), [&](long y0, long y1) {
+      float sum = 0;
+      for (long y = y0; y < y1; ++y)
+        for (const Eigen::Vector3f* p = n.Row(static_cast<int>(y));
+             p != n.Row(static_cast<int>(y)) + n.width(); ++p)
+          if (HasNormal(*p)) sum += p->z();
+      benchmark::DoNotOptimize(sum);
+    });
+  }
+}
+
+void BM_EstimateNormalErrors(benchmark::State& state) {
+  const NormalMap& n = NoisyNormalMap();
+  for (auto _ : state) {
+    const ErrorEstimate e =
+        EstimateNormalErrors(n, Plane<float>(), ErrorEstimateOptions());
+    benchmark::DoNotOptimize(e.within.data());
+  }
+}
+
 void BM_DecodePngFiles(benchmark::State& state) {
   const CaptureManifest m = ReadCaptureManifest(CaptureDir());
   for (auto _ : state) DecodeFiles(m);
@@ -293,6 +341,10 @@ void BM_RecoverCapture(benchmark::State& state) {
   }
 }
 
+BENCHMARK(BM_ReadNormalMap)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_EstimateNormalErrors)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 BENCHMARK(BM_DecodePngFiles)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()

@@ -324,5 +324,70 @@ TEST(ReferenceRenderTest, PlasticWallUnderTheDielectricPhaseModel) {
   EXPECT_GE(Over5Share(RecoverCapture(capture, off), truth, &without), 0.4);
 }
 
+// Among the normals stated at least `at_least` within 1 degree, the mean
+// stated share and the share found within 1 degree of the truth (the ray-cast
+// truth of a relief, else the flat sample's plane).
+struct StatedAndFound {
+  long pixels = 0;
+  double stated = 0, found = 0;
+};
+StatedAndFound StatedAgainstFound(const fs::path& capture, double at_least) {
+  const Recovery r = RecoverCapture(capture, RecoverOptions());
+  const fs::path truth_file = capture / "truth" / "normals.npy";
+  const NormalMap truth = fs::exists(truth_file)
+                              ? ReadNormalsNpy(truth_file)
+                              : NormalMap(r.normals.width(), r.normals.height(),
+                                          r.setup.sample.normal.cast<float>());
+  StatedAndFound s;
+  for (std::size_t i = 0; i < r.normals.size(); ++i) {
+    const Eigen::Vector3f& m = r.normals.data()[i];
+    const Eigen::Vector3f& t = truth.data()[i];
+    const float p = r.errors.within.data()[i];
+    if (!HasNormal(m) || !HasNormal(t) || p < at_least) continue;
+    ++s.pixels;
+    s.stated += p;
+    s.found += std::atan2(m.cross(t).norm(), m.dot(t)) <= M_PI / 180;
+  }
+  if (s.pixels) s.stated /= s.pixels, s.found /= s.pixels;
+  return s;
+}
+
+// The error estimate on light it was not tuned on. Flat samples (mirror and
+// plastic under Gray code, plastic under phase shifting): the share stated
+// within 1 degree is the share found there, over all normals and over those
+// stated at least 0.9 (measured within 0.012; asserted 0.03). The plastic
+// brick wall: over all normals the estimate is cautious (it states 82 % and
+// 33 % where 89 % and 42 % are found: relief the neighbours' quadratic does
+// not follow), and among the confident ones it states 0.07 (dielectric phase
+// model, stated at least 0.9) and 0.05 (Gray code, at least 0.75) more than
+// is found: errors that neighbours share, which they cannot show. Asserted
+// 0.09 over, and never under by more than 0.03 for the confident ones.
+TEST(ReferenceRenderTest, StatedShareWithin1DegreeIsFoundOnPathTracedLight) {
+  for (const char* flat :
+       {"mirror_flat_gray_160x120", "plastic_flat_gray_160x120",
+        "plastic_flat_phase_160x120"})
+    for (double at_least : {0.0, 0.9}) {
+      const StatedAndFound s = StatedAgainstFound(kReference / flat, at_least);
+      EXPECT_GT(s.pixels, 10000) << flat;
+      EXPECT_NEAR(s.stated, s.found, 0.03) << flat << " at " << at_least;
+    }
+  const struct {
+    const char* capture;
+    double at_least;
+  } walls[] = {{"plastic_wall_dielectric_phase_160x120", 0.9},
+               {"plastic_wall_gray_160x120", 0.75}};
+  for (const auto& wall : walls) {
+    const StatedAndFound all = StatedAgainstFound(kReference / wall.capture, 0);
+    EXPECT_LT(all.stated, all.found) << wall.capture;
+    const StatedAndFound confident =
+        StatedAgainstFound(kReference / wall.capture, wall.at_least);
+    EXPECT_GT(confident.pixels, 300) << wall.capture;
+    EXPECT_LT(confident.stated - confident.found, 0.09) << wall.capture;
+    EXPECT_GT(confident.stated - confident.found, -0.03) << wall.capture;
+    // The confident ones are the better ones.
+    EXPECT_GT(confident.found, all.found + 0.02) << wall.capture;
+  }
+}
+
 }  // namespace
 }  // namespace mesoscan
