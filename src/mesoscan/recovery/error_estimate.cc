@@ -37,7 +37,7 @@ double RiceWithinUnit(double a, double b) {
 // RiceWithinUnit on a grid of a, b in [0, kTableEnd], bilinear between.
 class RiceTable {
  public:
-  static constexpr double kTableEnd = 10, kStep = 0.1;
+  static constexpr double kTableEnd = 10, kStep = 0.1, kInvStep = 10;
   static constexpr int kSize = 101;
   RiceTable() {
     for (int i = 0; i < kSize; ++i)
@@ -53,7 +53,7 @@ class RiceTable {
       };
       return std::clamp(phi(b - a) - phi(-b - a), 0.0, 1.0);
     }
-    const double fi = a / kStep, fj = b / kStep;
+    const double fi = a * kInvStep, fj = b * kInvStep;
     const int i = std::min(static_cast<int>(fi), kSize - 2),
               j = std::min(static_cast<int>(fj), kSize - 2);
     const double u = fi - i, v = fj - j;
@@ -169,9 +169,10 @@ ErrorEstimate EstimateNormalErrors(const NormalMap& normals,
   const int w = normals.width(), h = normals.height();
   MESO_CHECK(floor_deg.empty() ||
              (floor_deg.width() == w && floor_deg.height() == h));
-  // Each pixel's deviation d from its neighbours' prediction, and the
-  // predictor's variance c in units of one normal's.
-  Plane<float> deviation(w, h, kNaN), c_of(w, h, kNaN);
+  // Each pixel's deviation d from its neighbours' prediction, the
+  // predictor's variance c in units of one normal's (NaN: no deviation) and
+  // q = d^2 / (1 + c), sigma^2 times a chi-square of 2 degrees.
+  Plane<float> deviation(w, h), c_of(w, h), q(w, h);
   const auto at = [&](int x, int y) -> const Eigen::Vector3f* {
     if (x < 0 || y < 0 || x >= w || y >= h) return nullptr;
     const Eigen::Vector3f& n = normals(x, y);
@@ -181,6 +182,7 @@ ErrorEstimate EstimateNormalErrors(const NormalMap& normals,
   ParallelFor(0, h, [&](long y0, long y1) {
     for (int y = static_cast<int>(y0); y < y1; ++y)
       for (int x = 0; x < w; ++x) {
+        deviation(x, y) = c_of(x, y) = q(x, y) = kNaN;
         const Eigen::Vector3f* n = at(x, y);
         if (!n) continue;
         const Eigen::Vector3f* around[8];
@@ -194,29 +196,22 @@ ErrorEstimate EstimateNormalErrors(const NormalMap& normals,
         Eigen::Vector3f m = Eigen::Vector3f::Zero();
         for (int j = 0; j < 8; ++j)
           if (around[j]) m += p.weight[j] * *around[j];
-        const float c = p.c;
-        deviation(x, y) = AngleDeg(*n, m);
-        c_of(x, y) = c;
+        const float d = AngleDeg(*n, m);
+        deviation(x, y) = d;
+        c_of(x, y) = p.c;
+        q(x, y) = d * d / (1 + p.c);
       }
   });
-  // q = d^2 / (1 + c): sigma^2 times a chi-square of 2 degrees.
-  Plane<float> q(w, h, kNaN);
-  std::vector<float> all;
-  for (std::size_t i = 0; i < q.size(); ++i) {
-    const float d = deviation.data()[i];
-    if (std::isfinite(d)) {
-      q.data()[i] = d * d / (1 + c_of.data()[i]);
-      all.push_back(q.data()[i]);
-    }
-  }
-  const double pooled = all.empty() ? 0 : RobustVariance(&all);
+  // The capture's spread, from every 7th deviation.
+  std::vector<float> sample;
+  for (std::size_t i = 0; i < q.size(); i += 7)
+    if (std::isfinite(q.data()[i])) sample.push_back(q.data()[i]);
+  const double pooled = sample.empty() ? 0 : RobustVariance(&sample);
   const float global_clip = static_cast<float>(pooled * 2 * kKept * kClip);
-  // Each deviation clipped at kClip times its 8 x 8 block's median (the
-  // global one for a block with few), so that a wrong normal does not set
-  // its neighbours' spread; then the window sums of the clipped values and
-  // their count, less the pixel's own.
+  // Each q clipped (in place; 0 where none) at kClip times its 8 x 8 block's
+  // median (the capture's for a block with few), so that a wrong normal does
+  // not set its neighbours' spread.
   constexpr int kBlock = 8;
-  Plane<float> clipped(w, h, 0.f), have(w, h, 0.f);
   const int blocks_x = (w + kBlock - 1) / kBlock;
   ParallelFor(0, (h + kBlock - 1) / kBlock, [&](long b0, long b1) {
     std::vector<float> values;
@@ -236,85 +231,96 @@ ErrorEstimate EstimateNormalErrors(const NormalMap& normals,
         }
         for (int y = y0; y < y1; ++y)
           for (int x = x0; x < x1; ++x)
-            if (std::isfinite(q(x, y)))
-              clipped(x, y) = std::min(q(x, y), clip), have(x, y) = 1;
+            q(x, y) = std::isfinite(q(x, y)) ? std::min(q(x, y), clip) : 0.f;
       }
   });
+  // Sums of the clipped q and their count along each row's window.
   const int r = options.window;
   Plane<float> row_sum(w, h), row_count(w, h);
   ParallelFor(0, h, [&](long y0, long y1) {
     for (int y = static_cast<int>(y0); y < y1; ++y) {
+      const float* qr = q.Row(y);
+      const float* dr = deviation.Row(y);
       float sum = 0, count = 0;
       for (int x = 0; x < std::min(w, r); ++x)
-        sum += clipped(x, y), count += have(x, y);
+        sum += qr[x], count += std::isfinite(dr[x]);
       for (int x = 0; x < w; ++x) {
-        if (x + r < w) sum += clipped(x + r, y), count += have(x + r, y);
+        if (x + r < w) sum += qr[x + r], count += std::isfinite(dr[x + r]);
         if (x - r - 1 >= 0)
-          sum -= clipped(x - r - 1, y), count -= have(x - r - 1, y);
+          sum -= qr[x - r - 1], count -= std::isfinite(dr[x - r - 1]);
         row_sum(x, y) = sum, row_count(x, y) = count;
       }
     }
   });
   ErrorEstimate out;
   out.pooled_sigma_deg = std::sqrt(pooled);
-  out.rms_deg = Plane<float>(w, h, kNaN);
-  out.within = Plane<float>(w, h, 0.f);
-  // Quantiles (k + 1/2) / 4 of a chi-square of `draws` degrees (Wilson and
+  out.rms_deg = Plane<float>(w, h);
+  out.within = Plane<float>(w, h);
+  // The spread is known from a few draws only: the probability is averaged
+  // over its likely values, sigma^2 times draws / chi-square of `draws`
+  // degrees at the quantiles (k + 1/2) / 4 of that law (Wilson and
   // Hilferty's cube of a normal).
   const double draws = options.draws;
-  std::array<double, 4> chi_square;
+  std::array<double, 4> root;  // sqrt of each inflation of sigma^2
   {
     const double z[4] = {-1.1503, -0.3186, 0.3186, 1.1503};
     const double a = 2 / (9 * draws);
     for (int k = 0; k < 4; ++k)
-      chi_square[k] =
-          draws * std::pow(std::max(0.05, 1 - a + z[k] * std::sqrt(a)), 3);
+      root[k] =
+          std::pow(std::max(0.05, 1 - a + z[k] * std::sqrt(a)), -1.5);
   }
+  const RiceTable& table = Table();
+  const double within_deg = options.within_deg;
   ParallelFor(0, h, [&](long y0, long y1) {
     for (int y = static_cast<int>(y0); y < y1; ++y)
       for (int x = 0; x < w; ++x) {
+        out.rms_deg(x, y) = kNaN;
+        out.within(x, y) = 0;
         if (!HasNormal(normals(x, y))) continue;
-        double sum = -clipped(x, y), count = -have(x, y);
+        // The window's other deviations.
+        const bool own = std::isfinite(deviation(x, y));
+        double sum = -q(x, y), count = -double(own);
         for (int v = std::max(0, y - r); v <= std::min(h - 1, y + r); ++v)
           sum += row_sum(x, v), count += row_count(x, v);
         const double sigma2 = count >= options.min_pooled - 0.5
                                   ? std::max(0.0, sum) / count / kKept / 2
                                   : pooled;
-        // Given its own deviation, the pixel's error is about d / (1 + c)
-        // with the rest of the spread; without one, all of it. A deviation
-        // beyond what the prediction's own error (sigma sqrt c) reaches in
-        // two of its spreads is the pixel's own.
-        // The spread is known only from a few draws: the stated values are
-        // averaged over its likely values (sigma2 times draws / chi-square
-        // of `draws` degrees, at kQuantiles of that law).
-        const float d = deviation(x, y);
-        const double c = std::isfinite(d) ? c_of(x, y) : 0;
+        const double d = own ? deviation(x, y) : 0, c = own ? c_of(x, y) : 0;
         const double f2 = floor_deg.empty() || !std::isfinite(floor_deg(x, y))
                               ? 0
                               : double(floor_deg(x, y)) * floor_deg(x, y);
-        // The offset nu and spread s of the pixel's error for a per-axis
-        // spread `var` around it.
-        const auto error_law = [&](double var, double* nu, double* s2) {
-          *nu = 0, *s2 = var;
-          if (std::isfinite(d)) {
-            *nu = std::max(d / (1 + c), d - 2 * std::sqrt(c * var));
-            *s2 = var * c / (1 + c);
-          }
-          // A floor the neighbours cannot see replaces a smaller spread:
-          // the light grid's quantisation is what its deviations mostly
-          // show.
-          if (f2 >= *s2 + *nu * *nu / 2) *nu = 0, *s2 = f2;
+        // The offset nu and per-axis spread s of the pixel's error for the
+        // spread sigma around it times `scale`. Given its own deviation,
+        // the error is about d / (1 + c) with the rest of the spread;
+        // without one, all of it. A deviation beyond what the prediction's
+        // own error (sigma sqrt c) reaches in two of its spreads is the
+        // pixel's own. A floor the neighbours cannot see replaces a smaller
+        // spread (the light grid's quantisation is what its deviations
+        // mostly show).
+        const double sigma = std::sqrt(sigma2);
+        const double share = own ? std::sqrt(c / (1 + c)) : 1;
+        const double prediction = 2 * std::sqrt(c) * sigma;
+        const double shrunk = d / (1 + c), spread = sigma * share;
+        const auto error_law = [&](double scale, double* nu, double* s) {
+          *nu = own ? std::max(shrunk, d - prediction * scale) : 0;
+          *s = spread * scale;
+          if (f2 >= *s * *s + *nu * *nu / 2) *nu = 0, *s = std::sqrt(f2);
         };
-        double within = 0, nu, s2;
-        for (double chi : chi_square) {
-          error_law(sigma2 * draws / chi, &nu, &s2);
-          within += RiceWithin(nu, std::sqrt(s2), options.within_deg);
+        double within = 0, nu, s;
+        for (double k : root) {
+          error_law(k, &nu, &s);
+          if (s > 0) {
+            const double inv = 1 / s;
+            within += table(nu * inv, within_deg * inv);
+          } else {
+            within += nu < within_deg;
+          }
         }
-        out.within(x, y) = static_cast<float>(within / chi_square.size());
+        out.within(x, y) = static_cast<float>(within / root.size());
         // The expected error from the spread as estimated (unbiased over
-        // pixels; the probability above is what a threshold selects on).
-        error_law(sigma2, &nu, &s2);
-        out.rms_deg(x, y) = static_cast<float>(std::sqrt(nu * nu + 2 * s2));
+        // pixels; the probability is what a threshold selects on).
+        error_law(1, &nu, &s);
+        out.rms_deg(x, y) = static_cast<float>(std::sqrt(nu * nu + 2 * s * s));
       }
   });
   return out;
