@@ -214,6 +214,13 @@ void RecoverPhase(benchmark::State& state, const RecoverOptions& options,
   state.counters["normals_share"] = double(with_normal) / (kWidth * kHeight);
 }
 
+// The same recoveries without each normal's error estimate.
+void BM_RecoverSmoothPhaseCaptureWithoutErrorEstimate(benchmark::State& state) {
+  RecoverOptions options;
+  options.estimate_errors = false;
+  RecoverPhase(state, options, SmoothPhaseCaptureDir());
+}
+
 void BM_RecoverPhaseCapture(benchmark::State& state) {
   RecoverPhase(state, RecoverOptions());
 }
@@ -341,10 +348,28 @@ void BM_RecoverCapture(benchmark::State& state) {
   }
 }
 
+void BM_RecoverCaptureWithoutErrorEstimate(benchmark::State& state) {
+  const fs::path dir = CaptureDir();
+  RecoverOptions options;
+  options.estimate_errors = false;
+  for (auto _ : state) {
+    Recovery r = RecoverCapture(dir, options);
+    benchmark::DoNotOptimize(r.normals.data());
+  }
+}
+
 BENCHMARK(BM_ReadNormalMap)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_EstimateNormalErrors)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
+BENCHMARK(BM_RecoverCaptureWithoutErrorEstimate)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MinTime(5);
+BENCHMARK(BM_RecoverSmoothPhaseCaptureWithoutErrorEstimate)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MinTime(5);
 BENCHMARK(BM_DecodePngFiles)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()

@@ -153,6 +153,7 @@ class RecoverOptions:
     correct_lobes: bool  # default True
     diffuse: DiffuseFallbackOptions  # default ...
     diffuse_fallback: bool  # default False
+    estimate_errors: bool  # default True
     filter: bool  # default False
     lobe: LobeCorrectionOptions  # default ...
     mask: str  # default 'lit'

@@ -101,6 +101,19 @@ TEST(CliTest, PhaseShiftScanIntegratesIntoHeightMeshAndFigure) {
             0);
   EXPECT_TRUE(fs::exists(dir / "result" / "confidence.png"));
   EXPECT_TRUE(fs::exists(dir / "result" / "gloss.npy"));
+  EXPECT_TRUE(fs::exists(dir / "result" / "error_deg.npy"));
+  EXPECT_TRUE(fs::exists(dir / "result" / "within_1deg.png"));
+  // The stated shares of a mirror's normals, with their own evaluation.
+  EXPECT_EQ(Mesoscan({"evaluate", "--normals", d + "/result/normals.npy",
+                      "--truth", d + "/capture/truth/normals.npy",
+                      "--confidence", d + "/result/within_1deg.png"}),
+            0);
+  ASSERT_EQ(Mesoscan({"recover", "--captures", d + "/capture", "--out",
+                      d + "/no_estimate", "--no-error-estimate"}),
+            0);
+  EXPECT_TRUE(fs::exists(dir / "no_estimate" / "normals.npy"));
+  EXPECT_FALSE(fs::exists(dir / "no_estimate" / "error_deg.npy"));
+  EXPECT_FALSE(fs::exists(dir / "no_estimate" / "within_1deg.png"));
   ASSERT_EQ(Mesoscan({"integrate", "--normals", d + "/result/normals.npy",
                       "--capture", d + "/capture", "--out", d + "/surface"}),
             0);
@@ -767,8 +780,9 @@ TEST(CliTest, ImportSofastThenRecoverWithDefaults) {
   ASSERT_EQ(Mesoscan({"recover", "--captures", d + "/capture", "--out",
                       d + "/result"}),
             0);
-  for (const char* f : {"normals.npy", "slopes.npy", "screen_points.npy",
-                        "screen_index.png", "mask.png"})
+  for (const char* f :
+       {"normals.npy", "slopes.npy", "screen_points.npy", "screen_index.png",
+        "mask.png", "error_deg.npy", "within_1deg.png"})
     EXPECT_TRUE(fs::exists(dir / "result" / f)) << f;
   EXPECT_EQ(Mesoscan({"evaluate", "--sofast-expected", s + "/expected/data.h5",
                       "--capture", d + "/capture"}),

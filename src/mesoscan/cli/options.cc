@@ -123,6 +123,10 @@ void AddRecoverOptions(CLI::App* app, RecoverOptions* o, RecoverFlags* f) {
   app->add_flag("--no-diffuse-normal-fit{false}", o->diffuse_removal.fit_normal,
                 "predict the diffuse light from the base plane's normal "
                 "instead of fitting each pixel's own");
+  app->add_flag("--no-error-estimate{false}", o->estimate_errors,
+                "skip each normal's expected error and probability of lying "
+                "within 1 degree (error_deg.npy, within_1deg.png: about 1 s "
+                "at 13.5 MP on 2 cores)");
   app->add_option("--min-coarse-contrast", o->phase.min_coarse_contrast,
                   "phase: contrast a period of half the desktop or more needs "
                   "(less: diffuse light shifted it; 0: off)")

@@ -160,7 +160,7 @@ std::vector<ResultLayer> AllResultLayers() {
   return {ResultLayer::kNormals,        ResultLayer::kMask,
           ResultLayer::kConfidence,     ResultLayer::kGloss,
           ResultLayer::kScreenPosition, ResultLayer::kHeight,
-          ResultLayer::kError};
+          ResultLayer::kError,          ResultLayer::kExpectedError};
 }
 
 std::string ResultLayerName(ResultLayer layer) {
@@ -179,6 +179,8 @@ std::string ResultLayerName(ResultLayer layer) {
       return "height";
     case ResultLayer::kError:
       return "error against truth";
+    case ResultLayer::kExpectedError:
+      return "expected error";
   }
   return "";
 }
@@ -199,6 +201,8 @@ bool HasResultLayer(const ResultFolder& r, ResultLayer layer) {
       return !r.height.empty();
     case ResultLayer::kError:
       return !r.truth.empty();
+    case ResultLayer::kExpectedError:
+      return !r.expected_error.empty();
   }
   return false;
 }
@@ -271,6 +275,11 @@ Plane<Rgb8> ResultLayerImage(const ResultFolder& r, ResultLayer layer) {
         out.data()[i] = Rgb8(rgb[3 * i], rgb[3 * i + 1], rgb[3 * i + 2]);
       break;
     }
+    case ResultLayer::kExpectedError:
+      for (std::size_t i = 0; i < out.size(); ++i)
+        if (std::isfinite(r.expected_error.data()[i]))
+          out.data()[i] = ErrorColour(r.expected_error.data()[i], 2.0);
+      break;
   }
   return out;
 }

@@ -61,6 +61,7 @@ enum class ResultLayer {
   kScreenPosition,  // screen point's x (red) and y (green) across the screens
   kHeight,          // ramp from low (blue) to high (yellow)
   kError,           // angle to the truth, 0 (blue) to 2 deg (red), white beyond
+  kExpectedError,   // error_deg.npy in the same colours
 };
 std::vector<ResultLayer> AllResultLayers();
 std::string ResultLayerName(ResultLayer layer);

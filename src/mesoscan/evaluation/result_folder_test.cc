@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "mesoscan/evaluation/visualize.h"
 #include "mesoscan/geometry/default_setups.h"
 #include "mesoscan/illumination/model.h"
 #include "mesoscan/io/image_io.h"
@@ -105,6 +106,8 @@ TEST(ResultFolderTest, InspectPixelReportsTheFilesValues) {
                   0.5 / 255);
       EXPECT_NEAR(p.within_1deg, r.errors.within(x, y), 0.5 / 255);
       EXPECT_EQ(p.expected_error_deg, r.errors.rms_deg(x, y));
+      EXPECT_EQ(ResultLayerImage(f, ResultLayer::kExpectedError)(x, y),
+                ErrorColour(r.errors.rms_deg(x, y), 2.0));
       EXPECT_EQ(p.screen_point, r.screen_points.point(x, y));
       EXPECT_EQ(p.screen, r.screen_points.screen(x, y) - 1);
       EXPECT_LT(p.error_deg, 5);

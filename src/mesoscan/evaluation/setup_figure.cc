@@ -148,7 +148,8 @@ Plane<Eigen::Matrix<uint8_t, 3, 1>> MakeSetupFigure(const Setup& setup,
   cv::Mat img(kHeight, kWidth, CV_8UC3, cv::Scalar(255, 255, 255));
   // Along the camera's y axis: its x to the right, z (toward the sample)
   // down.
-  DrawScene(img, setup, View2d{0, 2, 1.0, 1, {}, 0}, "along the camera's y axis (x, z)");
+  DrawScene(img, setup, View2d{0, 2, 1.0, 1, {}, 0},
+            "along the camera's y axis (x, z)");
   // Along its x axis: z to the right, y down as the camera has it.
   DrawScene(img, setup, View2d{2, 1, 1.0, 1, {}, kPanel},
             "along the camera's x axis (z, y)");

@@ -10,6 +10,16 @@
 
 namespace mesoscan {
 
+Rgb8 ErrorColour(double deg, double max_deg) {
+  const double t = deg / max_deg;
+  if (t > 1) return Rgb8(255, 255, 255);
+  const double r = std::clamp(2 * t - 0.5, 0.0, 1.0),
+               g = std::clamp(1.5 - std::abs(4 * t - 2) * 0.75, 0.0, 1.0),
+               bl = std::clamp(1.2 - 2 * t, 0.0, 1.0);
+  return Rgb8(static_cast<uint8_t>(255 * r), static_cast<uint8_t>(255 * g),
+              static_cast<uint8_t>(255 * bl));
+}
+
 std::vector<uint8_t> ErrorMapRgb(const NormalMap& recovered,
                                  const NormalMap& truth, double max_deg) {
   std::vector<uint8_t> rgb(recovered.size() * 3, 0);
@@ -17,20 +27,9 @@ std::vector<uint8_t> ErrorMapRgb(const NormalMap& recovered,
     const Eigen::Vector3f& a = recovered.data()[i];
     const Eigen::Vector3f& b = truth.data()[i];
     if (!HasNormal(a) || !HasNormal(b)) continue;
-    const double deg = std::atan2(a.cross(b).norm(), a.dot(b)) * 180 / M_PI;
-    const double t = deg / max_deg;
-    uint8_t* p = &rgb[3 * i];
-    if (t > 1) {
-      p[0] = p[1] = p[2] = 255;
-      continue;
-    }
-    // blue -> cyan -> yellow -> red
-    const double r = std::clamp(2 * t - 0.5, 0.0, 1.0),
-                 g = std::clamp(1.5 - std::abs(4 * t - 2) * 0.75, 0.0, 1.0),
-                 bl = std::clamp(1.2 - 2 * t, 0.0, 1.0);
-    p[0] = static_cast<uint8_t>(255 * r);
-    p[1] = static_cast<uint8_t>(255 * g);
-    p[2] = static_cast<uint8_t>(255 * bl);
+    const Rgb8 c = ErrorColour(
+        std::atan2(a.cross(b).norm(), a.dot(b)) * 180 / M_PI, max_deg);
+    for (int k = 0; k < 3; ++k) rgb[3 * i + k] = c[k];
   }
   return rgb;
 }

@@ -28,6 +28,10 @@ inline Rgb8 RampColour(float t) {
               255 * (1 - t));
 }
 
+// An angular error's colour: 0 (blue) through cyan and yellow to max_deg
+// (red), white beyond.
+Rgb8 ErrorColour(double deg, double max_deg);
+
 // RGB8 (width*height*3): angular error from 0 (blue) to max_deg (red) and
 // beyond (white); black where either map has no normal.
 std::vector<uint8_t> ErrorMapRgb(const NormalMap& recovered,

@@ -195,8 +195,9 @@ class GuiTest : public QObject {
     QCOMPARE(w.tabs()->currentWidget(), r);
     QVERIFY(r->has_result());
     // The demo integrates a height and has truth: every layer is there.
-    for (const char* name : {"normals", "mask", "confidence", "height",
-                             "error against truth", "relit", "screen position"})
+    for (const char* name :
+         {"normals", "mask", "confidence", "height", "error against truth",
+          "expected error", "relit", "screen position"})
       QVERIFY2(r->LayerNames().contains(name), name);
     for (const QString& name : r->LayerNames()) {
       QVERIFY(r->ShowLayer(name));

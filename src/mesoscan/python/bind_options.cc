@@ -164,6 +164,7 @@ void BindOptions(py::module_& m) {
   FIELD(recover, RecoverOptions, diffuse);
   FIELD(recover, RecoverOptions, filter);
   FIELD(recover, RecoverOptions, bilateral);
+  FIELD(recover, RecoverOptions, estimate_errors);
   recover.def_property(
       "mask_image",
       [](const RecoverOptions& o) -> py::object {

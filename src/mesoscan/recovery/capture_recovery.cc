@@ -196,7 +196,8 @@ void RecoverPhaseShift(const std::vector<PlaneView<const uint16_t>>& images,
   if (options.filter)
     r.normals = BilateralFilterNormals(r.normals, options.bilateral);
   ConfidenceAndGloss(points, exponent, &r);
-  r.errors = EstimateNormalErrors(r.normals, Plane<float>(), options.error);
+  if (options.estimate_errors)
+    r.errors = EstimateNormalErrors(r.normals, Plane<float>(), options.error);
 }
 
 // Spill rejection against the white frame's level (white - black) for the
@@ -264,9 +265,10 @@ void RecoverLightGrid(std::vector<Plane<uint16_t>>* images,
   }
   if (options.filter)
     r.normals = BilateralFilterNormals(r.normals, options.bilateral);
-  r.errors = EstimateNormalErrors(
-      r.normals, QuantisationFloor(grid, r.setup, points, r.screen_points),
-      options.error);
+  if (options.estimate_errors)
+    r.errors = EstimateNormalErrors(
+        r.normals, QuantisationFloor(grid, r.setup, points, r.screen_points),
+        options.error);
 }
 
 // The method `requested` resolves to for `model` (auto: by the model), and
@@ -487,9 +489,10 @@ Recovery RecoverCapture(const fs::path& dir, const RecoverOptions& options) {
     r.screen_points = ScreenPointsFromLights(grid, r.lights, r.normals);
     if (options.filter)
       r.normals = BilateralFilterNormals(r.normals, options.bilateral);
-    r.errors = EstimateNormalErrors(
-        r.normals, QuantisationFloor(grid, r.setup, points, r.screen_points),
-        options.error);
+    if (options.estimate_errors)
+      r.errors = EstimateNormalErrors(
+          r.normals, QuantisationFloor(grid, r.setup, points, r.screen_points),
+          options.error);
     return r;
   }
   RecoverPatterns(&images, &black, &white, options, where, &r);

@@ -61,6 +61,7 @@ struct RecoverOptions {
   BilateralOptions bilateral;
   // Each normal's expected error and its probability of lying within
   // error.within_deg of the truth (error_deg.npy, within_1deg.png).
+  bool estimate_errors = true;
   ErrorEstimateOptions error;
   // Which pixels may get a normal (needs a white frame; without one, all):
   // lit ones by default. A capture's own mask (manifest.json "mask") and
@@ -105,7 +106,7 @@ struct Recovery {
   DiffuseRemovalReport diffuse_removal;
   // Per pixel: expected RMS angular error (degrees, NaN: no normal) and the
   // probability that the error is below RecoverOptions::error.within_deg
-  // (EstimateNormalErrors).
+  // (EstimateNormalErrors); empty without RecoverOptions::estimate_errors.
   ErrorEstimate errors;
 };
 

@@ -136,10 +136,18 @@ const std::array<Predictor, 256>& Predictors() {
 }
 
 // Angle (degrees) between unit n and the direction of m (any length).
+// Below 25 degrees from asin's series (to 1e-4 of the angle), which is
+// cheaper than atan2.
 float AngleDeg(const Eigen::Vector3f& n, const Eigen::Vector3f& m) {
-  const float len = m.norm();
-  if (!(len > 0)) return kNaN;
+  const float len2 = m.squaredNorm();
+  if (!(len2 > 0)) return kNaN;
   const float s = n.cross(m).norm(), c = n.dot(m);
+  if (c > 0 && s < 0.42f * c) {
+    const float inv = 1 / std::sqrt(len2);
+    const float x = s * inv, x2 = x * x;
+    return static_cast<float>(x * (1 + x2 * (1.f / 6 + x2 * (3.f / 40))) *
+                              kDeg);
+  }
   return static_cast<float>(std::atan2(s, c) * kDeg);
 }
 
@@ -266,8 +274,7 @@ ErrorEstimate EstimateNormalErrors(const NormalMap& normals,
     const double z[4] = {-1.1503, -0.3186, 0.3186, 1.1503};
     const double a = 2 / (9 * draws);
     for (int k = 0; k < 4; ++k)
-      root[k] =
-          std::pow(std::max(0.05, 1 - a + z[k] * std::sqrt(a)), -1.5);
+      root[k] = std::pow(std::max(0.05, 1 - a + z[k] * std::sqrt(a)), -1.5);
   }
   const RiceTable& table = Table();
   const double within_deg = options.within_deg;
