@@ -170,6 +170,31 @@ double RiceWithin(double nu, double s, double r) {
   return Table()(std::abs(nu) / s, r / s);
 }
 
+// Pixel (x, y)'s deviation d (degrees) from its neighbours' prediction
+// and the predictor's variance c; false without a normal or a neighbour.
+bool DeviationAt(const NormalMap& normals, int x, int y, float* d, float* c) {
+  const int w = normals.width(), h = normals.height();
+  const Eigen::Vector3f& n = normals(x, y);
+  if (!HasNormal(n)) return false;
+  const Eigen::Vector3f* around[8];
+  int mask = 0;
+  for (int j = 0; j < 8; ++j) {
+    const int u = x + kAround[j][0], v = y + kAround[j][1];
+    around[j] = u >= 0 && v >= 0 && u < w && v < h && HasNormal(normals(u, v))
+                    ? &normals(u, v)
+                    : nullptr;
+    if (around[j]) mask |= 1 << j;
+  }
+  const Predictor& p = Predictors()[mask];
+  if (!(p.c > 0)) return false;
+  Eigen::Vector3f m = Eigen::Vector3f::Zero();
+  for (int j = 0; j < 8; ++j)
+    if (around[j]) m += p.weight[j] * *around[j];
+  *d = AngleDeg(n, m);
+  *c = p.c;
+  return std::isfinite(*d);
+}
+
 ErrorEstimate EstimateNormalErrors(const NormalMap& normals,
                                    const Plane<float>& floor_deg,
                                    const ErrorEstimateOptions& options) {
@@ -177,89 +202,28 @@ ErrorEstimate EstimateNormalErrors(const NormalMap& normals,
   const int w = normals.width(), h = normals.height();
   MESO_CHECK(floor_deg.empty() ||
              (floor_deg.width() == w && floor_deg.height() == h));
-  // Each pixel's deviation d from its neighbours' prediction, the
-  // predictor's variance c in units of one normal's (NaN: no deviation) and
-  // q = d^2 / (1 + c), sigma^2 times a chi-square of 2 degrees.
-  Plane<float> deviation(w, h), c_of(w, h), q(w, h);
-  const auto at = [&](int x, int y) -> const Eigen::Vector3f* {
-    if (x < 0 || y < 0 || x >= w || y >= h) return nullptr;
-    const Eigen::Vector3f& n = normals(x, y);
-    return HasNormal(n) ? &n : nullptr;
-  };
-  const std::array<Predictor, 256>& predictors = Predictors();
-  ParallelFor(0, h, [&](long y0, long y1) {
-    for (int y = static_cast<int>(y0); y < y1; ++y)
+  // q = d^2 / (1 + c) is sigma^2 times a chi-square of 2 degrees. The
+  // capture's spread, from the deviations of every row (of every 7th above
+  // 4 MP).
+  const int stride = static_cast<long>(w) * h > 4000000 ? 7 : 1;
+  const int rows = (h + stride - 1) / stride;
+  std::vector<std::vector<float>> samples(static_cast<std::size_t>(rows));
+  ParallelFor(0, rows, [&](long r0, long r1) {
+    for (long k = r0; k < r1; ++k) {
+      const int y = static_cast<int>(k * stride);
       for (int x = 0; x < w; ++x) {
-        deviation(x, y) = c_of(x, y) = q(x, y) = kNaN;
-        const Eigen::Vector3f* n = at(x, y);
-        if (!n) continue;
-        const Eigen::Vector3f* around[8];
-        int mask = 0;
-        for (int j = 0; j < 8; ++j) {
-          around[j] = at(x + kAround[j][0], y + kAround[j][1]);
-          if (around[j]) mask |= 1 << j;
-        }
-        const Predictor& p = predictors[mask];
-        if (!(p.c > 0)) continue;
-        Eigen::Vector3f m = Eigen::Vector3f::Zero();
-        for (int j = 0; j < 8; ++j)
-          if (around[j]) m += p.weight[j] * *around[j];
-        const float d = AngleDeg(*n, m);
-        deviation(x, y) = d;
-        c_of(x, y) = p.c;
-        q(x, y) = d * d / (1 + p.c);
-      }
-  });
-  // The capture's spread, from every 7th deviation.
-  std::vector<float> sample;
-  for (std::size_t i = 0; i < q.size(); i += 7)
-    if (std::isfinite(q.data()[i])) sample.push_back(q.data()[i]);
-  const double pooled = sample.empty() ? 0 : RobustVariance(&sample);
-  const float global_clip = static_cast<float>(pooled * 2 * kKept * kClip);
-  // Each q clipped (in place; 0 where none) at kClip times its 8 x 8 block's
-  // median (the capture's for a block with few), so that a wrong normal does
-  // not set its neighbours' spread.
-  constexpr int kBlock = 8;
-  const int blocks_x = (w + kBlock - 1) / kBlock;
-  ParallelFor(0, (h + kBlock - 1) / kBlock, [&](long b0, long b1) {
-    std::vector<float> values;
-    for (long by = b0; by < b1; ++by)
-      for (int bx = 0; bx < blocks_x; ++bx) {
-        const int x0 = bx * kBlock, y0 = static_cast<int>(by) * kBlock;
-        const int x1 = std::min(w, x0 + kBlock), y1 = std::min(h, y0 + kBlock);
-        values.clear();
-        for (int y = y0; y < y1; ++y)
-          for (int x = x0; x < x1; ++x)
-            if (std::isfinite(q(x, y))) values.push_back(q(x, y));
-        float clip = global_clip;
-        if (values.size() >= 8) {
-          std::nth_element(values.begin(), values.begin() + values.size() / 2,
-                           values.end());
-          clip = kClip * values[values.size() / 2];
-        }
-        for (int y = y0; y < y1; ++y)
-          for (int x = x0; x < x1; ++x)
-            q(x, y) = std::isfinite(q(x, y)) ? std::min(q(x, y), clip) : 0.f;
-      }
-  });
-  // Sums of the clipped q and their count along each row's window.
-  const int r = options.window;
-  Plane<float> row_sum(w, h), row_count(w, h);
-  ParallelFor(0, h, [&](long y0, long y1) {
-    for (int y = static_cast<int>(y0); y < y1; ++y) {
-      const float* qr = q.Row(y);
-      const float* dr = deviation.Row(y);
-      float sum = 0, count = 0;
-      for (int x = 0; x < std::min(w, r); ++x)
-        sum += qr[x], count += std::isfinite(dr[x]);
-      for (int x = 0; x < w; ++x) {
-        if (x + r < w) sum += qr[x + r], count += std::isfinite(dr[x + r]);
-        if (x - r - 1 >= 0)
-          sum -= qr[x - r - 1], count -= std::isfinite(dr[x - r - 1]);
-        row_sum(x, y) = sum, row_count(x, y) = count;
+        float d, c;
+        if (DeviationAt(normals, x, y, &d, &c))
+          samples[k].push_back(d * d / (1 + c));
       }
     }
   });
+  std::vector<float> sample;
+  for (const std::vector<float>& row : samples)
+    sample.insert(sample.end(), row.begin(), row.end());
+  const double pooled = sample.empty() ? 0 : RobustVariance(&sample);
+  const float global_clip = static_cast<float>(pooled * 2 * kKept * kClip);
+
   ErrorEstimate out;
   out.pooled_sigma_deg = std::sqrt(pooled);
   out.rms_deg = Plane<float>(w, h);
@@ -268,67 +232,127 @@ ErrorEstimate EstimateNormalErrors(const NormalMap& normals,
   // over its likely values, sigma^2 times draws / chi-square of `draws`
   // degrees at the quantiles (k + 1/2) / 4 of that law (Wilson and
   // Hilferty's cube of a normal).
-  const double draws = options.draws;
   std::array<double, 4> root;  // sqrt of each inflation of sigma^2
   {
     const double z[4] = {-1.1503, -0.3186, 0.3186, 1.1503};
-    const double a = 2 / (9 * draws);
+    const double a = 2 / (9 * options.draws);
     for (int k = 0; k < 4; ++k)
       root[k] = std::pow(std::max(0.05, 1 - a + z[k] * std::sqrt(a)), -1.5);
   }
   const RiceTable& table = Table();
   const double within_deg = options.within_deg;
-  ParallelFor(0, h, [&](long y0, long y1) {
-    for (int y = static_cast<int>(y0); y < y1; ++y)
-      for (int x = 0; x < w; ++x) {
-        out.rms_deg(x, y) = kNaN;
-        out.within(x, y) = 0;
-        if (!HasNormal(normals(x, y))) continue;
-        // The window's other deviations.
-        const bool own = std::isfinite(deviation(x, y));
-        double sum = -q(x, y), count = -double(own);
-        for (int v = std::max(0, y - r); v <= std::min(h - 1, y + r); ++v)
-          sum += row_sum(x, v), count += row_count(x, v);
-        const double sigma2 = count >= options.min_pooled - 0.5
-                                  ? std::max(0.0, sum) / count / kKept / 2
-                                  : pooled;
-        const double d = own ? deviation(x, y) : 0, c = own ? c_of(x, y) : 0;
-        const double f2 = floor_deg.empty() || !std::isfinite(floor_deg(x, y))
-                              ? 0
-                              : double(floor_deg(x, y)) * floor_deg(x, y);
-        // The offset nu and per-axis spread s of the pixel's error for the
-        // spread sigma around it times `scale`. Given its own deviation,
-        // the error is about d / (1 + c) with the rest of the spread;
-        // without one, all of it. A deviation beyond what the prediction's
-        // own error (sigma sqrt c) reaches in two of its spreads is the
-        // pixel's own. A floor the neighbours cannot see replaces a smaller
-        // spread (the light grid's quantisation is what its deviations
-        // mostly show).
-        const double sigma = std::sqrt(sigma2);
-        const double share = own ? std::sqrt(c / (1 + c)) : 1;
-        const double prediction = 2 * std::sqrt(c) * sigma;
-        const double shrunk = d / (1 + c), spread = sigma * share;
-        const auto error_law = [&](double scale, double* nu, double* s) {
-          *nu = own ? std::max(shrunk, d - prediction * scale) : 0;
-          *s = spread * scale;
-          if (f2 >= *s * *s + *nu * *nu / 2) *nu = 0, *s = std::sqrt(f2);
-        };
-        double within = 0, nu, s;
-        for (double k : root) {
-          error_law(k, &nu, &s);
-          if (s > 0) {
-            const double inv = 1 / s;
-            within += table(nu * inv, within_deg * inv);
-          } else {
-            within += nu < within_deg;
-          }
+  const int r = options.window;
+
+  // Bands of rows, each with a margin of whole 8 x 8 blocks (at least the
+  // window) above and below, in buffers of the band's own.
+  constexpr int kBlock = 8, kBand = 64;
+  const int margin = kBlock * ((r + kBlock - 1) / kBlock);
+  ParallelFor(0, (h + kBand - 1) / kBand, [&](long b0, long b1) {
+    std::vector<float> dev, cs, q, row_sum, row_count, values;
+    for (long band = b0; band < b1; ++band) {
+      const int y0 = static_cast<int>(band) * kBand,
+                y1 = std::min(h, y0 + kBand);
+      const int ya = std::max(0, y0 - margin), yb = std::min(h, y1 + margin);
+      const std::size_t n = static_cast<std::size_t>(yb - ya) * w;
+      dev.assign(n, kNaN), cs.assign(n, 0.f), q.assign(n, 0.f);
+      row_sum.resize(n), row_count.resize(n);
+      const auto at = [&](int x, int y) {
+        return (y - ya) * std::size_t(w) + x;
+      };
+      // Deviations; q clipped at kClip times its 8 x 8 block's median (the
+      // capture's for a block with few), so that a wrong normal does not
+      // set its neighbours' spread.
+      for (int y = ya; y < yb; ++y)
+        for (int x = 0; x < w; ++x) {
+          float d, c;
+          if (DeviationAt(normals, x, y, &d, &c))
+            dev[at(x, y)] = d, cs[at(x, y)] = c, q[at(x, y)] = d * d / (1 + c);
         }
-        out.within(x, y) = static_cast<float>(within / root.size());
-        // The expected error from the spread as estimated (unbiased over
-        // pixels; the probability is what a threshold selects on).
-        error_law(1, &nu, &s);
-        out.rms_deg(x, y) = static_cast<float>(std::sqrt(nu * nu + 2 * s * s));
+      for (int by = ya; by < yb; by += kBlock)
+        for (int bx = 0; bx < w; bx += kBlock) {
+          const int ey = std::min(yb, by + kBlock),
+                    ex = std::min(w, bx + kBlock);
+          values.clear();
+          for (int y = by; y < ey; ++y)
+            for (int x = bx; x < ex; ++x)
+              if (std::isfinite(dev[at(x, y)])) values.push_back(q[at(x, y)]);
+          float clip = global_clip;
+          if (values.size() >= 8) {
+            std::nth_element(values.begin(), values.begin() + values.size() / 2,
+                             values.end());
+            clip = kClip * values[values.size() / 2];
+          }
+          for (int y = by; y < ey; ++y)
+            for (int x = bx; x < ex; ++x)
+              q[at(x, y)] = std::min(q[at(x, y)], clip);
+        }
+      // Sums of the clipped q and their count along each row's window.
+      for (int y = std::max(ya, y0 - r); y < std::min(yb, y1 + r); ++y) {
+        const float* qr = &q[at(0, y)];
+        const float* dr = &dev[at(0, y)];
+        float sum = 0, count = 0;
+        for (int x = 0; x < std::min(w, r); ++x)
+          sum += qr[x], count += std::isfinite(dr[x]);
+        for (int x = 0; x < w; ++x) {
+          if (x + r < w) sum += qr[x + r], count += std::isfinite(dr[x + r]);
+          if (x - r - 1 >= 0)
+            sum -= qr[x - r - 1], count -= std::isfinite(dr[x - r - 1]);
+          row_sum[at(x, y)] = sum, row_count[at(x, y)] = count;
+        }
       }
+      for (int y = y0; y < y1; ++y)
+        for (int x = 0; x < w; ++x) {
+          out.rms_deg(x, y) = kNaN;
+          out.within(x, y) = 0;
+          if (!HasNormal(normals(x, y))) continue;
+          // The window's other deviations.
+          const std::size_t i = at(x, y);
+          const bool own = std::isfinite(dev[i]);
+          double sum = -q[i], count = -double(own);
+          for (int v = std::max(0, y - r); v <= std::min(h - 1, y + r); ++v)
+            sum += row_sum[at(x, v)], count += row_count[at(x, v)];
+          const double sigma2 = count >= options.min_pooled - 0.5
+                                    ? std::max(0.0, sum) / count / kKept / 2
+                                    : pooled;
+          const double d = own ? dev[i] : 0, c = own ? cs[i] : 0;
+          const double f2 = floor_deg.empty() || !std::isfinite(floor_deg(x, y))
+                                ? 0
+                                : double(floor_deg(x, y)) * floor_deg(x, y);
+          // The offset nu and per-axis spread s of the pixel's error for
+          // the spread sigma around it times `scale`. Given its own
+          // deviation, the error is about d / (1 + c) with the rest of the
+          // spread; without one, all of it. A deviation beyond what the
+          // prediction's own error (sigma sqrt c) reaches in two of its
+          // spreads is the pixel's own. A floor the neighbours cannot see
+          // replaces a smaller spread (the light grid's quantisation is
+          // what its deviations mostly show).
+          const double sigma = std::sqrt(sigma2);
+          const double share = own ? std::sqrt(c / (1 + c)) : 1;
+          const double prediction = 2 * std::sqrt(c) * sigma;
+          const double shrunk = d / (1 + c), spread = sigma * share;
+          const auto error_law = [&](double scale, double* nu, double* s) {
+            *nu = own ? std::max(shrunk, d - prediction * scale) : 0;
+            *s = spread * scale;
+            if (f2 >= *s * *s + *nu * *nu / 2) *nu = 0, *s = std::sqrt(f2);
+          };
+          double within = 0, nu, s;
+          for (double k : root) {
+            error_law(k, &nu, &s);
+            if (s > 0) {
+              const double inv = 1 / s;
+              within += table(nu * inv, within_deg * inv);
+            } else {
+              within += nu < within_deg;
+            }
+          }
+          out.within(x, y) = static_cast<float>(within / root.size());
+          // The expected error from the spread as estimated (unbiased over
+          // pixels; the probability is what a threshold selects on).
+          error_law(1, &nu, &s);
+          out.rms_deg(x, y) =
+              static_cast<float>(std::sqrt(nu * nu + 2 * s * s));
+        }
+    }
   });
   return out;
 }
