@@ -122,6 +122,13 @@ MergedViews MergeViews(const std::vector<View>& views,
   bool gloss = false;
   for (const View& v : views) gloss |= !v.recovery.gloss.empty();
   if (gloss) m.gloss = Plane<float>(w, h, NAN);
+  // Each merged normal keeps the error estimate of the view it came from.
+  bool errors = false;
+  for (const View& v : views) errors |= !v.recovery.errors.within.empty();
+  if (errors) {
+    m.errors.rms_deg = Plane<float>(w, h, NAN);
+    m.errors.within = Plane<float>(w, h, 0.f);
+  }
   for (std::size_t i = 0; i < m.normals.size(); ++i) {
     int best = -1;
     long best_j = -1;
@@ -160,6 +167,10 @@ MergedViews MergeViews(const std::vector<View>& views,
       m.screen_points.screen.data()[i] = r.screen_points.screen.data()[j];
     }
     if (gloss && !r.gloss.empty()) m.gloss.data()[i] = r.gloss.data()[j];
+    if (errors && !r.errors.within.empty()) {
+      m.errors.rms_deg.data()[i] = r.errors.rms_deg.data()[j];
+      m.errors.within.data()[i] = r.errors.within.data()[j];
+    }
   }
   return out;
 }

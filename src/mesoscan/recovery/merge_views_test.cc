@@ -78,6 +78,10 @@ TEST(MergeViewsTest, TwoViewsCoverMoreThanEitherAndNoPixelIsWorse) {
     }
     const Eigen::Vector3f& from = m.view.data()[i] == 1 ? a : b;
     EXPECT_EQ(n, from);  // one view's normal, unchanged
+    // ... with that view's error estimate.
+    const Recovery& won = single[m.view.data()[i] - 1];
+    EXPECT_EQ(m.merged.errors.within.data()[i], won.errors.within.data()[i]);
+    EXPECT_EQ(m.merged.errors.rms_deg.data()[i], won.errors.rms_deg.data()[i]);
     if (!HasNormal(a) || !HasNormal(b) || !HasNormal(truth.data()[i])) continue;
     ++both;
     sum_a += AngleDeg(a, truth.data()[i]);
@@ -89,6 +93,7 @@ TEST(MergeViewsTest, TwoViewsCoverMoreThanEitherAndNoPixelIsWorse) {
   EXPECT_LT(sum_m, std::min(sum_a, sum_b));
   WriteMergedViews(dir / "merged", m);
   EXPECT_TRUE(fs::exists(dir / "merged" / "normals.npy"));
+  EXPECT_TRUE(fs::exists(dir / "merged" / "within_1deg.png"));
   const Plane<uint8_t> view = ReadGray8(dir / "merged" / "view.png");
   EXPECT_EQ(view.data()[0], m.view.data()[0]);
 }
