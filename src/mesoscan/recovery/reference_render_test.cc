@@ -324,6 +324,38 @@ TEST(ReferenceRenderTest, PlasticWallUnderTheDielectricPhaseModel) {
   EXPECT_GE(Over5Share(RecoverCapture(capture, off), truth, &without), 0.4);
 }
 
+// The bumps in plastic under the dielectric phase model (512 samples per
+// pixel, the desk-monitor rig; tilts up to 20 degrees): a render the
+// defaults were not tuned on. Measured: 14404 normals (75.0 % of the
+// pixels, 76.7 % of those whose mirror ray meets the screen), mean 0.298
+// deg, none > 5 deg off, 13792 pixels fitted; with the base plane's
+// prediction 9219 normals; without the removal 2881, 65 % > 5 deg.
+TEST(ReferenceRenderTest, PlasticBumpsUnderTheDielectricPhaseModel) {
+  const fs::path capture =
+      kReference / "plastic_bumps_dielectric_phase_160x120";
+  const NormalMap truth = ReadNormalsNpy(capture / "truth" / "normals.npy");
+  long with = 0, unfitted = 0, without = 0;
+  const Recovery fitted = RecoverCapture(capture, RecoverOptions());
+  EXPECT_LE(Over5Share(fitted, truth, &with), 0.005);
+  EXPECT_GT(with, 13500);
+  double sum = 0;
+  for (std::size_t i = 0; i < truth.size(); ++i) {
+    const Eigen::Vector3f& m = fitted.normals.data()[i];
+    const Eigen::Vector3f& t = truth.data()[i];
+    if (HasNormal(m) && HasNormal(t))
+      sum += std::atan2(m.cross(t).norm(), m.dot(t)) * 180 / M_PI;
+  }
+  EXPECT_LT(sum / with, 0.35);
+  RecoverOptions no_fit;
+  no_fit.diffuse_removal.fit_normal = false;
+  EXPECT_LE(Over5Share(RecoverCapture(capture, no_fit), truth, &unfitted),
+            0.005);
+  EXPECT_GT(with, 1.4 * unfitted);
+  RecoverOptions off;
+  off.diffuse_removal.enabled = false;
+  EXPECT_GE(Over5Share(RecoverCapture(capture, off), truth, &without), 0.4);
+}
+
 // Among the normals stated at least `at_least` within 1 degree, the mean
 // stated share and the share found within 1 degree of the truth (the ray-cast
 // truth of a relief, else the flat sample's plane).
@@ -371,6 +403,15 @@ TEST(ReferenceRenderTest, StatedShareWithin1DegreeIsFoundOnPathTracedLight) {
       EXPECT_GT(s.pixels, 10000) << flat;
       EXPECT_NEAR(s.stated, s.found, 0.03) << flat << " at " << at_least;
     }
+  // The plastic bumps: measured 0.970 stated against 0.998 found over all
+  // normals, 0.999 against 0.998 over those stated at least 0.9.
+  const fs::path bumps = kReference / "plastic_bumps_dielectric_phase_160x120";
+  const StatedAndFound bumps_all = StatedAgainstFound(bumps, 0);
+  EXPECT_LT(bumps_all.stated, bumps_all.found);
+  EXPECT_GT(bumps_all.stated, bumps_all.found - 0.05);
+  const StatedAndFound bumps_confident = StatedAgainstFound(bumps, 0.9);
+  EXPECT_GT(bumps_confident.pixels, 13000);
+  EXPECT_NEAR(bumps_confident.stated, bumps_confident.found, 0.03);
   const struct {
     const char* capture;
     double at_least;
