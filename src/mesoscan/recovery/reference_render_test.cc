@@ -111,6 +111,21 @@ double Over5Share(const Recovery& r, const NormalMap& truth, long* count) {
   return *count ? double(wrong) / *count : 1.0;
 }
 
+// The mean angle (degrees) of a recovery's normals to `truth`, where both
+// have one.
+double MeanDegrees(const Recovery& r, const NormalMap& truth) {
+  double sum = 0;
+  long count = 0;
+  for (std::size_t i = 0; i < truth.size(); ++i) {
+    const Eigen::Vector3f& m = r.normals.data()[i];
+    const Eigen::Vector3f& t = truth.data()[i];
+    if (!HasNormal(m) || !HasNormal(t)) continue;
+    sum += std::atan2(m.cross(t).norm(), m.dot(t)) * 180 / M_PI;
+    ++count;
+  }
+  return count ? sum / count : 0;
+}
+
 // A flat capture recovered with the defaults and without the diffuse
 // removal.
 struct WithAndWithout {
@@ -338,14 +353,7 @@ TEST(ReferenceRenderTest, PlasticBumpsUnderTheDielectricPhaseModel) {
   const Recovery fitted = RecoverCapture(capture, RecoverOptions());
   EXPECT_LE(Over5Share(fitted, truth, &with), 0.005);
   EXPECT_GT(with, 13500);
-  double sum = 0;
-  for (std::size_t i = 0; i < truth.size(); ++i) {
-    const Eigen::Vector3f& m = fitted.normals.data()[i];
-    const Eigen::Vector3f& t = truth.data()[i];
-    if (HasNormal(m) && HasNormal(t))
-      sum += std::atan2(m.cross(t).norm(), m.dot(t)) * 180 / M_PI;
-  }
-  EXPECT_LT(sum / with, 0.35);
+  EXPECT_LT(MeanDegrees(fitted, truth), 0.35);
   RecoverOptions no_fit;
   no_fit.diffuse_removal.fit_normal = false;
   EXPECT_LE(Over5Share(RecoverCapture(capture, no_fit), truth, &unfitted),
@@ -354,6 +362,31 @@ TEST(ReferenceRenderTest, PlasticBumpsUnderTheDielectricPhaseModel) {
   RecoverOptions off;
   off.diffuse_removal.enabled = false;
   EXPECT_GE(Over5Share(RecoverCapture(capture, off), truth, &without), 0.4);
+}
+
+// The plastic wall in a laptop's rig (`mesoscan setup camera-above-screen
+// --camera-px 160x120`: a 1920 x 1080 screen leaning back 14.3 degrees over
+// the sample, 250 mm away) under the dielectric phase model, 512 samples.
+// Measured: 6150 normals (66.1 % of the 9308 pixels whose mirror ray meets
+// the screen), mean 0.464 deg, 4 > 5 deg off; with the base plane's
+// prediction 5616 normals; without the removal 239.
+TEST(ReferenceRenderTest, PlasticWallInALaptopsRigUnderTheDielectricModel) {
+  const fs::path capture =
+      kReference / "laptop_plastic_wall_dielectric_phase_160x120";
+  const NormalMap truth = ReadNormalsNpy(capture / "truth" / "normals.npy");
+  long with = 0, unfitted = 0, without = 0;
+  const Recovery fitted = RecoverCapture(capture, RecoverOptions());
+  EXPECT_LE(Over5Share(fitted, truth, &with), 0.005);
+  EXPECT_GT(with, 6000);
+  EXPECT_LT(MeanDegrees(fitted, truth), 0.5);
+  RecoverOptions no_fit;
+  no_fit.diffuse_removal.fit_normal = false;
+  Over5Share(RecoverCapture(capture, no_fit), truth, &unfitted);
+  EXPECT_GT(with, unfitted + 300);
+  RecoverOptions off;
+  off.diffuse_removal.enabled = false;
+  Over5Share(RecoverCapture(capture, off), truth, &without);
+  EXPECT_LT(without, with / 10);
 }
 
 // Among the normals stated at least `at_least` within 1 degree, the mean
