@@ -389,6 +389,30 @@ TEST(ReferenceRenderTest, PlasticWallInALaptopsRigUnderTheDielectricModel) {
   EXPECT_LT(without, with / 10);
 }
 
+// The plastic wall in the two-screen rig (`mesoscan setup two-screen
+// --camera-px 160x120`, the sample tilted 25.3 degrees) under the
+// dielectric phase model, 512 samples. Measured: 5257 normals (59.9 % of
+// the 8777 pixels whose mirror ray meets a screen), mean 0.423 deg, 1 > 5
+// deg off; with the base plane's prediction 4125; without the removal none.
+TEST(ReferenceRenderTest, PlasticWallInTheTwoScreenRigUnderTheDielectricModel) {
+  const fs::path capture =
+      kReference / "two_screen_plastic_wall_dielectric_phase_160x120";
+  const NormalMap truth = ReadNormalsNpy(capture / "truth" / "normals.npy");
+  long with = 0, unfitted = 0, without = 0;
+  const Recovery fitted = RecoverCapture(capture, RecoverOptions());
+  EXPECT_LE(Over5Share(fitted, truth, &with), 0.005);
+  EXPECT_GT(with, 5000);
+  EXPECT_LT(MeanDegrees(fitted, truth), 0.5);
+  RecoverOptions no_fit;
+  no_fit.diffuse_removal.fit_normal = false;
+  Over5Share(RecoverCapture(capture, no_fit), truth, &unfitted);
+  EXPECT_GT(with, unfitted + 800);
+  RecoverOptions off;
+  off.diffuse_removal.enabled = false;
+  Over5Share(RecoverCapture(capture, off), truth, &without);
+  EXPECT_LT(without, with / 10);
+}
+
 // Among the normals stated at least `at_least` within 1 degree, the mean
 // stated share and the share found within 1 degree of the truth (the ray-cast
 // truth of a relief, else the flat sample's plane).
