@@ -448,8 +448,9 @@ StatedAndFound StatedAgainstFound(const fs::path& capture, double at_least) {
 // brick wall: over all normals the estimate is cautious (it states 82 % and
 // 33 % where 89 % and 42 % are found: relief the neighbours' quadratic does
 // not follow), and among the confident ones it states 0.07 (dielectric phase
-// model, stated at least 0.9) and 0.05 (Gray code, at least 0.75) more than
-// is found: errors that neighbours share, which they cannot show. Asserted
+// model, stated at least 0.9; 0.05 and 0.06 in the laptop's and the
+// two-screen rigs) and 0.05 (Gray code, at least 0.75) more than is found:
+// errors that neighbours share, which they cannot show. Asserted
 // 0.09 over, and never under by more than 0.03 for the confident ones.
 TEST(ReferenceRenderTest, StatedShareWithin1DegreeIsFoundOnPathTracedLight) {
   for (const char* flat :
@@ -473,6 +474,8 @@ TEST(ReferenceRenderTest, StatedShareWithin1DegreeIsFoundOnPathTracedLight) {
     const char* capture;
     double at_least;
   } walls[] = {{"plastic_wall_dielectric_phase_160x120", 0.9},
+               {"laptop_plastic_wall_dielectric_phase_160x120", 0.9},
+               {"two_screen_plastic_wall_dielectric_phase_160x120", 0.9},
                {"plastic_wall_gray_160x120", 0.75}};
   for (const auto& wall : walls) {
     const StatedAndFound all = StatedAgainstFound(kReference / wall.capture, 0);
