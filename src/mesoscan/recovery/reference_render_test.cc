@@ -126,6 +126,30 @@ double MeanDegrees(const Recovery& r, const NormalMap& truth) {
   return count ? sum / count : 0;
 }
 
+// A reference with ray-cast truth recovered three ways: with the defaults,
+// with the base plane's diffuse prediction only, and without the removal;
+// the normals each gives, their share > 5 deg off, and the defaults' mean.
+struct ThreeWays {
+  long with = 0, unfitted = 0, without = 0;
+  double over5 = 1, over5_unfitted = 1, over5_without = 1, mean_deg = 0;
+};
+ThreeWays RecoverThreeWays(const std::string& name) {
+  const fs::path capture = kReference / name;
+  const NormalMap truth = ReadNormalsNpy(capture / "truth" / "normals.npy");
+  ThreeWays r;
+  const Recovery fitted = RecoverCapture(capture, RecoverOptions());
+  r.over5 = Over5Share(fitted, truth, &r.with);
+  r.mean_deg = MeanDegrees(fitted, truth);
+  RecoverOptions no_fit;
+  no_fit.diffuse_removal.fit_normal = false;
+  r.over5_unfitted =
+      Over5Share(RecoverCapture(capture, no_fit), truth, &r.unfitted);
+  RecoverOptions off;
+  off.diffuse_removal.enabled = false;
+  r.over5_without = Over5Share(RecoverCapture(capture, off), truth, &r.without);
+  return r;
+}
+
 // A flat capture recovered with the defaults and without the diffuse
 // removal.
 struct WithAndWithout {
@@ -346,71 +370,38 @@ TEST(ReferenceRenderTest, PlasticWallUnderTheDielectricPhaseModel) {
 // deg, none > 5 deg off, 13792 pixels fitted; with the base plane's
 // prediction 9219 normals; without the removal 2881, 65 % > 5 deg.
 TEST(ReferenceRenderTest, PlasticBumpsUnderTheDielectricPhaseModel) {
-  const fs::path capture =
-      kReference / "plastic_bumps_dielectric_phase_160x120";
-  const NormalMap truth = ReadNormalsNpy(capture / "truth" / "normals.npy");
-  long with = 0, unfitted = 0, without = 0;
-  const Recovery fitted = RecoverCapture(capture, RecoverOptions());
-  EXPECT_LE(Over5Share(fitted, truth, &with), 0.005);
-  EXPECT_GT(with, 13500);
-  EXPECT_LT(MeanDegrees(fitted, truth), 0.35);
-  RecoverOptions no_fit;
-  no_fit.diffuse_removal.fit_normal = false;
-  EXPECT_LE(Over5Share(RecoverCapture(capture, no_fit), truth, &unfitted),
-            0.005);
-  EXPECT_GT(with, 1.4 * unfitted);
-  RecoverOptions off;
-  off.diffuse_removal.enabled = false;
-  EXPECT_GE(Over5Share(RecoverCapture(capture, off), truth, &without), 0.4);
+  const ThreeWays r =
+      RecoverThreeWays("plastic_bumps_dielectric_phase_160x120");
+  EXPECT_LE(r.over5, 0.005);
+  EXPECT_GT(r.with, 13500);
+  EXPECT_LT(r.mean_deg, 0.35);
+  EXPECT_LE(r.over5_unfitted, 0.005);
+  EXPECT_GT(r.with, 1.4 * r.unfitted);
+  EXPECT_GE(r.over5_without, 0.4);
 }
 
-// The plastic wall in a laptop's rig (`mesoscan setup camera-above-screen
-// --camera-px 160x120`: a 1920 x 1080 screen leaning back 14.3 degrees over
-// the sample, 250 mm away) under the dielectric phase model, 512 samples.
-// Measured: 6150 normals (66.1 % of the 9308 pixels whose mirror ray meets
-// the screen), mean 0.464 deg, 4 > 5 deg off; with the base plane's
-// prediction 5616 normals; without the removal 239.
-TEST(ReferenceRenderTest, PlasticWallInALaptopsRigUnderTheDielectricModel) {
-  const fs::path capture =
-      kReference / "laptop_plastic_wall_dielectric_phase_160x120";
-  const NormalMap truth = ReadNormalsNpy(capture / "truth" / "normals.npy");
-  long with = 0, unfitted = 0, without = 0;
-  const Recovery fitted = RecoverCapture(capture, RecoverOptions());
-  EXPECT_LE(Over5Share(fitted, truth, &with), 0.005);
-  EXPECT_GT(with, 6000);
-  EXPECT_LT(MeanDegrees(fitted, truth), 0.5);
-  RecoverOptions no_fit;
-  no_fit.diffuse_removal.fit_normal = false;
-  Over5Share(RecoverCapture(capture, no_fit), truth, &unfitted);
-  EXPECT_GT(with, unfitted + 300);
-  RecoverOptions off;
-  off.diffuse_removal.enabled = false;
-  Over5Share(RecoverCapture(capture, off), truth, &without);
-  EXPECT_LT(without, with / 10);
-}
-
-// The plastic wall in the two-screen rig (`mesoscan setup two-screen
-// --camera-px 160x120`, the sample tilted 25.3 degrees) under the
-// dielectric phase model, 512 samples. Measured: 5257 normals (59.9 % of
-// the 8777 pixels whose mirror ray meets a screen), mean 0.423 deg, 1 > 5
-// deg off; with the base plane's prediction 4125; without the removal none.
-TEST(ReferenceRenderTest, PlasticWallInTheTwoScreenRigUnderTheDielectricModel) {
-  const fs::path capture =
-      kReference / "two_screen_plastic_wall_dielectric_phase_160x120";
-  const NormalMap truth = ReadNormalsNpy(capture / "truth" / "normals.npy");
-  long with = 0, unfitted = 0, without = 0;
-  const Recovery fitted = RecoverCapture(capture, RecoverOptions());
-  EXPECT_LE(Over5Share(fitted, truth, &with), 0.005);
-  EXPECT_GT(with, 5000);
-  EXPECT_LT(MeanDegrees(fitted, truth), 0.5);
-  RecoverOptions no_fit;
-  no_fit.diffuse_removal.fit_normal = false;
-  Over5Share(RecoverCapture(capture, no_fit), truth, &unfitted);
-  EXPECT_GT(with, unfitted + 800);
-  RecoverOptions off;
-  off.diffuse_removal.enabled = false;
-  Over5Share(RecoverCapture(capture, off), truth, &without);
-  EXPECT_LT(without, with / 10);
+// The plastic wall in two more rigs under the dielectric phase model, 512
+// samples: a laptop's (`mesoscan setup camera-above-screen --camera-px
+// 160x120`: a 1920 x 1080 screen leaning back 14.3 degrees over the sample,
+// 250 mm away) and the two-screen rig (`mesoscan setup two-screen
+// --camera-px 160x120`, the sample tilted 25.3 degrees). Measured: 6150 and
+// 5257 normals (66.1 % and 59.9 % of the pixels whose mirror ray meets a
+// screen), mean 0.464 and 0.423 deg, 4 and 1 > 5 deg off; with the base
+// plane's prediction 5616 and 4125 normals; without the removal 239 and 0.
+TEST(ReferenceRenderTest, PlasticWallInTheLaptopAndTwoScreenRigs) {
+  const struct {
+    const char* capture;
+    long normals, gain;  // at least; over the base plane's prediction
+  } rigs[] = {{"laptop_plastic_wall_dielectric_phase_160x120", 6000, 300},
+              {"two_screen_plastic_wall_dielectric_phase_160x120", 5000, 800}};
+  for (const auto& rig : rigs) {
+    const ThreeWays r = RecoverThreeWays(rig.capture);
+    EXPECT_LE(r.over5, 0.005) << rig.capture;
+    EXPECT_GT(r.with, rig.normals) << rig.capture;
+    EXPECT_LT(r.mean_deg, 0.5) << rig.capture;
+    EXPECT_GT(r.with, r.unfitted + rig.gain) << rig.capture;
+    EXPECT_LT(r.without, r.with / 10) << rig.capture;
+  }
 }
 
 // Among the normals stated at least `at_least` within 1 degree, the mean
