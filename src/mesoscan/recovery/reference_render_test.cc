@@ -411,25 +411,32 @@ struct StatedAndFound {
   long pixels = 0;
   double stated = 0, found = 0;
 };
-StatedAndFound StatedAgainstFound(const fs::path& capture, double at_least) {
+// One recovery of `capture`, scored at each of `at_least`.
+std::vector<StatedAndFound> StatedAgainstFound(
+    const fs::path& capture, const std::vector<double>& at_least) {
   const Recovery r = RecoverCapture(capture, RecoverOptions());
   const fs::path truth_file = capture / "truth" / "normals.npy";
   const NormalMap truth = fs::exists(truth_file)
                               ? ReadNormalsNpy(truth_file)
                               : NormalMap(r.normals.width(), r.normals.height(),
                                           r.setup.sample.normal.cast<float>());
-  StatedAndFound s;
+  std::vector<StatedAndFound> out(at_least.size());
   for (std::size_t i = 0; i < r.normals.size(); ++i) {
     const Eigen::Vector3f& m = r.normals.data()[i];
     const Eigen::Vector3f& t = truth.data()[i];
+    if (!HasNormal(m) || !HasNormal(t)) continue;
     const float p = r.errors.within.data()[i];
-    if (!HasNormal(m) || !HasNormal(t) || p < at_least) continue;
-    ++s.pixels;
-    s.stated += p;
-    s.found += std::atan2(m.cross(t).norm(), m.dot(t)) <= M_PI / 180;
+    const bool within = std::atan2(m.cross(t).norm(), m.dot(t)) <= M_PI / 180;
+    for (std::size_t k = 0; k < at_least.size(); ++k)
+      if (p >= at_least[k]) {
+        ++out[k].pixels;
+        out[k].stated += p;
+        out[k].found += within;
+      }
   }
-  if (s.pixels) s.stated /= s.pixels, s.found /= s.pixels;
-  return s;
+  for (StatedAndFound& s : out)
+    if (s.pixels) s.stated /= s.pixels, s.found /= s.pixels;
+  return out;
 }
 
 // The error estimate on light it was not tuned on. Flat samples (mirror and
@@ -447,20 +454,19 @@ TEST(ReferenceRenderTest, StatedShareWithin1DegreeIsFoundOnPathTracedLight) {
   for (const char* flat :
        {"mirror_flat_gray_160x120", "plastic_flat_gray_160x120",
         "plastic_flat_phase_160x120"})
-    for (double at_least : {0.0, 0.9}) {
-      const StatedAndFound s = StatedAgainstFound(kReference / flat, at_least);
+    for (const StatedAndFound& s :
+         StatedAgainstFound(kReference / flat, {0.0, 0.9})) {
       EXPECT_GT(s.pixels, 10000) << flat;
-      EXPECT_NEAR(s.stated, s.found, 0.03) << flat << " at " << at_least;
+      EXPECT_NEAR(s.stated, s.found, 0.03) << flat;
     }
   // The plastic bumps: measured 0.970 stated against 0.998 found over all
   // normals, 0.999 against 0.998 over those stated at least 0.9.
-  const fs::path bumps = kReference / "plastic_bumps_dielectric_phase_160x120";
-  const StatedAndFound bumps_all = StatedAgainstFound(bumps, 0);
-  EXPECT_LT(bumps_all.stated, bumps_all.found);
-  EXPECT_GT(bumps_all.stated, bumps_all.found - 0.05);
-  const StatedAndFound bumps_confident = StatedAgainstFound(bumps, 0.9);
-  EXPECT_GT(bumps_confident.pixels, 13000);
-  EXPECT_NEAR(bumps_confident.stated, bumps_confident.found, 0.03);
+  const std::vector<StatedAndFound> bumps = StatedAgainstFound(
+      kReference / "plastic_bumps_dielectric_phase_160x120", {0.0, 0.9});
+  EXPECT_LT(bumps[0].stated, bumps[0].found);
+  EXPECT_GT(bumps[0].stated, bumps[0].found - 0.05);
+  EXPECT_GT(bumps[1].pixels, 13000);
+  EXPECT_NEAR(bumps[1].stated, bumps[1].found, 0.03);
   const struct {
     const char* capture;
     double at_least;
@@ -469,10 +475,10 @@ TEST(ReferenceRenderTest, StatedShareWithin1DegreeIsFoundOnPathTracedLight) {
                {"two_screen_plastic_wall_dielectric_phase_160x120", 0.9},
                {"plastic_wall_gray_160x120", 0.75}};
   for (const auto& wall : walls) {
-    const StatedAndFound all = StatedAgainstFound(kReference / wall.capture, 0);
+    const std::vector<StatedAndFound> s =
+        StatedAgainstFound(kReference / wall.capture, {0.0, wall.at_least});
+    const StatedAndFound &all = s[0], &confident = s[1];
     EXPECT_LT(all.stated, all.found) << wall.capture;
-    const StatedAndFound confident =
-        StatedAgainstFound(kReference / wall.capture, wall.at_least);
     EXPECT_GT(confident.pixels, 300) << wall.capture;
     EXPECT_LT(confident.stated - confident.found, 0.09) << wall.capture;
     EXPECT_GT(confident.stated - confident.found, -0.03) << wall.capture;
