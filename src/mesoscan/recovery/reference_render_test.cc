@@ -442,7 +442,7 @@ std::vector<StatedAndFound> StatedAgainstFound(
 // The error estimate on light it was not tuned on. Flat samples (mirror and
 // plastic under Gray code, plastic under phase shifting): the share stated
 // within 1 degree is the share found there, over all normals and over those
-// stated at least 0.9 (measured within 0.012; asserted 0.03). The plastic
+// stated at least 0.9 (measured within 0.022; asserted 0.03). The plastic
 // brick wall: over all normals the estimate is cautious (it states 82 % and
 // 33 % where 89 % and 42 % are found: relief the neighbours' quadratic does
 // not follow), and among the confident ones it states 0.07 (dielectric phase
