@@ -41,8 +41,8 @@ struct ResultFolder {
 // without normals.npy or a file whose size differs from the normals'.
 // kNormals reads the normals, setup and capture only (what a viewer shows
 // first); ReadResultLayers reads the rest (truth, mask, confidence, error
-// estimate, screen
-// index, gloss, height, slopes, screen points), its files over the threads.
+// estimate, screen index, gloss, height, slopes, screen points), its files
+// over the threads.
 enum class ResultParts { kAll, kNormals };
 ResultFolder ReadResultFolder(const std::filesystem::path& dir,
                               ResultParts parts = ResultParts::kAll);

@@ -40,6 +40,11 @@ std::vector<Plane<uint16_t>> ReadAll(const std::vector<fs::path>& paths,
   return images;
 }
 
+// A share in [0, 1] (clamped) as an 8-bit grey level.
+uint8_t Gray8OfShare(float share) {
+  return static_cast<uint8_t>(std::lround(255 * std::clamp(share, 0.f, 1.f)));
+}
+
 void SubtractBlack(Plane<uint16_t>* image, PlaneView<const uint16_t> black) {
   for (int y = 0; y < image->height(); ++y)
     for (int x = 0; x < image->width(); ++x)
@@ -225,6 +230,16 @@ void MaskLights(const Plane<uint8_t>& mask, LightMap* lights) {
   });
 }
 
+// The light-grid methods' error estimate (with their quantisation floor),
+// when the options ask for one.
+void EstimateLightGridErrors(const LightGrid& grid, const SurfacePoints& points,
+                             const RecoverOptions& options, Recovery* r) {
+  if (!options.estimate_errors) return;
+  r->errors = EstimateNormalErrors(
+      r->normals, QuantisationFloor(grid, r->setup, points, r->screen_points),
+      options.error);
+}
+
 // Recovers light-grid images (codify or decode) into `r`: `images` are the
 // patterns, black and white optional (empty views). Decoding subtracts black
 // from `images` in place.
@@ -265,10 +280,7 @@ void RecoverLightGrid(std::vector<Plane<uint16_t>>* images,
   }
   if (options.filter)
     r.normals = BilateralFilterNormals(r.normals, options.bilateral);
-  if (options.estimate_errors)
-    r.errors = EstimateNormalErrors(
-        r.normals, QuantisationFloor(grid, r.setup, points, r.screen_points),
-        options.error);
+  EstimateLightGridErrors(grid, points, options, &r);
 }
 
 // The method `requested` resolves to for `model` (auto: by the model), and
@@ -489,10 +501,7 @@ Recovery RecoverCapture(const fs::path& dir, const RecoverOptions& options) {
     r.screen_points = ScreenPointsFromLights(grid, r.lights, r.normals);
     if (options.filter)
       r.normals = BilateralFilterNormals(r.normals, options.bilateral);
-    if (options.estimate_errors)
-      r.errors = EstimateNormalErrors(
-          r.normals, QuantisationFloor(grid, r.setup, points, r.screen_points),
-          options.error);
+    EstimateLightGridErrors(grid, points, options, &r);
     return r;
   }
   RecoverPatterns(&images, &black, &white, options, where, &r);
@@ -637,11 +646,9 @@ void WriteRecoveryFiles(const fs::path& out_dir, const Recovery& r) {
   }
   Plane<uint8_t> c(r.normals.width(), r.normals.height());
   for (std::size_t i = 0; i < c.size(); ++i)
-    c.data()[i] =
-        r.confidence.empty()
-            ? (HasNormal(r.normals.data()[i]) ? 255 : 0)
-            : static_cast<uint8_t>(std::lround(
-                  255 * std::clamp(r.confidence.data()[i], 0.f, 1.f)));
+    c.data()[i] = r.confidence.empty()
+                      ? (HasNormal(r.normals.data()[i]) ? 255 : 0)
+                      : Gray8OfShare(r.confidence.data()[i]);
   WriteGray8(out_dir / "confidence.png", c);
   if (!r.errors.rms_deg.empty()) {
     WriteNpy(out_dir / "error_deg.npy",
@@ -649,8 +656,7 @@ void WriteRecoveryFiles(const fs::path& out_dir, const Recovery& r) {
              r.errors.rms_deg.data());
     Plane<uint8_t> p(r.normals.width(), r.normals.height());
     for (std::size_t i = 0; i < p.size(); ++i)
-      p.data()[i] = static_cast<uint8_t>(
-          std::lround(255 * std::clamp(r.errors.within.data()[i], 0.f, 1.f)));
+      p.data()[i] = Gray8OfShare(r.errors.within.data()[i]);
     WriteGray8(out_dir / "within_1deg.png", p);
   }
   if (!r.gloss.empty())

@@ -151,25 +151,6 @@ float AngleDeg(const Eigen::Vector3f& n, const Eigen::Vector3f& m) {
   return static_cast<float>(std::atan2(s, c) * kDeg);
 }
 
-}  // namespace
-
-void ErrorEstimateOptions::Check() const {
-  Require(within_deg > 0 && within_deg < 90, "error estimate",
-          "within_deg must be in (0, 90)");
-  Require(window >= 1 && window <= 8, "error estimate",
-          "window must be 1 to 8");
-  Require(draws >= 2 && draws <= 1000, "error estimate",
-          "draws must be 2 to 1000");
-  Require(min_pooled >= 1 && min_pooled < (2 * window + 1) * (2 * window + 1),
-          "error estimate", "min_pooled must be 1 to the window's pixels");
-}
-
-double RiceWithin(double nu, double s, double r) {
-  if (!(r > 0)) return 0;
-  if (!(s > 0)) return nu < r ? 1 : 0;
-  return Table()(std::abs(nu) / s, r / s);
-}
-
 // Pixel (x, y)'s deviation d (degrees) from its neighbours' prediction
 // and the predictor's variance c; false without a normal or a neighbour.
 bool DeviationAt(const NormalMap& normals, int x, int y, float* d, float* c) {
@@ -193,6 +174,25 @@ bool DeviationAt(const NormalMap& normals, int x, int y, float* d, float* c) {
   *d = AngleDeg(n, m);
   *c = p.c;
   return std::isfinite(*d);
+}
+
+}  // namespace
+
+void ErrorEstimateOptions::Check() const {
+  Require(within_deg > 0 && within_deg < 90, "error estimate",
+          "within_deg must be in (0, 90)");
+  Require(window >= 1 && window <= 8, "error estimate",
+          "window must be 1 to 8");
+  Require(draws >= 2 && draws <= 1000, "error estimate",
+          "draws must be 2 to 1000");
+  Require(min_pooled >= 1 && min_pooled < (2 * window + 1) * (2 * window + 1),
+          "error estimate", "min_pooled must be 1 to the window's pixels");
+}
+
+double RiceWithin(double nu, double s, double r) {
+  if (!(r > 0)) return 0;
+  if (!(s > 0)) return nu < r ? 1 : 0;
+  return Table()(std::abs(nu) / s, r / s);
 }
 
 ErrorEstimate EstimateNormalErrors(const NormalMap& normals,
