@@ -11,8 +11,9 @@ point), with a Principled BSDF for a mirror, a rough metal or a plastic.
 
 It writes pattern_NNNN.png (16-bit grey, linear in radiance), black.png and
 white.png (screens off and fully on), manifest.json, the setup and model,
-and truth/normals.npy (camera frame, from a ray cast at each pixel centre;
-NaN where the pixel sees no sample).
+and truth/normals.npy (camera frame: the shading normal where a ray cast at
+each pixel centre meets the sample; NaN where the pixel sees no sample).
+`--truth-only` writes the truth alone, into an existing capture.
 
 usage (Blender 3.4, Debian's `blender`):
   blender -b --factory-startup -P tools/blender_reference/render_capture.py -- \\
@@ -20,6 +21,9 @@ usage (Blender 3.4, Debian's `blender`):
       [--material mirror|metal|plastic] [--roughness R] [--albedo A] \\
       [--height-map H.npy --mm-per-pixel P] [--samples N] [--gamma G] \\
       [--exposure STOPS]
+  blender -b --factory-startup -P tools/blender_reference/render_capture.py -- \\
+      --truth-only --setup CAPTURE/setup.json --out CAPTURE \\
+      [--height-map H.npy --mm-per-pixel P]
 """
 import argparse
 import json
@@ -37,9 +41,12 @@ def parse_args():
     argv = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     p.add_argument("--setup", required=True)
-    p.add_argument("--model", required=True)
-    p.add_argument("--patterns", required=True,
-                   help="folder of `mesoscan patterns` output")
+    p.add_argument("--model")
+    p.add_argument("--patterns", help="folder of `mesoscan patterns` output")
+    p.add_argument("--truth-only", action="store_true",
+                   help="write truth/normals.npy into --out and render "
+                        "nothing (the sample's arguments must be the "
+                        "capture's)")
     p.add_argument("--out", required=True)
     p.add_argument("--material", default="mirror",
                    choices=["mirror", "metal", "plastic"])
@@ -56,7 +63,10 @@ def parse_args():
     p.add_argument("--exposure", type=float, default=-0.5,
                    help="stops; 0 maps a white screen seen in a perfect "
                         "mirror to full scale")
-    return p.parse_args(argv)
+    args = p.parse_args(argv)
+    if not args.truth_only and not (args.model and args.patterns):
+        p.error("--model and --patterns are needed to render")
+    return args
 
 
 def sample_frame(normal):
@@ -247,22 +257,56 @@ def add_sample(scene, setup, args):
 
 
 def truth_normals(scene, setup):
+    """The normal Cycles shades with at each pixel centre's hit: the mesh's
+    vertex normals interpolated over the hit render triangle (a smooth-shaded
+    mesh), not the ray cast's own normal, which is the flat polygon's."""
     cam = setup["camera"]
     k = np.array(cam["K"])
     w, h = cam["width"], cam["height"]
     out = np.full((h, w, 3), np.nan, np.float32)
     depsgraph = bpy.context.evaluated_depsgraph_get()
     sample = bpy.data.objects["sample"]
+    mesh = sample.data
+    mesh.calc_loop_triangles()
+    vertex_normals = np.array([v.normal for v in mesh.vertices])
+    coords = np.array([v.co for v in mesh.vertices])
+    triangles_of = {}  # polygon index -> its render triangles' vertices
+    for tri in mesh.loop_triangles:
+        triangles_of.setdefault(tri.polygon_index, []).append(
+            tuple(tri.vertices))
     for y in range(h):
         for x in range(w):
             ray = Vector(((x - k[0, 2]) / k[0, 0], (y - k[1, 2]) / k[1, 1],
                           1.0)).normalized()
-            hit, loc, nrm, _, obj, _ = scene.ray_cast(depsgraph,
-                                                      Vector((0, 0, 0)), ray)
-            if hit and obj.name == sample.name:
-                n = np.array(nrm)
-                out[y, x] = n if n.dot(np.array(ray)) < 0 else -n
+            hit, loc, nrm, index, obj, _ = scene.ray_cast(
+                depsgraph, Vector((0, 0, 0)), ray)
+            if not (hit and obj.name == sample.name):
+                continue
+            n = np.array(nrm)
+            if mesh.polygons[index].use_smooth:
+                n = smooth_normal(np.array(loc), triangles_of[index], coords,
+                                  vertex_normals)
+            out[y, x] = n if n.dot(np.array(ray)) < 0 else -n
     return out
+
+
+def smooth_normal(point, triangles, coords, vertex_normals):
+    """Vertex normals interpolated at `point` over whichever of `triangles`
+    (vertex index triples) holds it, by barycentric weights."""
+    best, best_w = None, -np.inf
+    for tri in triangles:
+        a, b, c = coords[list(tri)]
+        e1, e2, q = b - a, c - a, point - a
+        d11, d12, d22 = e1 @ e1, e1 @ e2, e2 @ e2
+        det = d11 * d22 - d12 * d12
+        u = (d22 * (q @ e1) - d12 * (q @ e2)) / det
+        v = (d11 * (q @ e2) - d12 * (q @ e1)) / det
+        weights = np.array([1 - u - v, u, v])
+        if weights.min() > best_w:  # inside: every weight >= 0
+            best, best_w = (tri, weights), weights.min()
+    tri, weights = best
+    n = weights @ vertex_normals[list(tri)]
+    return n / np.linalg.norm(n)
 
 
 def render_frame(scene, screens, images, path):
@@ -288,6 +332,10 @@ def main():
     screens = add_screens(scene, setup, args.gamma)
     add_sample(scene, setup, args)
     os.makedirs(os.path.join(args.out, "truth"), exist_ok=True)
+    if args.truth_only:
+        np.save(os.path.join(args.out, "truth", "normals.npy"),
+                truth_normals(scene, setup))
+        return
     count = 0
     while os.path.exists(os.path.join(
             args.patterns, f"pattern_{count:03d}_{screens[0][0]['name']}.png")):

@@ -555,9 +555,9 @@ std::string DielectricWarning(const Recovery& r) {
     char text[32];
     std::snprintf(text, sizeof(text), "%.0f %%", 100.0 * d.refused / d.lit);
     return looks + "; " + text +
-           " of the lit pixels show a highlight weaker than a fifth of their "
-           "diffuse light and got no normal (a matte finish, or the sample "
-           "tilted so that the screen's reflection misses them)";
+           " of the lit pixels show a highlight too weak for the uncertainty "
+           "of their diffuse light and got no normal (a matte finish, or the "
+           "sample tilted so that the screen's reflection misses them)";
   }
   return "";
 }

@@ -380,11 +380,12 @@ TEST(PhaseRecoveryTest, DiffuseLightOnPlasticIsRemovedBeforeDecoding) {
   EXPECT_TRUE(r.diffuse_removal.applied);
   EXPECT_GT(r.diffuse_removal.diffuse_share, 0.5);
   // This simulator's highlight (Phong k_s 0.04 over albedo 0.25 lit by the
-  // whole screen) is below the prediction's uncertainty (20 % of the
-  // diffuse level) nearly everywhere: those pixels are refused, none is
-  // decoded wrong. (Measured: 6908 of 6912 refused. On Cycles's plastic,
-  // whose highlight is a third of its diffuse level, the removal decodes
-  // it: reference_render_test.cc.)
+  // whole screen) is too weak for the diffuse level's uncertainty nearly
+  // everywhere: the uncertainty could move the 4096-px period by more than
+  // a quarter of the 256-px one. Those pixels are refused, none is decoded
+  // wrong. (Measured: 6912 of 6912 refused. On Cycles's plastic, whose
+  // highlight is a third of its diffuse level, the removal decodes it:
+  // reference_render_test.cc.)
   EXPECT_EQ(WrongNormals(dir, r, 2), 0);
   EXPECT_GT(r.diffuse_removal.refused, r.diffuse_removal.lit / 2);
   // Without the removal the contrast test refuses most pixels, and the

@@ -701,6 +701,42 @@ DiffuseRemovalReport RemoveDiffuse(const Model& model, const Setup& setup,
       (*white)(x, y) = black.empty() ? 0 : black(x, y);
   };
   const bool linear_light = on < 0 && EmitsLinearLight(model, emitted);
+  // Each phase group's period and the next finer one of its axis (0: none),
+  // desktop pixels: how far a shift of its phase may move it.
+  std::vector<double> period_px(groups.size(), 0), finer_px(groups.size(), 0);
+  if (on < 0)
+    for (std::size_t i = 0; i < groups.size(); ++i) {
+      const std::vector<double>& periods = axes[groups[i].axis].periods;
+      period_px[i] = periods[groups[i].period];
+      for (double p : periods)
+        if (p < period_px[i]) finer_px[i] = std::max(finer_px[i], p);
+    }
+  // Does the highlight left under the larger of a pixel's two diffuse
+  // estimates (the quiet groups'; the screen-wide periods' or the fit's, -1:
+  // none) clear the diffuse level's uncertainty? For phase models that is
+  // the estimates' disagreement (at least `consistent` of the level: what
+  // counts as agreeing), and it must not move any period's phase (its
+  // predicted diffuse contrast `g` against the highlight's) by more than a
+  // quarter of the next finer period: half the way to placing it a period
+  // off. Light-grid codes: `accuracy` of the diffuse level.
+  auto clears = [&](const float* g, double level, double quiet_diffuse,
+                    double other) {
+    const double most = std::max(quiet_diffuse, other);
+    const double specular = level - most;
+    if (on >= 0 || other < 0) return specular >= options.accuracy * most;
+    const double uncertainty =
+        std::max(std::abs(quiet_diffuse - other),
+                 std::max(0.0, options.consistent) * level);
+    if (!(specular >= uncertainty)) return false;
+    for (std::size_t i = 0; i < groups.size(); ++i) {
+      if (!(finer_px[i] > 0)) continue;
+      const double phase = uncertainty *
+                           Contrast(groups[i].patterns, cos_d, sin_d, g) /
+                           (g[m] * specular * full_contrast);
+      if (phase * period_px[i] / (2 * M_PI) > 0.25 * finer_px[i]) return false;
+    }
+    return true;
+  };
   std::vector<long> lit(h, 0), refused(h, 0), own(h, 0);
   ParallelFor(0, h, [&](long y0, long y1) {
     std::vector<float> g(m + 1);
@@ -736,10 +772,9 @@ DiffuseRemovalReport RemoveDiffuse(const Model& model, const Setup& setup,
         // The fit where the base plane's prediction does not explain the
         // pixel: the screen-wide periods' diffuse level, taken out of the
         // quiet periods too, leaves them a highlight of another level.
-        // (A pixel whose quiet periods' highlight does not clear their
-        // diffuse level is refused whatever the fit gives.)
-        if (phase_fit && diffuse > 0 &&
-            level - diffuse >= options.accuracy * diffuse &&
+        // (A pixel whose quiet periods show no highlight is refused
+        // whatever the fit gives.)
+        if (phase_fit && diffuse > 0 && level > diffuse &&
             !(coarse_diffuse >= 0 &&
               std::abs(QuietSpecular(quiet_phasors, coarse_diffuse / g[m],
                                      model.phase.steps) /
@@ -760,14 +795,13 @@ DiffuseRemovalReport RemoveDiffuse(const Model& model, const Setup& setup,
             const std::optional<double> t = setup.RayToSample(ray);
             fitted = t && phase_fit->Search(*t * ray, level, &gv);
           }
-          // Refused unless the fit leaves a highlight above the prediction's
-          // uncertainty.
+          // Refused unless the fit leaves a highlight above the diffuse
+          // level's uncertainty.
           const double fitted_diffuse = gv[0] * d_j[3 * m] +
                                         gv[1] * d_j[3 * m + 1] +
                                         gv[2] * d_j[3 * m + 2];
-          const double most = std::max(diffuse, fitted_diffuse);
           if (!fitted || !(fitted_diffuse > 0 && fitted_diffuse < level) ||
-              level - most < options.accuracy * most) {
+              !clears(g.data(), level, diffuse, fitted_diffuse)) {
             ++refused[y];
             refuse(x, y, out);
             continue;
@@ -781,11 +815,10 @@ DiffuseRemovalReport RemoveDiffuse(const Model& model, const Setup& setup,
           (*white)(x, y) = ToCameraValue((*white)(x, y) - fitted_diffuse);
           continue;
         }
-        // Refused unless both estimates leave a highlight above the
-        // prediction's uncertainty (a matte pixel's quiet patterns can show
+        // Refused unless both estimates leave a highlight above the diffuse
+        // level's uncertainty (a matte pixel's quiet patterns can show
         // contrast where its normal is tilted off the base plane's).
-        const double most = std::max(diffuse, coarse_diffuse);
-        if (level - most < options.accuracy * most) {
+        if (!clears(g.data(), level, diffuse, coarse_diffuse)) {
           ++refused[y];
           refuse(x, y, out);
           continue;

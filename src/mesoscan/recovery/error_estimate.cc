@@ -304,7 +304,9 @@ ErrorEstimate EstimateNormalErrors(const NormalMap& normals,
         for (int x = 0; x < w; ++x) {
           out.rms_deg(x, y) = kNaN;
           out.within(x, y) = 0;
-          if (!HasNormal(normals(x, y))) continue;
+          // No normal of the capture has neighbours to judge it by: none
+          // can be vouched for.
+          if (!HasNormal(normals(x, y)) || sample.empty()) continue;
           // The window's other deviations.
           const std::size_t i = at(x, y);
           const bool own = std::isfinite(dev[i]);

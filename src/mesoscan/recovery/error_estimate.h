@@ -35,8 +35,10 @@ struct ErrorEstimateOptions {
 };
 
 struct ErrorEstimate {
-  Plane<float> rms_deg;  // expected RMS angular error (degrees); NaN: none
-  Plane<float> within;   // probability of an error below within_deg; 0: none
+  // Expected RMS angular error (degrees); NaN: no normal, or no normal of
+  // the capture has neighbours to predict it (nothing to judge by).
+  Plane<float> rms_deg;
+  Plane<float> within;  // probability of an error below within_deg; 0: as NaN
   double pooled_sigma_deg = 0;  // the capture's per-axis spread
 };
 

@@ -138,6 +138,20 @@ TEST(ErrorEstimateTest, AnIsolatedWrongNormalIsStatedUnlikely) {
   EXPECT_TRUE(std::isnan(f.rms_deg(5, 5)));
 }
 
+// Scattered normals, none with a neighbour: nothing can vouch for any of
+// them (a capture refused nearly everywhere keeps a few stray ones).
+TEST(ErrorEstimateTest, NormalsWithoutNeighboursAreNotVouchedFor) {
+  NormalMap rec(30, 20, NoNormal());
+  rec(3, 4) = NormalOfTilt(Eigen::Vector3d(1, 0, 0));
+  rec(20, 10) = NormalOfTilt(Eigen::Vector3d(12, -3, 0));
+  const ErrorEstimate e =
+      EstimateNormalErrors(rec, Plane<float>(), ErrorEstimateOptions());
+  for (const auto& [x, y] : {std::pair{3, 4}, std::pair{20, 10}}) {
+    EXPECT_EQ(e.within(x, y), 0);
+    EXPECT_TRUE(std::isnan(e.rms_deg(x, y)));
+  }
+}
+
 // Where the normals are quantised (a light grid) the neighbours see steps,
 // not the error: a floor larger than their spread states the floor's
 // Rayleigh share.

@@ -223,18 +223,19 @@ TEST(ReferenceRenderTest, FlatPlasticUnderGrayCodeDecodesOnceDiffuseIsRemoved) {
 }
 
 // The same plastic under phase shifting 4096, 256, 32 px x 4: the
-// screen-wide period's phase is the diffuse light's (recorded: 20.7 % with
-// a normal, 83.8 % of them > 5 deg off). With the diffuse light removed
-// the pixels that decode are right; the rest are refused where the
-// 256-px period cannot place the removed coarse period's position (the
-// path tracer's diffuse noise, 128 samples) or the white test fails.
-// Measured: 69.2 %, mean 0.388 deg, none > 5 (with the base plane's
-// prediction alone 47.5 %).
+// screen-wide period's phase is the diffuse light's (without the removal
+// 20.7 % with a normal, 83.8 % of them > 5 deg off). With the diffuse light
+// removed the pixels that decode are right; the rest are refused where the
+// diffuse level's uncertainty (the path tracer's diffuse noise, 128
+// samples) could move the 4096-px period by a quarter of the 256-px one,
+// 16 times finer, or the white test fails. Measured: 44.0 %, mean 0.394
+// deg, none > 5. The dielectric model (periods 4 apart) decodes all of it:
+// the next test.
 TEST(ReferenceRenderTest, FlatPlasticUnderPhaseShiftingOnceDiffuseIsRemoved) {
   const WithAndWithout w =
       RecoverWithAndWithoutRemoval(kReference / "plastic_flat_phase_160x120");
   EXPECT_TRUE(w.removed.diffuse_removal.applied);
-  EXPECT_GE(w.with.coverage, 0.6);
+  EXPECT_GE(w.with.coverage, 0.4);
   EXPECT_LE(w.with.mean_deg, 0.5);
   EXPECT_EQ(w.with.over_5, 0);
   // The user is told that this model suits plastic poorly, and what does.
@@ -263,11 +264,10 @@ TEST(ReferenceRenderTest, FlatPlasticUnderTheDielectricPhaseModel) {
 
 // The brick wall in plastic under Gray code + complements: the bricks'
 // bevels tilt up to 40 degrees off the base plane, whose prediction the
-// fit to each pixel's coarse bits corrects. Measured: 13596 normals, 2.9 %
-// of them > 5 deg off (without the fit 14938 and 5.6 %; without the removal
-// 11729 and 23.7 %). The mirror wall of the same render set gives 17024
-// and 10.9 %: at 160 x 120 a pixel's footprint spans much of a brick's
-// curvature, and the mixed bits of such footprints are what remain.
+// fit to each pixel's coarse bits corrects. Measured: 13596 normals, 2.3 %
+// of them > 5 deg off (without the fit 14938 and 4.8 %; without the removal
+// 11729 and 24.0 %). At 160 x 120 a pixel's footprint spans much of a
+// brick's curvature, and the mixed bits of such footprints are what remain.
 TEST(ReferenceRenderTest, PlasticWallUnderGrayCodeHasFewerWrongNormals) {
   const fs::path capture = kReference / "plastic_wall_gray_160x120";
   const NormalMap truth = ReadNormalsNpy(capture / "truth" / "normals.npy");
@@ -341,23 +341,23 @@ TEST(ReferenceRenderTest, TheRenderersGgxLobeMatchesCyclesOnMetal) {
 // diffuse prediction shifts their coarse periods' phases. Each pixel's
 // albedo x normal is fitted to its periods' phasors (and its position
 // searched where the base plane's prediction unwraps to none). Measured:
-// 7494 normals (8302 pixels fitted), 0.29 % > 5 deg off, mean 0.52 deg; with
-// the base plane's prediction 3338 and 0.60 %; without the removal 3569 and 57
-// %.
+// 9233 normals (13124 pixels fitted), none > 5 deg off, mean 0.34 deg; with
+// the base plane's prediction 3089 and 0.03 %; without the removal 3569 and
+// 61 %.
 TEST(ReferenceRenderTest, PlasticWallUnderTheDielectricPhaseModel) {
   const fs::path capture = kReference / "plastic_wall_dielectric_phase_160x120";
   const NormalMap truth = ReadNormalsNpy(capture / "truth" / "normals.npy");
   long with = 0, unfitted = 0, without = 0;
   const Recovery fitted = RecoverCapture(capture, RecoverOptions());
   EXPECT_LE(Over5Share(fitted, truth, &with), 0.005);
-  EXPECT_GT(with, 7000);
-  EXPECT_GT(fitted.diffuse_removal.fitted, 5000);
+  EXPECT_GT(with, 8500);
+  EXPECT_GT(fitted.diffuse_removal.fitted, 10000);
   RecoverOptions no_fit;
   no_fit.diffuse_removal.fit_normal = false;
   const Recovery plane = RecoverCapture(capture, no_fit);
   EXPECT_EQ(plane.diffuse_removal.fitted, 0);
   EXPECT_LE(Over5Share(plane, truth, &unfitted), 0.01);
-  EXPECT_GT(with, 2 * unfitted);
+  EXPECT_GT(with, 2.5 * unfitted);
   RecoverOptions off;
   off.diffuse_removal.enabled = false;
   EXPECT_GE(Over5Share(RecoverCapture(capture, off), truth, &without), 0.4);
@@ -365,18 +365,19 @@ TEST(ReferenceRenderTest, PlasticWallUnderTheDielectricPhaseModel) {
 
 // The bumps in plastic under the dielectric phase model (512 samples per
 // pixel, the desk-monitor rig; tilts up to 20 degrees): a render the
-// defaults were not tuned on. Measured: 14404 normals (75.0 % of the
-// pixels, 76.7 % of those whose mirror ray meets the screen), mean 0.298
-// deg, none > 5 deg off, 13792 pixels fitted; with the base plane's
-// prediction 9219 normals; without the removal 2881, 65 % > 5 deg.
+// defaults were not tuned on. Measured: 16540 normals (88.1 % of the 18780
+// pixels whose mirror ray meets the screen, tools/blender_reference/
+// score_by_tilt.py), mean 0.182 deg, none > 5 deg off, 16350 pixels
+// fitted; with the base plane's prediction 8232 normals; without the
+// removal 2881, 64 % > 5 deg. Asserted: 80 % of those pixels.
 TEST(ReferenceRenderTest, PlasticBumpsUnderTheDielectricPhaseModel) {
   const ThreeWays r =
       RecoverThreeWays("plastic_bumps_dielectric_phase_160x120");
   EXPECT_LE(r.over5, 0.005);
-  EXPECT_GT(r.with, 13500);
-  EXPECT_LT(r.mean_deg, 0.35);
+  EXPECT_GT(r.with, 0.8 * 18780);
+  EXPECT_LT(r.mean_deg, 0.25);
   EXPECT_LE(r.over5_unfitted, 0.005);
-  EXPECT_GT(r.with, 1.4 * r.unfitted);
+  EXPECT_GT(r.with, 1.8 * r.unfitted);
   EXPECT_GE(r.over5_without, 0.4);
 }
 
@@ -384,10 +385,10 @@ TEST(ReferenceRenderTest, PlasticBumpsUnderTheDielectricPhaseModel) {
 // samples: a laptop's (`mesoscan setup camera-above-screen --camera-px
 // 160x120`: a 1920 x 1080 screen leaning back 14.3 degrees over the sample,
 // 250 mm away) and the two-screen rig (`mesoscan setup two-screen
-// --camera-px 160x120`, the sample tilted 25.3 degrees). Measured: 6150 and
-// 5257 normals (66.1 % and 59.9 % of the pixels whose mirror ray meets a
-// screen), mean 0.464 and 0.423 deg, 4 and 1 > 5 deg off; with the base
-// plane's prediction 5616 and 4125 normals; without the removal 239 and 0.
+// --camera-px 160x120`, the sample tilted 25.3 degrees). Measured: 6129 and
+// 5238 normals (65.1 % and 59.2 % of the pixels whose mirror ray meets a
+// screen), mean 0.277 and 0.220 deg, none > 5 deg off; with the base
+// plane's prediction 5546 and 4125 normals; without the removal 239 and 0.
 TEST(ReferenceRenderTest, PlasticWallInTheLaptopAndTwoScreenRigs) {
   const struct {
     const char* capture;
@@ -398,7 +399,7 @@ TEST(ReferenceRenderTest, PlasticWallInTheLaptopAndTwoScreenRigs) {
     const ThreeWays r = RecoverThreeWays(rig.capture);
     EXPECT_LE(r.over5, 0.005) << rig.capture;
     EXPECT_GT(r.with, rig.normals) << rig.capture;
-    EXPECT_LT(r.mean_deg, 0.5) << rig.capture;
+    EXPECT_LT(r.mean_deg, 0.35) << rig.capture;
     EXPECT_GT(r.with, r.unfitted + rig.gain) << rig.capture;
     EXPECT_LT(r.without, r.with / 10) << rig.capture;
   }
@@ -443,24 +444,23 @@ std::vector<StatedAndFound> StatedAgainstFound(
 // plastic under Gray code, plastic under phase shifting): the share stated
 // within 1 degree is the share found there, over all normals and over those
 // stated at least 0.9 (measured within 0.022; asserted 0.03). The plastic
-// brick wall: over all normals the estimate is cautious (it states 82 % and
-// 33 % where 89 % and 42 % are found: relief the neighbours' quadratic does
-// not follow), and among the confident ones it states 0.07 (dielectric phase
-// model, stated at least 0.9; 0.05 and 0.06 in the laptop's and the
-// two-screen rigs) and 0.05 (Gray code, at least 0.75) more than is found:
-// errors that neighbours share, which they cannot show. Asserted
-// 0.09 over, and never under by more than 0.03 for the confident ones.
+// brick wall: over all normals the estimate is cautious (dielectric phase
+// model: 84 %, 80 % and 85 % stated where 96 %, 95 % and 98 % are found in
+// the desk, laptop and two-screen rigs; Gray code 33 % against 45 %: relief
+// the neighbours' quadratic does not follow), and among the confident ones
+// (stated at least 0.9; Gray code 0.75) it states what is found within
+// 0.023 (asserted 0.03).
 TEST(ReferenceRenderTest, StatedShareWithin1DegreeIsFoundOnPathTracedLight) {
   for (const char* flat :
        {"mirror_flat_gray_160x120", "plastic_flat_gray_160x120",
         "plastic_flat_phase_160x120"})
     for (const StatedAndFound& s :
          StatedAgainstFound(kReference / flat, {0.0, 0.9})) {
-      EXPECT_GT(s.pixels, 10000) << flat;
+      EXPECT_GT(s.pixels, 8000) << flat;
       EXPECT_NEAR(s.stated, s.found, 0.03) << flat;
     }
-  // The plastic bumps: measured 0.970 stated against 0.998 found over all
-  // normals, 0.999 against 0.998 over those stated at least 0.9.
+  // The plastic bumps: measured 0.974 stated against 1.000 found over all
+  // normals, 0.999 against 1.000 over those stated at least 0.9.
   const std::vector<StatedAndFound> bumps = StatedAgainstFound(
       kReference / "plastic_bumps_dielectric_phase_160x120", {0.0, 0.9});
   EXPECT_LT(bumps[0].stated, bumps[0].found);
@@ -480,10 +480,9 @@ TEST(ReferenceRenderTest, StatedShareWithin1DegreeIsFoundOnPathTracedLight) {
     const StatedAndFound &all = s[0], &confident = s[1];
     EXPECT_LT(all.stated, all.found) << wall.capture;
     EXPECT_GT(confident.pixels, 300) << wall.capture;
-    EXPECT_LT(confident.stated - confident.found, 0.09) << wall.capture;
-    EXPECT_GT(confident.stated - confident.found, -0.03) << wall.capture;
+    EXPECT_NEAR(confident.stated, confident.found, 0.03) << wall.capture;
     // The confident ones are the better ones.
-    EXPECT_GT(confident.found, all.found + 0.02) << wall.capture;
+    EXPECT_GT(confident.found, all.found) << wall.capture;
   }
 }
 
