@@ -10,6 +10,7 @@
 #include "mesoscan/illumination/patterns.h"
 #include "mesoscan/illumination/phase_shift.h"
 #include "mesoscan/illumination/screen_light.h"
+#include "mesoscan/util/check.h"
 #include "mesoscan/util/error.h"
 
 namespace mesoscan {
@@ -55,81 +56,115 @@ TEST(DiffuseRemovalTest, HandlesComplementCodesAndPhaseModelsOnly) {
 // per-pixel fit takes it out. Measured: with the fit every pixel's photos
 // are within 0.5 % of the highlight's level of the highlight alone, with
 // the base plane's prediction none are within 5 % (two thirds within 10 %).
-TEST(DiffuseRemovalTest, PhaseFitTakesOutATiltedFacetsDiffuseLight) {
-  const mesoscan::Setup setup =
-      ReadSetup(std::filesystem::path(MESOSCAN_TESTDATA) / "reference" /
-                "plastic_wall_dielectric_phase_160x120" / "setup.json");
-  const Model model = CreatePhaseShiftModel({4096, 1024, 256, 64}, 4);
+// A plastic facet tilted 15 degrees in the reference rig, under `model`:
+// each pixel's highlight (a `share` of its level) at the tilted normal's
+// mirror point, plus the tilted normal's diffuse light from a finer
+// screen-cell grid (16 px, a node every 2 px) than the removal's.
+struct Facet {
+  mesoscan::Setup setup;
+  Model model;
+  std::array<float, 256> emitted;
+  std::vector<Plane<uint16_t>> photos;
+  Plane<uint16_t> black, white;
+  Plane<uint8_t> mask;
+  // Each pixel's highlight alone, as a share of its level, by photo.
+  std::vector<std::vector<double>> highlight;
+  static constexpr double kBlack = 1000, kGain = 40000;
+  double share = 0;
+
+  // Removes the diffuse light from copies of the photos.
+  DiffuseRemovalReport Remove(const DiffuseRemovalOptions& options,
+                              std::vector<Plane<uint16_t>>* p) const {
+    for (const auto& photo : photos) p->push_back(photo.Clone());
+    Plane<uint16_t> wh = white.Clone();
+    return RemoveDiffuse(model, setup, emitted, options, p, black.View(), &wh,
+                         mask.View());
+  }
+};
+
+Facet RenderFacet(const Model& model, double share) {
+  Facet f;
+  f.setup = ReadSetup(std::filesystem::path(MESOSCAN_TESTDATA) / "reference" /
+                      "plastic_wall_dielectric_phase_160x120" / "setup.json");
+  f.model = model;
+  f.share = share;
+  const mesoscan::Setup& setup = f.setup;
   const int m = model.num_patterns(), w = setup.camera.width,
             h = setup.camera.height;
-  const std::array<float, 256> emitted = ShownLight(model);
+  f.emitted = ShownLight(model);
   std::vector<std::array<int, 5>> extents;
   const Emitters cells = ScreenCells(setup, 16, &extents);
-  const DiffuseBasis basis(setup, cells,
-                           PatternCellEmission(model, setup, extents, emitted),
-                           m + 1, 2, 0.0);
+  const DiffuseBasis basis(
+      setup, cells, PatternCellEmission(model, setup, extents, f.emitted),
+      m + 1, 2, 0.0);
   const Eigen::Vector3d tilted =
       Eigen::AngleAxisd(15 * M_PI / 180, Eigen::Vector3d::UnitX()) *
       setup.sample.normal;
   const PhaseAxisOnDesktop axes[2] = {PhaseAxisOf(model, setup, 0),
                                       PhaseAxisOf(model, setup, 1)};
-  const double black_level = 1000, gain = 40000, share = 0.25;
-  std::vector<Plane<uint16_t>> photos;
-  for (int j = 0; j < m; ++j) photos.emplace_back(w, h, uint16_t{0});
-  Plane<uint16_t> black(w, h, uint16_t{0}), white(w, h, uint16_t{0});
-  Plane<uint8_t> mask(w, h, uint8_t{0});
-  // Each pixel's highlight alone, as a share of its level, by photo.
-  std::vector<std::vector<double>> highlight(static_cast<std::size_t>(w) * h,
-                                             std::vector<double>(m, 0));
+  for (int j = 0; j < m; ++j) f.photos.emplace_back(w, h, uint16_t{0});
+  f.black = Plane<uint16_t>(w, h, uint16_t{0});
+  f.white = Plane<uint16_t>(w, h, uint16_t{0});
+  f.mask = Plane<uint8_t>(w, h, uint8_t{0});
+  f.highlight.assign(static_cast<std::size_t>(w) * h,
+                     std::vector<double>(m, 0));
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
       const Eigen::Vector3d ray = setup.camera.PixelRay(x, y);
       const std::optional<double> t = setup.RayToSample(ray);
-      ASSERT_TRUE(t);
+      MESO_CHECK(t);
       const Eigen::Vector3d mirrored = ray - 2 * ray.dot(tilted) * tilted;
       const std::optional<ScreenHit> hit =
           setup.TraceToScreens(*t * ray, mirrored);
-      black(x, y) = static_cast<uint16_t>(black_level);
+      f.black(x, y) = static_cast<uint16_t>(Facet::kBlack);
       if (!hit) continue;
-      mask(x, y) = 255;
+      f.mask(x, y) = 255;
       const double u[2] = {setup.DesktopOffset(hit->screen) + hit->sx, hit->sy};
       const double diffuse_white = tilted.dot(basis.At(x, y, m).cast<double>());
-      ASSERT_GT(diffuse_white, 0);
+      MESO_CHECK(diffuse_white > 0);
       for (int j = 0; j < m; ++j) {
         const int a = PhasePatternOf(model, j).axis;
         const double spec =
             model.phase.Light(PhaseWeight(axes[a], model, j, u[a]));
         const double diffuse = std::max(
             0.0, tilted.dot(basis.At(x, y, j).cast<double>()) / diffuse_white);
-        highlight[static_cast<std::size_t>(y) * w + x][j] = spec;
-        photos[j](x, y) = static_cast<uint16_t>(std::lround(
-            black_level + gain * (share * spec + (1 - share) * diffuse)));
+        f.highlight[static_cast<std::size_t>(y) * w + x][j] = spec;
+        f.photos[j](x, y) = static_cast<uint16_t>(
+            std::lround(Facet::kBlack +
+                        Facet::kGain * (share * spec + (1 - share) * diffuse)));
       }
-      white(x, y) = static_cast<uint16_t>(black_level + gain);
+      f.white(x, y) = static_cast<uint16_t>(Facet::kBlack + Facet::kGain);
     }
+  return f;
+}
+
+// With the fit, the photos once removed are the highlight alone; with the
+// base plane's prediction they are not.
+TEST(DiffuseRemovalTest, PhaseFitTakesOutATiltedFacetsDiffuseLight) {
+  const Facet f =
+      RenderFacet(CreatePhaseShiftModel({4096, 1024, 256, 64}, 4), 0.25);
+  const int m = f.model.num_patterns(), w = f.setup.camera.width,
+            h = f.setup.camera.height;
   // The share of the lit pixels whose photos, once removed, are within
   // `tolerance` of the highlight's level of the highlight alone.
   auto within = [&](bool fit, double tolerance) {
     std::vector<Plane<uint16_t>> p;
-    for (const auto& photo : photos) p.push_back(photo.Clone());
-    Plane<uint16_t> wh = white.Clone();
     DiffuseRemovalOptions options;
     options.fit_normal = fit;
-    const DiffuseRemovalReport report = RemoveDiffuse(
-        model, setup, emitted, options, &p, black.View(), &wh, mask.View());
+    const DiffuseRemovalReport report = f.Remove(options, &p);
     EXPECT_TRUE(report.applied);
     EXPECT_EQ(report.refused, 0);
     long lit = 0, good = 0;
     for (int y = 0; y < h; ++y)
       for (int x = 0; x < w; ++x) {
-        if (!mask(x, y)) continue;
+        if (!f.mask(x, y)) continue;
         ++lit;
         double worst = 0;
         for (int j = 0; j < m; ++j)
           worst = std::max(
               worst,
-              std::abs((p[j](x, y) - black_level) / (share * gain) -
-                       highlight[static_cast<std::size_t>(y) * w + x][j]));
+              std::abs((p[j](x, y) - Facet::kBlack) / (f.share * Facet::kGain) -
+                       f.highlight[static_cast<std::size_t>(y) * w + x][j]));
         good += worst <= tolerance;
       }
     EXPECT_GT(lit, w * h / 2);
@@ -137,6 +172,25 @@ TEST(DiffuseRemovalTest, PhaseFitTakesOutATiltedFacetsDiffuseLight) {
   };
   EXPECT_GE(within(true, 0.005), 0.99);
   EXPECT_LE(within(false, 0.05), 0.01);
+}
+
+// A weak highlight is kept where the diffuse level's uncertainty cannot
+// misplace a period, and refused where it could: an 8 % highlight under
+// periods 4 apart (the uncertainty may move the 4096-px period a quarter of
+// the 1024-px one) but not 16 apart (a quarter of 256 px); a 1 % one, below
+// the 2 % the estimates agree to, under neither.
+TEST(DiffuseRemovalTest, AWeakHighlightIsRefusedWhereItCouldMisplaceAPeriod) {
+  auto refused_share = [](const std::vector<double>& periods, double share) {
+    const Facet f = RenderFacet(CreatePhaseShiftModel(periods, 4), share);
+    std::vector<Plane<uint16_t>> p;
+    const DiffuseRemovalReport r = f.Remove(DiffuseRemovalOptions(), &p);
+    EXPECT_TRUE(r.applied);
+    return double(r.refused) / std::max(1L, r.lit);
+  };
+  EXPECT_LE(refused_share({4096, 1024, 256, 64}, 0.08), 0.01);
+  EXPECT_GE(refused_share({4096, 256, 32}, 0.08), 0.9);
+  EXPECT_GE(refused_share({4096, 1024, 256, 64}, 0.01), 0.99);
+  EXPECT_GE(refused_share({4096, 256, 32}, 0.01), 0.99);
 }
 
 }  // namespace
