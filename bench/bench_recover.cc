@@ -262,6 +262,23 @@ void BM_RecoverDielectricPhaseCaptureWithoutDiffuseRemoval(
   RecoverPhase(state, options, DielectricPhaseCaptureDir());
 }
 
+// Both without the error estimate (which has nothing to estimate where the
+// removal is off and every pixel is refused): the removal's own cost.
+void BM_RecoverDielectricPhaseCaptureWithoutErrorEstimate(
+    benchmark::State& state) {
+  RecoverOptions options;
+  options.estimate_errors = false;
+  RecoverPhase(state, options, DielectricPhaseCaptureDir());
+}
+
+void BM_RecoverDielectricPhaseCaptureWithoutRemovalOrErrorEstimate(
+    benchmark::State& state) {
+  RecoverOptions options;
+  options.estimate_errors = false;
+  options.diffuse_removal.enabled = false;
+  RecoverPhase(state, options, DielectricPhaseCaptureDir());
+}
+
 void BM_RecoverSmoothDielectricPhaseCapture(benchmark::State& state) {
   RecoverPhase(state, RecoverOptions(), SmoothDielectricPhaseCaptureDir());
 }
@@ -409,6 +426,16 @@ BENCHMARK(BM_RecoverDielectricPhaseCapture)
     ->MinWarmUpTime(1)
     ->MinTime(5);
 BENCHMARK(BM_RecoverDielectricPhaseCaptureWithoutDiffuseRemoval)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MinWarmUpTime(1)
+    ->MinTime(5);
+BENCHMARK(BM_RecoverDielectricPhaseCaptureWithoutErrorEstimate)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MinWarmUpTime(1)
+    ->MinTime(5);
+BENCHMARK(BM_RecoverDielectricPhaseCaptureWithoutRemovalOrErrorEstimate)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->MinWarmUpTime(1)

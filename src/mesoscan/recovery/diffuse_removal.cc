@@ -713,17 +713,20 @@ DiffuseRemovalReport RemoveDiffuse(const Model& model, const Setup& setup,
     }
   // Does the highlight left under the larger of a pixel's two diffuse
   // estimates (the quiet groups'; the screen-wide periods' or the fit's, -1:
-  // none) clear the diffuse level's uncertainty? For phase models that is
-  // the estimates' disagreement (at least `consistent` of the level: what
+  // none) clear the diffuse level's uncertainty? For phase models whose
+  // highlight is a sinusoid (pre-compensated patterns) that is the
+  // estimates' disagreement (at least `consistent` of the level: what
   // counts as agreeing), and it must not move any period's phase (its
   // predicted diffuse contrast `g` against the highlight's) by more than a
   // quarter of the next finer period: half the way to placing it a period
-  // off. Light-grid codes: `accuracy` of the diffuse level.
+  // off. Light-grid codes and linearised patterns (whose quiet contrast is
+  // not the highlight's level): `accuracy` of the diffuse level.
   auto clears = [&](const float* g, double level, double quiet_diffuse,
                     double other) {
     const double most = std::max(quiet_diffuse, other);
     const double specular = level - most;
-    if (on >= 0 || other < 0) return specular >= options.accuracy * most;
+    if (on >= 0 || other < 0 || !linear_light)
+      return specular >= options.accuracy * most;
     const double uncertainty =
         std::max(std::abs(quiet_diffuse - other),
                  std::max(0.0, options.consistent) * level);

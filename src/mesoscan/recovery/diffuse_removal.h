@@ -28,15 +28,16 @@ struct DiffuseRemovalOptions {
   // predicted to show is below this share of the diffuse white level: its
   // photos show the specular level alone. Fine stripes and periods are.
   double quiet = 0.05;
-  // Light-grid codes (and a phase pixel with one diffuse estimate only):
-  // the prediction (a Lambertian base plane, a display without falloff) is
-  // good to about this share of the diffuse level; a pixel whose specular
-  // level does not clear it gets no normal: the prediction's error could
-  // decide its bits. A phase pixel's uncertainty is measured instead: the
-  // disagreement of its two diffuse estimates (quiet periods against the
-  // screen-wide ones or the fit, at least `consistent` of the level), which
-  // must leave a highlight and must not move any period by a quarter of
-  // the next finer one.
+  // Light-grid codes, patterns linearised by the display's response, and a
+  // phase pixel with one diffuse estimate only: the prediction (a
+  // Lambertian base plane, a display without falloff) is good to about
+  // this share of the diffuse level; a pixel whose specular level does not
+  // clear it gets no normal: the prediction's error could decide its bits
+  // or phases. A pre-compensated phase pixel's uncertainty is measured
+  // instead: the disagreement of its two diffuse estimates (quiet periods
+  // against the screen-wide ones or the fit, at least `consistent` of the
+  // level), which must leave a highlight and must not move any period by a
+  // quarter of the next finer one.
   double accuracy = 0.2;
   // The removal runs when the median pixel's diffuse share of the white
   // level, as the coarse patterns tell it, is at least this: a dielectric
