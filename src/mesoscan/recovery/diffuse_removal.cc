@@ -604,10 +604,12 @@ DiffuseRemovalReport RemoveDiffuse(const Model& model, const Setup& setup,
   // groups (the white level minus their largest contrast; the whole level
   // without quiet groups) and from the screen-wide ones (-1: none tells); false
   // for a pixel without a level or a prediction. `v`: the pixel's m values;
-  // `g` gets its shares.
+  // `g` gets its shares, `diffuse_contrast` (optional) each group's
+  // predicted diffuse contrast from them.
   auto estimate = [&](int x, int y, float* g, const float* v, double* level,
                       double* quiet_diffuse, double* coarse_diffuse,
-                      std::vector<QuietPhasor>* quiet_phasors = nullptr) {
+                      std::vector<QuietPhasor>* quiet_phasors = nullptr,
+                      double* diffuse_contrast = nullptr) {
     const double hi = on >= 0 ? photos[on](x, y) : (*white)(x, y);
     const double lo =
         on >= 0 ? photos[off](x, y) : (black.empty() ? 0.0 : black(x, y));
@@ -618,8 +620,11 @@ DiffuseRemovalReport RemoveDiffuse(const Model& model, const Setup& setup,
     if (!(ref > 0)) return false;
     double specular = -1, coarse = -1;
     if (quiet_phasors) quiet_phasors->clear();
-    for (const Group& group : groups) {
-      if (Contrast(group.patterns, cos_d, sin_d, g) <= options.quiet * ref) {
+    for (std::size_t i = 0; i < groups.size(); ++i) {
+      const Group& group = groups[i];
+      const double contrast = Contrast(group.patterns, cos_d, sin_d, g);
+      if (diffuse_contrast) diffuse_contrast[i] = contrast;
+      if (contrast <= options.quiet * ref) {
         if (quiet_phasors && group.patterns.size() > 2) {
           // The period's sums, kept; its contrast from them (as Contrast).
           const int n = static_cast<int>(group.patterns.size());
@@ -717,12 +722,13 @@ DiffuseRemovalReport RemoveDiffuse(const Model& model, const Setup& setup,
   // highlight is a sinusoid (pre-compensated patterns) that is the
   // estimates' disagreement (at least `consistent` of the level: what
   // counts as agreeing), and it must not move any period's phase (its
-  // predicted diffuse contrast `g` against the highlight's) by more than a
+  // predicted diffuse contrast, `estimate`'s `diffuse_contrast`, of the white
+  // diffuse level `g_white`, against the highlight's) by more than a
   // quarter of the next finer period: half the way to placing it a period
   // off. Light-grid codes and linearised patterns (whose quiet contrast is
   // not the highlight's level): `accuracy` of the diffuse level.
-  auto clears = [&](const float* g, double level, double quiet_diffuse,
-                    double other) {
+  auto clears = [&](const double* diffuse_contrast, double g_white,
+                    double level, double quiet_diffuse, double other) {
     const double most = std::max(quiet_diffuse, other);
     const double specular = level - most;
     if (on >= 0 || other < 0 || !linear_light)
@@ -733,9 +739,8 @@ DiffuseRemovalReport RemoveDiffuse(const Model& model, const Setup& setup,
     if (!(specular >= uncertainty)) return false;
     for (std::size_t i = 0; i < groups.size(); ++i) {
       if (!(finer_px[i] > 0)) continue;
-      const double phase = uncertainty *
-                           Contrast(groups[i].patterns, cos_d, sin_d, g) /
-                           (g[m] * specular * full_contrast);
+      const double phase = uncertainty * diffuse_contrast[i] /
+                           (g_white * specular * full_contrast);
       if (phase * period_px[i] / (2 * M_PI) > 0.25 * finer_px[i]) return false;
     }
     return true;
@@ -743,6 +748,7 @@ DiffuseRemovalReport RemoveDiffuse(const Model& model, const Setup& setup,
   std::vector<long> lit(h, 0), refused(h, 0), own(h, 0);
   ParallelFor(0, h, [&](long y0, long y1) {
     std::vector<float> g(m + 1);
+    std::vector<double> diffuse_contrast(groups.size());
     std::vector<Eigen::Vector3d> basis_at(m + 1);
     std::vector<float> basis_row(3 * (m + 1));
     std::vector<QuietPhasor> quiet_phasors;
@@ -769,7 +775,8 @@ DiffuseRemovalReport RemoveDiffuse(const Model& model, const Setup& setup,
         uint16_t* out = &written[static_cast<std::size_t>(x) * m];
         double level, diffuse, coarse_diffuse;
         if (!estimate(x, y, g.data(), v, &level, &diffuse, &coarse_diffuse,
-                      phase_fit ? &quiet_phasors : nullptr))
+                      phase_fit ? &quiet_phasors : nullptr,
+                      diffuse_contrast.data()))
           continue;
         ++lit[y];
         // The fit where the base plane's prediction does not explain the
@@ -804,7 +811,8 @@ DiffuseRemovalReport RemoveDiffuse(const Model& model, const Setup& setup,
                                         gv[1] * d_j[3 * m + 1] +
                                         gv[2] * d_j[3 * m + 2];
           if (!fitted || !(fitted_diffuse > 0 && fitted_diffuse < level) ||
-              !clears(g.data(), level, diffuse, fitted_diffuse)) {
+              !clears(diffuse_contrast.data(), g[m], level, diffuse,
+                      fitted_diffuse)) {
             ++refused[y];
             refuse(x, y, out);
             continue;
@@ -821,7 +829,8 @@ DiffuseRemovalReport RemoveDiffuse(const Model& model, const Setup& setup,
         // Refused unless both estimates leave a highlight above the diffuse
         // level's uncertainty (a matte pixel's quiet patterns can show
         // contrast where its normal is tilted off the base plane's).
-        if (!clears(g.data(), level, diffuse, coarse_diffuse)) {
+        if (!clears(diffuse_contrast.data(), g[m], level, diffuse,
+                    coarse_diffuse)) {
           ++refused[y];
           refuse(x, y, out);
           continue;

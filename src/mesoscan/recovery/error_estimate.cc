@@ -226,6 +226,13 @@ ErrorEstimate EstimateNormalErrors(const NormalMap& normals,
 
   ErrorEstimate out;
   out.pooled_sigma_deg = std::sqrt(pooled);
+  // No normal of the capture has neighbours to judge it by: none can be
+  // vouched for.
+  if (sample.empty()) {
+    out.rms_deg = Plane<float>(w, h, kNaN);
+    out.within = Plane<float>(w, h, 0.f);
+    return out;
+  }
   out.rms_deg = Plane<float>(w, h);
   out.within = Plane<float>(w, h);
   // The spread is known from a few draws only: the probability is averaged
@@ -304,9 +311,7 @@ ErrorEstimate EstimateNormalErrors(const NormalMap& normals,
         for (int x = 0; x < w; ++x) {
           out.rms_deg(x, y) = kNaN;
           out.within(x, y) = 0;
-          // No normal of the capture has neighbours to judge it by: none
-          // can be vouched for.
-          if (!HasNormal(normals(x, y)) || sample.empty()) continue;
+          if (!HasNormal(normals(x, y))) continue;
           // The window's other deviations.
           const std::size_t i = at(x, y);
           const bool own = std::isfinite(dev[i]);
