@@ -46,20 +46,11 @@ TEST(DiffuseRemovalTest, HandlesComplementCodesAndPhaseModelsOnly) {
   EXPECT_FALSE(RemovesDiffuse(CreateModel(ModelType::kSingle, 4, 4)));
 }
 
-// A plastic facet tilted 15 degrees off the base plane, in the desk-monitor
-// rig of the path-traced references (160 x 120), under the dielectric phase
-// model: each pixel's highlight (a quarter of its white level) lies where
-// the tilted normal's mirror ray meets the screen, and its diffuse light
-// (three quarters) is the tilted normal's, from a finer screen-cell grid
-// than the removal's (16 px cells, a node every 2 pixels). The base plane's
-// prediction leaves the coarse periods' diffuse light in the photos; the
-// per-pixel fit takes it out. Measured: with the fit every pixel's photos
-// are within 0.5 % of the highlight's level of the highlight alone, with
-// the base plane's prediction none are within 5 % (two thirds within 10 %).
 // A plastic facet tilted 15 degrees in the reference rig, under `model`:
 // each pixel's highlight (a `share` of its level) at the tilted normal's
 // mirror point, plus the tilted normal's diffuse light from a finer
-// screen-cell grid (16 px, a node every 2 px) than the removal's.
+// screen-cell grid (16 px, a node every `node_px`, 2 by default) than the
+// removal's (32 px, a node every 8).
 struct Facet {
   mesoscan::Setup setup;
   Model model;
@@ -82,7 +73,7 @@ struct Facet {
   }
 };
 
-Facet RenderFacet(const Model& model, double share) {
+Facet RenderFacet(const Model& model, double share, int node_px = 2) {
   Facet f;
   f.setup = ReadSetup(std::filesystem::path(MESOSCAN_TESTDATA) / "reference" /
                       "plastic_wall_dielectric_phase_160x120" / "setup.json");
@@ -96,7 +87,7 @@ Facet RenderFacet(const Model& model, double share) {
   const Emitters cells = ScreenCells(setup, 16, &extents);
   const DiffuseBasis basis(
       setup, cells, PatternCellEmission(model, setup, extents, f.emitted),
-      m + 1, 2, 0.0);
+      m + 1, node_px, 0.0);
   const Eigen::Vector3d tilted =
       Eigen::AngleAxisd(15 * M_PI / 180, Eigen::Vector3d::UnitX()) *
       setup.sample.normal;
@@ -138,8 +129,16 @@ Facet RenderFacet(const Model& model, double share) {
   return f;
 }
 
-// With the fit, the photos once removed are the highlight alone; with the
-// base plane's prediction they are not.
+// A plastic facet tilted 15 degrees off the base plane, in the desk-monitor
+// rig of the path-traced references (160 x 120), under the dielectric phase
+// model: each pixel's highlight (a quarter of its white level) lies where
+// the tilted normal's mirror ray meets the screen, and its diffuse light
+// (three quarters) is the tilted normal's, from a finer screen-cell grid
+// than the removal's (16 px cells, a node every 2 pixels). The base plane's
+// prediction leaves the coarse periods' diffuse light in the photos; the
+// per-pixel fit takes it out. Measured: with the fit every pixel's photos
+// are within 0.5 % of the highlight's level of the highlight alone, with
+// the base plane's prediction none are within 5 % (two thirds within 10 %).
 TEST(DiffuseRemovalTest, PhaseFitTakesOutATiltedFacetsDiffuseLight) {
   const Facet f =
       RenderFacet(CreatePhaseShiftModel({4096, 1024, 256, 64}, 4), 0.25);
@@ -181,7 +180,9 @@ TEST(DiffuseRemovalTest, PhaseFitTakesOutATiltedFacetsDiffuseLight) {
 // the 2 % the estimates agree to, under neither.
 TEST(DiffuseRemovalTest, AWeakHighlightIsRefusedWhereItCouldMisplaceAPeriod) {
   auto refused_share = [](const std::vector<double>& periods, double share) {
-    const Facet f = RenderFacet(CreatePhaseShiftModel(periods, 4), share);
+    // A node every 4 px: still finer than the removal's, at a quarter of
+    // the rendering (this test runs four).
+    const Facet f = RenderFacet(CreatePhaseShiftModel(periods, 4), share, 4);
     std::vector<Plane<uint16_t>> p;
     const DiffuseRemovalReport r = f.Remove(DiffuseRemovalOptions(), &p);
     EXPECT_TRUE(r.applied);
