@@ -50,7 +50,8 @@ TEST(DiffuseRemovalTest, HandlesComplementCodesAndPhaseModelsOnly) {
 // each pixel's highlight (a `share` of its level) at the tilted normal's
 // mirror point, plus the tilted normal's diffuse light from a finer
 // screen-cell grid (16 px, a node every `node_px`, 2 by default) than the
-// removal's (32 px, a node every 8).
+// removal's (32 px, a node every 8); lit (in the mask) every `stride`-th
+// pixel of every `stride`-th row.
 struct Facet {
   mesoscan::Setup setup;
   Model model;
@@ -73,7 +74,8 @@ struct Facet {
   }
 };
 
-Facet RenderFacet(const Model& model, double share, int node_px = 2) {
+Facet RenderFacet(const Model& model, double share, int node_px = 2,
+                  int stride = 1) {
   Facet f;
   f.setup = ReadSetup(std::filesystem::path(MESOSCAN_TESTDATA) / "reference" /
                       "plastic_wall_dielectric_phase_160x120" / "setup.json");
@@ -108,7 +110,7 @@ Facet RenderFacet(const Model& model, double share, int node_px = 2) {
       const std::optional<ScreenHit> hit =
           setup.TraceToScreens(*t * ray, mirrored);
       f.black(x, y) = static_cast<uint16_t>(Facet::kBlack);
-      if (!hit) continue;
+      if (!hit || x % stride || y % stride) continue;
       f.mask(x, y) = 255;
       const double u[2] = {setup.DesktopOffset(hit->screen) + hit->sx, hit->sy};
       const double diffuse_white = tilted.dot(basis.At(x, y, m).cast<double>());
@@ -180,9 +182,9 @@ TEST(DiffuseRemovalTest, PhaseFitTakesOutATiltedFacetsDiffuseLight) {
 // the 2 % the estimates agree to, under neither.
 TEST(DiffuseRemovalTest, AWeakHighlightIsRefusedWhereItCouldMisplaceAPeriod) {
   auto refused_share = [](const std::vector<double>& periods, double share) {
-    // A node every 4 px: still finer than the removal's, at a quarter of
-    // the rendering (this test runs four).
-    const Facet f = RenderFacet(CreatePhaseShiftModel(periods, 4), share, 4);
+    // A node every 4 px (still finer than the removal's) and a quarter of
+    // the pixels: this test runs four.
+    const Facet f = RenderFacet(CreatePhaseShiftModel(periods, 4), share, 4, 2);
     std::vector<Plane<uint16_t>> p;
     const DiffuseRemovalReport r = f.Remove(DiffuseRemovalOptions(), &p);
     EXPECT_TRUE(r.applied);
