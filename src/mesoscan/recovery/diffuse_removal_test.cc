@@ -59,10 +59,26 @@ struct Facet {
   std::vector<Plane<uint16_t>> photos;
   Plane<uint16_t> black, white;
   Plane<uint8_t> mask;
-  // Each pixel's highlight alone, as a share of its level, by photo.
-  std::vector<std::vector<double>> highlight;
+  // Each pixel's highlight alone and diffuse light alone, as shares of its
+  // level, by photo.
+  std::vector<std::vector<double>> highlight, diffuse;
   static constexpr double kBlack = 1000, kGain = 40000;
   double share = 0;
+
+  // Sets the photos to a `share` of the highlight plus the rest diffuse.
+  void Compose(double new_share) {
+    share = new_share;
+    const int w = setup.camera.width;
+    for (std::size_t j = 0; j < photos.size(); ++j)
+      for (int y = 0; y < photos[j].height(); ++y)
+        for (int x = 0; x < w; ++x) {
+          if (!mask(x, y)) continue;
+          const std::size_t i = static_cast<std::size_t>(y) * w + x;
+          photos[j](x, y) = static_cast<uint16_t>(std::lround(
+              kBlack + kGain * (share * highlight[i][j] +
+                                (1 - share) * diffuse[i][j])));
+        }
+  }
 
   // Removes the diffuse light from copies of the photos.
   DiffuseRemovalReport Remove(const DiffuseRemovalOptions& options,
@@ -101,6 +117,7 @@ Facet RenderFacet(const Model& model, double share, int node_px = 2,
   f.mask = Plane<uint8_t>(w, h, uint8_t{0});
   f.highlight.assign(static_cast<std::size_t>(w) * h,
                      std::vector<double>(m, 0));
+  f.diffuse = f.highlight;
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
       const Eigen::Vector3d ray = setup.camera.PixelRay(x, y);
@@ -119,15 +136,14 @@ Facet RenderFacet(const Model& model, double share, int node_px = 2,
         const int a = PhasePatternOf(model, j).axis;
         const double spec =
             model.phase.Light(PhaseWeight(axes[a], model, j, u[a]));
-        const double diffuse = std::max(
+        const std::size_t i = static_cast<std::size_t>(y) * w + x;
+        f.highlight[i][j] = spec;
+        f.diffuse[i][j] = std::max(
             0.0, tilted.dot(basis.At(x, y, j).cast<double>()) / diffuse_white);
-        f.highlight[static_cast<std::size_t>(y) * w + x][j] = spec;
-        f.photos[j](x, y) = static_cast<uint16_t>(
-            std::lround(Facet::kBlack +
-                        Facet::kGain * (share * spec + (1 - share) * diffuse)));
       }
       f.white(x, y) = static_cast<uint16_t>(Facet::kBlack + Facet::kGain);
     }
+  f.Compose(share);
   return f;
 }
 
@@ -181,19 +197,23 @@ TEST(DiffuseRemovalTest, PhaseFitTakesOutATiltedFacetsDiffuseLight) {
 // the 1024-px one) but not 16 apart (a quarter of 256 px); a 1 % one, below
 // the 2 % the estimates agree to, under neither.
 TEST(DiffuseRemovalTest, AWeakHighlightIsRefusedWhereItCouldMisplaceAPeriod) {
-  auto refused_share = [](const std::vector<double>& periods, double share) {
-    // A node every 4 px (still finer than the removal's) and a quarter of
-    // the pixels: this test runs four.
-    const Facet f = RenderFacet(CreatePhaseShiftModel(periods, 4), share, 4, 2);
+  // A node every 4 px (still finer than the removal's) and a quarter of the
+  // pixels, each model rendered once: this test removes four times.
+  auto refused_share = [](Facet* f, double share) {
+    f->Compose(share);
     std::vector<Plane<uint16_t>> p;
-    const DiffuseRemovalReport r = f.Remove(DiffuseRemovalOptions(), &p);
+    const DiffuseRemovalReport r = f->Remove(DiffuseRemovalOptions(), &p);
     EXPECT_TRUE(r.applied);
     return double(r.refused) / std::max(1L, r.lit);
   };
-  EXPECT_LE(refused_share({4096, 1024, 256, 64}, 0.08), 0.01);
-  EXPECT_GE(refused_share({4096, 256, 32}, 0.08), 0.9);
-  EXPECT_GE(refused_share({4096, 1024, 256, 64}, 0.01), 0.99);
-  EXPECT_GE(refused_share({4096, 256, 32}, 0.01), 0.99);
+  Facet apart4 =
+      RenderFacet(CreatePhaseShiftModel({4096, 1024, 256, 64}, 4), 0.08, 4, 2);
+  Facet apart16 =
+      RenderFacet(CreatePhaseShiftModel({4096, 256, 32}, 4), 0.08, 4, 2);
+  EXPECT_LE(refused_share(&apart4, 0.08), 0.01);
+  EXPECT_GE(refused_share(&apart16, 0.08), 0.9);
+  EXPECT_GE(refused_share(&apart4, 0.01), 0.99);
+  EXPECT_GE(refused_share(&apart16, 0.01), 0.99);
 }
 
 }  // namespace
