@@ -134,6 +134,7 @@ class PhaseDecodeOptions:
     edge_white_ratio: float  # default 0.97
     edge_window: int  # default 4
     linearise: bool  # default False
+    lobe_mixtures: bool  # default False
     lobe_tolerance: float  # default 0.35
     max_disagreement: float  # default 0.15
     min_coarse_contrast: float  # default 0.85

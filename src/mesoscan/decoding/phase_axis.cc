@@ -159,16 +159,21 @@ AxisResult DecodeAxis(const AxisPlan& plan, const double* w, const double* r,
   // One lobe must explain every level's contrast (a Gaussian fades as r =
   // r_c exp(-sigma^2 fade)); a footprint that straddles two distant screen
   // positions (a crease, an edge) gives contrasts none does, and the
-  // midpoint it decodes to is no normal.
+  // midpoint it decodes to is no normal. A mixture of lobes (lobe_mixtures)
+  // may fade faster, down to the next finer period's contrast, where two or
+  // more middle periods show it (with one, periods 16 apart, it admitted
+  // more wrong normals on the path-traced plastic wall: 13 -> 24).
   const double* fade = &plan.fade[static_cast<std::size_t>(coarse) * nf];
   if (num >= 2) {
     const int finest = order[num - 1];
     const double sigma2 =
         std::log(std::max(1.0, r[coarse] / r[finest])) / fade[finest];
+    const bool mixtures = options.lobe_mixtures && candidates == 1 && num >= 4;
     for (int u = 1; u + 1 < num; ++u) {
       const int f = order[u];
-      if (std::abs(r[f] - r[coarse] * std::exp(-sigma2 * fade[f])) >
-          options.lobe_tolerance * best_r)
+      const double lobe = r[coarse] * std::exp(-sigma2 * fade[f]);
+      const double below = mixtures ? r[order[u + 1]] - r[f] : lobe - r[f];
+      if (std::max(r[f] - lobe, below) > options.lobe_tolerance * best_r)
         return AxisResult{};
     }
   }
@@ -183,6 +188,7 @@ struct RowPlan {
   float period[8], inv_period[8], fade[8];  // fade against the coarsest
   float extent, min_modulation, min_coarse_contrast, max_disagreement,
       lobe_tolerance;
+  bool lobe_mixtures;
 };
 
 // DecodeAxis's single-candidate path for N periods with every branch a
@@ -235,12 +241,16 @@ template <int N>
     good &= (est >= 0) & (est < q.extent);
     float sigma;
     if constexpr (N >= 2) {
-      // One Gaussian lobe explains every level's contrast.
+      // One Gaussian lobe (or a mixture: DecodeAxis) explains every level's
+      // contrast.
       const float ratio = std::min(1e30f, std::max(1.f, r[0] / r[N - 1]));
       const float sigma2 = FastLog(ratio) / q.fade[N - 1];
-      for (int i = 1; i + 1 < N; ++i)
-        good &= std::abs(r[i] - r[0] * FastExp(-sigma2 * q.fade[i])) <=
-                q.lobe_tolerance * best;
+      for (int i = 1; i + 1 < N; ++i) {
+        const float lobe = r[0] * FastExp(-sigma2 * q.fade[i]);
+        const float below =
+            q.lobe_mixtures && N >= 4 ? r[i + 1] - r[i] : lobe - r[i];
+        good &= std::max(r[i] - lobe, below) <= q.lobe_tolerance * best;
+      }
       sigma = std::sqrt(sigma2);
     } else {
       sigma = q.period[0] * static_cast<float>(1 / (std::sqrt(2.0) * M_PI)) *
@@ -298,6 +308,7 @@ void DecodeAxisRow(const AxisPlan& plan, const float* const* wrapped,
   q.min_coarse_contrast = static_cast<float>(options.min_coarse_contrast);
   q.max_disagreement = static_cast<float>(options.max_disagreement);
   q.lobe_tolerance = static_cast<float>(options.lobe_tolerance);
+  q.lobe_mixtures = options.lobe_mixtures;
   switch (nf) {
 #define MESOSCAN_ROW_CASE(N)                                              \
   case N:                                                                 \

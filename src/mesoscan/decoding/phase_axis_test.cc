@@ -9,9 +9,10 @@ namespace mesoscan {
 namespace {
 
 // A row of pixels for one axis: most see one place through a Gaussian lobe
-// (contrast c exp(-2 pi^2 sigma^2 / P^2), phase noise), some see two places
-// (wrapped positions of one, contrasts of another), some are faint or
-// random. Amplitudes are given in units where to_relative = 2 / level.
+// (contrast c exp(-2 pi^2 sigma^2 / P^2), phase noise), some through a
+// mixture of a narrow and a wide lobe, some see two places (wrapped
+// positions of one, contrasts of another), some are faint or random.
+// Amplitudes are given in units where to_relative = 2 / level.
 struct Row {
   std::vector<std::vector<float>> wrapped, amplitude;
   std::vector<float> to_relative;
@@ -39,6 +40,9 @@ Row MakeRow(const AxisPlan& plan, int n, uint64_t seed) {
       const double p = plan.periods[f];
       double r =
           contrast * std::exp(-2 * M_PI * M_PI * sigma * sigma / (p * p));
+      if (kind >= 0.03 && kind < 0.13)  // a quarter narrow, the rest wide
+        r = contrast *
+            (0.25 + 0.75 * std::exp(-2 * M_PI * M_PI * 70 * 70 / (p * p)));
       double at = u + 0.002 * p * noise(rng);
       if (kind > 0.9) at = other;      // a second place
       if (kind > 0.95) r = unit(rng);  // random contrasts
@@ -55,7 +59,8 @@ Row MakeRow(const AxisPlan& plan, int n, uint64_t seed) {
 // The row kernel agrees with the scalar decoder wherever it settles a
 // pixel (position to float precision over a 2560-pixel desktop), settles
 // almost every pixel with one clean lobe, and leaves the rest to it.
-void ExpectRowMatchesScalar(const std::vector<double>& periods, uint64_t seed) {
+void ExpectRowMatchesScalar(const std::vector<double>& periods, uint64_t seed,
+                            bool lobe_mixtures = false) {
   PhaseAxisOnDesktop axis;
   axis.periods = periods;
   axis.extent = 2560;
@@ -63,6 +68,7 @@ void ExpectRowMatchesScalar(const std::vector<double>& periods, uint64_t seed) {
   ASSERT_TRUE(plan.RowDecodable());
   PhaseDecodeOptions options;
   options.min_coarse_contrast = 0.8;  // what a capture's reference makes it
+  options.lobe_mixtures = lobe_mixtures;
   const int n = 20000;
   const Row row = MakeRow(plan, n, seed);
   const int nf = static_cast<int>(periods.size());
@@ -124,6 +130,54 @@ TEST(PhaseAxisTest, RowKernelAgreesWithTheScalarDecoder) {
   ExpectRowMatchesScalar({2560 / 0.9, 2560 / 3.9, 2560 / 15.9, 2560 / 63.9}, 1);
   ExpectRowMatchesScalar({256, 4096, 32}, 2);  // not in order
   ExpectRowMatchesScalar({3000, 1000}, 3);
+  ExpectRowMatchesScalar({4096, 1024, 256, 64}, 5, true);
+  ExpectRowMatchesScalar({4096, 256, 32}, 6, true);
+}
+
+// One pixel of a 2560-px axis at `u`, every period's wrapped position exact,
+// with contrasts `r` (model order): its decoded position, NaN if rejected.
+double DecodeOne(const std::vector<double>& periods,
+                 const std::vector<double>& r, bool lobe_mixtures) {
+  PhaseAxisOnDesktop axis;
+  axis.periods = periods;
+  axis.extent = 2560;
+  const AxisPlan plan(axis);
+  const double u = 1234.5;
+  std::vector<double> w;
+  for (double p : periods) w.push_back(std::fmod(u, p));
+  PhaseDecodeOptions options;
+  options.lobe_mixtures = lobe_mixtures;
+  PixelLevels levels;
+  levels.level = 0.5;
+  std::vector<std::pair<double, double>> scratch;
+  return DecodeAxis(plan, w.data(), r.data(), levels, options, &scratch)
+      .position;
+}
+
+// A footprint whose highlight is a quarter narrow lobe and three quarters a
+// wide one (sigma 70 px: a curved facet) fades faster under the middle
+// periods than one Gaussian through the coarsest and finest: rejected as
+// one lobe, decoded where mixtures are allowed. A finer period more
+// contrasty than a coarser one (two places) is rejected either way, and so
+// is the mixture under periods 16 apart (one middle period).
+TEST(PhaseAxisTest, AMixtureOfLobesDecodesWhereAllowed) {
+  const std::vector<double> apart4 = {4096, 1024, 256, 64};
+  std::vector<double> mixture;
+  for (double p : apart4)
+    mixture.push_back(0.25 +
+                      0.75 * std::exp(-2 * M_PI * M_PI * 70 * 70 / (p * p)));
+  EXPECT_TRUE(std::isnan(DecodeOne(apart4, mixture, false)));
+  EXPECT_NEAR(DecodeOne(apart4, mixture, true), 1234.5, 1e-6);
+  const std::vector<double> two_places = {1, 0.5, 0.95, 0.9};
+  EXPECT_TRUE(std::isnan(DecodeOne(apart4, two_places, false)));
+  EXPECT_TRUE(std::isnan(DecodeOne(apart4, two_places, true)));
+  EXPECT_TRUE(std::isnan(DecodeOne({4096, 256, 32}, {1, 0.3, 0.25}, true)));
+  // A clean Gaussian lobe either way.
+  std::vector<double> lobe;
+  for (double p : apart4)
+    lobe.push_back(std::exp(-2 * M_PI * M_PI * 10 * 10 / (p * p)));
+  EXPECT_NEAR(DecodeOne(apart4, lobe, false), 1234.5, 1e-6);
+  EXPECT_NEAR(DecodeOne(apart4, lobe, true), 1234.5, 1e-6);
 }
 
 TEST(PhaseAxisTest, OneScreenWidePeriodAloneIsRowDecoded) {

@@ -52,9 +52,17 @@ struct PhaseDecodeOptions {
   // Gaussian lobe (fitted to the coarsest and finest) predicts; else the
   // footprint saw two places (a crease, an edge): rejected.
   double lobe_tolerance = 0.35;  // share of the best contrast; 1: off
-  double edge_margin = 1.0;      // positions closer to a screen edge than
-                                 // 1/2 pixel + this many lobe sigmas may have a
-                                 // lobe cut by the edge (a biased centroid) ...
+  // ... except that, with a screen-wide period and four or more used
+  // periods, a middle period may fade more than that lobe, down to the next
+  // finer period's contrast: the highlight of a footprint whose normals vary
+  // (a curved facet at a coarse pixel density) is a mixture of lobes, whose
+  // contrast falls fastest under the coarser periods. Diffuse light left in
+  // the photos fades them the same way, so this is for photos with it
+  // removed: `recover` sets it exactly where the diffuse removal ran.
+  bool lobe_mixtures = false;
+  double edge_margin = 1.0;  // positions closer to a screen edge than
+                             // 1/2 pixel + this many lobe sigmas may have a
+                             // lobe cut by the edge (a biased centroid) ...
   double edge_white_ratio = 0.97;  // ... and are kept only when their white
                                    // level is at least this share of the
                                    // brightest interior neighbour's (an uncut

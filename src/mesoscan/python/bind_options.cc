@@ -89,6 +89,7 @@ void BindOptions(py::module_& m) {
   FIELD(phase, PhaseDecodeOptions, max_disagreement);
   FIELD(phase, PhaseDecodeOptions, search_disagreement);
   FIELD(phase, PhaseDecodeOptions, lobe_tolerance);
+  FIELD(phase, PhaseDecodeOptions, lobe_mixtures);
   FIELD(phase, PhaseDecodeOptions, edge_margin);
   FIELD(phase, PhaseDecodeOptions, edge_white_ratio);
   FIELD(phase, PhaseDecodeOptions, edge_window);

@@ -352,6 +352,8 @@ void RecoverPatterns(std::vector<Plane<uint16_t>>* images,
     r->diffuse_removal =
         RemoveDiffuse(r->model, r->setup, emitted, options.diffuse_removal,
                       images, black->View(), white, r->mask.View());
+    // What the removal leaves of a dielectric's pixel is its highlight.
+    effective.phase.lobe_mixtures = r->diffuse_removal.applied;
   }
   if (LinearisesByResponse(r->model, r->setup)) {
     r->linearised = true;

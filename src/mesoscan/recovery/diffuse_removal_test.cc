@@ -74,9 +74,9 @@ struct Facet {
         for (int x = 0; x < w; ++x) {
           if (!mask(x, y)) continue;
           const std::size_t i = static_cast<std::size_t>(y) * w + x;
-          photos[j](x, y) = static_cast<uint16_t>(std::lround(
-              kBlack + kGain * (share * highlight[i][j] +
-                                (1 - share) * diffuse[i][j])));
+          photos[j](x, y) = static_cast<uint16_t>(
+              std::lround(kBlack + kGain * (share * highlight[i][j] +
+                                            (1 - share) * diffuse[i][j])));
         }
   }
 

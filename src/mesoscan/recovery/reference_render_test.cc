@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -340,17 +341,19 @@ TEST(ReferenceRenderTest, TheRenderersGgxLobeMatchesCyclesOnMetal) {
 // per pixel): the bevels tilt up to 40 degrees off the base plane, whose
 // diffuse prediction shifts their coarse periods' phases. Each pixel's
 // albedo x normal is fitted to its periods' phasors (and its position
-// searched where the base plane's prediction unwraps to none). Measured:
-// 9233 normals (13124 pixels fitted), none > 5 deg off, mean 0.34 deg; with
-// the base plane's prediction 3089 and 0.03 %; without the removal 3569 and
-// 61 %.
+// searched where the base plane's prediction unwraps to none), and the
+// footprints that span a curved facet decode as mixtures of lobes. Measured:
+// 11278 normals (13124 pixels fitted), one > 5 deg off (5.3 deg, at a
+// bevel's foot), mean 0.38 deg; with the base plane's prediction 3499 and
+// 0.11 %; without the removal 3569 and 61 %. As one Gaussian lobe only
+// (PhaseDecodeOptions::lobe_mixtures off): 9233 normals.
 TEST(ReferenceRenderTest, PlasticWallUnderTheDielectricPhaseModel) {
   const fs::path capture = kReference / "plastic_wall_dielectric_phase_160x120";
   const NormalMap truth = ReadNormalsNpy(capture / "truth" / "normals.npy");
   long with = 0, unfitted = 0, without = 0;
   const Recovery fitted = RecoverCapture(capture, RecoverOptions());
   EXPECT_LE(Over5Share(fitted, truth, &with), 0.005);
-  EXPECT_GT(with, 8500);
+  EXPECT_GT(with, 10500);
   EXPECT_GT(fitted.diffuse_removal.fitted, 10000);
   RecoverOptions no_fit;
   no_fit.diffuse_removal.fit_normal = false;
@@ -365,16 +368,17 @@ TEST(ReferenceRenderTest, PlasticWallUnderTheDielectricPhaseModel) {
 
 // The bumps in plastic under the dielectric phase model (512 samples per
 // pixel, the desk-monitor rig; tilts up to 20 degrees): a render the
-// defaults were not tuned on. Measured: 16540 normals (88.1 % of the 18780
+// defaults were not tuned on. Measured: 17244 normals (91.8 % of the 18780
 // pixels whose mirror ray meets the screen, tools/blender_reference/
-// score_by_tilt.py), mean 0.182 deg, none > 5 deg off, 16350 pixels
-// fitted; with the base plane's prediction 8232 normals; without the
-// removal 2881, 64 % > 5 deg. Asserted: 80 % of those pixels.
+// score_by_tilt.py), mean 0.185 deg, none > 5 deg off, 16350 pixels
+// fitted; with the base plane's prediction 8363 normals; without the
+// removal 2881, 64 % > 5 deg; as one Gaussian lobe only 16540. Asserted:
+// 90 % of those pixels.
 TEST(ReferenceRenderTest, PlasticBumpsUnderTheDielectricPhaseModel) {
   const ThreeWays r =
       RecoverThreeWays("plastic_bumps_dielectric_phase_160x120");
   EXPECT_LE(r.over5, 0.005);
-  EXPECT_GT(r.with, 0.8 * 18780);
+  EXPECT_GT(r.with, 0.9 * 18780);
   EXPECT_LT(r.mean_deg, 0.25);
   EXPECT_LE(r.over5_unfitted, 0.005);
   EXPECT_GT(r.with, 1.8 * r.unfitted);
@@ -385,16 +389,17 @@ TEST(ReferenceRenderTest, PlasticBumpsUnderTheDielectricPhaseModel) {
 // samples: a laptop's (`mesoscan setup camera-above-screen --camera-px
 // 160x120`: a 1920 x 1080 screen leaning back 14.3 degrees over the sample,
 // 250 mm away) and the two-screen rig (`mesoscan setup two-screen
-// --camera-px 160x120`, the sample tilted 25.3 degrees). Measured: 6129 and
-// 5238 normals (65.1 % and 59.2 % of the pixels whose mirror ray meets a
-// screen), mean 0.277 and 0.220 deg, none > 5 deg off; with the base
-// plane's prediction 5546 and 4125 normals; without the removal 239 and 0.
+// --camera-px 160x120`, the sample tilted 25.3 degrees). Measured: 6769 and
+// 5936 normals (71.9 % and 67.1 % of the pixels whose mirror ray meets a
+// screen), mean 0.292 and 0.235 deg, none > 5 deg off; with the base
+// plane's prediction 6104 and 4679 normals; without the removal 239 and 0;
+// as one Gaussian lobe only 6129 and 5238.
 TEST(ReferenceRenderTest, PlasticWallInTheLaptopAndTwoScreenRigs) {
   const struct {
     const char* capture;
     long normals, gain;  // at least; over the base plane's prediction
-  } rigs[] = {{"laptop_plastic_wall_dielectric_phase_160x120", 6000, 300},
-              {"two_screen_plastic_wall_dielectric_phase_160x120", 5000, 800}};
+  } rigs[] = {{"laptop_plastic_wall_dielectric_phase_160x120", 6500, 300},
+              {"two_screen_plastic_wall_dielectric_phase_160x120", 5600, 800}};
   for (const auto& rig : rigs) {
     const ThreeWays r = RecoverThreeWays(rig.capture);
     EXPECT_LE(r.over5, 0.005) << rig.capture;
@@ -402,6 +407,103 @@ TEST(ReferenceRenderTest, PlasticWallInTheLaptopAndTwoScreenRigs) {
     EXPECT_LT(r.mean_deg, 0.35) << rig.capture;
     EXPECT_GT(r.with, r.unfitted + rig.gain) << rig.capture;
     EXPECT_LT(r.without, r.with / 10) << rig.capture;
+  }
+}
+
+// Which pixels' mirror rays meet a screen: each pixel's view ray reflected
+// at its true normal, from the ray's point on the base plane (the relief's
+// height is left out: well under a screen pixel at these distances), as
+// tools/blender_reference/score_by_tilt.py counts them.
+std::vector<bool> MirrorRayMeetsAScreen(const mesoscan::Setup& setup,
+                                        const NormalMap& truth) {
+  const int w = setup.camera.width, h = setup.camera.height;
+  std::vector<bool> meets(static_cast<std::size_t>(w) * h, false);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const Eigen::Vector3f& t = truth(x, y);
+      if (!HasNormal(t)) continue;
+      const Eigen::Vector3d ray = setup.camera.PixelRay(x, y);
+      const std::optional<double> along = setup.RayToSample(ray);
+      if (!along) continue;
+      const Eigen::Vector3d n = t.cast<double>();
+      meets[static_cast<std::size_t>(y) * w + x] =
+          setup.TraceToScreens(*along * ray, ray - 2 * ray.dot(n) * n)
+              .has_value();
+    }
+  return meets;
+}
+
+// A recovery against a relief's truth, over the pixels whose mirror ray
+// meets a screen: the share with a normal, and the share of those normals
+// more than 5 degrees off and their mean angle (degrees).
+struct SeenScore {
+  long seen = 0, normals = 0;
+  double coverage = 0, over5 = 1, mean_deg = 0;
+};
+SeenScore ScoreSeen(const Recovery& r, const NormalMap& truth,
+                    const std::vector<bool>& meets) {
+  SeenScore s;
+  long over5 = 0;
+  double sum = 0;
+  for (std::size_t i = 0; i < meets.size(); ++i) {
+    if (!meets[i]) continue;
+    ++s.seen;
+    const Eigen::Vector3f& m = r.normals.data()[i];
+    if (!HasNormal(m)) continue;
+    const Eigen::Vector3f& t = truth.data()[i];
+    const double deg = std::atan2(m.cross(t).norm(), m.dot(t)) * 180 / M_PI;
+    ++s.normals;
+    sum += deg;
+    over5 += deg > 5;
+  }
+  s.coverage = s.seen ? double(s.normals) / s.seen : 0;
+  if (s.normals)
+    s.over5 = double(over5) / s.normals, s.mean_deg = sum / s.normals;
+  return s;
+}
+
+// The plastic wall and bumps at the pixel density of an 800 x 600 camera in
+// the laptop and two-screen rigs (the central 200 x 150 of that camera:
+// tools/blender_reference/crop_setup.py; GGX roughness 0.05, albedo 0.25,
+// 512 samples), under the dielectric phase model with the defaults: at most
+// 0.5 % of the normals more than 5 degrees off, a mean of at most 0.5
+// degree, at least 80 % of the pixels whose mirror ray meets a screen with
+// a normal. Without the diffuse removal, or with the base plane's diffuse
+// prediction only, far fewer. Measured (coverage, mean, share > 5 deg;
+// without the fit; without the removal): in the comments below.
+TEST(ReferenceRenderTest, PlasticAt800x600PixelDensityMeetsTheBars) {
+  const struct {
+    const char* capture;
+    double fit_gain;  // coverage gained over the base plane's prediction
+  } captures[] = {
+      // Measured: 95.7 %, 0.081 deg, none > 5; the same 95.7 % without the
+      // fit (the laptop's screen leans over the sample: the base plane's
+      // diffuse light is near the tilted facets'); without the removal none.
+      {"laptop_plastic_wall_dielectric_phase_800x600_centre", 0},
+      // Measured: 82.7 %, 0.070 deg, none > 5; 67.3 % without the fit;
+      // without the removal none.
+      {"two_screen_plastic_wall_dielectric_phase_800x600_centre", 0.1},
+  };
+  for (const auto& c : captures) {
+    const fs::path capture = kReference / c.capture;
+    const NormalMap truth = ReadNormalsNpy(capture / "truth" / "normals.npy");
+    const Recovery r = RecoverCapture(capture, RecoverOptions());
+    const std::vector<bool> meets = MirrorRayMeetsAScreen(r.setup, truth);
+    const SeenScore with = ScoreSeen(r, truth, meets);
+    EXPECT_GT(with.seen, 0.3 * meets.size()) << c.capture;
+    EXPECT_GE(with.coverage, 0.8) << c.capture;
+    EXPECT_LE(with.over5, 0.005) << c.capture;
+    EXPECT_LE(with.mean_deg, 0.5) << c.capture;
+    RecoverOptions no_fit;
+    no_fit.diffuse_removal.fit_normal = false;
+    const SeenScore unfitted =
+        ScoreSeen(RecoverCapture(capture, no_fit), truth, meets);
+    EXPECT_GE(with.coverage, unfitted.coverage + c.fit_gain) << c.capture;
+    RecoverOptions off;
+    off.diffuse_removal.enabled = false;
+    const SeenScore without =
+        ScoreSeen(RecoverCapture(capture, off), truth, meets);
+    EXPECT_LT(without.coverage * (1 - without.over5), 0.1) << c.capture;
   }
 }
 
