@@ -58,6 +58,9 @@ def parse_args():
     p.add_argument("--mm-per-pixel", type=float, default=0.05)
     p.add_argument("--samples", type=int, default=64,
                    help="Cycles samples per pixel")
+    p.add_argument("--max-bounces", type=int, default=4,
+                   help="Cycles bounces; 1 leaves out interreflection "
+                        "(light reaching the camera off the sample twice)")
     p.add_argument("--gamma", type=float, default=2.2,
                    help="display gamma: emitted = (value / 255) ^ gamma")
     p.add_argument("--exposure", type=float, default=-0.5,
@@ -91,9 +94,9 @@ def new_scene(args, setup):
     scene.cycles.seed = 0
     scene.cycles.pixel_filter_type = "BOX"
     scene.cycles.filter_width = 1.0
-    scene.cycles.max_bounces = 4
-    scene.cycles.diffuse_bounces = 1
-    scene.cycles.glossy_bounces = 3
+    scene.cycles.max_bounces = args.max_bounces
+    scene.cycles.diffuse_bounces = min(1, args.max_bounces)
+    scene.cycles.glossy_bounces = min(3, args.max_bounces)
     scene.cycles.transmission_bounces = 0
     scene.cycles.transparent_max_bounces = 0
     scene.cycles.blur_glossy = 0.0

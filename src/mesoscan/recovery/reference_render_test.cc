@@ -483,6 +483,9 @@ TEST(ReferenceRenderTest, PlasticAt800x600PixelDensityMeetsTheBars) {
       // Measured: 82.7 %, 0.070 deg, none > 5; 67.3 % without the fit;
       // without the removal none.
       {"two_screen_plastic_wall_dielectric_phase_800x600_centre", 0.1},
+      // Measured: 91.7 %, 0.033 deg, none > 5; 85.3 % without the fit;
+      // without the removal none.
+      {"two_screen_plastic_bumps_dielectric_phase_800x600_centre", 0.03},
   };
   for (const auto& c : captures) {
     const fs::path capture = kReference / c.capture;
