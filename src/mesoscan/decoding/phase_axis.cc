@@ -161,8 +161,8 @@ AxisResult DecodeAxis(const AxisPlan& plan, const double* w, const double* r,
   // positions (a crease, an edge) gives contrasts none does, and the
   // midpoint it decodes to is no normal. A mixture of lobes (lobe_mixtures)
   // may fade faster, down to the next finer period's contrast, where two or
-  // more middle periods show it (with one, periods 16 apart, it admitted
-  // more wrong normals on the path-traced plastic wall: 13 -> 24).
+  // more middle periods show it (with one, as under periods 16 apart, it
+  // admits more wrong normals on path-traced plastic: docs/beyond.md).
   const double* fade = &plan.fade[static_cast<std::size_t>(coarse) * nf];
   if (num >= 2) {
     const int finest = order[num - 1];

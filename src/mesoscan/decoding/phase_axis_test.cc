@@ -134,7 +134,7 @@ TEST(PhaseAxisTest, RowKernelAgreesWithTheScalarDecoder) {
   ExpectRowMatchesScalar({4096, 256, 32}, 6, true);
 }
 
-// One pixel of a 2560-px axis at `u`, every period's wrapped position exact,
+// One pixel of a 2560-px axis at 1234.5, every period's wrapped position exact,
 // with contrasts `r` (model order): its decoded position, NaN if rejected.
 double DecodeOne(const std::vector<double>& periods,
                  const std::vector<double>& r, bool lobe_mixtures) {
