@@ -468,24 +468,28 @@ SeenScore ScoreSeen(const Recovery& r, const NormalMap& truth,
 // 512 samples), under the dielectric phase model with the defaults: at most
 // 0.5 % of the normals more than 5 degrees off, a mean of at most 0.5
 // degree, at least 80 % of the pixels whose mirror ray meets a screen with
-// a normal. Without the diffuse removal, or with the base plane's diffuse
-// prediction only, far fewer. Measured (coverage, mean, share > 5 deg;
-// without the fit; without the removal): in the comments below.
+// a normal. Without the diffuse removal none; with the base plane's
+// diffuse prediction only, fewer in the two-screen rig (in the laptop's
+// the fit changes little). Measured (coverage, mean, share > 5 deg; without
+// the fit; without the removal): in the comments below.
 TEST(ReferenceRenderTest, PlasticAt800x600PixelDensityMeetsTheBars) {
   const struct {
     const char* capture;
     double fit_gain;  // coverage gained over the base plane's prediction
+                      // (negative: at most this much lost)
   } captures[] = {
       // Measured: 95.7 %, 0.081 deg, none > 5; the same 95.7 % without the
-      // fit (the laptop's screen leans over the sample: the base plane's
-      // diffuse light is near the tilted facets'); without the removal none.
-      {"laptop_plastic_wall_dielectric_phase_800x600_centre", 0},
+      // fit; without the removal none.
+      {"laptop_plastic_wall_dielectric_phase_800x600_centre", -0.005},
       // Measured: 82.7 %, 0.070 deg, none > 5; 67.3 % without the fit;
       // without the removal none.
       {"two_screen_plastic_wall_dielectric_phase_800x600_centre", 0.1},
       // Measured: 91.7 %, 0.033 deg, none > 5; 85.3 % without the fit;
       // without the removal none.
       {"two_screen_plastic_bumps_dielectric_phase_800x600_centre", 0.03},
+      // Measured: 99.2 %, 0.031 deg, none > 5; without the fit 3 pixels
+      // more; without the removal none.
+      {"laptop_plastic_bumps_dielectric_phase_800x600_centre", -0.005},
   };
   for (const auto& c : captures) {
     const fs::path capture = kReference / c.capture;
