@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "mesoscan/geometry/tilt_range.h"
 #include "mesoscan/illumination/model_io.h"
 #include "mesoscan/io/capture_manifest.h"
 #include "mesoscan/io/image_io.h"
@@ -112,6 +113,11 @@ double Over5Share(const Recovery& r, const NormalMap& truth, long* count) {
   return *count ? double(wrong) / *count : 1.0;
 }
 
+// The angle (degrees) between two unit normals.
+double DegreesBetween(const Eigen::Vector3f& m, const Eigen::Vector3f& t) {
+  return std::atan2(m.cross(t).norm(), m.dot(t)) * 180 / M_PI;
+}
+
 // The mean angle (degrees) of a recovery's normals to `truth`, where both
 // have one.
 double MeanDegrees(const Recovery& r, const NormalMap& truth) {
@@ -121,7 +127,7 @@ double MeanDegrees(const Recovery& r, const NormalMap& truth) {
     const Eigen::Vector3f& m = r.normals.data()[i];
     const Eigen::Vector3f& t = truth.data()[i];
     if (!HasNormal(m) || !HasNormal(t)) continue;
-    sum += std::atan2(m.cross(t).norm(), m.dot(t)) * 180 / M_PI;
+    sum += DegreesBetween(m, t);
     ++count;
   }
   return count ? sum / count : 0;
@@ -417,6 +423,7 @@ TEST(ReferenceRenderTest, PlasticWallInTheLaptopAndTwoScreenRigs) {
 std::vector<bool> MirrorRayMeetsAScreen(const mesoscan::Setup& setup,
                                         const NormalMap& truth) {
   const int w = setup.camera.width, h = setup.camera.height;
+  const Eigen::Matrix3d sample_from_camera = setup.SampleFromCamera();
   std::vector<bool> meets(static_cast<std::size_t>(w) * h, false);
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
@@ -425,10 +432,8 @@ std::vector<bool> MirrorRayMeetsAScreen(const mesoscan::Setup& setup,
       const Eigen::Vector3d ray = setup.camera.PixelRay(x, y);
       const std::optional<double> along = setup.RayToSample(ray);
       if (!along) continue;
-      const Eigen::Vector3d n = t.cast<double>();
-      meets[static_cast<std::size_t>(y) * w + x] =
-          setup.TraceToScreens(*along * ray, ray - 2 * ray.dot(n) * n)
-              .has_value();
+      meets[static_cast<std::size_t>(y) * w + x] = ReflectsAScreen(
+          setup, *along * ray, sample_from_camera * t.cast<double>());
     }
   return meets;
 }
@@ -451,7 +456,7 @@ SeenScore ScoreSeen(const Recovery& r, const NormalMap& truth,
     const Eigen::Vector3f& m = r.normals.data()[i];
     if (!HasNormal(m)) continue;
     const Eigen::Vector3f& t = truth.data()[i];
-    const double deg = std::atan2(m.cross(t).norm(), m.dot(t)) * 180 / M_PI;
+    const double deg = DegreesBetween(m, t);
     ++s.normals;
     sum += deg;
     over5 += deg > 5;
@@ -536,7 +541,7 @@ std::vector<StatedAndFound> StatedAgainstFound(
     const Eigen::Vector3f& t = truth.data()[i];
     if (!HasNormal(m) || !HasNormal(t)) continue;
     const float p = r.errors.within.data()[i];
-    const bool within = std::atan2(m.cross(t).norm(), m.dot(t)) <= M_PI / 180;
+    const bool within = DegreesBetween(m, t) <= 1;
     for (std::size_t k = 0; k < at_least.size(); ++k)
       if (p >= at_least[k]) {
         ++out[k].pixels;
