@@ -1,5 +1,6 @@
 #include "mesoscan/evaluation/metrics.h"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -12,14 +13,6 @@
 namespace mesoscan {
 namespace {
 
-// The angle (degrees) between two normals: atan2 of |cross| and dot, which
-// is accurate for tiny angles, unlike acos.
-double AngleDeg(const Eigen::Vector3f& r, const Eigen::Vector3f& t) {
-  const Eigen::Vector3d a = r.cast<double>().normalized(),
-                        b = t.cast<double>().normalized();
-  return std::atan2(a.cross(b).norm(), a.dot(b)) * 180.0 / M_PI;
-}
-
 void RequireSameSize(const NormalMap& recovered, const NormalMap& truth) {
   Require(recovered.width() == truth.width() &&
               recovered.height() == truth.height(),
@@ -31,6 +24,11 @@ void RequireSameSize(const NormalMap& recovered, const NormalMap& truth) {
 }
 
 }  // namespace
+
+double AngleBetweenDeg(const Eigen::Vector3f& a, const Eigen::Vector3f& b) {
+  const Eigen::Vector3d u = a.cast<double>(), v = b.cast<double>();
+  return std::atan2(u.cross(v).norm(), u.dot(v)) * 180.0 / M_PI;
+}
 
 Metrics Evaluate(const NormalMap& recovered, const NormalMap& truth,
                  const Plane<uint8_t>& sees_screen, double wrong_deg) {
@@ -60,7 +58,7 @@ Metrics Evaluate(const NormalMap& recovered, const NormalMap& truth,
     const double d = (r - t).cast<double>().norm();
     distance_sum += d;
     m.max_distance = std::max(m.max_distance, d);
-    const double deg = AngleDeg(r, t);
+    const double deg = AngleBetweenDeg(r, t);
     degrees.push_back(deg);
     m.wrong += deg > wrong_deg;
     if (have_mask && sees_screen.data()[i]) {
@@ -154,7 +152,7 @@ std::vector<ConfidenceBin> ErrorsByConfidence(
     const Eigen::Vector3f& r = recovered.data()[i];
     const Eigen::Vector3f& t = truth.data()[i];
     if (!HasNormal(r) || !HasNormal(t)) continue;
-    const double deg = AngleDeg(r, t);
+    const double deg = AngleBetweenDeg(r, t);
     for (std::size_t b = 0; b < bins.size(); ++b)
       if (confidence.data()[i] >= bins[b].threshold) {
         ++bins[b].pixels;

@@ -3,6 +3,7 @@
 // and angular errors.
 #pragma once
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -33,6 +34,10 @@ struct Metrics {
   long wrong = 0;  // scored pixels with an error above wrong_deg
   double wrong_deg = 5;
 };
+
+// The angle (degrees) between two vectors of any positive length: atan2 of
+// |cross| and dot, accurate for tiny angles, unlike acos.
+double AngleBetweenDeg(const Eigen::Vector3f& a, const Eigen::Vector3f& b);
 
 // `sees_screen` may be empty (then coverage is not computed).
 Metrics Evaluate(const NormalMap& recovered, const NormalMap& truth,

@@ -30,6 +30,19 @@ TEST(MetricsTest, KnownAnglesAndThesisMeasures) {
   EXPECT_DOUBLE_EQ(m.coverage_percent, 75.0);
 }
 
+TEST(MetricsTest, AngleBetweenIsExactForTinyAnglesAndIgnoresLength) {
+  // 1e-4 degree: acos of a float dot would round it to 0 or to 0.02 deg.
+  const double tiny = 1e-4 * M_PI / 180;
+  const Eigen::Vector3f n(0, 0, -1);
+  const Eigen::Vector3f m(std::sin(tiny), 0, -std::cos(tiny));
+  EXPECT_NEAR(AngleBetweenDeg(n, m), 1e-4, 1e-7);
+  EXPECT_NEAR(AngleBetweenDeg(3 * n, 0.5f * m), 1e-4, 1e-7);
+  EXPECT_NEAR(AngleBetweenDeg(n, -n), 180.0, 1e-9);
+  EXPECT_NEAR(
+      AngleBetweenDeg(Eigen::Vector3f(1, 0, 0), Eigen::Vector3f(1, 1, 0)), 45.0,
+      1e-5);
+}
+
 TEST(MetricsTest, SizeMismatchIsAnError) {
   NormalMap a(4, 2), b(3, 2);
   EXPECT_THROW(Evaluate(a, b, {}), InputError);

@@ -6,6 +6,7 @@
 #include <exception>
 #include <functional>
 
+#include "mesoscan/evaluation/metrics.h"
 #include "mesoscan/evaluation/visualize.h"
 #include "mesoscan/io/capture_manifest.h"
 #include "mesoscan/io/image_io.h"
@@ -49,10 +50,6 @@ Plane<uint8_t> ReadSizedGray(const fs::path& path, int w, int h) {
               std::to_string(p.height()) + ", the normals " +
               std::to_string(w) + " x " + std::to_string(h));
   return p;
-}
-
-double AngleDeg(const Eigen::Vector3f& a, const Eigen::Vector3f& b) {
-  return std::atan2(a.cross(b).norm(), a.dot(b)) * 180 / M_PI;
 }
 
 // (min, max) of the finite values.
@@ -294,9 +291,9 @@ PixelReport InspectPixel(const ResultFolder& r, int x, int y) {
   if (p.has_normal) {
     p.normal_in_camera = n;
     p.normal_in_sample = SampleFromCameraOf(r) * n;
-    p.tilt_deg = AngleDeg(p.normal_in_sample, Eigen::Vector3f::UnitZ());
+    p.tilt_deg = AngleBetweenDeg(p.normal_in_sample, Eigen::Vector3f::UnitZ());
     if (!r.truth.empty() && HasNormal(r.truth(x, y)))
-      p.error_deg = AngleDeg(n, r.truth(x, y));
+      p.error_deg = AngleBetweenDeg(n, r.truth(x, y));
   }
   if (!r.slopes.empty()) p.slope = r.slopes(x, y);
   if (!r.confidence.empty()) p.confidence = r.confidence(x, y) / 255.0;

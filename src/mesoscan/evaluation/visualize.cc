@@ -6,6 +6,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "mesoscan/evaluation/metrics.h"
 #include "mesoscan/io/image_io.h"
 
 namespace mesoscan {
@@ -27,8 +28,7 @@ std::vector<uint8_t> ErrorMapRgb(const NormalMap& recovered,
     const Eigen::Vector3f& a = recovered.data()[i];
     const Eigen::Vector3f& b = truth.data()[i];
     if (!HasNormal(a) || !HasNormal(b)) continue;
-    const Rgb8 c = ErrorColour(
-        std::atan2(a.cross(b).norm(), a.dot(b)) * 180 / M_PI, max_deg);
+    const Rgb8 c = ErrorColour(AngleBetweenDeg(a, b), max_deg);
     for (int k = 0; k < 3; ++k) rgb[3 * i + k] = c[k];
   }
   return rgb;
