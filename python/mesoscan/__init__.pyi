@@ -144,6 +144,7 @@ class PhaseDecodeOptions:
     noise_factor: float  # default 4.0
     search_disagreement: float  # default 0.03
     trusted_modulation: float  # default 0.5
+    white_reference_quantile: float  # default 0.75
     def __init__(self) -> None: ...
     def check(self) -> None: ...
 

@@ -167,6 +167,11 @@ void AddRecoverOptions(CLI::App* app, RecoverOptions* o, RecoverFlags* f) {
                   "share of the brightest around it (3x3 blocks of 1/16 of the "
                   "image side; 0: off)")
       ->capture_default_str();
+  app->add_option("--white-reference-quantile",
+                  o->phase.white_reference_quantile,
+                  "phase: ... the brightest being this quantile of each "
+                  "block's whites (robust to camera noise; 1: the brightest)")
+      ->capture_default_str();
   app->add_flag("--no-lobe-correction", f->no_lobe_correction,
                 "phase: report glossy lobes' decoded centroids instead of the "
                 "fitted mirror points");

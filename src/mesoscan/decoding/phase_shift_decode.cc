@@ -400,30 +400,37 @@ double CoarseContrastReference(const Model& model, const Photos& photos,
 // level falls below that of neighbours whose lobes lie wholly on a screen.
 // Positions near an edge are kept only when their white level shows no cut;
 // any position only when most of its footprint reflects a screen (against
-// the brightest white of the blocks around it: a whole region can be dim).
+// a high quantile of the whites of the blocks around it: a whole region can
+// be dim).
 void RejectByWhiteLevel(const Plane<uint8_t>& near_edge,
                         const PhaseDecodeOptions& options, PhaseMap* map) {
   const int width = near_edge.width(), height = near_edge.height();
   auto reference_pixel = [&](int u, int v) {
     return !near_edge(u, v) && std::isfinite(map->x(u, v));
   };
-  // Brightest reference white per block of b x b pixels.
+  // Per block of b x b pixels, the reference whites' quantile (the
+  // brightest, at quantile 1).
   const int b = std::max(8, std::min(width, height) / 16);
   const int bw = (width + b - 1) / b, bh = (height + b - 1) / b;
   std::vector<float> block(static_cast<std::size_t>(bw) * bh, 0.f);
   ParallelFor(0, bh, [&](long v0, long v1) {  // rows of blocks
-    for (int y = static_cast<int>(v0) * b; y < std::min<long>(height, v1 * b);
-         ++y) {
-      const float* xs = map->x.Row(y);
-      const float* whites = map->white.Row(y);
-      const uint8_t* edge = near_edge.Row(y);
+    std::vector<float> values;
+    for (long v = v0; v < v1; ++v)
       for (int u = 0; u < bw; ++u) {
-        float m = block[(y / b) * bw + u];
-        for (int x = u * b; x < std::min(width, (u + 1) * b); ++x)
-          if (!edge[x] && std::isfinite(xs[x])) m = std::max(m, whites[x]);
-        block[(y / b) * bw + u] = m;
+        values.clear();
+        for (int y = static_cast<int>(v) * b;
+             y < std::min<long>(height, (v + 1) * b); ++y) {
+          const float* whites = map->white.Row(y);
+          for (int x = u * b; x < std::min(width, (u + 1) * b); ++x)
+            if (reference_pixel(x, y)) values.push_back(whites[x]);
+        }
+        if (values.empty()) continue;
+        const auto at = values.begin() +
+                        static_cast<long>(options.white_reference_quantile *
+                                          (values.size() - 1));
+        std::nth_element(values.begin(), at, values.end());
+        block[v * bw + u] = *at;
       }
-    }
   });
   // Per block, the brightest of the 3 x 3 blocks around it.
   std::vector<float> around(block.size(), 0.f);
@@ -498,6 +505,8 @@ void PhaseDecodeOptions::Check() const {
   Require(edge_white_ratio > 0, w, "edge white ratio must be positive");
   Require(min_white_share >= 0 && min_white_share <= 1, w,
           "min white share must be in [0, 1]");
+  Require(white_reference_quantile >= 0.5 && white_reference_quantile <= 1, w,
+          "white reference quantile must be in [0.5, 1]");
   Require(edge_window >= 1 && edge_window <= 64, w,
           "edge window must be 1 to 64 pixels");
   Require(lobe_tolerance > 0, w, "lobe tolerance must be positive");

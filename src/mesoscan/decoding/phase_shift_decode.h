@@ -70,9 +70,15 @@ struct PhaseDecodeOptions {
   int edge_window = 4;  // neighbours within this many pixels (x and y)
   // Any position needs a white level of at least this share of the brightest
   // decoded interior white in the 3x3 blocks (of 1/16 of the image side)
-  // around it: a footprint that mostly reflects no screen (a facet tilted
-  // away) decodes the facet that does, maybe not its centre's.
+  // around it (see below): a footprint that mostly reflects no screen (a facet
+  // tilted away) decodes the facet that does, maybe not its centre's.
   double min_white_share = 0.7;  // 0: off
+  // ... the brightest being this quantile of each block's decoded interior
+  // whites: a camera's noise lifts a block's brightest pixel above what a
+  // whole footprint shows (after the diffuse removal, on path-traced plastic
+  // through a camera of 3000 electrons of white, by about 20 %, so that half
+  // the pixels fail), its upper quartile far less. 1: the brightest.
+  double white_reference_quantile = 0.75;
   // The photos are of patterns shown without pre-compensation: map each
   // sample through the setup's display response between the pixel's black
   // and white levels (both needed) before fitting.

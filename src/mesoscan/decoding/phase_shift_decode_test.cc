@@ -346,6 +346,54 @@ TEST(PhaseShiftDecodeTest, DarkPixelsAndDisagreeingPeriodsGetNoPosition) {
   EXPECT_FALSE(std::isfinite(map.x.data()[3]));
 }
 
+// The white-share test against a noisy camera: each pixel's white level
+// scatters by 3 % and one pixel in 50 is 50 % brighter (a noise tail of a
+// highlight whose diffuse light was subtracted), one in 10 is at 40 % (a
+// footprint mostly off the screens). Against each block's brightest white
+// the outliers reject most honest pixels; against its upper quartile only
+// the dim ones go.
+TEST(PhaseShiftDecodeTest, TheWhiteShareTestStandsOnAQuantileNotTheBrightest) {
+  const mesoscan::Setup setup = SmallDesktop();
+  const Model m = CreatePhaseShiftModel({2048, 256, 32}, 4);
+  const int w = 96, h = 64;  // blocks of 8 x 8 pixels
+  Scene s = MakeScene(m, setup, w, h, 0.0, 0.0, 13);
+  std::mt19937 rng(21);
+  std::normal_distribution<double> scatter(1, 0.03);
+  std::uniform_int_distribution<int> kind(0, 99);
+  std::vector<int> kinds(w * h);  // 0 honest, 1 bright, 2 dim
+  for (int i = 0; i < w * h; ++i) {
+    const int k = kind(rng);
+    kinds[i] = k < 2 ? 1 : k < 12 ? 2 : 0;
+    const double f = kinds[i] == 1 ? 1.5 : kinds[i] == 2 ? 0.4 : scatter(rng);
+    const double b = s.black.data()[i];
+    auto scale = [&](uint16_t* v) {
+      *v = static_cast<uint16_t>(std::lround(b + 0.6 * f * (*v - b)));
+    };
+    scale(&s.white.data()[i]);
+    for (auto& image : s.images) scale(&image.data()[i]);
+  }
+  auto decoded_share = [&](double quantile, int which) {
+    PhaseDecodeOptions o;
+    o.white_reference_quantile = quantile;
+    const PhaseMap map = DecodePhaseShift(m, setup, ViewsOf(s.images),
+                                          s.black.View(), s.white.View(), o);
+    long n = 0, decoded = 0;
+    for (int i = 0; i < w * h; ++i) {
+      double sx = 0;
+      if (kinds[i] != which || ScreenAtDesktopX(setup, s.x[i], &sx) < 0 ||
+          sx < 4 || sx > 1020 || s.y[i] < 4 || s.y[i] > 596)
+        continue;  // away from the screens' edges (their own test)
+      ++n;
+      decoded += std::isfinite(map.x.data()[i]);
+    }
+    return double(decoded) / n;
+  };
+  EXPECT_GT(decoded_share(0.75, 0), 0.99);
+  EXPECT_EQ(decoded_share(0.75, 2), 0);
+  EXPECT_LT(decoded_share(1.0, 0), 0.2);  // 0.7 x 1.5 = 1.05 of honest
+  EXPECT_EQ(decoded_share(1.0, 2), 0);
+}
+
 TEST(PhaseShiftDecodeTest, BadOptionsAreInputErrors) {
   PhaseDecodeOptions o;
   o.max_disagreement = 0.6;
@@ -358,6 +406,11 @@ TEST(PhaseShiftDecodeTest, BadOptionsAreInputErrors) {
   EXPECT_THROW(o.Check(), InputError);
   o = PhaseDecodeOptions();
   o.min_white_share = 1.5;
+  EXPECT_THROW(o.Check(), InputError);
+  o = PhaseDecodeOptions();
+  o.white_reference_quantile = 0.3;  // a median or lower is no brightest
+  EXPECT_THROW(o.Check(), InputError);
+  o.white_reference_quantile = 1.01;
   EXPECT_THROW(o.Check(), InputError);
   o = PhaseDecodeOptions();
   o.edge_window = 0;

@@ -94,6 +94,7 @@ void BindOptions(py::module_& m) {
   FIELD(phase, PhaseDecodeOptions, edge_white_ratio);
   FIELD(phase, PhaseDecodeOptions, edge_window);
   FIELD(phase, PhaseDecodeOptions, min_white_share);
+  FIELD(phase, PhaseDecodeOptions, white_reference_quantile);
   FIELD(phase, PhaseDecodeOptions, linearise);
 
   auto lobe = OptionsClass<LobeCorrectionOptions>(

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 #include <optional>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -18,6 +19,7 @@
 #include "mesoscan/recovery/capture_recovery.h"
 #include "mesoscan/simulation/samples.h"
 #include "mesoscan/simulation/simulated_capture.h"
+#include "mesoscan/util/test_util.h"
 
 namespace mesoscan {
 namespace {
@@ -516,6 +518,72 @@ TEST(ReferenceRenderTest, PlasticAt800x600PixelDensityMeetsTheBars) {
     const SeenScore without =
         ScoreSeen(RecoverCapture(capture, off), truth, meets);
     EXPECT_LT(without.coverage * (1 - without.over5), 0.1) << c.capture;
+  }
+}
+
+// A copy of `capture` as a camera whose well holds `full_well` electrons
+// would record it: the whites' 99th percentile at 80 % of the well, each
+// value with its shot noise and `read_noise` electrons (seeded).
+fs::path WithCameraNoise(const fs::path& capture, const std::string& name,
+                         double full_well, double read_noise, uint32_t seed) {
+  const fs::path dir = FreshTempDir(name);
+  fs::copy(capture, dir, fs::copy_options::recursive);
+  const CaptureManifest m = ReadCaptureManifest(dir);
+  const Plane<uint16_t> white = ReadIntensity(m.white);
+  std::vector<uint16_t> sorted(white.data(), white.data() + white.size());
+  std::sort(sorted.begin(), sorted.end());
+  const double electrons_per_value =
+      0.8 * full_well / sorted[static_cast<std::size_t>(0.99 * sorted.size())];
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> read(0, read_noise);
+  std::vector<fs::path> photos = m.images;
+  photos.push_back(m.black);
+  photos.push_back(m.white);
+  for (const fs::path& photo : photos) {
+    Plane<uint16_t> image = ReadIntensity(photo);
+    for (std::size_t i = 0; i < image.size(); ++i) {
+      std::poisson_distribution<int> shot(
+          std::max(1e-9, image.data()[i] * electrons_per_value));
+      const double e = shot(rng) + read(rng);
+      image.data()[i] = static_cast<uint16_t>(
+          std::clamp(std::lround(e / electrons_per_value), 0L, 65535L));
+    }
+    WriteGray16(photo, image);
+  }
+  return dir;
+}
+
+// The same plastic windows through a camera of 6000 electrons (a webcam's
+// small pixels: 3000-4000 electrons of white, 1.6-1.8 % noise). After the
+// diffuse removal the highlight's white level carries the diffuse
+// estimate's noise (5 % typical, a tail past 18 %), which lifts each
+// block's brightest white by about 20 %: the white-share test stands on
+// its upper quartile instead. Measured (coverage, mean, normals > 5 deg): in
+// the comments below; against the brightest, the wall keeps 40.7 % and the
+// bumps 52.4 %.
+TEST(ReferenceRenderTest, PlasticThroughANoisyCameraMeetsTheBars) {
+  const char* captures[] = {
+      // Measured: 86.1 %, 0.079 deg, none > 5 (82.7 % noise-free).
+      "two_screen_plastic_wall_dielectric_phase_800x600_centre",
+      // Measured: 87.5 %, 0.039 deg, none > 5 (91.7 % noise-free).
+      "two_screen_plastic_bumps_dielectric_phase_800x600_centre",
+  };
+  for (const char* c : captures) {
+    const fs::path capture =
+        WithCameraNoise(kReference / c, std::string("noisy_") + c, 6000, 3, 1);
+    const NormalMap truth = ReadNormalsNpy(capture / "truth" / "normals.npy");
+    const Recovery r = RecoverCapture(capture, RecoverOptions());
+    const std::vector<bool> meets = MirrorRayMeetsAScreen(r.setup, truth);
+    const SeenScore with = ScoreSeen(r, truth, meets);
+    EXPECT_GE(with.coverage, 0.8) << c;
+    EXPECT_LE(with.over5, 0.005) << c;
+    EXPECT_LE(with.mean_deg, 0.5) << c;
+    RecoverOptions brightest;
+    brightest.phase.white_reference_quantile = 1;
+    const SeenScore against =
+        ScoreSeen(RecoverCapture(capture, brightest), truth, meets);
+    EXPECT_LT(against.coverage, 0.65) << c;
+    fs::remove_all(capture);
   }
 }
 
