@@ -224,6 +224,33 @@ class PhaseDiffuseFit {
     active_.resize(n);
   }
 
+  // Do the pixel's periods agree once `diffuse` (each photo's predicted
+  // diffuse light, the base plane's) is taken out? The level test does not
+  // see a prediction wrong in how it spreads over the screens (a facet
+  // tilted toward one of two), which shifts the screen-wide phases alone.
+  // True for an axis without a screen-wide period (its search is the
+  // decoder's).
+  bool PredictionUnwraps(const float* v, const float* diffuse, double scale) {
+    for (std::size_t i = 0; i < groups_.size(); ++i) {
+      const std::vector<int>& pats = groups_[i].patterns;
+      double c = 0, s = 0;
+      for (int k = 0; k < steps_; ++k) {
+        const double d = v[pats[k]] - scale * diffuse[pats[k]];
+        c += d * cos_d_[k];
+        s += d * sin_d_[k];
+      }
+      w_[i] =
+          axes_[groups_[i].axis].Wrapped(groups_[i].period, FastAtan2(s, c));
+      r_[i] = c * c + s * s;
+    }
+    double position = 0;
+    for (int a = 0; a < 2; ++a)
+      if (period_[order_[a].front()] >= axes_[a].extent &&
+          !Unwrap(a, &position))
+        return false;
+    return true;
+  }
+
   // `v`: the pixel's m photos, `basis`: its m + 1 diffuse vectors (white
   // last; DiffuseBasis::AllAt), `normal`: the base plane's; `gv` in: the base
   // plane's g, out: the fit. False when the position does not unwrap (its
@@ -781,16 +808,19 @@ DiffuseRemovalReport RemoveDiffuse(const Model& model, const Setup& setup,
         ++lit[y];
         // The fit where the base plane's prediction does not explain the
         // pixel: the screen-wide periods' diffuse level, taken out of the
-        // quiet periods too, leaves them a highlight of another level.
+        // quiet periods too, leaves them a highlight of another level, or
+        // the prediction taken out leaves periods that disagree.
         // (A pixel whose quiet periods show no highlight is refused
         // whatever the fit gives.)
+        const bool level_consistent =
+            phase_fit && coarse_diffuse >= 0 &&
+            std::abs(QuietSpecular(quiet_phasors, coarse_diffuse / g[m],
+                                   model.phase.steps) /
+                         full_contrast -
+                     (level - coarse_diffuse)) <= options.consistent * level;
         if (phase_fit && diffuse > 0 && level > diffuse &&
-            !(coarse_diffuse >= 0 &&
-              std::abs(QuietSpecular(quiet_phasors, coarse_diffuse / g[m],
-                                     model.phase.steps) /
-                           full_contrast -
-                       (level - coarse_diffuse)) <=
-                  options.consistent * level)) {
+            (!level_consistent ||
+             !phase_fit->PredictionUnwraps(v, g.data(), diffuse / g[m]))) {
           full.AllAt(x, y, basis_row.data());
           const float* d_j = basis_row.data();
           const double on_plane = normal_d.dot(
@@ -806,25 +836,30 @@ DiffuseRemovalReport RemoveDiffuse(const Model& model, const Setup& setup,
             fitted = t && phase_fit->Search(*t * ray, level, &gv);
           }
           // Refused unless the fit leaves a highlight above the diffuse
-          // level's uncertainty.
+          // level's uncertainty; where the level test held, the base
+          // plane's prediction is tested instead (below).
           const double fitted_diffuse = gv[0] * d_j[3 * m] +
                                         gv[1] * d_j[3 * m + 1] +
                                         gv[2] * d_j[3 * m + 2];
-          if (!fitted || !(fitted_diffuse > 0 && fitted_diffuse < level) ||
-              !clears(diffuse_contrast.data(), g[m], level, diffuse,
-                      fitted_diffuse)) {
+          const bool fit_clears = fitted && fitted_diffuse > 0 &&
+                                  fitted_diffuse < level &&
+                                  clears(diffuse_contrast.data(), g[m], level,
+                                         diffuse, fitted_diffuse);
+          if (fit_clears) {
+            ++own[y];
+            const float g0 = gv[0], g1 = gv[1], g2 = gv[2];
+            for (int j = 0; j < m; ++j)
+              out[j] = ToCameraValue(
+                  v[j] - std::max(0.f, g0 * d_j[3 * j] + g1 * d_j[3 * j + 1] +
+                                           g2 * d_j[3 * j + 2]));
+            (*white)(x, y) = ToCameraValue((*white)(x, y) - fitted_diffuse);
+            continue;
+          }
+          if (!level_consistent) {
             ++refused[y];
             refuse(x, y, out);
             continue;
           }
-          ++own[y];
-          const float g0 = gv[0], g1 = gv[1], g2 = gv[2];
-          for (int j = 0; j < m; ++j)
-            out[j] = ToCameraValue(
-                v[j] - std::max(0.f, g0 * d_j[3 * j] + g1 * d_j[3 * j + 1] +
-                                         g2 * d_j[3 * j + 2]));
-          (*white)(x, y) = ToCameraValue((*white)(x, y) - fitted_diffuse);
-          continue;
         }
         // Refused unless both estimates leave a highlight above the diffuse
         // level's uncertainty (a matte pixel's quiet patterns can show
