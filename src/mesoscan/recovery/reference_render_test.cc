@@ -351,10 +351,9 @@ TEST(ReferenceRenderTest, TheRenderersGgxLobeMatchesCyclesOnMetal) {
 // albedo x normal is fitted to its periods' phasors (and its position
 // searched where the base plane's prediction unwraps to none), and the
 // footprints that span a curved facet decode as mixtures of lobes. Measured:
-// 11278 normals (13124 pixels fitted), one > 5 deg off (5.3 deg, at a
-// bevel's foot), mean 0.38 deg; with the base plane's prediction 3499 and
-// 0.11 %; without the removal 3569 and 61 %. As one Gaussian lobe only
-// (PhaseDecodeOptions::lobe_mixtures off): 9233 normals.
+// 11511 normals (13407 pixels fitted), two > 5 deg off, mean 0.39 deg; with
+// the base plane's prediction 3552 and 0.14 %; without the removal 3662 and
+// 62 %.
 TEST(ReferenceRenderTest, PlasticWallUnderTheDielectricPhaseModel) {
   const fs::path capture = kReference / "plastic_wall_dielectric_phase_160x120";
   const NormalMap truth = ReadNormalsNpy(capture / "truth" / "normals.npy");
@@ -376,12 +375,11 @@ TEST(ReferenceRenderTest, PlasticWallUnderTheDielectricPhaseModel) {
 
 // The bumps in plastic under the dielectric phase model (512 samples per
 // pixel, the desk-monitor rig; tilts up to 20 degrees): a render the
-// defaults were not tuned on. Measured: 17244 normals (91.8 % of the 18780
+// defaults were not tuned on. Measured: 17307 normals (92.1 % of the 18780
 // pixels whose mirror ray meets the screen, tools/blender_reference/
-// score_by_tilt.py), mean 0.185 deg, none > 5 deg off, 16350 pixels
-// fitted; with the base plane's prediction 8363 normals; without the
-// removal 2881, 64 % > 5 deg; as one Gaussian lobe only 16540. Asserted:
-// 90 % of those pixels.
+// score_by_tilt.py), mean 0.186 deg, none > 5 deg off; with the base
+// plane's prediction 8402 normals; without the removal 2881, 64 % > 5 deg.
+// Asserted: 90 % of those pixels.
 TEST(ReferenceRenderTest, PlasticBumpsUnderTheDielectricPhaseModel) {
   const ThreeWays r =
       RecoverThreeWays("plastic_bumps_dielectric_phase_160x120");
@@ -397,17 +395,17 @@ TEST(ReferenceRenderTest, PlasticBumpsUnderTheDielectricPhaseModel) {
 // samples: a laptop's (`mesoscan setup camera-above-screen --camera-px
 // 160x120`: a 1920 x 1080 screen leaning back 14.3 degrees over the sample,
 // 250 mm away) and the two-screen rig (`mesoscan setup two-screen
-// --camera-px 160x120`, the sample tilted 25.3 degrees). Measured: 6769 and
-// 5936 normals (71.9 % and 67.1 % of the pixels whose mirror ray meets a
-// screen), mean 0.292 and 0.235 deg, none > 5 deg off; with the base
-// plane's prediction 6104 and 4679 normals; without the removal 239 and 0;
-// as one Gaussian lobe only 6129 and 5238.
+// --camera-px 160x120`, the sample tilted 25.3 degrees). Measured: 6840 and
+// 6941 normals (72.6 % and 78.4 % of the pixels whose mirror ray meets a
+// screen), mean 0.294 and 0.249 deg, none > 5 deg off; with the base
+// plane's prediction 6329 and 4750 normals; without the removal 239 and 0.
+// In the two-screen rig, fitting only where the level test fails: 6180.
 TEST(ReferenceRenderTest, PlasticWallInTheLaptopAndTwoScreenRigs) {
   const struct {
     const char* capture;
     long normals, gain;  // at least; over the base plane's prediction
   } rigs[] = {{"laptop_plastic_wall_dielectric_phase_160x120", 6500, 300},
-              {"two_screen_plastic_wall_dielectric_phase_160x120", 5600, 800}};
+              {"two_screen_plastic_wall_dielectric_phase_160x120", 6700, 1800}};
   for (const auto& rig : rigs) {
     const ThreeWays r = RecoverThreeWays(rig.capture);
     EXPECT_LE(r.over5, 0.005) << rig.capture;
@@ -482,21 +480,23 @@ SeenScore ScoreSeen(const Recovery& r, const NormalMap& truth,
 TEST(ReferenceRenderTest, PlasticAt800x600PixelDensityMeetsTheBars) {
   const struct {
     const char* capture;
+    double coverage;  // at least (the bar is 0.8)
     double fit_gain;  // coverage gained over the base plane's prediction
                       // (negative: at most this much lost)
   } captures[] = {
-      // Measured: 95.7 %, 0.081 deg, none > 5; the same 95.7 % without the
-      // fit; without the removal none.
-      {"laptop_plastic_wall_dielectric_phase_800x600_centre", -0.005},
-      // Measured: 82.7 %, 0.070 deg, none > 5; 67.3 % without the fit;
+      // Measured: 95.8 %, 0.081 deg, none > 5; 96.0 % without the fit;
       // without the removal none.
-      {"two_screen_plastic_wall_dielectric_phase_800x600_centre", 0.1},
-      // Measured: 91.7 %, 0.033 deg, none > 5; 85.3 % without the fit;
+      {"laptop_plastic_wall_dielectric_phase_800x600_centre", 0.94, -0.005},
+      // Measured: 97.4 %, 0.069 deg, none > 5; 67.6 % without the fit, and
+      // 83.1 % fitting only where the level test fails (the prediction's
+      // periods disagree elsewhere too); without the removal none.
+      {"two_screen_plastic_wall_dielectric_phase_800x600_centre", 0.95, 0.25},
+      // Measured: 99.3 %, 0.034 deg, none > 5; 85.4 % without the fit, 91.7 %
+      // fitting only where the level test fails; without the removal none.
+      {"two_screen_plastic_bumps_dielectric_phase_800x600_centre", 0.97, 0.1},
+      // Measured: 99.2 %, 0.031 deg, none > 5; the same without the fit;
       // without the removal none.
-      {"two_screen_plastic_bumps_dielectric_phase_800x600_centre", 0.03},
-      // Measured: 99.2 %, 0.031 deg, none > 5; without the fit 3 pixels
-      // more; without the removal none.
-      {"laptop_plastic_bumps_dielectric_phase_800x600_centre", -0.005},
+      {"laptop_plastic_bumps_dielectric_phase_800x600_centre", 0.97, -0.005},
   };
   for (const auto& c : captures) {
     const fs::path capture = kReference / c.capture;
@@ -505,7 +505,7 @@ TEST(ReferenceRenderTest, PlasticAt800x600PixelDensityMeetsTheBars) {
     const std::vector<bool> meets = MirrorRayMeetsAScreen(r.setup, truth);
     const SeenScore with = ScoreSeen(r, truth, meets);
     EXPECT_GT(with.seen, 0.3 * meets.size()) << c.capture;
-    EXPECT_GE(with.coverage, 0.8) << c.capture;
+    EXPECT_GE(with.coverage, c.coverage) << c.capture;
     EXPECT_LE(with.over5, 0.005) << c.capture;
     EXPECT_LE(with.mean_deg, 0.5) << c.capture;
     RecoverOptions no_fit;
@@ -559,13 +559,13 @@ fs::path WithCameraNoise(const fs::path& capture, const std::string& name,
 // estimate's noise (5 % typical, a tail past 18 %), which lifts each
 // block's brightest white by about 20 %: the white-share test stands on
 // its upper quartile instead. Measured (coverage, mean, normals > 5 deg): in
-// the comments below; against the brightest, the wall keeps 40.7 % and the
-// bumps 52.4 %.
+// the comments below; against the brightest, the wall keeps 40.8 % and the
+// bumps 52.5 %.
 TEST(ReferenceRenderTest, PlasticThroughANoisyCameraMeetsTheBars) {
   const char* captures[] = {
-      // Measured: 86.1 %, 0.079 deg, none > 5 (82.7 % noise-free).
+      // Measured: 90.8 %, 0.078 deg, none > 5 (97.4 % noise-free).
       "two_screen_plastic_wall_dielectric_phase_800x600_centre",
-      // Measured: 87.5 %, 0.039 deg, none > 5 (91.7 % noise-free).
+      // Measured: 90.4 %, 0.039 deg, none > 5 (99.3 % noise-free).
       "two_screen_plastic_bumps_dielectric_phase_800x600_centre",
   };
   for (const char* c : captures) {
