@@ -468,8 +468,9 @@ SeenScore ScoreSeen(const Recovery& r, const NormalMap& truth,
 }
 
 // The plastic wall and bumps at the pixel density of an 800 x 600 camera in
-// the laptop and two-screen rigs (the central 200 x 150 of that camera:
-// tools/blender_reference/crop_setup.py; GGX roughness 0.05, albedo 0.25,
+// the laptop and two-screen rigs (200 x 150 windows of that camera, its
+// centre and two corners: tools/blender_reference/crop_setup.py; GGX
+// roughness 0.05, albedo 0.25,
 // 512 samples), under the dielectric phase model with the defaults: at most
 // 0.5 % of the normals more than 5 degrees off, a mean of at most 0.5
 // degree, at least 80 % of the pixels whose mirror ray meets a screen with
@@ -497,6 +498,12 @@ TEST(ReferenceRenderTest, PlasticAt800x600PixelDensityMeetsTheBars) {
       // Measured: 99.2 %, 0.031 deg, none > 5; the same without the fit;
       // without the removal none.
       {"laptop_plastic_bumps_dielectric_phase_800x600_centre", 0.97, -0.005},
+      // The frame's corners (crop_setup.py ... 0 0 and ... 600 450).
+      // Measured: 96.4 %, 0.072 deg, none > 5; 80.1 % without the fit.
+      {"two_screen_plastic_wall_dielectric_phase_800x600_top_left", 0.94, 0.1},
+      // Measured: 96.8 %, 0.075 deg, none > 5; 96.7 % without the fit.
+      {"laptop_plastic_wall_dielectric_phase_800x600_bottom_right", 0.94,
+       -0.005},
   };
   for (const auto& c : captures) {
     const fs::path capture = kReference / c.capture;
