@@ -300,6 +300,15 @@ void BM_RecoverSmoothDielectricPhaseCaptureWithoutNormalFit(
   RecoverPhase(state, options, SmoothDielectricPhaseCaptureDir());
 }
 
+// Fitted only where the level test fails (not also where the base plane's
+// prediction leaves periods that disagree).
+void BM_RecoverSmoothDielectricPhaseCaptureWithoutUnwrapTest(
+    benchmark::State& state) {
+  RecoverOptions options;
+  options.diffuse_removal.unwrap_test = false;
+  RecoverPhase(state, options, SmoothDielectricPhaseCaptureDir());
+}
+
 void BM_RecoverSmoothDielectricPhaseCaptureWithoutDiffuseRemoval(
     benchmark::State& state) {
   RecoverOptions options;
@@ -441,6 +450,11 @@ BENCHMARK(BM_RecoverDielectricPhaseCaptureWithoutRemovalOrErrorEstimate)
     ->MinWarmUpTime(1)
     ->MinTime(5);
 BENCHMARK(BM_RecoverSmoothDielectricPhaseCapture)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MinWarmUpTime(1)
+    ->MinTime(5);
+BENCHMARK(BM_RecoverSmoothDielectricPhaseCaptureWithoutUnwrapTest)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->MinWarmUpTime(1)

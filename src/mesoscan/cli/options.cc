@@ -123,6 +123,11 @@ void AddRecoverOptions(CLI::App* app, RecoverOptions* o, RecoverFlags* f) {
   app->add_flag("--no-diffuse-normal-fit{false}", o->diffuse_removal.fit_normal,
                 "predict the diffuse light from the base plane's normal "
                 "instead of fitting each pixel's own");
+  app->add_flag("--no-diffuse-unwrap-test{false}",
+                o->diffuse_removal.unwrap_test,
+                "phase: fit a pixel's own diffuse light only where the base "
+                "plane's prediction leaves another highlight level, not also "
+                "where it leaves periods that disagree");
   app->add_flag("--no-error-estimate{false}", o->estimate_errors,
                 "skip each normal's expected error and probability of lying "
                 "within 1 degree (error_deg.npy, within_1deg.png: about 1 s "

@@ -239,8 +239,10 @@ class PhaseDiffuseFit {
         c += d * cos_d_[k];
         s += d * sin_d_[k];
       }
-      w_[i] =
-          axes_[groups_[i].axis].Wrapped(groups_[i].period, FastAtan2(s, c));
+      // PhaseAxisOnDesktop::Wrapped, from the constants kept per group.
+      const double u = origin_[i] + per_radian_[i] * FastAtan2(s, c);
+      const double wrapped = u - std::floor(u / period_[i]) * period_[i];
+      w_[i] = wrapped < period_[i] ? wrapped : 0.0;
       r_[i] = c * c + s * s;
     }
     double position = 0;
@@ -820,7 +822,8 @@ DiffuseRemovalReport RemoveDiffuse(const Model& model, const Setup& setup,
                      (level - coarse_diffuse)) <= options.consistent * level;
         if (phase_fit && diffuse > 0 && level > diffuse &&
             (!level_consistent ||
-             !phase_fit->PredictionUnwraps(v, g.data(), diffuse / g[m]))) {
+             (options.unwrap_test &&
+              !phase_fit->PredictionUnwraps(v, g.data(), diffuse / g[m])))) {
           full.AllAt(x, y, basis_row.data());
           const float* d_j = basis_row.data();
           const double on_plane = normal_d.dot(

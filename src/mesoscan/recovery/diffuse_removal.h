@@ -57,6 +57,12 @@ struct DiffuseRemovalOptions {
   // white level (most pixels of a gently curved sample: the fit is costly);
   // elsewhere each pixel's own is fitted. Negative: fit every pixel.
   double consistent = 0.02;
+  // ... and where the base plane's prediction, taken out, leaves periods
+  // that disagree (by 0.15 of a period): with screens on two sides a tilt
+  // moves diffuse light from one to the other, which shifts the screen-wide
+  // phases and not the level. Where such a pixel's fit does not clear the
+  // refusal, the base plane's prediction is tested instead.
+  bool unwrap_test = true;
   void Check() const;  // throws InputError
 };
 

@@ -399,7 +399,8 @@ TEST(ReferenceRenderTest, PlasticBumpsUnderTheDielectricPhaseModel) {
 // 6941 normals (72.6 % and 78.4 % of the pixels whose mirror ray meets a
 // screen), mean 0.294 and 0.249 deg, none > 5 deg off; with the base
 // plane's prediction 6329 and 4750 normals; without the removal 239 and 0.
-// In the two-screen rig, fitting only where the level test fails: 6180.
+// In the two-screen rig without the unwrap test (DiffuseRemovalOptions::
+// unwrap_test, fitting only where the level test fails): 6180.
 TEST(ReferenceRenderTest, PlasticWallInTheLaptopAndTwoScreenRigs) {
   const struct {
     const char* capture;
@@ -481,29 +482,36 @@ SeenScore ScoreSeen(const Recovery& r, const NormalMap& truth,
 TEST(ReferenceRenderTest, PlasticAt800x600PixelDensityMeetsTheBars) {
   const struct {
     const char* capture;
-    double coverage;  // at least (the bar is 0.8)
-    double fit_gain;  // coverage gained over the base plane's prediction
-                      // (negative: at most this much lost)
+    double coverage;     // at least (the bar is 0.8)
+    double fit_gain;     // coverage gained over the base plane's prediction
+                         // (negative: at most this much lost)
+    double unwrap_gain;  // ... over fitting only where the level test fails
   } captures[] = {
       // Measured: 95.8 %, 0.081 deg, none > 5; 96.0 % without the fit;
       // without the removal none.
-      {"laptop_plastic_wall_dielectric_phase_800x600_centre", 0.94, -0.005},
+      {"laptop_plastic_wall_dielectric_phase_800x600_centre", 0.94, -0.005,
+       -0.005},
       // Measured: 97.4 %, 0.069 deg, none > 5; 67.6 % without the fit, and
-      // 83.1 % fitting only where the level test fails (the prediction's
-      // periods disagree elsewhere too); without the removal none.
-      {"two_screen_plastic_wall_dielectric_phase_800x600_centre", 0.95, 0.25},
+      // 83.1 % without the unwrap test (fitting only where the level test
+      // fails); without the removal none.
+      {"two_screen_plastic_wall_dielectric_phase_800x600_centre", 0.95, 0.25,
+       0.1},
       // Measured: 99.3 %, 0.034 deg, none > 5; 85.4 % without the fit, 91.7 %
-      // fitting only where the level test fails; without the removal none.
-      {"two_screen_plastic_bumps_dielectric_phase_800x600_centre", 0.97, 0.1},
+      // without the unwrap test; without the removal none.
+      {"two_screen_plastic_bumps_dielectric_phase_800x600_centre", 0.97, 0.1,
+       0.05},
       // Measured: 99.2 %, 0.031 deg, none > 5; the same without the fit;
       // without the removal none.
-      {"laptop_plastic_bumps_dielectric_phase_800x600_centre", 0.97, -0.005},
+      {"laptop_plastic_bumps_dielectric_phase_800x600_centre", 0.97, -0.005,
+       -0.005},
       // The frame's corners (crop_setup.py ... 0 0 and ... 600 450).
-      // Measured: 96.4 %, 0.072 deg, none > 5; 80.1 % without the fit.
-      {"two_screen_plastic_wall_dielectric_phase_800x600_top_left", 0.94, 0.1},
+      // Measured: 96.4 %, 0.072 deg, none > 5; 80.1 % without the fit,
+      // 91.3 % without the unwrap test.
+      {"two_screen_plastic_wall_dielectric_phase_800x600_top_left", 0.94, 0.1,
+       0.03},
       // Measured: 96.8 %, 0.075 deg, none > 5; 96.7 % without the fit.
       {"laptop_plastic_wall_dielectric_phase_800x600_bottom_right", 0.94,
-       -0.005},
+       -0.005, -0.005},
   };
   for (const auto& c : captures) {
     const fs::path capture = kReference / c.capture;
@@ -520,6 +528,11 @@ TEST(ReferenceRenderTest, PlasticAt800x600PixelDensityMeetsTheBars) {
     const SeenScore unfitted =
         ScoreSeen(RecoverCapture(capture, no_fit), truth, meets);
     EXPECT_GE(with.coverage, unfitted.coverage + c.fit_gain) << c.capture;
+    RecoverOptions level_only;
+    level_only.diffuse_removal.unwrap_test = false;
+    const SeenScore by_level =
+        ScoreSeen(RecoverCapture(capture, level_only), truth, meets);
+    EXPECT_GE(with.coverage, by_level.coverage + c.unwrap_gain) << c.capture;
     RecoverOptions off;
     off.diffuse_removal.enabled = false;
     const SeenScore without =
