@@ -239,10 +239,8 @@ class PhaseDiffuseFit {
         c += d * cos_d_[k];
         s += d * sin_d_[k];
       }
-      // PhaseAxisOnDesktop::Wrapped, from the constants kept per group.
-      const double u = origin_[i] + per_radian_[i] * FastAtan2(s, c);
-      const double wrapped = u - std::floor(u / period_[i]) * period_[i];
-      w_[i] = wrapped < period_[i] ? wrapped : 0.0;
+      w_[i] =
+          axes_[groups_[i].axis].Wrapped(groups_[i].period, FastAtan2(s, c));
       r_[i] = c * c + s * s;
     }
     double position = 0;
@@ -814,13 +812,14 @@ DiffuseRemovalReport RemoveDiffuse(const Model& model, const Setup& setup,
         // the prediction taken out leaves periods that disagree.
         // (A pixel whose quiet periods show no highlight is refused
         // whatever the fit gives.)
+        const bool may_fit = phase_fit && diffuse > 0 && level > diffuse;
         const bool level_consistent =
-            phase_fit && coarse_diffuse >= 0 &&
+            may_fit && coarse_diffuse >= 0 &&
             std::abs(QuietSpecular(quiet_phasors, coarse_diffuse / g[m],
                                    model.phase.steps) /
                          full_contrast -
                      (level - coarse_diffuse)) <= options.consistent * level;
-        if (phase_fit && diffuse > 0 && level > diffuse &&
+        if (may_fit &&
             (!level_consistent ||
              (options.unwrap_test &&
               !phase_fit->PredictionUnwraps(v, g.data(), diffuse / g[m])))) {
